@@ -1,0 +1,89 @@
+//! The typed list of channels every time history carries. CSV headers,
+//! summaries and comparisons are all derived from [`Channel::ALL`].
+
+/// One channel of a time history (paper figs. 4–6, plus energy).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Channel {
+    X1,
+    V1,
+    A1,
+    Theta2,
+    Theta3,
+    Omega2,
+    Omega3,
+    Eps2,
+    Eps3,
+    VCg3Rel,
+    Energy,
+}
+
+impl Channel {
+    /// Every channel, in CSV column order (after `t_s`).
+    pub const ALL: [Channel; 11] = [
+        Channel::X1,
+        Channel::V1,
+        Channel::A1,
+        Channel::Theta2,
+        Channel::Theta3,
+        Channel::Omega2,
+        Channel::Omega3,
+        Channel::Eps2,
+        Channel::Eps3,
+        Channel::VCg3Rel,
+        Channel::Energy,
+    ];
+
+    /// Column name, with its unit as a suffix.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Channel::X1 => "x1_m",
+            Channel::V1 => "v1_m_per_s",
+            Channel::A1 => "a1_m_per_s2",
+            Channel::Theta2 => "theta2_rad",
+            Channel::Theta3 => "theta3_rad",
+            Channel::Omega2 => "omega2_rad_per_s",
+            Channel::Omega3 => "omega3_rad_per_s",
+            Channel::Eps2 => "eps2_rad_per_s2",
+            Channel::Eps3 => "eps3_rad_per_s2",
+            Channel::VCg3Rel => "v_cg3_rel_m_per_s",
+            Channel::Energy => "energy_j",
+        }
+    }
+
+    /// Unit, as printed in tables.
+    pub const fn unit(self) -> &'static str {
+        match self {
+            Channel::X1 => "m",
+            Channel::V1 | Channel::VCg3Rel => "m/s",
+            Channel::A1 => "m/s²",
+            Channel::Theta2 | Channel::Theta3 => "rad",
+            Channel::Omega2 | Channel::Omega3 => "rad/s",
+            Channel::Eps2 | Channel::Eps3 => "rad/s²",
+            Channel::Energy => "J",
+        }
+    }
+
+    /// What the channel is, for documentation and reports.
+    pub const fn description(self) -> &'static str {
+        match self {
+            Channel::X1 => "displacement of body 1 (car) along x",
+            Channel::V1 => "velocity of body 1",
+            Channel::A1 => "acceleration of body 1",
+            Channel::Theta2 => "torso angle from the vertical, forward positive",
+            Channel::Theta3 => "neck/head angle from the vertical, forward positive",
+            Channel::Omega2 => "torso angular velocity",
+            Channel::Omega3 => "neck/head angular velocity",
+            Channel::Eps2 => "torso angular acceleration",
+            Channel::Eps3 => "neck/head angular acceleration",
+            Channel::VCg3Rel => "speed of CG3 relative to body 1 (eq. 25)",
+            Channel::Energy => "total energy T + V",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Channel> {
+        Channel::ALL.into_iter().find(|c| c.name() == name)
+    }
+}
+
+/// The time column's name.
+pub const TIME_COLUMN: &str = "t_s";

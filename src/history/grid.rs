@@ -1,0 +1,90 @@
+//! The output grid: the times at which histories are sampled.
+
+/// Output times t_k = k·Δ for k = 0, 1, … up to `t_end`, plus `t_end` itself
+/// when Δ does not divide it. A `t_end` that is a whole number of intervals up
+/// to round-off (1e-9 of an interval) ends the grid exactly, with no sliver row.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OutputGrid {
+    t_end_s: f64,
+    interval_s: f64,
+    /// Number of whole intervals.
+    whole: u64,
+    /// Whether `t_end` is an extra row after the last whole interval.
+    partial_end: bool,
+}
+
+/// Relative slack, in intervals, under which t_end counts as on the grid.
+const ON_GRID: f64 = 1e-9;
+
+impl OutputGrid {
+    pub fn new(t_end_s: f64, interval_s: f64) -> OutputGrid {
+        let ratio = t_end_s / interval_s;
+        let nearest = ratio.round();
+        let (whole, partial_end) = if (ratio - nearest).abs() <= ON_GRID * nearest.max(1.0) {
+            (nearest as u64, false)
+        } else {
+            (ratio.floor() as u64, true)
+        };
+        OutputGrid {
+            t_end_s,
+            interval_s,
+            whole,
+            partial_end,
+        }
+    }
+
+    /// Number of output times, t = 0 included.
+    pub fn len(&self) -> usize {
+        (self.whole + 1 + u64::from(self.partial_end)) as usize
+    }
+
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// The k-th output time; the last one is exactly `t_end`.
+    pub fn time(&self, k: usize) -> f64 {
+        if k + 1 == self.len() {
+            self.t_end_s
+        } else {
+            k as f64 * self.interval_s
+        }
+    }
+
+    pub fn times(&self) -> impl Iterator<Item = f64> + '_ {
+        (0..self.len()).map(|k| self.time(k))
+    }
+
+    pub fn t_end_s(&self) -> f64 {
+        self.t_end_s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_that_divides_ends_exactly_on_t_end() {
+        let g = OutputGrid::new(0.1, 1e-4);
+        assert_eq!(g.len(), 1001);
+        assert_eq!(g.time(0), 0.0);
+        assert_eq!(g.time(500), 500.0 * 1e-4);
+        assert_eq!(g.time(1000), 0.1);
+    }
+
+    #[test]
+    fn grid_that_does_not_divide_adds_t_end() {
+        let g = OutputGrid::new(0.105, 0.01);
+        let t: Vec<f64> = g.times().collect();
+        assert_eq!(t.len(), 12);
+        assert_eq!(t[10], 10.0 * 0.01);
+        assert_eq!(t[11], 0.105);
+    }
+
+    #[test]
+    fn single_interval() {
+        let g = OutputGrid::new(0.1, 0.1);
+        assert_eq!(g.times().collect::<Vec<_>>(), vec![0.0, 0.1]);
+    }
+}

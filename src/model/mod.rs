@@ -1,0 +1,164 @@
+//! The one description of the occupant model that both solvers are built
+//! from: masses, inertias, lengths, springs, gravity and the initial state,
+//! plus the paper's equations of motion (eqs. 18–23) and the derived
+//! quantities (energy, eq. 25).
+//!
+//! Conventions (see `../shared/notes/model.md`): x forward, y up, gravity −y;
+//! angles from the vertical, positive when the top of the segment moves
+//! forward (+x). The hip joint sits at body 1's CG; body 1 only translates.
+
+mod equations;
+mod state;
+
+pub use state::{Accelerations, State};
+
+use crate::scenario::Scenario;
+
+/// How body 1 (car + legs + pelvis) moves: the seam where a prescribed crash
+/// pulse will go. Today the paper's elastic front structure only.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BaseMotion {
+    /// Body 1 is a free mass on a linear spring to the barrier:
+    /// force −k01·x1, potential k01·x1²/2.
+    Spring { stiffness_n_per_m: f64 },
+}
+
+impl BaseMotion {
+    /// Force of the front structure on body 1 along x.
+    pub fn force_n(&self, x1_m: f64) -> f64 {
+        match *self {
+            BaseMotion::Spring { stiffness_n_per_m } => -stiffness_n_per_m * x1_m,
+        }
+    }
+
+    /// Potential energy stored in the front structure.
+    pub fn potential_j(&self, x1_m: f64) -> f64 {
+        match *self {
+            BaseMotion::Spring { stiffness_n_per_m } => 0.5 * stiffness_n_per_m * x1_m * x1_m,
+        }
+    }
+}
+
+/// A uniform rod hinged at its lower end.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    pub mass_kg: f64,
+    pub length_m: f64,
+}
+
+impl Segment {
+    /// Moment of inertia about the CG of a uniform rod, J = m·l²/12 (the
+    /// paper's choice, although its text speaks of point masses).
+    pub fn inertia_cg_kg_m2(&self) -> f64 {
+        self.mass_kg * self.length_m * self.length_m / 12.0
+    }
+
+    /// Distance from the lower joint to the CG.
+    pub fn cg_from_joint_m(&self) -> f64 {
+        0.5 * self.length_m
+    }
+}
+
+/// The occupant model: everything a solver needs, in SI units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// Mass of body 1: car, legs and pelvis.
+    pub body1_mass_kg: f64,
+    pub base: BaseMotion,
+    /// Body 2: abdomen, thorax and arms.
+    pub torso: Segment,
+    /// Body 3: neck and head.
+    pub head: Segment,
+    /// k12, on θ2 (body 1 does not rotate).
+    pub hip_stiffness_n_m_per_rad: f64,
+    /// k23, on the relative angle θ3 − θ2.
+    pub neck_stiffness_n_m_per_rad: f64,
+    /// Magnitude of gravity, acting along −y.
+    pub gravity_m_per_s2: f64,
+    /// State at t = 0.
+    pub initial: State,
+}
+
+impl Model {
+    /// The model a scenario describes.
+    pub fn from_scenario(s: &Scenario) -> Model {
+        Model {
+            body1_mass_kg: s.vehicle.mass_kg,
+            base: BaseMotion::Spring {
+                stiffness_n_per_m: s.vehicle.front_stiffness_n_per_m,
+            },
+            torso: Segment {
+                mass_kg: s.occupant.torso_mass_kg,
+                length_m: s.occupant.torso_length_m,
+            },
+            head: Segment {
+                mass_kg: s.occupant.head_mass_kg,
+                length_m: s.occupant.head_length_m,
+            },
+            hip_stiffness_n_m_per_rad: s.occupant.hip_stiffness_n_m_per_rad,
+            neck_stiffness_n_m_per_rad: s.occupant.neck_stiffness_n_m_per_rad,
+            gravity_m_per_s2: s.gravity_m_per_s2,
+            initial: State {
+                x1_m: s.initial.x1_m,
+                theta2_rad: s.initial.theta2_rad,
+                theta3_rad: s.initial.theta3_rad,
+                v1_m_per_s: s.vehicle.speed_m_per_s,
+                omega2_rad_per_s: s.initial.omega2_rad_per_s,
+                omega3_rad_per_s: s.initial.omega3_rad_per_s,
+            },
+        }
+    }
+
+    /// Position of the neck joint (top of body 2) relative to the hip.
+    pub fn neck_rel_m(&self, s: &State) -> [f64; 2] {
+        let (sin2, cos2) = s.theta2_rad.sin_cos();
+        [self.torso.length_m * sin2, self.torso.length_m * cos2]
+    }
+
+    /// Position of a point at `distance_m` along body 3 from the neck joint,
+    /// relative to the hip (body 1's frame, axes parallel to the world's).
+    pub fn head_point_rel_m(&self, s: &State, distance_m: f64) -> [f64; 2] {
+        let [nx, ny] = self.neck_rel_m(s);
+        let (sin3, cos3) = s.theta3_rad.sin_cos();
+        [nx + distance_m * sin3, ny + distance_m * cos3]
+    }
+
+    /// Velocity of that point relative to body 1.
+    pub fn head_point_velocity_rel_m_per_s(&self, s: &State, distance_m: f64) -> [f64; 2] {
+        let (sin2, cos2) = s.theta2_rad.sin_cos();
+        let (sin3, cos3) = s.theta3_rad.sin_cos();
+        let w2 = s.omega2_rad_per_s * self.torso.length_m;
+        let w3 = s.omega3_rad_per_s * distance_m;
+        [w2 * cos2 + w3 * cos3, -(w2 * sin2 + w3 * sin3)]
+    }
+
+    /// Speed of CG3 relative to body 1's frame, the paper's eq. 25 (with the
+    /// lengths l2, l3 where the paper misprints I2, I3).
+    pub fn v_cg3_rel_m_per_s(&self, s: &State) -> f64 {
+        let l2 = self.torso.length_m;
+        let l3 = self.head.length_m;
+        let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
+        let sq = l2 * l2 * w2 * w2
+            + 0.25 * l3 * l3 * w3 * w3
+            + l2 * l3 * w2 * w3 * (s.theta2_rad - s.theta3_rad).cos();
+        sq.max(0.0).sqrt()
+    }
+
+    /// Total energy T + V (paper eqs. 6 and 7), gravity's zero at the hip.
+    pub fn energy_j(&self, s: &State) -> f64 {
+        let c = self.constants();
+        let (v1, w2, w3) = (s.v1_m_per_s, s.omega2_rad_per_s, s.omega3_rad_per_s);
+        let (th2, th3) = (s.theta2_rad, s.theta3_rad);
+        // T = ½ q̇ᵀ A(q) q̇
+        let kinetic = 0.5 * (c.total_mass * v1 * v1 + c.i2 * w2 * w2 + c.i3 * w3 * w3)
+            + c.b2 * th2.cos() * v1 * w2
+            + c.b3 * th3.cos() * v1 * w3
+            + c.c * (th2 - th3).cos() * w2 * w3;
+        let rel = th3 - th2;
+        let potential = self.base.potential_j(s.x1_m)
+            + 0.5 * self.hip_stiffness_n_m_per_rad * th2 * th2
+            + 0.5 * self.neck_stiffness_n_m_per_rad * rel * rel
+            + self.gravity_m_per_s2 * (c.b2 * th2.cos() + c.b3 * th3.cos());
+        kinetic + potential
+    }
+}

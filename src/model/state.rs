@@ -1,0 +1,50 @@
+//! The generalized state of the model and its accelerations.
+
+/// Generalized coordinates q = (x1, θ2, θ3) and velocities q̇.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct State {
+    pub x1_m: f64,
+    pub theta2_rad: f64,
+    pub theta3_rad: f64,
+    pub v1_m_per_s: f64,
+    pub omega2_rad_per_s: f64,
+    pub omega3_rad_per_s: f64,
+}
+
+/// Generalized accelerations q̈ = (a1, ε2, ε3).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Accelerations {
+    pub a1_m_per_s2: f64,
+    pub eps2_rad_per_s2: f64,
+    pub eps3_rad_per_s2: f64,
+}
+
+impl State {
+    /// As the ODE state vector y = (x1, θ2, θ3, ẋ1, θ̇2, θ̇3).
+    pub fn to_array(&self) -> [f64; 6] {
+        [
+            self.x1_m,
+            self.theta2_rad,
+            self.theta3_rad,
+            self.v1_m_per_s,
+            self.omega2_rad_per_s,
+            self.omega3_rad_per_s,
+        ]
+    }
+
+    /// From the ODE state vector y = (x1, θ2, θ3, ẋ1, θ̇2, θ̇3).
+    pub fn from_array(y: &[f64; 6]) -> State {
+        State {
+            x1_m: y[0],
+            theta2_rad: y[1],
+            theta3_rad: y[2],
+            v1_m_per_s: y[3],
+            omega2_rad_per_s: y[4],
+            omega3_rad_per_s: y[5],
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        self.to_array().iter().all(|x| x.is_finite())
+    }
+}

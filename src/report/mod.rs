@@ -1,0 +1,5 @@
+//! Reports: they only read results. `summary` is the machine-readable record
+//! of a run, `table` the text the CLI prints.
+
+pub mod summary;
+pub mod table;

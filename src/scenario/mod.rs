@@ -1,0 +1,285 @@
+//! Scenarios: what the user wrote (a TOML file) turned into validated,
+//! SI-unit values. Solvers only ever see a [`Scenario`].
+//!
+//! Every key, unit, default and rule is documented in `scenarios/README.md`;
+//! the tables allowed in a file are listed once below, next to the code that
+//! reads them.
+
+mod error;
+mod reader;
+
+pub use error::ScenarioError;
+
+use reader::{Rule, Section};
+use std::path::{Path, PathBuf};
+
+/// The paper's case, compiled into the binary from `scenarios/paper.toml`.
+pub const BUILT_IN_PAPER: &str = include_str!("../../scenarios/paper.toml");
+/// How the built-in scenario is named in messages.
+pub const BUILT_IN_NAME: &str = "<built-in paper scenario>";
+
+/// A run may write at most this many rows per history: beyond it the output
+/// grid is almost certainly a unit slip (and would fill the disk).
+pub const MAX_ROWS: u64 = 10_000_000;
+
+/// Default RK4 step of the analytic solver, from the convergence study in
+/// `scenarios/README.md`: at 1e-4 s the paper run's end angles are within
+/// 1e-9 rad of a 1e-6 s run, and the step divides the default output interval.
+pub const DEFAULT_ANALYTIC_DT_S: f64 = 1e-4;
+/// Default sampling of the written histories: 10 kHz, the rate crash data
+/// are compared at (ISO/TS 18571, SAE J211 channel classes).
+pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 1e-4;
+/// Standard gravity rounded as in the paper.
+pub const DEFAULT_GRAVITY_M_PER_S2: f64 = 9.81;
+
+/// A validated scenario.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Output folder name: letters, digits, '-' and '_' only.
+    pub name: String,
+    pub description: Option<String>,
+    pub vehicle: Vehicle,
+    pub occupant: Occupant,
+    pub initial: Initial,
+    pub gravity_m_per_s2: f64,
+    pub simulation: Simulation,
+    pub analytic: AnalyticSettings,
+}
+
+/// Body 1: car, legs and pelvis.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vehicle {
+    pub mass_kg: f64,
+    pub front_stiffness_n_per_m: f64,
+    pub speed_m_per_s: f64,
+}
+
+/// Bodies 2 (torso) and 3 (neck and head) and their joints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Occupant {
+    pub torso_mass_kg: f64,
+    pub torso_length_m: f64,
+    pub head_mass_kg: f64,
+    pub head_length_m: f64,
+    pub hip_stiffness_n_m_per_rad: f64,
+    pub neck_stiffness_n_m_per_rad: f64,
+}
+
+/// Initial state besides body 1's speed; every value defaults to 0.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Initial {
+    pub x1_m: f64,
+    pub theta2_rad: f64,
+    pub theta3_rad: f64,
+    pub omega2_rad_per_s: f64,
+    pub omega3_rad_per_s: f64,
+}
+
+/// Time span and output sampling.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Simulation {
+    pub t_end_s: f64,
+    pub output_interval_s: f64,
+}
+
+/// Settings of the analytic (RK4) solver.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AnalyticSettings {
+    pub dt_s: f64,
+}
+
+impl Scenario {
+    /// Reads and validates a scenario file.
+    pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+            file: path.to_owned(),
+            source,
+        })?;
+        Scenario::parse(&text, path)
+    }
+
+    /// The paper's scenario, built into the binary.
+    pub fn built_in() -> Scenario {
+        Scenario::parse(BUILT_IN_PAPER, Path::new(BUILT_IN_NAME))
+            .expect("the built-in scenario is valid (tested)")
+    }
+
+    /// Parses and validates scenario text; `file` names it in errors.
+    pub fn parse(text: &str, file: &Path) -> Result<Scenario, ScenarioError> {
+        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let (line, column) = e
+                .span()
+                .map_or((1, 1), |span| line_column(text, span.start));
+            ScenarioError::Syntax {
+                file: file.to_owned(),
+                line,
+                column,
+                message: e.message().trim().to_owned(),
+            }
+        })?;
+        Scenario::from_table(&table, file)
+    }
+
+    fn from_table(table: &toml::Table, file: &Path) -> Result<Scenario, ScenarioError> {
+        let root = Section::root(
+            file,
+            table,
+            &[
+                "name",
+                "description",
+                "vehicle",
+                "occupant",
+                "initial",
+                "environment",
+                "simulation",
+                "analytic",
+            ],
+        )?;
+        let name = root.require_string("name", "the output folder name")?;
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        {
+            return Err(root.invalid(
+                "name",
+                "must be non-empty and use only letters, digits, '-' and '_'",
+            ));
+        }
+        let description = root.string("description")?.map(str::to_owned);
+
+        let v = root.required_table(
+            "vehicle",
+            &["mass_kg", "front_stiffness_n_per_m", "speed_m_per_s"],
+        )?;
+        let vehicle = Vehicle {
+            mass_kg: v.require("mass_kg", Rule::Positive)?,
+            front_stiffness_n_per_m: v.require("front_stiffness_n_per_m", Rule::Positive)?,
+            speed_m_per_s: v.require("speed_m_per_s", Rule::Finite)?,
+        };
+
+        let o = root.required_table(
+            "occupant",
+            &[
+                "torso_mass_kg",
+                "torso_length_m",
+                "head_mass_kg",
+                "head_length_m",
+                "hip_stiffness_n_m_per_rad",
+                "neck_stiffness_n_m_per_rad",
+            ],
+        )?;
+        let occupant = Occupant {
+            torso_mass_kg: o.require("torso_mass_kg", Rule::Positive)?,
+            torso_length_m: o.require("torso_length_m", Rule::Positive)?,
+            head_mass_kg: o.require("head_mass_kg", Rule::Positive)?,
+            head_length_m: o.require("head_length_m", Rule::Positive)?,
+            hip_stiffness_n_m_per_rad: o.require("hip_stiffness_n_m_per_rad", Rule::Positive)?,
+            neck_stiffness_n_m_per_rad: o.require("neck_stiffness_n_m_per_rad", Rule::Positive)?,
+        };
+
+        let initial = match root.table(
+            "initial",
+            &[
+                "x1_m",
+                "theta2_rad",
+                "theta3_rad",
+                "omega2_rad_per_s",
+                "omega3_rad_per_s",
+            ],
+        )? {
+            None => Initial::default(),
+            Some(i) => Initial {
+                x1_m: i.number_or("x1_m", 0.0, Rule::Finite)?,
+                theta2_rad: i.number_or("theta2_rad", 0.0, Rule::Finite)?,
+                theta3_rad: i.number_or("theta3_rad", 0.0, Rule::Finite)?,
+                omega2_rad_per_s: i.number_or("omega2_rad_per_s", 0.0, Rule::Finite)?,
+                omega3_rad_per_s: i.number_or("omega3_rad_per_s", 0.0, Rule::Finite)?,
+            },
+        };
+
+        let gravity_m_per_s2 = match root.table("environment", &["gravity_m_per_s2"])? {
+            None => DEFAULT_GRAVITY_M_PER_S2,
+            Some(e) => e.number_or(
+                "gravity_m_per_s2",
+                DEFAULT_GRAVITY_M_PER_S2,
+                Rule::NonNegative,
+            )?,
+        };
+
+        let s = root.required_table("simulation", &["t_end_s", "output_interval_s"])?;
+        let t_end_s = s.require("t_end_s", Rule::Positive)?;
+        let output_interval_s = s.number_or(
+            "output_interval_s",
+            DEFAULT_OUTPUT_INTERVAL_S,
+            Rule::Positive,
+        )?;
+        if output_interval_s > t_end_s {
+            return Err(s.invalid(
+                "output_interval_s",
+                format!("must not exceed simulation.t_end_s = {t_end_s}"),
+            ));
+        }
+        let simulation = Simulation {
+            t_end_s,
+            output_interval_s,
+        };
+        let rows = simulation.grid().len() as u64;
+        if rows > MAX_ROWS {
+            return Err(s.invalid(
+                "output_interval_s",
+                format!(
+                    "gives {rows} output rows over t_end_s = {t_end_s}; at most {MAX_ROWS} are allowed"
+                ),
+            ));
+        }
+
+        let analytic = match root.table("analytic", &["dt_s"])? {
+            None => AnalyticSettings {
+                dt_s: DEFAULT_ANALYTIC_DT_S.min(t_end_s),
+            },
+            Some(a) => {
+                let dt_s =
+                    a.number_or("dt_s", DEFAULT_ANALYTIC_DT_S.min(t_end_s), Rule::Positive)?;
+                if dt_s > t_end_s {
+                    return Err(a.invalid(
+                        "dt_s",
+                        format!("must not exceed simulation.t_end_s = {t_end_s}"),
+                    ));
+                }
+                AnalyticSettings { dt_s }
+            }
+        };
+
+        Ok(Scenario {
+            name: name.to_owned(),
+            description,
+            vehicle,
+            occupant,
+            initial,
+            gravity_m_per_s2,
+            simulation,
+            analytic,
+        })
+    }
+}
+
+impl Simulation {
+    /// The output times of this simulation.
+    pub fn grid(&self) -> crate::history::OutputGrid {
+        crate::history::OutputGrid::new(self.t_end_s, self.output_interval_s)
+    }
+}
+
+/// 1-based line and column (in characters) of a byte offset.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+/// Where a scenario came from, for messages and the summary.
+pub fn source_label(path: Option<&Path>) -> PathBuf {
+    path.map_or_else(|| PathBuf::from(BUILT_IN_NAME), Path::to_owned)
+}

@@ -1,0 +1,195 @@
+//! A typed reader over one parsed TOML table that knows its dotted path, so
+//! every error it raises names the file, the key, the value and the rule.
+//!
+//! Each table is opened with the full list of keys it allows: an unknown key
+//! is reported before anything is read from the table, since a misspelt key
+//! is the likeliest cause of a "missing" one.
+
+use super::ScenarioError;
+use std::path::Path;
+use toml::{Table, Value};
+
+pub(crate) struct Section<'a> {
+    file: &'a Path,
+    path: String,
+    table: &'a Table,
+}
+
+/// How a value is shown in a message: TOML-like, strings quoted.
+fn show(value: &Value) -> String {
+    match value {
+        Value::String(s) => format!("{s:?}"),
+        Value::Table(_) => "a table".to_owned(),
+        Value::Array(_) => "an array".to_owned(),
+        other => other.to_string(),
+    }
+}
+
+impl<'a> Section<'a> {
+    /// Opens the top-level table.
+    pub fn root(file: &'a Path, table: &'a Table, allowed: &[&str]) -> Result<Self, ScenarioError> {
+        let section = Section {
+            file,
+            path: String::new(),
+            table,
+        };
+        section.check_keys(allowed)?;
+        Ok(section)
+    }
+
+    fn key(&self, key: &str) -> String {
+        if self.path.is_empty() {
+            key.to_owned()
+        } else {
+            format!("{}.{key}", self.path)
+        }
+    }
+
+    fn check_keys(&self, allowed: &[&str]) -> Result<(), ScenarioError> {
+        match self.table.keys().find(|k| !allowed.contains(&k.as_str())) {
+            Some(unknown) => Err(ScenarioError::UnknownKey {
+                file: self.file.to_owned(),
+                key: self.key(unknown),
+                allowed: allowed.join(", "),
+            }),
+            None => Ok(()),
+        }
+    }
+
+    /// An error about the value stored at `key`.
+    pub fn invalid(&self, key: &str, rule: impl Into<String>) -> ScenarioError {
+        let value = self
+            .table
+            .get(key)
+            .map_or_else(|| "(default)".to_owned(), show);
+        ScenarioError::Invalid {
+            file: self.file.to_owned(),
+            key: self.key(key),
+            value,
+            rule: rule.into(),
+        }
+    }
+
+    fn missing(&self, key: &str, rule: &str) -> ScenarioError {
+        ScenarioError::Missing {
+            file: self.file.to_owned(),
+            key: self.key(key),
+            rule: rule.to_owned(),
+        }
+    }
+
+    /// An optional sub-table; `None` when absent.
+    pub fn table(&self, key: &str, allowed: &[&str]) -> Result<Option<Section<'a>>, ScenarioError> {
+        match self.table.get(key) {
+            None => Ok(None),
+            Some(Value::Table(table)) => {
+                let section = Section {
+                    file: self.file,
+                    path: self.key(key),
+                    table,
+                };
+                section.check_keys(allowed)?;
+                Ok(Some(section))
+            }
+            Some(_) => Err(self.invalid(key, "must be a table")),
+        }
+    }
+
+    /// A required sub-table.
+    pub fn required_table(
+        &self,
+        key: &str,
+        allowed: &[&str],
+    ) -> Result<Section<'a>, ScenarioError> {
+        self.table(key, allowed)?
+            .ok_or_else(|| self.missing(key, "a required table"))
+    }
+
+    fn number(&self, key: &str) -> Result<Option<f64>, ScenarioError> {
+        match self.table.get(key) {
+            None => Ok(None),
+            Some(Value::Float(x)) => Ok(Some(*x)),
+            // Integers are accepted where a number is wanted (`mass_kg = 1000`).
+            Some(Value::Integer(i)) => Ok(Some(*i as f64)),
+            Some(_) => Err(self.invalid(key, "must be a number")),
+        }
+    }
+
+    fn checked(&self, key: &str, x: f64, rule: Rule) -> Result<f64, ScenarioError> {
+        if rule.admits(x) {
+            Ok(x)
+        } else {
+            Err(self.invalid(key, rule.describe()))
+        }
+    }
+
+    /// A required number obeying `rule`.
+    pub fn require(&self, key: &str, rule: Rule) -> Result<f64, ScenarioError> {
+        let x = self
+            .number(key)?
+            .ok_or_else(|| self.missing(key, rule.describe()))?;
+        self.checked(key, x, rule)
+    }
+
+    /// An optional number obeying `rule`, else `default`.
+    pub fn number_or(&self, key: &str, default: f64, rule: Rule) -> Result<f64, ScenarioError> {
+        match self.number(key)? {
+            Some(x) => self.checked(key, x, rule),
+            None => Ok(default),
+        }
+    }
+
+    /// An optional boolean, else `default`.
+    #[allow(dead_code)] // used by the [engine] table
+    pub fn bool_or(&self, key: &str, default: bool) -> Result<bool, ScenarioError> {
+        match self.table.get(key) {
+            None => Ok(default),
+            Some(Value::Boolean(b)) => Ok(*b),
+            Some(_) => Err(self.invalid(key, "must be true or false")),
+        }
+    }
+
+    /// An optional string.
+    pub fn string(&self, key: &str) -> Result<Option<&'a str>, ScenarioError> {
+        match self.table.get(key) {
+            None => Ok(None),
+            Some(Value::String(s)) => Ok(Some(s)),
+            Some(_) => Err(self.invalid(key, "must be a string")),
+        }
+    }
+
+    /// A required string.
+    pub fn require_string(&self, key: &str, rule: &str) -> Result<&'a str, ScenarioError> {
+        self.string(key)?.ok_or_else(|| self.missing(key, rule))
+    }
+}
+
+/// The rule a number must obey.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Rule {
+    /// finite and > 0
+    Positive,
+    /// finite and >= 0
+    NonNegative,
+    /// any finite number
+    Finite,
+}
+
+impl Rule {
+    fn admits(self, x: f64) -> bool {
+        x.is_finite()
+            && match self {
+                Rule::Positive => x > 0.0,
+                Rule::NonNegative => x >= 0.0,
+                Rule::Finite => true,
+            }
+    }
+
+    fn describe(self) -> &'static str {
+        match self {
+            Rule::Positive => "must be a finite number > 0",
+            Rule::NonNegative => "must be a finite number >= 0",
+            Rule::Finite => "must be a finite number",
+        }
+    }
+}

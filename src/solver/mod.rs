@@ -1,0 +1,78 @@
+//! The solvers: each advances the one [`Model`](crate::model::Model) to the
+//! output times and hands back [`Sample`]s. They never print or write files.
+
+pub mod analytic;
+pub mod ode;
+
+pub use analytic::AnalyticSolver;
+
+use crate::history::{HistorySink, OutputGrid, Sample};
+use crate::output::OutputError;
+
+/// Which solver, as named on the command line and in outputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum SolverKind {
+    Analytic,
+}
+
+impl SolverKind {
+    pub const fn name(self) -> &'static str {
+        match self {
+            SolverKind::Analytic => "analytic",
+        }
+    }
+
+    /// The scenario key that sets this solver's step.
+    pub const fn step_key(self) -> &'static str {
+        match self {
+            SolverKind::Analytic => "analytic.dt_s",
+        }
+    }
+}
+
+/// A solver failure.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    #[error(
+        "{} solver: the state became non-finite at t = {t_s} s; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
+        .solver.name(), .solver.step_key()
+    )]
+    NonFinite {
+        solver: SolverKind,
+        t_s: f64,
+        dt_s: f64,
+    },
+}
+
+/// A time-stepping solver of the occupant model.
+pub trait Solver {
+    fn kind(&self) -> SolverKind;
+
+    /// Advances to `t_s` (not earlier than the last time asked for) and
+    /// returns the sample there. The first call may ask for t = 0.
+    fn advance_to(&mut self, t_s: f64) -> Result<Sample, SolveError>;
+}
+
+/// Why a run stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Solve(#[from] SolveError),
+    #[error(transparent)]
+    Output(#[from] OutputError),
+}
+
+/// Runs a solver over the output grid, feeding every sample to every sink.
+pub fn run(
+    solver: &mut dyn Solver,
+    grid: &OutputGrid,
+    sinks: &mut [&mut dyn HistorySink],
+) -> Result<(), RunError> {
+    for t in grid.times() {
+        let sample = solver.advance_to(t)?;
+        for sink in sinks.iter_mut() {
+            sink.record(&sample)?;
+        }
+    }
+    Ok(())
+}
