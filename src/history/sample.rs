@@ -17,12 +17,13 @@ impl Sample {
     /// A sample from a state and its accelerations (which each solver obtains
     /// its own way); the derived channels use the one model's formulas.
     pub fn new(model: &Model, t_s: f64, state: State, accelerations: Accelerations) -> Sample {
+        let derived = model.derived(&state);
         Sample {
             t_s,
             state,
             accelerations,
-            v_cg3_rel_m_per_s: model.v_cg3_rel_m_per_s(&state),
-            energy_j: model.energy_j(&state),
+            v_cg3_rel_m_per_s: derived.v_cg3_rel_m_per_s,
+            energy_j: derived.energy_j,
         }
     }
 

@@ -10,9 +10,11 @@
 mod equations;
 mod state;
 
+pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
 use crate::scenario::Scenario;
+use equations::Trig;
 
 /// How body 1 (car + legs + pelvis) moves: the seam where a prescribed crash
 /// pulse will go. Today the paper's elastic front structure only.
@@ -135,30 +137,44 @@ impl Model {
     /// Speed of CG3 relative to body 1's frame, the paper's eq. 25 (with the
     /// lengths l2, l3 where the paper misprints I2, I3).
     pub fn v_cg3_rel_m_per_s(&self, s: &State) -> f64 {
-        let l2 = self.torso.length_m;
-        let l3 = self.head.length_m;
-        let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
-        let sq = l2 * l2 * w2 * w2
-            + 0.25 * l3 * l3 * w3 * w3
-            + l2 * l3 * w2 * w3 * (s.theta2_rad - s.theta3_rad).cos();
-        sq.max(0.0).sqrt()
+        self.derived(s).v_cg3_rel_m_per_s
     }
 
     /// Total energy T + V (paper eqs. 6 and 7), gravity's zero at the hip.
     pub fn energy_j(&self, s: &State) -> f64 {
+        self.derived(s).energy_j
+    }
+
+    /// Eq. 25 and T + V together, from one set of sines and cosines.
+    pub fn derived(&self, s: &State) -> Derived {
         let c = self.constants();
+        let trig = Trig::of(s);
+        let (l2, l3) = (self.torso.length_m, self.head.length_m);
         let (v1, w2, w3) = (s.v1_m_per_s, s.omega2_rad_per_s, s.omega3_rad_per_s);
-        let (th2, th3) = (s.theta2_rad, s.theta3_rad);
+        let cos23 = trig.cos23();
+        let v_sq = l2 * l2 * w2 * w2 + 0.25 * l3 * l3 * w3 * w3 + l2 * l3 * w2 * w3 * cos23;
         // T = ½ q̇ᵀ A(q) q̇
         let kinetic = 0.5 * (c.total_mass * v1 * v1 + c.i2 * w2 * w2 + c.i3 * w3 * w3)
-            + c.b2 * th2.cos() * v1 * w2
-            + c.b3 * th3.cos() * v1 * w3
-            + c.c * (th2 - th3).cos() * w2 * w3;
-        let rel = th3 - th2;
+            + c.b2 * trig.cos2 * v1 * w2
+            + c.b3 * trig.cos3 * v1 * w3
+            + c.c * cos23 * w2 * w3;
+        let (th2, rel) = (s.theta2_rad, s.theta3_rad - s.theta2_rad);
         let potential = self.base.potential_j(s.x1_m)
             + 0.5 * self.hip_stiffness_n_m_per_rad * th2 * th2
             + 0.5 * self.neck_stiffness_n_m_per_rad * rel * rel
-            + self.gravity_m_per_s2 * (c.b2 * th2.cos() + c.b3 * th3.cos());
-        kinetic + potential
+            + self.gravity_m_per_s2 * (c.b2 * trig.cos2 + c.b3 * trig.cos3);
+        Derived {
+            v_cg3_rel_m_per_s: v_sq.max(0.0).sqrt(),
+            energy_j: kinetic + potential,
+        }
     }
+}
+
+/// Quantities derived from a state by the model's formulas.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Derived {
+    /// Eq. 25.
+    pub v_cg3_rel_m_per_s: f64,
+    /// T + V.
+    pub energy_j: f64,
 }

@@ -11,7 +11,7 @@ mod reader;
 pub use error::ScenarioError;
 
 use reader::{Rule, Section};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The paper's case, compiled into the binary from `scenarios/paper.toml`.
 pub const BUILT_IN_PAPER: &str = include_str!("../../scenarios/paper.toml");
@@ -279,7 +279,52 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
     (line, column)
 }
 
-/// Where a scenario came from, for messages and the summary.
-pub fn source_label(path: Option<&Path>) -> PathBuf {
-    path.map_or_else(|| PathBuf::from(BUILT_IN_NAME), Path::to_owned)
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn built_in_scenario_is_the_papers_case() {
+        let s = Scenario::built_in();
+        assert_eq!(s.name, "paper");
+        assert_eq!(s.vehicle.mass_kg, 1026.68);
+        assert_eq!(s.vehicle.front_stiffness_n_per_m, 800000.0);
+        assert_eq!(s.vehicle.speed_m_per_s, 15.0);
+        assert_eq!(s.occupant.torso_mass_kg, 46.06);
+        assert_eq!(s.occupant.torso_length_m, 0.427);
+        assert_eq!(s.occupant.head_mass_kg, 5.52);
+        assert_eq!(s.occupant.head_length_m, 0.240);
+        assert_eq!(s.occupant.hip_stiffness_n_m_per_rad, 380.0);
+        assert_eq!(s.occupant.neck_stiffness_n_m_per_rad, 200.0);
+        assert_eq!(s.initial, Initial::default());
+        assert_eq!(s.gravity_m_per_s2, 9.81);
+        assert_eq!(s.simulation.t_end_s, 0.1);
+        assert_eq!(s.analytic.dt_s, DEFAULT_ANALYTIC_DT_S);
+    }
+
+    #[test]
+    fn defaults_apply_to_omitted_optional_tables() {
+        let text = BUILT_IN_PAPER
+            .replace("[environment]\ngravity_m_per_s2 = 9.81\n", "")
+            .replace("output_interval_s = 1e-4\n", "");
+        let s = Scenario::parse(&text, Path::new("t.toml")).unwrap();
+        assert_eq!(s.gravity_m_per_s2, DEFAULT_GRAVITY_M_PER_S2);
+        assert_eq!(s.simulation.output_interval_s, DEFAULT_OUTPUT_INTERVAL_S);
+    }
+
+    #[test]
+    fn integers_are_accepted_as_numbers() {
+        let text = BUILT_IN_PAPER.replace(
+            "front_stiffness_n_per_m = 800000.0",
+            "front_stiffness_n_per_m = 800000",
+        );
+        let s = Scenario::parse(&text, Path::new("t.toml")).unwrap();
+        assert_eq!(s.vehicle.front_stiffness_n_per_m, 800000.0);
+    }
+
+    #[test]
+    fn line_column_counts_from_one() {
+        assert_eq!(line_column("ab\ncd", 4), (2, 2));
+        assert_eq!(line_column("ab", 0), (1, 1));
+    }
 }

@@ -1,15 +1,15 @@
 //! The analytic solver: the paper's equations of motion integrated by the
 //! fixed-step RK4 of [`ode`](super::ode).
 
-use super::ode::{OdeFailure, OdeSystem, rk4_advance};
+use super::ode::{OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
 use crate::history::Sample;
-use crate::model::{Model, State};
+use crate::model::{Accelerations, Dynamics, Model, State};
 
 /// The model's equations as a first-order system in y = (q, q̇).
-struct Equations<'a>(&'a Model);
+struct Equations(Dynamics);
 
-impl OdeSystem<6> for Equations<'_> {
+impl OdeSystem<6> for Equations {
     #[inline]
     fn derivative(&self, _t: f64, y: &[f64; 6]) -> [f64; 6] {
         let a = self.0.accelerations(&State::from_array(y));
@@ -28,23 +28,23 @@ impl OdeSystem<6> for Equations<'_> {
 /// equations of motion at the sampled state.
 pub struct AnalyticSolver<'m> {
     model: &'m Model,
+    equations: Equations,
     dt_s: f64,
-    t_s: f64,
-    y: [f64; 6],
+    rk4: Rk4<6>,
 }
 
 impl<'m> AnalyticSolver<'m> {
     pub fn new(model: &'m Model, dt_s: f64) -> Self {
         AnalyticSolver {
             model,
+            equations: Equations(model.dynamics()),
             dt_s,
-            t_s: 0.0,
-            y: model.initial.to_array(),
+            rk4: Rk4::new(0.0, model.initial.to_array(), dt_s),
         }
     }
 
     pub fn state(&self) -> State {
-        State::from_array(&self.y)
+        State::from_array(self.rk4.y())
     }
 }
 
@@ -54,20 +54,26 @@ impl Solver for AnalyticSolver<'_> {
     }
 
     fn advance_to(&mut self, t_s: f64) -> Result<Sample, SolveError> {
-        self.y = rk4_advance(&Equations(self.model), self.t_s, &self.y, t_s, self.dt_s).map_err(
-            |OdeFailure::NonFinite { t }| SolveError::NonFinite {
+        self.rk4
+            .advance_to(&self.equations, t_s)
+            .map_err(|OdeFailure::NonFinite { t }| SolveError::NonFinite {
                 solver: SolverKind::Analytic,
                 t_s: t,
                 dt_s: self.dt_s,
-            },
-        )?;
-        self.t_s = self.t_s.max(t_s);
-        let state = self.state();
+            })?;
+        // y' = (q̇, q̈): the sample's accelerations are the equations' own,
+        // and the next step reuses them as its first stage.
+        let dydt = self.rk4.derivative(&self.equations);
+        let accelerations = Accelerations {
+            a1_m_per_s2: dydt[3],
+            eps2_rad_per_s2: dydt[4],
+            eps3_rad_per_s2: dydt[5],
+        };
         Ok(Sample::new(
             self.model,
-            self.t_s,
-            state,
-            self.model.accelerations(&state),
+            self.rk4.t(),
+            self.state(),
+            accelerations,
         ))
     }
 }

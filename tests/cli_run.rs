@@ -1,0 +1,342 @@
+//! `occupant run` through the real binary, in temporary directories: what it
+//! writes, and how it refuses bad input (exit 2, one line naming the file,
+//! key, value and rule, no output folder created or changed).
+
+mod common;
+
+use assert_cmd::Command;
+use common::{paper_text, paper_with};
+use std::path::{Path, PathBuf};
+use tempfile::TempDir;
+
+fn occupant() -> Command {
+    Command::cargo_bin("occupant").expect("binary is built")
+}
+
+/// Writes `text` as `name` in a fresh temporary directory.
+fn scenario_file(text: &str) -> (TempDir, PathBuf) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, text).unwrap();
+    (dir, path)
+}
+
+/// Runs `occupant run FILE --out DIR/out` and checks it fails with exit 2,
+/// a one-line message containing every `needle`, and no output written.
+#[track_caller]
+fn refuses(text: &str, needles: &[&str]) {
+    let (dir, path) = scenario_file(text);
+    let out = dir.path().join("out");
+    let result = occupant()
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(
+        result.status.code(),
+        Some(2),
+        "exit status; stderr: {stderr}"
+    );
+    assert_eq!(stderr.trim().lines().count(), 1, "one line: {stderr}");
+    for needle in needles {
+        assert!(stderr.contains(needle), "stderr names {needle:?}: {stderr}");
+    }
+    assert!(!stderr.contains("panicked"), "no panic: {stderr}");
+    assert!(!out.join("paper").exists(), "no output folder: {stderr}");
+}
+
+fn csv_header(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_owned()
+}
+
+#[test]
+fn default_run_writes_the_paper_histories_and_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let result = occupant()
+        .args(["run", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(result.status.success(), "{result:?}");
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    for figure in [
+        "max x1",
+        "v1 = 0",
+        "theta2",
+        "theta3",
+        "v_cg3_rel",
+        "energy drift",
+    ] {
+        assert!(stdout.contains(figure), "table shows {figure}: {stdout}");
+    }
+    let csv = out.join("paper/analytic.csv");
+    assert_eq!(
+        csv_header(&csv),
+        "t_s,x1_m,v1_m_per_s,a1_m_per_s2,theta2_rad,theta3_rad,omega2_rad_per_s,\
+         omega3_rad_per_s,eps2_rad_per_s2,eps3_rad_per_s2,v_cg3_rel_m_per_s,energy_j"
+    );
+    let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
+    assert_eq!(rows, 1001, "0 to 0.1 s every 1e-4 s");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("paper/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["scenario"], "paper");
+    for key in [
+        "max_x1_m",
+        "t_max_x1_s",
+        "t_v1_zero_s",
+        "theta2_end_rad",
+        "theta3_end_rad",
+        "max_v_cg3_rel_m_per_s",
+        "t_max_v_cg3_rel_s",
+        "energy_drift_rel",
+    ] {
+        assert!(
+            summary["analytic"][key].is_number(),
+            "summary has analytic.{key}"
+        );
+    }
+    // nothing but the two outputs, no temporary files left behind
+    let mut names: Vec<String> = std::fs::read_dir(out.join("paper"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["analytic.csv", "summary.json"]);
+}
+
+#[test]
+fn csv_values_round_trip_at_full_precision() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    occupant()
+        .args(["run", "--out", out.to_str().unwrap()])
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(out.join("paper/analytic.csv")).unwrap();
+    let row: Vec<f64> = text
+        .lines()
+        .nth(500)
+        .unwrap()
+        .split(',')
+        .map(|v| v.parse().unwrap())
+        .collect();
+    // The same scenario in-process gives bit-identical values.
+    let samples = common::analytic_samples(&occupant::Scenario::built_in());
+    let s = &samples[499];
+    assert_eq!(row[0], s.t_s);
+    assert_eq!(&row[1..], &s.values()[..]);
+}
+
+#[test]
+fn the_repository_paper_file_equals_the_built_in_scenario() {
+    let (dir, path) = scenario_file(&paper_text());
+    let out = dir.path().join("o");
+    occupant()
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    assert!(out.join("paper/analytic.csv").exists());
+}
+
+#[test]
+fn help_documents_the_run_command() {
+    let out = occupant().arg("--help").output().unwrap();
+    assert!(String::from_utf8_lossy(&out.stdout).contains("run"));
+    let out = occupant().args(["run", "--help"]).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    for word in [
+        "--out",
+        "SCENARIO",
+        "built-in",
+        "summary.json",
+        "analytic.csv",
+    ] {
+        assert!(text.contains(word), "run --help mentions {word}: {text}");
+    }
+}
+
+#[test]
+fn bad_missing_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("nope.toml");
+    let result = occupant()
+        .args([
+            "run",
+            missing.to_str().unwrap(),
+            "--out",
+            dir.path().join("o").to_str().unwrap(),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(result.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(
+        stderr.contains("nope.toml") && stderr.contains("cannot read"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("o").exists());
+}
+
+#[test]
+fn bad_toml_syntax_names_line_and_column() {
+    refuses(
+        &paper_with("mass_kg", "mass_kg = = 3"),
+        &["case.toml:7:11:", "TOML syntax error"],
+    );
+}
+
+#[test]
+fn bad_unknown_key() {
+    refuses(
+        &paper_with("mass_kg", "mass_kgg = 1026.68"),
+        &["case.toml", "unknown key `vehicle.mass_kgg`", "mass_kg"],
+    );
+    refuses(
+        &format!("colour = \"red\"\n{}", paper_text()),
+        &["unknown key `colour`"],
+    );
+}
+
+#[test]
+fn bad_missing_key() {
+    refuses(
+        &paper_with("head_mass_kg", ""),
+        &["case.toml", "missing required key `occupant.head_mass_kg`"],
+    );
+}
+
+#[test]
+fn bad_wrong_type() {
+    refuses(
+        &paper_with("mass_kg", "mass_kg = \"heavy\""),
+        &["`vehicle.mass_kg` = \"heavy\"", "must be a number"],
+    );
+}
+
+#[test]
+fn bad_non_positive_or_non_finite_numbers() {
+    for (key, line, shown) in [
+        ("mass_kg", "mass_kg = 0.0", "`vehicle.mass_kg` = 0.0"),
+        (
+            "torso_length_m",
+            "torso_length_m = -0.4",
+            "`occupant.torso_length_m` = -0.4",
+        ),
+        (
+            "front_stiffness_n_per_m",
+            "front_stiffness_n_per_m = nan",
+            "= nan",
+        ),
+        (
+            "neck_stiffness_n_m_per_rad",
+            "neck_stiffness_n_m_per_rad = inf",
+            "= inf",
+        ),
+        ("t_end_s", "t_end_s = -0.1", "`simulation.t_end_s` = -0.1"),
+        (
+            "output_interval_s",
+            "output_interval_s = 0",
+            "`simulation.output_interval_s` = 0",
+        ),
+    ] {
+        refuses(
+            &paper_with(key, line),
+            &[shown, "must be a finite number > 0"],
+        );
+    }
+    refuses(
+        &format!("{}\n[analytic]\ndt_s = 0.0\n", paper_text()),
+        &["`analytic.dt_s` = 0.0", "> 0"],
+    );
+}
+
+#[test]
+fn bad_steps_longer_than_the_run() {
+    refuses(
+        &format!("{}\n[analytic]\ndt_s = 0.2\n", paper_text()),
+        &[
+            "`analytic.dt_s` = 0.2",
+            "must not exceed simulation.t_end_s = 0.1",
+        ],
+    );
+    refuses(
+        &paper_with("output_interval_s", "output_interval_s = 0.5"),
+        &["`simulation.output_interval_s` = 0.5", "must not exceed"],
+    );
+}
+
+#[test]
+fn bad_too_many_rows() {
+    let text = paper_with("t_end_s", "t_end_s = 100.0");
+    let text = text.replace("output_interval_s = 1e-4", "output_interval_s = 1e-6");
+    refuses(
+        &text,
+        &[
+            "output_interval_s",
+            "100000001 output rows",
+            "at most 10000000",
+        ],
+    );
+}
+
+#[test]
+fn bad_name() {
+    refuses(
+        &paper_with("name", "name = \"my paper!\""),
+        &["`name` = \"my paper!\"", "letters, digits"],
+    );
+}
+
+#[test]
+fn bad_non_finite_state_names_the_time_and_suggests_a_smaller_step() {
+    let text = paper_with("front_stiffness_n_per_m", "front_stiffness_n_per_m = 1e12")
+        .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3");
+    let text = format!("{text}\n[analytic]\ndt_s = 1e-3\n");
+    refuses(&text, &["non-finite at t = ", "smaller `analytic.dt_s`"]);
+}
+
+#[test]
+fn failed_run_keeps_the_previous_good_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    occupant()
+        .args(["run", "--out", out.to_str().unwrap()])
+        .assert()
+        .success();
+    let good = std::fs::read(out.join("paper/analytic.csv")).unwrap();
+    let text = paper_with("front_stiffness_n_per_m", "front_stiffness_n_per_m = 1e12")
+        .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3");
+    let path = dir.path().join("bad.toml");
+    std::fs::write(&path, format!("{text}\n[analytic]\ndt_s = 1e-3\n")).unwrap();
+    occupant()
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .code(2);
+    assert_eq!(std::fs::read(out.join("paper/analytic.csv")).unwrap(), good);
+    assert_eq!(
+        std::fs::read_dir(out.join("paper")).unwrap().count(),
+        2,
+        "no temporary left"
+    );
+}
