@@ -1,7 +1,7 @@
 //! The command line, clap only: what the user typed. Validation of the
 //! scenario itself happens in the library.
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 /// Unbelted car occupant in a frontal impact: the planar three-body model of
@@ -18,11 +18,16 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Run one scenario and write its time histories and summary.
+    /// Run one scenario with the analytic solver and the Rapier cross-check,
+    /// and write their time histories, comparison and summary.
     ///
-    /// Writes DIR/<name>/analytic.csv (one row per output time: t_s and every
-    /// channel, SI units in the column names) and DIR/<name>/summary.json, and
-    /// prints the key figures. Files are renamed into place only when complete.
+    /// Writes into DIR/<name>/: analytic.csv and engine.csv (one row per output
+    /// time: t_s and every channel, SI units in the column names, the same
+    /// times in both), comparison.csv (one row per channel: max, relative and
+    /// RMS difference, peaks in each solver) and summary.json; prints the key
+    /// figures side by side and the comparison. Files are renamed into place
+    /// only when the whole run succeeded; outputs of a solver not run this time
+    /// are removed.
     Run {
         /// Scenario file (TOML; keys in scenarios/README.md). Without it, the
         /// built-in paper scenario (scenarios/paper.toml) runs.
@@ -30,5 +35,18 @@ pub enum Command {
         /// Output directory; the run writes into DIR/<scenario name>/.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
+        /// Which solvers to run; `both` also compares them.
+        #[arg(long, value_enum, default_value_t = SolverChoice::Both)]
+        solver: SolverChoice,
     },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SolverChoice {
+    /// RK4 on the paper's equations of motion
+    Analytic,
+    /// Rapier multibody (rigid bodies, prismatic and revolute joints with springs)
+    Engine,
+    /// both, side by side, with the comparison
+    Both,
 }

@@ -6,6 +6,7 @@
 //! [`model`] (the one model description) → [`solver`] → [`history`]
 //! (channels, samples, sinks) → [`report`]; [`run`] ties them together.
 
+pub mod compare;
 pub mod history;
 pub mod model;
 pub mod output;

@@ -4,9 +4,9 @@
 mod cli;
 
 use clap::Parser;
-use cli::{Cli, Command};
+use cli::{Cli, Command, SolverChoice};
 use occupant::report::table;
-use occupant::run::{self, Error};
+use occupant::run::{self, Error, Selection};
 use occupant::scenario::{BUILT_IN_NAME, Scenario};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -24,10 +24,20 @@ fn main() -> ExitCode {
 
 fn execute(command: Command) -> Result<(), Error> {
     match command {
-        Command::Run { scenario, out } => {
+        Command::Run {
+            scenario,
+            out,
+            solver,
+        } => {
             let (scenario, source) = load(scenario)?;
-            let outcome = run::run_scenario(&scenario, &source, &out)?;
+            let selection = match solver {
+                SolverChoice::Analytic => Selection::Analytic,
+                SolverChoice::Engine => Selection::Engine,
+                SolverChoice::Both => Selection::Both,
+            };
+            let outcome = run::run_scenario(&scenario, &source, &out, selection)?;
             print!("{}", table::key_figures(&outcome.summary));
+            print!("{}", table::comparison(&outcome.summary));
             println!("wrote {}", outcome.folder.display());
             Ok(())
         }

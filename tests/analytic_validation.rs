@@ -92,23 +92,9 @@ fn val_rk4_is_fourth_order_on_the_paper_run() {
 fn val_rigid_occupant_limit_is_a_harmonic_car() {
     // With the occupant's masses and springs vanishingly small, body 1 is a
     // mass on a spring: x1 = (v0/ω)·sin ωt, ω = √(k01/m1).
-    let mut s = paper();
-    s.occupant.torso_mass_kg = 1e-9;
-    s.occupant.head_mass_kg = 1e-9;
-    s.occupant.hip_stiffness_n_m_per_rad = 1e-9;
-    s.occupant.neck_stiffness_n_m_per_rad = 1e-9;
+    let mut s = common::vanishing_occupant(1e-9);
     s.analytic.dt_s = 1e-5;
-    let omega = (s.vehicle.front_stiffness_n_per_m / s.vehicle.mass_kg).sqrt();
-    let v0 = s.vehicle.speed_m_per_s;
-    for sample in analytic_samples(&s) {
-        let t = sample.t_s;
-        assert_close(
-            sample.state.x1_m,
-            v0 / omega * (omega * t).sin(),
-            RIGID_X1_TOL_M,
-            &format!("x1 at t = {t} s"),
-        );
-    }
+    common::assert_harmonic_car(&analytic_samples(&s), &s, RIGID_X1_TOL_M, "analytic");
 }
 
 /// Natural frequencies of the model linearized about q = 0 (gravity
@@ -251,7 +237,10 @@ fn output_times_lie_exactly_on_the_grid_when_the_step_does_not_divide_it() {
     s.analytic.dt_s = 3e-4;
     let samples = analytic_samples(&s);
     let times: Vec<f64> = samples.iter().map(|x| x.t_s).collect();
-    let expected: Vec<f64> = (0..=10).map(|k| k as f64 * 1e-3).chain([0.01005]).collect();
+    let expected: Vec<f64> = (0..=10)
+        .map(|k| k as f64 / 1000.0)
+        .chain([0.01005])
+        .collect();
     assert_eq!(times, expected);
     // and the states there agree with a fine run (fourth order: tiny)
     s.analytic.dt_s = 1e-5;

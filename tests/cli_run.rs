@@ -50,6 +50,31 @@ fn refuses(text: &str, needles: &[&str]) {
     assert!(!out.join("paper").exists(), "no output folder: {stderr}");
 }
 
+/// The paper scenario with its `[analytic] dt_s` set to `dt`.
+fn analytic_dt(text: &str, dt: &str) -> String {
+    let old = "[analytic]\ndt_s = 1e-4";
+    assert!(text.contains(old), "paper.toml has an [analytic] dt_s line");
+    text.replace(old, &format!("[analytic]\ndt_s = {dt}"))
+}
+
+/// What a run of both solvers writes, sorted.
+const ALL_OUTPUTS: [&str; 4] = [
+    "analytic.csv",
+    "comparison.csv",
+    "engine.csv",
+    "summary.json",
+];
+
+/// The sorted names of the files in a folder.
+fn file_names(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
+}
+
 fn csv_header(path: &Path) -> String {
     std::fs::read_to_string(path)
         .unwrap()
@@ -106,13 +131,155 @@ fn default_run_writes_the_paper_histories_and_summary() {
             "summary has analytic.{key}"
         );
     }
-    // nothing but the two outputs, no temporary files left behind
-    let mut names: Vec<String> = std::fs::read_dir(out.join("paper"))
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .collect();
-    names.sort();
-    assert_eq!(names, ["analytic.csv", "summary.json"]);
+    // nothing but the outputs, no temporary files left behind
+    assert_eq!(file_names(&out.join("paper")), ALL_OUTPUTS);
+    // the engine history has exactly the analytic columns and times
+    let engine = out.join("paper/engine.csv");
+    assert_eq!(csv_header(&engine), csv_header(&csv));
+    let times = |p: &Path| -> Vec<String> {
+        std::fs::read_to_string(p)
+            .unwrap()
+            .lines()
+            .map(|l| l.split(',').next().unwrap().to_owned())
+            .collect()
+    };
+    assert_eq!(times(&engine), times(&csv));
+    for key in [
+        "dt_s",
+        "substeps",
+        "richardson",
+        "energy_change_j",
+        "max_x1_m",
+    ] {
+        assert!(
+            !summary["engine"][key].is_null(),
+            "summary has engine.{key}"
+        );
+    }
+    let channels = summary["comparison"]["channels"].as_array().unwrap();
+    assert_eq!(channels.len(), 11);
+    assert_eq!(channels[0]["channel"], "x1_m");
+    for key in [
+        "max_abs_diff",
+        "max_abs_diff_rel_to_peak",
+        "rms_diff",
+        "reference_peak",
+        "reference_peak_t_s",
+        "candidate_peak",
+        "candidate_peak_t_s",
+    ] {
+        assert!(channels[0][key].is_number(), "comparison has {key}");
+    }
+    let comparison = std::fs::read_to_string(out.join("paper/comparison.csv")).unwrap();
+    assert_eq!(
+        comparison.lines().count(),
+        12,
+        "header and one row per channel"
+    );
+    assert!(comparison.starts_with("channel,unit,max_abs_diff,"));
+    assert!(stdout.contains("engine against analytic"), "{stdout}");
+}
+
+#[test]
+fn t0_rows_of_both_csvs_agree_channel_by_channel() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    occupant()
+        .args(["run", "--out", out.to_str().unwrap()])
+        .assert()
+        .success();
+    let row = |name: &str| -> Vec<(String, f64)> {
+        let text = std::fs::read_to_string(out.join("paper").join(name)).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<String> = lines
+            .next()
+            .unwrap()
+            .split(',')
+            .map(str::to_owned)
+            .collect();
+        let values = lines.next().unwrap().split(',').map(|v| v.parse().unwrap());
+        header.into_iter().zip(values).collect()
+    };
+    for ((name, a), (_, e)) in row("analytic.csv").into_iter().zip(row("engine.csv")) {
+        if name.starts_with("a1") || name.starts_with("eps") {
+            // differences over the engine's first steps: first-order accurate
+            assert!(
+                (a - e).abs() < 0.05,
+                "{name} at t = 0: analytic {a}, engine {e}"
+            );
+        } else {
+            assert!(
+                (a - e).abs() <= 4.0 * f64::EPSILON * a.abs().max(1.0),
+                "{name} at t = 0 identical to round-off: analytic {a}, engine {e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn one_solver_runs_alone_and_stale_outputs_of_the_other_are_removed() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let out_arg = out.to_str().unwrap();
+    occupant()
+        .args(["run", "--out", out_arg])
+        .assert()
+        .success();
+    occupant()
+        .args(["run", "--out", out_arg, "--solver", "analytic"])
+        .assert()
+        .success();
+    let folder = out.join("paper");
+    assert!(folder.join("analytic.csv").exists());
+    assert!(
+        !folder.join("engine.csv").exists(),
+        "stale engine.csv removed"
+    );
+    assert!(
+        !folder.join("comparison.csv").exists(),
+        "stale comparison.csv removed"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(folder.join("summary.json")).unwrap())
+            .unwrap();
+    assert!(summary["engine"].is_null() && summary["comparison"].is_null());
+    occupant()
+        .args(["run", "--out", out_arg, "--solver", "engine"])
+        .assert()
+        .success();
+    assert!(folder.join("engine.csv").exists() && !folder.join("analytic.csv").exists());
+    occupant()
+        .args(["run", "--out", out_arg, "--solver", "rk45"])
+        .assert()
+        .code(2);
+}
+
+#[test]
+fn bad_engine_settings() {
+    // the [engine] table's dt_s line (the [analytic] table has one too)
+    let with_engine =
+        |line: &str| paper_text().replace("[engine]\ndt_s = 1e-5", &format!("[engine]\n{line}"));
+    refuses(&with_engine("dt_s = 0.0"), &["`engine.dt_s` = 0.0", "> 0"]);
+    refuses(
+        &with_engine("dt_s = 0.5"),
+        &["`engine.dt_s` = 0.5", "must not exceed simulation.t_end_s"],
+    );
+    refuses(
+        &paper_with("substeps", "substeps = 0"),
+        &["`engine.substeps` = 0", "whole number from 1 to 64"],
+    );
+    refuses(
+        &paper_with("substeps", "substeps = 65"),
+        &["`engine.substeps` = 65"],
+    );
+    refuses(
+        &paper_with("substeps", "substeps = 4.0"),
+        &["`engine.substeps` = 4.0"],
+    );
+    refuses(
+        &paper_with("richardson", "richardson = \"yes\""),
+        &["`engine.richardson` = \"yes\"", "must be true or false"],
+    );
 }
 
 #[test]
@@ -261,7 +428,7 @@ fn bad_non_positive_or_non_finite_numbers() {
         );
     }
     refuses(
-        &format!("{}\n[analytic]\ndt_s = 0.0\n", paper_text()),
+        &analytic_dt(&paper_text(), "0.0"),
         &["`analytic.dt_s` = 0.0", "> 0"],
     );
 }
@@ -269,7 +436,7 @@ fn bad_non_positive_or_non_finite_numbers() {
 #[test]
 fn bad_steps_longer_than_the_run() {
     refuses(
-        &format!("{}\n[analytic]\ndt_s = 0.2\n", paper_text()),
+        &analytic_dt(&paper_text(), "0.2"),
         &[
             "`analytic.dt_s` = 0.2",
             "must not exceed simulation.t_end_s = 0.1",
@@ -307,7 +474,7 @@ fn bad_name() {
 fn bad_non_finite_state_names_the_time_and_suggests_a_smaller_step() {
     let text = paper_with("front_stiffness_n_per_m", "front_stiffness_n_per_m = 1e12")
         .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3");
-    let text = format!("{text}\n[analytic]\ndt_s = 1e-3\n");
+    let text = analytic_dt(&text, "1e-3");
     refuses(&text, &["non-finite at t = ", "smaller `analytic.dt_s`"]);
 }
 
@@ -323,7 +490,7 @@ fn failed_run_keeps_the_previous_good_output() {
     let text = paper_with("front_stiffness_n_per_m", "front_stiffness_n_per_m = 1e12")
         .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3");
     let path = dir.path().join("bad.toml");
-    std::fs::write(&path, format!("{text}\n[analytic]\ndt_s = 1e-3\n")).unwrap();
+    std::fs::write(&path, analytic_dt(&text, "1e-3")).unwrap();
     occupant()
         .args([
             "run",
@@ -335,8 +502,8 @@ fn failed_run_keeps_the_previous_good_output() {
         .code(2);
     assert_eq!(std::fs::read(out.join("paper/analytic.csv")).unwrap(), good);
     assert_eq!(
-        std::fs::read_dir(out.join("paper")).unwrap().count(),
-        2,
+        file_names(&out.join("paper")),
+        ALL_OUTPUTS,
         "no temporary left"
     );
 }

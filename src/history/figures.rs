@@ -21,6 +21,8 @@ pub struct KeyFigures {
     pub t_max_v_cg3_rel_s: f64,
     pub energy_initial_j: f64,
     pub energy_end_j: f64,
+    /// E(t_end) − E(0).
+    pub energy_change_j: f64,
     /// max over the run of |E(t) − E(0)| / |E(0)|.
     pub energy_drift_rel: f64,
     pub t_end_s: f64,
@@ -132,6 +134,7 @@ impl FigureAccumulator {
             t_max_v_cg3_rel_s,
             energy_initial_j: e0,
             energy_end_j: last.energy_j,
+            energy_change_j: last.energy_j - e0,
             energy_drift_rel: if e0 != 0.0 {
                 self.max_energy_dev_j / e0.abs()
             } else {

@@ -11,6 +11,10 @@ pub struct OutputGrid {
     whole: u64,
     /// Whether `t_end` is an extra row after the last whole interval.
     partial_end: bool,
+    /// The sampling rate 1/Δ when it is a whole number of hertz (1e-4 s →
+    /// 10 kHz): times are then k/rate, the doubles nearest the decimal
+    /// times (0.0735, not 0.07350000000000001 as 735·1e-4 gives).
+    rate_hz: Option<f64>,
 }
 
 /// Relative slack, in intervals, under which t_end counts as on the grid.
@@ -25,11 +29,15 @@ impl OutputGrid {
         } else {
             (ratio.floor() as u64, true)
         };
+        let rate = 1.0 / interval_s;
+        let rate_hz =
+            (rate >= 1.0 && (rate - rate.round()).abs() <= ON_GRID * rate).then(|| rate.round());
         OutputGrid {
             t_end_s,
             interval_s,
             whole,
             partial_end,
+            rate_hz,
         }
     }
 
@@ -46,6 +54,8 @@ impl OutputGrid {
     pub fn time(&self, k: usize) -> f64 {
         if k + 1 == self.len() {
             self.t_end_s
+        } else if let Some(rate) = self.rate_hz {
+            k as f64 / rate
         } else {
             k as f64 * self.interval_s
         }
@@ -69,8 +79,18 @@ mod tests {
         let g = OutputGrid::new(0.1, 1e-4);
         assert_eq!(g.len(), 1001);
         assert_eq!(g.time(0), 0.0);
-        assert_eq!(g.time(500), 500.0 * 1e-4);
+        assert_eq!(g.time(500), 0.05);
+        assert_eq!(g.time(735), 0.0735, "the double nearest the decimal time");
         assert_eq!(g.time(1000), 0.1);
+    }
+
+    #[test]
+    fn intervals_that_are_not_a_whole_rate_use_multiples() {
+        let g = OutputGrid::new(1.0, 0.3);
+        assert_eq!(
+            g.times().collect::<Vec<_>>(),
+            vec![0.0, 0.3, 0.6, 3.0 * 0.3, 1.0]
+        );
     }
 
     #[test]
@@ -78,7 +98,8 @@ mod tests {
         let g = OutputGrid::new(0.105, 0.01);
         let t: Vec<f64> = g.times().collect();
         assert_eq!(t.len(), 12);
-        assert_eq!(t[10], 10.0 * 0.01);
+        assert_eq!(t[10], 0.1);
+        assert_eq!(t[3], 0.03);
         assert_eq!(t[11], 0.105);
     }
 

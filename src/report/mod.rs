@@ -1,5 +1,6 @@
 //! Reports: they only read results. `summary` is the machine-readable record
 //! of a run, `table` the text the CLI prints.
 
+pub mod comparison;
 pub mod summary;
 pub mod table;

@@ -1,40 +1,108 @@
-//! The short table of key figures `occupant run` prints.
+//! The text tables `occupant run` prints: key figures per solver side by
+//! side, then the channel-by-channel comparison.
 
 use super::summary::RunSummary;
+use crate::history::KeyFigures;
 use std::fmt::Write;
 
-fn opt(x: Option<f64>, scale: f64, digits: usize) -> String {
+fn never_or(x: Option<f64>, scale: f64, digits: usize) -> String {
     x.map_or_else(
         || "never".to_owned(),
         |v| format!("{:.*}", digits, v * scale),
     )
 }
 
+type Figure = (&'static str, fn(&KeyFigures) -> String);
+
+const FIGURES: [Figure; 9] = [
+    ("max x1 [m]", |f| format!("{:.6}", f.max_x1_m)),
+    ("  at t [ms]", |f| format!("{:.4}", f.t_max_x1_s * 1e3)),
+    ("v1 = 0 at t [ms]", |f| never_or(f.t_v1_zero_s, 1e3, 4)),
+    ("theta2 at t_end [rad]", |f| {
+        format!("{:.6}", f.theta2_end_rad)
+    }),
+    ("theta3 at t_end [rad]", |f| {
+        format!("{:.6}", f.theta3_end_rad)
+    }),
+    ("max v_cg3_rel [m/s]", |f| {
+        format!("{:.5}", f.max_v_cg3_rel_m_per_s)
+    }),
+    ("  at t [ms]", |f| {
+        format!("{:.3}", f.t_max_v_cg3_rel_s * 1e3)
+    }),
+    ("energy change [J]", |f| {
+        format!("{:.4e}", f.energy_change_j)
+    }),
+    ("energy drift (rel.)", |f| {
+        format!("{:.2e}", f.energy_drift_rel)
+    }),
+];
+
 /// Key figures, one line each, solvers side by side.
 pub fn key_figures(summary: &RunSummary) -> String {
-    let a = &summary.analytic.figures;
-    let rows: Vec<(&str, String)> = vec![
-        ("max x1 [m]", format!("{:.6}", a.max_x1_m)),
-        ("  at t [ms]", format!("{:.4}", a.t_max_x1_s * 1e3)),
-        ("v1 = 0 at t [ms]", opt(a.t_v1_zero_s, 1e3, 4)),
-        ("theta2 at t_end [rad]", format!("{:.6}", a.theta2_end_rad)),
-        ("theta3 at t_end [rad]", format!("{:.6}", a.theta3_end_rad)),
-        (
-            "max v_cg3_rel [m/s]",
-            format!("{:.5}", a.max_v_cg3_rel_m_per_s),
-        ),
-        ("  at t [ms]", format!("{:.3}", a.t_max_v_cg3_rel_s * 1e3)),
-        ("energy drift (rel.)", format!("{:.2e}", a.energy_drift_rel)),
-    ];
+    let columns: Vec<(&str, &KeyFigures)> = [
+        ("analytic", summary.analytic.as_ref()),
+        ("engine", summary.engine.as_ref()),
+    ]
+    .into_iter()
+    .filter_map(|(name, s)| s.map(|s| (name, &s.figures)))
+    .collect();
+    let mut out = String::new();
+    if let Some((_, first)) = columns.first() {
+        let _ = writeln!(
+            out,
+            "scenario {} (t_end {} s, {} rows)",
+            summary.scenario, first.t_end_s, first.rows
+        );
+    }
+    let _ = write!(out, "{:<24}", "");
+    for (name, _) in &columns {
+        let _ = write!(out, " {name:>14}");
+    }
+    out.push('\n');
+    for (label, show) in FIGURES {
+        let _ = write!(out, "{label:<24}");
+        for (_, figures) in &columns {
+            let _ = write!(out, " {:>14}", show(figures));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The comparison, one channel per line.
+pub fn comparison(summary: &RunSummary) -> String {
+    let Some(c) = &summary.comparison else {
+        return String::new();
+    };
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "scenario {} (t_end {} s, {} rows)",
-        summary.scenario, a.t_end_s, a.rows
+        "{} against {}:\n{:<18} {:>7} {:>11} {:>10} {:>11} {:>8} {:>13} {:>13}",
+        c.candidate,
+        c.reference,
+        "channel",
+        "unit",
+        "max |diff|",
+        "rel. peak",
+        "rms diff",
+        "at [ms]",
+        c.reference,
+        c.candidate
     );
-    let _ = writeln!(out, "{:<24} {:>14}", "", "analytic");
-    for (label, value) in rows {
-        let _ = writeln!(out, "{label:<24} {value:>14}");
+    for ch in &c.channels {
+        let _ = writeln!(
+            out,
+            "{:<18} {:>7} {:>11.3e} {:>10.2e} {:>11.3e} {:>8.2} {:>13.6e} {:>13.6e}",
+            ch.channel,
+            ch.unit,
+            ch.max_abs_diff,
+            ch.max_abs_diff_rel_to_peak,
+            ch.rms_diff,
+            ch.t_max_abs_diff_s * 1e3,
+            ch.reference_peak,
+            ch.candidate_peak
+        );
     }
     out
 }

@@ -29,6 +29,14 @@ pub const DEFAULT_ANALYTIC_DT_S: f64 = 1e-4;
 /// Default sampling of the written histories: 10 kHz, the rate crash data
 /// are compared at (ISO/TS 18571, SAE J211 channel classes).
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 1e-4;
+/// Default Rapier step: the largest at which the engine meets the paper
+/// scenario's tolerances against the analytic solver (θ3 within 5e-4 rad,
+/// rates within 0.05 % of their peaks); first-order errors halve with it.
+pub const DEFAULT_ENGINE_DT_S: f64 = 1e-5;
+/// Default solver substeps per Rapier step (Rapier's own default).
+pub const DEFAULT_ENGINE_SUBSTEPS: u32 = 4;
+/// Most substeps accepted: beyond this a smaller `dt_s` is the better tool.
+pub const MAX_ENGINE_SUBSTEPS: u32 = 64;
 /// Standard gravity rounded as in the paper.
 pub const DEFAULT_GRAVITY_M_PER_S2: f64 = 9.81;
 
@@ -44,6 +52,7 @@ pub struct Scenario {
     pub gravity_m_per_s2: f64,
     pub simulation: Simulation,
     pub analytic: AnalyticSettings,
+    pub engine: EngineSettings,
 }
 
 /// Body 1: car, legs and pelvis.
@@ -86,6 +95,17 @@ pub struct Simulation {
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnalyticSettings {
     pub dt_s: f64,
+}
+
+/// Settings of the Rapier cross-check.
+#[derive(Clone, Debug, PartialEq)]
+pub struct EngineSettings {
+    /// Rapier step.
+    pub dt_s: f64,
+    /// Solver substeps per step (Rapier's `num_solver_iterations`).
+    pub substeps: u32,
+    /// Combine runs at dt and dt/2 as 2·y(dt/2) − y(dt).
+    pub richardson: bool,
 }
 
 impl Scenario {
@@ -133,6 +153,7 @@ impl Scenario {
                 "environment",
                 "simulation",
                 "analytic",
+                "engine",
             ],
         )?;
         let name = root.require_string("name", "the output folder name")?;
@@ -251,6 +272,34 @@ impl Scenario {
             }
         };
 
+        let default_engine_dt = DEFAULT_ENGINE_DT_S.min(t_end_s);
+        let engine = match root.table("engine", &["dt_s", "substeps", "richardson"])? {
+            None => EngineSettings {
+                dt_s: default_engine_dt,
+                substeps: DEFAULT_ENGINE_SUBSTEPS,
+                richardson: false,
+            },
+            Some(e) => {
+                let dt_s = e.number_or("dt_s", default_engine_dt, Rule::Positive)?;
+                if dt_s > t_end_s {
+                    return Err(e.invalid(
+                        "dt_s",
+                        format!("must not exceed simulation.t_end_s = {t_end_s}"),
+                    ));
+                }
+                EngineSettings {
+                    dt_s,
+                    substeps: e.integer_in(
+                        "substeps",
+                        DEFAULT_ENGINE_SUBSTEPS,
+                        1,
+                        MAX_ENGINE_SUBSTEPS,
+                    )?,
+                    richardson: e.bool_or("richardson", false)?,
+                }
+            }
+        };
+
         Ok(Scenario {
             name: name.to_owned(),
             description,
@@ -260,6 +309,7 @@ impl Scenario {
             gravity_m_per_s2,
             simulation,
             analytic,
+            engine,
         })
     }
 }

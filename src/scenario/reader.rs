@@ -139,8 +139,22 @@ impl<'a> Section<'a> {
         }
     }
 
+    /// An optional integer in `lo..=hi`, else `default`.
+    pub fn integer_in(
+        &self,
+        key: &str,
+        default: u32,
+        lo: u32,
+        hi: u32,
+    ) -> Result<u32, ScenarioError> {
+        match self.table.get(key) {
+            None => Ok(default),
+            Some(Value::Integer(i)) if (i64::from(lo)..=i64::from(hi)).contains(i) => Ok(*i as u32),
+            Some(_) => Err(self.invalid(key, format!("must be a whole number from {lo} to {hi}"))),
+        }
+    }
+
     /// An optional boolean, else `default`.
-    #[allow(dead_code)] // used by the [engine] table
     pub fn bool_or(&self, key: &str, default: bool) -> Result<bool, ScenarioError> {
         match self.table.get(key) {
             None => Ok(default),

@@ -2,9 +2,11 @@
 //! output times and hands back [`Sample`]s. They never print or write files.
 
 pub mod analytic;
+pub mod engine;
 pub mod ode;
 
 pub use analytic::AnalyticSolver;
+pub use engine::EngineSolver;
 
 use crate::history::{HistorySink, OutputGrid, Sample};
 use crate::output::OutputError;
@@ -13,12 +15,14 @@ use crate::output::OutputError;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SolverKind {
     Analytic,
+    Engine,
 }
 
 impl SolverKind {
     pub const fn name(self) -> &'static str {
         match self {
             SolverKind::Analytic => "analytic",
+            SolverKind::Engine => "engine",
         }
     }
 
@@ -26,6 +30,7 @@ impl SolverKind {
     pub const fn step_key(self) -> &'static str {
         match self {
             SolverKind::Analytic => "analytic.dt_s",
+            SolverKind::Engine => "engine.dt_s",
         }
     }
 }

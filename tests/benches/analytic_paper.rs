@@ -10,7 +10,7 @@ use std::hint::black_box;
 fn analytic_paper(c: &mut Criterion) {
     let scenario = Scenario::built_in();
     c.bench_function("analytic_paper", |b| {
-        b.iter(|| solve_figures(black_box(&scenario), SolverKind::Analytic, &mut []).unwrap())
+        b.iter(|| solve_figures(black_box(&scenario), SolverKind::Analytic).unwrap())
     });
 }
 

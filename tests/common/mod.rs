@@ -52,3 +52,66 @@ pub fn analytic_samples(scenario: &Scenario) -> Vec<Sample> {
     solver::run(&mut s, &scenario.simulation.grid(), &mut [&mut samples]).expect("run succeeds");
     samples
 }
+
+/// Every sample of an engine run.
+pub fn engine_samples(scenario: &Scenario) -> Vec<Sample> {
+    let model = Model::from_scenario(scenario);
+    let mut samples = Vec::new();
+    let grid = scenario.simulation.grid();
+    let mut s = occupant::solver::EngineSolver::new(&model, &scenario.engine, grid);
+    solver::run(&mut s, &grid, &mut [&mut samples]).expect("run succeeds");
+    samples
+}
+
+/// The worst |a − b| of one channel over two histories on the same times:
+/// (difference, time, value in a, value in b).
+pub fn worst_difference(
+    a: &[Sample],
+    b: &[Sample],
+    channel: occupant::history::Channel,
+) -> (f64, f64, f64, f64) {
+    assert_eq!(a.len(), b.len(), "histories on the same grid");
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            assert_eq!(x.t_s, y.t_s, "samples at the same times");
+            let (u, v) = (x.value(channel), y.value(channel));
+            ((u - v).abs(), x.t_s, u, v)
+        })
+        .fold((0.0, 0.0, 0.0, 0.0), |w, d| if d.0 > w.0 { d } else { w })
+}
+
+/// The largest |value| of a channel.
+pub fn peak(samples: &[Sample], channel: occupant::history::Channel) -> f64 {
+    samples
+        .iter()
+        .map(|s| s.value(channel).abs())
+        .fold(0.0, f64::max)
+}
+
+/// The paper scenario with the occupant's masses and springs scaled down to
+/// `tiny`: body 1 is then a mass on a spring.
+pub fn vanishing_occupant(tiny: f64) -> Scenario {
+    let mut s = Scenario::built_in();
+    s.occupant.torso_mass_kg = tiny;
+    s.occupant.head_mass_kg = tiny;
+    s.occupant.hip_stiffness_n_m_per_rad = tiny;
+    s.occupant.neck_stiffness_n_m_per_rad = tiny;
+    s
+}
+
+/// x1 = (v0/ω)·sin ωt, ω = √(k01/m1), at every sample, to `tol_m`.
+#[track_caller]
+pub fn assert_harmonic_car(samples: &[Sample], s: &Scenario, tol_m: f64, solver: &str) {
+    let omega = (s.vehicle.front_stiffness_n_per_m / s.vehicle.mass_kg).sqrt();
+    let v0 = s.vehicle.speed_m_per_s;
+    for sample in samples {
+        let t = sample.t_s;
+        assert_close(
+            sample.state.x1_m,
+            v0 / omega * (omega * t).sin(),
+            tol_m,
+            &format!("{solver} x1 at t = {t} s"),
+        );
+    }
+}

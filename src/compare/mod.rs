@@ -1,0 +1,159 @@
+//! Side-by-side comparison of two histories sampled at the same times
+//! (analytic as the reference, engine as the candidate), accumulated while
+//! both stream by.
+
+use crate::history::{Channel, Sample};
+use serde::Serialize;
+
+/// The figures of one channel's comparison.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelComparison {
+    pub channel: &'static str,
+    pub unit: &'static str,
+    /// max over the run of |reference − candidate|
+    pub max_abs_diff: f64,
+    /// when that maximum occurs, and both values there
+    pub t_max_abs_diff_s: f64,
+    pub reference_at_max_diff: f64,
+    pub candidate_at_max_diff: f64,
+    /// `max_abs_diff` / max |reference| (0 when the reference is all zero)
+    pub max_abs_diff_rel_to_peak: f64,
+    /// root mean square of the difference over the samples
+    pub rms_diff: f64,
+    /// the reference's value of largest magnitude, and its time
+    pub reference_peak: f64,
+    pub reference_peak_t_s: f64,
+    /// the candidate's value of largest magnitude, and its time
+    pub candidate_peak: f64,
+    pub candidate_peak_t_s: f64,
+}
+
+#[derive(Clone, Copy, Debug, Default)]
+struct Running {
+    max_abs_diff: f64,
+    t_max: f64,
+    ref_at_max: f64,
+    cand_at_max: f64,
+    sum_sq: f64,
+    ref_peak: (f64, f64),
+    cand_peak: (f64, f64),
+}
+
+fn larger_magnitude(peak: &mut (f64, f64), value: f64, t: f64) {
+    if value.abs() > peak.0.abs() {
+        *peak = (value, t);
+    }
+}
+
+/// Accumulates a [`ChannelComparison`] for every channel.
+#[derive(Clone, Debug)]
+pub struct ComparisonAccumulator {
+    channels: [Running; Channel::ALL.len()],
+    samples: u64,
+}
+
+impl Default for ComparisonAccumulator {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl ComparisonAccumulator {
+    pub fn new() -> Self {
+        ComparisonAccumulator {
+            channels: [Running::default(); Channel::ALL.len()],
+            samples: 0,
+        }
+    }
+
+    /// Adds one pair of samples taken at the same time.
+    pub fn push(&mut self, reference: &Sample, candidate: &Sample) {
+        debug_assert_eq!(reference.t_s, candidate.t_s, "samples at the same time");
+        let t = reference.t_s;
+        let (r, c) = (reference.values(), candidate.values());
+        for (i, run) in self.channels.iter_mut().enumerate() {
+            let diff = (r[i] - c[i]).abs();
+            if diff > run.max_abs_diff || self.samples == 0 {
+                run.max_abs_diff = diff;
+                run.t_max = t;
+                run.ref_at_max = r[i];
+                run.cand_at_max = c[i];
+            }
+            run.sum_sq += diff * diff;
+            larger_magnitude(&mut run.ref_peak, r[i], t);
+            larger_magnitude(&mut run.cand_peak, c[i], t);
+        }
+        self.samples += 1;
+    }
+
+    /// The comparison of every channel, in [`Channel::ALL`] order.
+    pub fn result(&self) -> Vec<ChannelComparison> {
+        Channel::ALL
+            .iter()
+            .zip(&self.channels)
+            .map(|(channel, run)| {
+                let peak = run.ref_peak.0.abs();
+                ChannelComparison {
+                    channel: channel.name(),
+                    unit: channel.unit(),
+                    max_abs_diff: run.max_abs_diff,
+                    t_max_abs_diff_s: run.t_max,
+                    reference_at_max_diff: run.ref_at_max,
+                    candidate_at_max_diff: run.cand_at_max,
+                    max_abs_diff_rel_to_peak: if peak > 0.0 {
+                        run.max_abs_diff / peak
+                    } else {
+                        0.0
+                    },
+                    rms_diff: (run.sum_sq / self.samples.max(1) as f64).sqrt(),
+                    reference_peak: run.ref_peak.0,
+                    reference_peak_t_s: run.ref_peak.1,
+                    candidate_peak: run.cand_peak.0,
+                    candidate_peak_t_s: run.cand_peak.1,
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Accelerations, State};
+
+    fn sample(t: f64, x1: f64) -> Sample {
+        Sample {
+            t_s: t,
+            state: State {
+                x1_m: x1,
+                ..State::default()
+            },
+            accelerations: Accelerations::default(),
+            v_cg3_rel_m_per_s: 0.0,
+            energy_j: 0.0,
+        }
+    }
+
+    #[test]
+    fn figures_follow_by_hand() {
+        let mut acc = ComparisonAccumulator::new();
+        // reference 0, 2, −4; candidate 0, 1, −4.5: differences 0, 1, 0.5
+        for (t, r, c) in [(0.0, 0.0, 0.0), (0.1, 2.0, 1.0), (0.2, -4.0, -4.5)] {
+            acc.push(&sample(t, r), &sample(t, c));
+        }
+        let x1 = &acc.result()[0];
+        assert_eq!(x1.channel, "x1_m");
+        assert_eq!(x1.max_abs_diff, 1.0);
+        assert_eq!(x1.t_max_abs_diff_s, 0.1);
+        assert_eq!(
+            (x1.reference_at_max_diff, x1.candidate_at_max_diff),
+            (2.0, 1.0)
+        );
+        assert_eq!(x1.max_abs_diff_rel_to_peak, 0.25);
+        assert!((x1.rms_diff - (1.25f64 / 3.0).sqrt()).abs() < 1e-15);
+        assert_eq!((x1.reference_peak, x1.reference_peak_t_s), (-4.0, 0.2));
+        assert_eq!((x1.candidate_peak, x1.candidate_peak_t_s), (-4.5, 0.2));
+        // an all-zero reference channel has no relative error
+        assert_eq!(acc.result()[1].max_abs_diff_rel_to_peak, 0.0);
+    }
+}

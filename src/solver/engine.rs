@@ -1,0 +1,422 @@
+//! The Rapier cross-check: the same occupant, built from the same
+//! [`Model`], as rigid bodies on a reduced-coordinate multibody.
+//!
+//! ground ─prismatic x─ body 1 ─revolute (hip)─ body 2 ─revolute (neck)─ body 3
+//!
+//! Each body's frame sits at its CG with the model's mass and rod inertia;
+//! there are no colliders, so nothing touches (contact is detected by our own
+//! parry queries, not by Rapier). The springs are joint motors toward
+//! position 0 with `MotorModel::ForceBased` (physical N/m and N·m/rad) and
+//! zero damping: k01 on the prismatic coordinate, k12 on the hip angle, k23 on
+//! the neck angle, which is exactly the relative angle θ3 − θ2.
+//!
+//! **Why motors and not `set_spring`.** Both were measured on the paper
+//! scenario (4 substeps, max error against a fine RK4 over 0.1 s):
+//!
+//! | dt | springs | θ2 rad | θ3 rad | ω3 rad/s | ΔE J |
+//! |---|---|---|---|---|---|
+//! | 1e-5 | `set_spring` | 6.16e-5 | 2.05e-4 | 1.31e-2 | −21.6 |
+//! | 1e-5 | motors | 6.45e-5 | 1.57e-4 | 8.89e-3 | −21.9 |
+//!
+//! They tie on x1, v1, θ2 and energy (within 5 %); the motors are 1.3× more
+//! accurate on θ3 and 1.5× on ω3, the channels with the tightest budgets, and
+//! they are what the product's design card asks for. `tests/engine_validation.rs`
+//! re-measures the θ3 difference.
+//!
+//! **Sign convention, stated once.** Rapier's angles are counter-clockwise
+//! positive; the model's θ is clockwise (forward) positive. So the hip joint
+//! coordinate is −θ2 and the neck joint coordinate is −(θ3 − θ2), and
+//! [`to_model`] / [`to_joints`] are the only places that convert.
+//!
+//! **Pitfalls avoided** (see `shared/notes/rapier.md`): multibody angular
+//! DOFs carry a default damping of 0.1 (zeroed); the root has 3 free DOFs until
+//! forward kinematics runs, so coordinates and velocities are set after it,
+//! at each link's `assembly_id`; state is read from the multibody's
+//! generalized coordinates and velocities (rigid-body velocities lag a
+//! substep, rigid-body angles wrap at ±π).
+//!
+//! **Accelerations** are not Rapier's (`generalized_acceleration` omits motor
+//! impulses): they are differences of the generalized velocities over the
+//! engine's own steps, the derivative at the sample time of the parabola
+//! through three consecutive steps: central (the step before and after) at
+//! every output time but t = 0, where the two steps after are used.
+
+use super::{SolveError, Solver, SolverKind};
+use crate::history::{OutputGrid, Sample};
+use crate::model::{Accelerations, BaseMotion, Model, State};
+use crate::scenario::EngineSettings;
+use rapier2d_f64::prelude::*;
+use std::collections::VecDeque;
+
+/// Index of the translation along x in a joint's coordinates.
+const AXIS_X: usize = JointAxis::LinX as usize;
+/// Index of the rotation in a 2-D joint's coordinates.
+const AXIS_ANGLE: usize = JointAxis::AngX as usize;
+
+/// Joint coordinates (q_slide, q_hip, q_neck) from the model's (x1, θ2, θ3).
+fn to_joints(x1: f64, theta2: f64, theta3: f64) -> [f64; 3] {
+    [x1, -theta2, -(theta3 - theta2)]
+}
+
+/// The model's (x1, θ2, θ3) from joint coordinates (q_slide, q_hip, q_neck).
+fn to_model(q: [f64; 3]) -> [f64; 3] {
+    [q[0], -q[1], -(q[1] + q[2])]
+}
+
+/// The occupant inserted into a Rapier world.
+struct RapierOccupant {
+    world: PhysicsWorld,
+    /// Any joint handle of the multibody (they all reach the same one).
+    handle: MultibodyJointHandle,
+    /// Link ids of the slide, hip and neck joints.
+    links: [usize; 3],
+    /// Their offsets in the generalized coordinate and velocity vectors.
+    dofs: [usize; 3],
+}
+
+impl RapierOccupant {
+    fn new(model: &Model, substeps: u32) -> RapierOccupant {
+        let l2 = model.torso.length_m;
+        let d2 = model.torso.cg_from_joint_m();
+        let d3 = model.head.cg_from_joint_m();
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, -model.gravity_m_per_s2);
+        world.integration_parameters.num_solver_iterations = substeps as usize;
+        // The stabilization pass corrects position drift of impulse joints and
+        // contacts; a reduced-coordinate multibody without contacts has none.
+        // Measured: identical results, 10 % less time.
+        world
+            .integration_parameters
+            .num_internal_stabilization_iterations = 0;
+
+        let body = |mass: f64, inertia: f64| {
+            RigidBodyBuilder::dynamic()
+                .can_sleep(false)
+                .additional_mass_properties(MassProperties::new(Vector::ZERO, mass, inertia))
+        };
+        let ground = world.insert_body(RigidBodyBuilder::fixed());
+        // Body 1 never rotates (the prismatic joint locks it); its inertia is
+        // irrelevant but must be finite.
+        let b1 = world.insert_body(body(model.body1_mass_kg, 1.0));
+        let b2 = world.insert_body(body(model.torso.mass_kg, model.torso.inertia_cg_kg_m2()));
+        let b3 = world.insert_body(body(model.head.mass_kg, model.head.inertia_cg_kg_m2()));
+
+        let BaseMotion::Spring { stiffness_n_per_m } = model.base;
+        let slide = PrismaticJointBuilder::new(Vector::X)
+            .contacts_enabled(false)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(0.0, stiffness_n_per_m, 0.0);
+        let hip = RevoluteJointBuilder::new()
+            .local_anchor1(Vector::ZERO) // body 1's CG
+            .local_anchor2(Vector::new(0.0, -d2)) // lower end of body 2
+            .contacts_enabled(false)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(0.0, model.hip_stiffness_n_m_per_rad, 0.0);
+        let neck = RevoluteJointBuilder::new()
+            .local_anchor1(Vector::new(0.0, l2 - d2)) // top of body 2
+            .local_anchor2(Vector::new(0.0, -d3)) // lower end of body 3
+            .contacts_enabled(false)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(0.0, model.neck_stiffness_n_m_per_rad, 0.0);
+        let handles = [
+            world.insert_multibody_joint(ground, b1, slide),
+            world.insert_multibody_joint(b1, b2, hip),
+            world.insert_multibody_joint(b2, b3, neck),
+        ]
+        .map(|h| h.expect("a chain of new dynamic bodies forms a valid multibody"));
+        let links = handles.map(|h| world.multibody_joints.get(h).expect("just inserted").1);
+
+        let init = &model.initial;
+        let (mb, _) = world
+            .multibody_joints
+            .get_mut(handles[0])
+            .expect("just inserted");
+        // Forward kinematics first: it makes the fixed ground the multibody's
+        // fixed root, so the assembly ids below are final.
+        mb.forward_kinematics(&world.bodies, true);
+        let dofs = links.map(|l| mb.link(l).expect("link exists").assembly_id());
+        debug_assert_eq!(mb.ndofs(), 3);
+        mb.damping_mut().fill(0.0);
+        let q0 = to_joints(init.x1_m, init.theta2_rad, init.theta3_rad);
+        let mut displacement = [0.0; 3];
+        for (dof, q) in dofs.iter().zip(q0) {
+            displacement[*dof] = q;
+        }
+        mb.apply_displacements(&displacement);
+        mb.forward_kinematics(&world.bodies, false);
+        mb.update_rigid_bodies(&mut world.bodies, true);
+        let v0 = to_joints(
+            init.v1_m_per_s,
+            init.omega2_rad_per_s,
+            init.omega3_rad_per_s,
+        );
+        let mut velocity = mb.generalized_velocity_mut();
+        for (dof, v) in dofs.iter().zip(v0) {
+            velocity[*dof] = v;
+        }
+        RapierOccupant {
+            world,
+            handle: handles[0],
+            links,
+            dofs,
+        }
+    }
+
+    fn step(&mut self, h: f64) {
+        self.world.integration_parameters.dt = h;
+        self.world.step();
+    }
+
+    /// The model's state, from the multibody's generalized coordinates.
+    fn state(&self) -> State {
+        let (mb, _) = self
+            .world
+            .multibody_joints
+            .get(self.handle)
+            .expect("the multibody lives as long as the world");
+        let axes = [AXIS_X, AXIS_ANGLE, AXIS_ANGLE];
+        let coord = |i: usize| {
+            mb.link(self.links[i])
+                .expect("link exists")
+                .joint()
+                .coords()[axes[i]]
+        };
+        let v = mb.generalized_velocity();
+        let [x1, theta2, theta3] = to_model([coord(0), coord(1), coord(2)]);
+        let [v1, omega2, omega3] = to_model(self.dofs.map(|d| v[d]));
+        State {
+            x1_m: x1,
+            theta2_rad: theta2,
+            theta3_rad: theta3,
+            v1_m_per_s: v1,
+            omega2_rad_per_s: omega2,
+            omega3_rad_per_s: omega3,
+        }
+    }
+}
+
+/// The engine's steps: each output interval split into equal steps no
+/// longer than `max_step` (as the analytic solver does), so steps land on
+/// every output time; past the end, steps of the last length (used only for
+/// the differences at t_end).
+struct Schedule {
+    grid: OutputGrid,
+    max_step: f64,
+    /// Current output interval: from time(k) to time(k + 1).
+    k: usize,
+    /// Steps taken in it, and how many it has.
+    j: u64,
+    n: u64,
+    h: f64,
+    t_start: f64,
+}
+
+impl Schedule {
+    fn new(grid: OutputGrid, max_step: f64) -> Schedule {
+        let mut s = Schedule {
+            grid,
+            max_step,
+            k: 0,
+            j: 0,
+            n: 0,
+            h: max_step,
+            t_start: 0.0,
+        };
+        s.enter(0);
+        s
+    }
+
+    fn enter(&mut self, k: usize) {
+        self.k = k;
+        self.j = 0;
+        if k + 1 < self.grid.len() {
+            let (t0, t1) = (self.grid.time(k), self.grid.time(k + 1));
+            self.n = super::ode::steps_between(t0, t1, self.max_step);
+            self.h = (t1 - t0) / self.n as f64;
+            self.t_start = t0;
+        } else {
+            // beyond t_end: keep the last step length
+            self.n = u64::MAX;
+            self.t_start = self.grid.t_end_s();
+        }
+    }
+
+    /// The next step: its length and the time it ends at (exactly an output
+    /// time when it closes an interval).
+    fn next(&mut self) -> (f64, f64) {
+        self.j += 1;
+        let h = self.h;
+        let t = if self.j == self.n {
+            let t = self.grid.time(self.k + 1);
+            self.enter(self.k + 1);
+            t
+        } else {
+            self.t_start + self.j as f64 * self.h
+        };
+        (h, t)
+    }
+}
+
+/// The derivative at `t` of the parabola through three (time, value) points.
+fn parabola_slope(p: [(f64, f64); 3], t: f64) -> f64 {
+    let [(t0, y0), (t1, y1), (t2, y2)] = p;
+    y0 * ((t - t1) + (t - t2)) / ((t0 - t1) * (t0 - t2))
+        + y1 * ((t - t0) + (t - t2)) / ((t1 - t0) * (t1 - t2))
+        + y2 * ((t - t0) + (t - t1)) / ((t2 - t0) * (t2 - t1))
+}
+
+/// One engine run at one step length.
+struct EngineRun {
+    occupant: RapierOccupant,
+    schedule: Schedule,
+    /// The latest step states, oldest first: at most three are kept.
+    window: VecDeque<(f64, State)>,
+    dt_s: f64,
+}
+
+impl EngineRun {
+    fn new(model: &Model, settings: &EngineSettings, dt_s: f64, grid: OutputGrid) -> EngineRun {
+        let occupant = RapierOccupant::new(model, settings.substeps);
+        let mut window = VecDeque::with_capacity(4);
+        window.push_back((0.0, occupant.state()));
+        EngineRun {
+            occupant,
+            schedule: Schedule::new(grid, dt_s),
+            window,
+            dt_s,
+        }
+    }
+
+    fn step(&mut self) -> Result<(), SolveError> {
+        let (h, t) = self.schedule.next();
+        let t_before = self.window.back().map_or(0.0, |w| w.0);
+        self.occupant.step(h);
+        let state = self.occupant.state();
+        if !state.is_finite() {
+            return Err(SolveError::NonFinite {
+                solver: SolverKind::Engine,
+                t_s: t_before,
+                dt_s: self.dt_s,
+            });
+        }
+        if self.window.len() == 3 {
+            self.window.pop_front();
+        }
+        self.window.push_back((t, state));
+        Ok(())
+    }
+
+    /// State and accelerations at output time `t`.
+    fn sample_at(&mut self, t: f64) -> Result<(State, Accelerations), SolveError> {
+        // Step until `t` is in the window with the neighbours its difference
+        // needs: one step after it, or two after at the very start.
+        loop {
+            let position = self.window.iter().position(|w| w.0 == t);
+            match position {
+                Some(i) if i >= 1 && i + 1 < self.window.len() => break,
+                Some(0) if self.window.len() == 3 => break,
+                _ => self.step()?,
+            }
+        }
+        let i = self
+            .window
+            .iter()
+            .position(|w| w.0 == t)
+            .expect("found above");
+        let points: Vec<(f64, State)> = if i == 0 {
+            self.window.iter().copied().collect()
+        } else {
+            self.window.range(i - 1..=i + 1).copied().collect()
+        };
+        let slope = |v: fn(&State) -> f64| {
+            parabola_slope([0, 1, 2].map(|j| (points[j].0, v(&points[j].1))), t)
+        };
+        let accelerations = Accelerations {
+            a1_m_per_s2: slope(|s| s.v1_m_per_s),
+            eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
+            eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
+        };
+        Ok((self.window[i].1, accelerations))
+    }
+}
+
+/// The Rapier solver: one run, or two combined by Richardson extrapolation.
+pub struct EngineSolver<'m> {
+    model: &'m Model,
+    run: EngineRun,
+    /// With `richardson`: the run at dt/2; the sample is 2·y(dt/2) − y(dt).
+    half: Option<EngineRun>,
+}
+
+impl<'m> EngineSolver<'m> {
+    pub fn new(model: &'m Model, settings: &EngineSettings, grid: OutputGrid) -> Self {
+        EngineSolver {
+            model,
+            run: EngineRun::new(model, settings, settings.dt_s, grid),
+            half: settings
+                .richardson
+                .then(|| EngineRun::new(model, settings, 0.5 * settings.dt_s, grid)),
+        }
+    }
+}
+
+fn extrapolate(coarse: f64, fine: f64) -> f64 {
+    2.0 * fine - coarse
+}
+
+impl Solver for EngineSolver<'_> {
+    fn kind(&self) -> SolverKind {
+        SolverKind::Engine
+    }
+
+    fn advance_to(&mut self, t_s: f64) -> Result<Sample, SolveError> {
+        let (mut state, mut acc) = self.run.sample_at(t_s)?;
+        if let Some(half) = &mut self.half {
+            let (s2, a2) = half.sample_at(t_s)?;
+            let (y1, y2) = (state.to_array(), s2.to_array());
+            state = State::from_array(&std::array::from_fn(|i| extrapolate(y1[i], y2[i])));
+            acc = Accelerations {
+                a1_m_per_s2: extrapolate(acc.a1_m_per_s2, a2.a1_m_per_s2),
+                eps2_rad_per_s2: extrapolate(acc.eps2_rad_per_s2, a2.eps2_rad_per_s2),
+                eps3_rad_per_s2: extrapolate(acc.eps3_rad_per_s2, a2.eps3_rad_per_s2),
+            };
+        }
+        Ok(Sample::new(self.model, t_s, state, acc))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_coordinates_convert_both_ways() {
+        let q = to_joints(0.3, 0.7, -0.2);
+        assert_eq!(q[..2], [0.3, -0.7]);
+        assert!((q[2] - 0.9).abs() < 1e-15, "neck: −(θ3 − θ2)");
+        let back = to_model(q);
+        assert!((back[1] - 0.7).abs() < 1e-15 && (back[2] + 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn parabola_slope_is_exact_for_quadratics() {
+        let f = |t: f64| 3.0 * t * t - 2.0 * t + 1.0;
+        let d = |t: f64| 6.0 * t - 2.0;
+        let p = [0.1, 0.13, 0.2].map(|t| (t, f(t)));
+        for t in [0.1, 0.13, 0.2] {
+            assert!((parabola_slope(p, t) - d(t)).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn schedule_lands_on_every_output_time_and_runs_past_the_end() {
+        let grid = OutputGrid::new(0.0025, 1e-3);
+        let mut s = Schedule::new(grid, 3e-4);
+        let times: Vec<f64> = (0..12).map(|_| s.next().1).collect();
+        // 1e-3 in 4 steps of 2.5e-4; the last 0.5e-3 in 2 steps; then beyond.
+        assert_eq!(times[3], 1e-3);
+        assert_eq!(times[7], 2e-3);
+        assert_eq!(times[9], 0.0025);
+        assert!(times[10] > 0.0025 && times[11] > times[10]);
+    }
+}
