@@ -7,6 +7,7 @@
 //! (channels, samples, sinks) → [`report`]; [`run`] ties them together.
 
 pub mod compare;
+pub mod contact;
 pub mod history;
 pub mod model;
 pub mod output;

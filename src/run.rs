@@ -2,7 +2,8 @@
 //! output grid) → histories → comparison → summary. Every file lands in
 //! `<out>/<name>/` through a temporary name, after every solver succeeded.
 
-use crate::compare::{ChannelComparison, ComparisonAccumulator};
+use crate::compare::{ChannelComparison, ComparisonAccumulator, ContactComparison};
+use crate::contact::ContactEvent;
 use crate::history::{CsvHistory, FigureAccumulator, KeyFigures, Sample};
 use crate::model::Model;
 use crate::output::OutputError;
@@ -43,19 +44,36 @@ impl Selection {
 /// File names inside `<out>/<name>/`.
 pub const SUMMARY_FILE: &str = "summary.json";
 pub const COMPARISON_FILE: &str = "comparison.csv";
+pub const POSES_FILE: &str = "poses.svg";
 
 /// The history file of a solver.
 pub fn history_file(kind: SolverKind) -> String {
     format!("{}.csv", kind.name())
 }
 
+/// What one solver produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverResult {
+    pub figures: KeyFigures,
+    /// The head's first contact with a panel, if any.
+    pub contact: Option<ContactEvent>,
+}
+
+/// Analytic (reference) against engine (candidate), when both ran.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// Per channel, over the output times both histories have.
+    pub channels: Vec<ChannelComparison>,
+    /// When both solvers saw a contact.
+    pub contact: Option<ContactComparison>,
+}
+
 /// What the solvers produced.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Results {
-    pub analytic: Option<KeyFigures>,
-    pub engine: Option<KeyFigures>,
-    /// Analytic (reference) against engine (candidate), when both ran.
-    pub comparison: Option<Vec<ChannelComparison>>,
+    pub analytic: Option<SolverResult>,
+    pub engine: Option<SolverResult>,
+    pub comparison: Option<Comparison>,
 }
 
 /// What a run wrote.
@@ -71,11 +89,15 @@ fn make_solver<'m>(
     scenario: &Scenario,
 ) -> Box<dyn Solver + 'm> {
     match kind {
-        SolverKind::Analytic => Box::new(AnalyticSolver::new(model, scenario.analytic.dt_s)),
+        SolverKind::Analytic => Box::new(
+            AnalyticSolver::new(model, scenario.analytic.dt_s)
+                .stop_at_contact(scenario.simulation.stop_at_contact),
+        ),
         SolverKind::Engine => Box::new(EngineSolver::new(
             model,
             &scenario.engine,
             scenario.simulation.grid(),
+            scenario.simulation.stop_at_contact,
         )),
     }
 }
@@ -106,37 +128,57 @@ pub fn simulate(
         None => Vec::new(),
     };
     let mut comparison = (kinds.len() == 2).then(ComparisonAccumulator::new);
-    let mut samples: Vec<Sample> = Vec::with_capacity(kinds.len());
+    let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     for t in grid.times() {
-        samples.clear();
         for (i, solver) in solvers.iter_mut().enumerate() {
-            let sample = solver.advance_to(t)?;
-            figures[i].push(&sample);
-            if let Some(csv) = csvs.get_mut(i) {
-                crate::history::HistorySink::record(csv, &sample)?;
+            // A solver that stopped at a contact stays stopped.
+            if t > 0.0 && samples[i].is_none() {
+                continue;
             }
-            samples.push(sample);
+            samples[i] = solver.advance_to(t)?;
+            if let Some(sample) = &samples[i] {
+                figures[i].push(sample);
+                if let Some(csv) = csvs.get_mut(i) {
+                    crate::history::HistorySink::record(csv, sample)?;
+                }
+            }
         }
-        if let Some(c) = &mut comparison {
-            c.push(&samples[0], &samples[1]);
+        match (&mut comparison, samples.as_slice()) {
+            (Some(c), [Some(a), Some(e)]) => c.push(a, e),
+            _ if samples.iter().all(Option::is_none) => break,
+            _ => {}
         }
     }
-    let figures_of = |kind: SolverKind| {
-        kinds
-            .iter()
-            .position(|k| *k == kind)
-            .and_then(|i| figures[i].figures())
+    let result_of = |kind: SolverKind| {
+        let i = kinds.iter().position(|k| *k == kind)?;
+        Some(SolverResult {
+            figures: figures[i].figures()?,
+            contact: solvers[i].contact().cloned(),
+        })
     };
+    let analytic = result_of(SolverKind::Analytic);
+    let engine = result_of(SolverKind::Engine);
+    let comparison = comparison.map(|c| Comparison {
+        channels: c.result(),
+        contact: match (&analytic, &engine) {
+            (Some(a), Some(e)) => a
+                .contact
+                .as_ref()
+                .zip(e.contact.as_ref())
+                .map(|(a, e)| ContactComparison::new(a, e)),
+            _ => None,
+        },
+    });
     let results = Results {
-        analytic: figures_of(SolverKind::Analytic),
-        engine: figures_of(SolverKind::Engine),
-        comparison: comparison.map(|c| c.result()),
+        analytic,
+        engine,
+        comparison,
     };
     Ok((results, csvs))
 }
 
-/// The key figures of one solver, nothing written.
-pub fn solve_figures(scenario: &Scenario, kind: SolverKind) -> Result<KeyFigures, RunError> {
+/// The results of one solver, nothing written.
+pub fn solve(scenario: &Scenario, kind: SolverKind) -> Result<SolverResult, RunError> {
     let selection = match kind {
         SolverKind::Analytic => Selection::Analytic,
         SolverKind::Engine => Selection::Engine,
@@ -183,18 +225,21 @@ fn write_run(
         source,
         results
             .analytic
-            .map(|figures| SolverSummary::analytic(scenario, figures)),
+            .clone()
+            .map(|r| SolverSummary::analytic(scenario, r)),
         results
             .engine
-            .map(|figures| SolverSummary::engine(scenario, figures)),
+            .clone()
+            .map(|r| SolverSummary::engine(scenario, r)),
         results.comparison.clone(),
     );
     // Everything is computed before anything is renamed into place.
     let json = summary.to_json();
+    let poses_svg = poses_figure(scenario, &results)?;
     let comparison_csv = results
         .comparison
-        .as_deref()
-        .map(crate::report::comparison::to_csv)
+        .as_ref()
+        .map(|c| crate::report::comparison::to_csv(&c.channels))
         .transpose()
         .map_err(|e| OutputError::new(&folder.join(COMPARISON_FILE), e))?;
     for csv in csvs {
@@ -210,8 +255,58 @@ fn write_run(
             remove_stale(&folder.join(history_file(kind)))?;
         }
     }
+    crate::output::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
     crate::output::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
     Ok(summary)
+}
+
+/// Fig. 3: the analytic poses up to the analytic contact (or the engine's,
+/// when only the engine ran), else to the end of the run.
+fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error> {
+    let model = Model::from_scenario(scenario);
+    let contact = [&results.analytic, &results.engine]
+        .into_iter()
+        .flatten()
+        .find_map(|r| r.contact.as_ref());
+    let (t_last, title) = match contact {
+        Some(c) => (
+            c.t_s,
+            format!(
+                "{}: poses up to contact with {} at {:.2} ms (analytic solver)",
+                scenario.name,
+                c.panel,
+                c.t_s * 1e3
+            ),
+        ),
+        None => {
+            let t_end = [&results.analytic, &results.engine]
+                .into_iter()
+                .flatten()
+                .map(|r| r.figures.t_end_s)
+                .fold(0.0, f64::max);
+            let what = if scenario.panels.is_empty() {
+                "no panels"
+            } else {
+                "no contact"
+            };
+            (
+                t_end,
+                format!(
+                    "{}: poses up to {:.1} ms, {what} (analytic solver)",
+                    scenario.name,
+                    t_end * 1e3
+                ),
+            )
+        }
+    };
+    let poses = crate::report::poses::poses(&model, scenario.analytic.dt_s, t_last)
+        .map_err(RunError::from)?;
+    crate::report::poses::svg(&model, &poses, &title).map_err(|e| {
+        Error::Output(OutputError::new(
+            &std::path::PathBuf::from(POSES_FILE),
+            std::io::Error::other(e),
+        ))
+    })
 }
 
 fn remove_stale(path: &Path) -> Result<(), OutputError> {

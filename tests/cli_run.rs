@@ -58,10 +58,11 @@ fn analytic_dt(text: &str, dt: &str) -> String {
 }
 
 /// What a run of both solvers writes, sorted.
-const ALL_OUTPUTS: [&str; 4] = [
+const ALL_OUTPUTS: [&str; 5] = [
     "analytic.csv",
     "comparison.csv",
     "engine.csv",
+    "poses.svg",
     "summary.json",
 ];
 
@@ -506,4 +507,141 @@ fn failed_run_keeps_the_previous_good_output() {
         ALL_OUTPUTS,
         "no temporary left"
     );
+}
+
+/// The paper scenario with its `[[panel]]` table replaced by `panels` (TOML).
+fn with_panels(panels: &str) -> String {
+    let text = paper_text();
+    let start = text.find("[[panel]]").expect("paper.toml has a panel");
+    let end = text
+        .find("[environment]")
+        .expect("paper.toml has [environment]");
+    format!("{}{panels}\n{}", &text[..start], &text[end..])
+}
+
+const PANEL: &str = "[[panel]]\nname = \"ip\"\npoints_m = [[0.55, 0.20], [0.80, 0.20], [0.80, 0.60], [0.55, 0.60]]\n";
+
+#[test]
+fn bad_panels() {
+    refuses(
+        &with_panels("[[panel]]\nname = \"ip\"\npoints_m = [[0.55, 0.2], [0.8, 0.2]]\n"),
+        &["`panel[0].points_m`", "panel \"ip\"", "at least 3 points"],
+    );
+    refuses(
+        &with_panels(
+            "[[panel]]\nname = \"ip\"\npoints_m = [[0.6, 0.2], [1.0, 0.2], [0.7, 0.3], [1.0, 0.6], [0.6, 0.6]]\n",
+        ),
+        &["`panel[0].points_m`", "not form a convex polygon"],
+    );
+    refuses(
+        &with_panels(
+            "[[panel]]\nname = \"ip\"\npoints_m = [[0.6, 0.2], [0.8, 0.2], [0.8, 0.2], [0.6, 0.6]]\n",
+        ),
+        &["`panel[0].points_m`", "points 1 and 2 are the same point"],
+    );
+    refuses(
+        &with_panels("[[panel]]\nname = \"ip\"\npoints_m = [[0.6, 0.2], [nan, 0.2], [0.6, 0.6]]\n"),
+        &["`panel[0].points_m`", "point 1", "finite"],
+    );
+    refuses(
+        &with_panels(&format!(
+            "{PANEL}\n{}",
+            PANEL.replace("0.55", "0.95").replace("0.80", "1.2")
+        )),
+        &["`panel[1].name` = \"ip\"", "names must be unique"],
+    );
+    refuses(
+        &with_panels(
+            "[[panel]]\nname = \"inside\"\npoints_m = [[-0.2, 0.4], [0.3, 0.4], [0.3, 0.8], [-0.2, 0.8]]\n",
+        ),
+        &[
+            "`panel[0]` = \"inside\"",
+            "already touches or overlaps this panel at t = 0",
+        ],
+    );
+    refuses(
+        &with_panels("[[panel]]\nname = \"ip\"\npoints = [[0.6, 0.2], [0.8, 0.2], [0.8, 0.6]]\n"),
+        &["unknown key `panel[0].points`"],
+    );
+}
+
+#[test]
+fn bad_head() {
+    refuses(
+        &paper_with("radius_m", "radius_m = -0.1"),
+        &["`head.radius_m` = -0.1", "> 0"],
+    );
+    refuses(
+        &paper_with("center_from_neck_m", "center_from_neck_m = 0.3"),
+        &[
+            "`head.center_from_neck_m` = 0.3",
+            "within [0, occupant.head_length_m = 0.24]",
+        ],
+    );
+    refuses(
+        &paper_with("center_from_neck_m", "center_from_neck_m = -0.01"),
+        &["`head.center_from_neck_m` = -0.01", ">= 0"],
+    );
+    let text = paper_text();
+    let start = text.find("[head]").unwrap();
+    let end = text.find("[[panel]]").unwrap();
+    let no_head = format!("{}{}", &text[..start], &text[end..]);
+    refuses(
+        &no_head,
+        &["missing required key `head`", "required with [[panel]]"],
+    );
+    refuses(
+        &paper_with("stop_at_contact", "stop_at_contact = 1"),
+        &["`simulation.stop_at_contact` = 1", "true or false"],
+    );
+}
+
+#[test]
+fn contact_is_reported_in_the_summary_and_the_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let result = occupant()
+        .args(["run", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(result.status.success());
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    assert!(
+        stdout.contains("contact with") && stdout.contains("instrument_panel"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("after contact: not modelled"), "{stdout}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("paper/summary.json")).unwrap())
+            .unwrap();
+    for solver in ["analytic", "engine"] {
+        let c = &summary[solver]["contact"];
+        assert_eq!(c["panel"], "instrument_panel", "{solver}");
+        for key in [
+            "t_s",
+            "head_speed_rel_m_per_s",
+            "closing_speed_m_per_s",
+            "theta2_rad",
+            "theta3_rad",
+        ] {
+            assert!(c[key].is_number(), "{solver}.contact.{key}");
+        }
+        for key in [
+            "head_center_rel_m",
+            "head_velocity_rel_m_per_s",
+            "contact_point_m",
+            "normal",
+        ] {
+            assert_eq!(
+                c[key].as_array().map(Vec::len),
+                Some(2),
+                "{solver}.contact.{key}"
+            );
+        }
+    }
+    let d = &summary["comparison"]["contact"];
+    assert!(d["t_s_diff"].is_number() && d["closing_speed_diff_m_per_s"].is_number());
+    assert_eq!(summary["simulation"]["stop_at_contact"], false);
+    let svg = std::fs::read_to_string(out.join("paper/poses.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("instrument_panel"));
 }

@@ -2,6 +2,7 @@
 //! (analytic as the reference, engine as the candidate), accumulated while
 //! both stream by.
 
+use crate::contact::ContactEvent;
 use crate::history::{Channel, Sample};
 use serde::Serialize;
 
@@ -113,6 +114,29 @@ impl ComparisonAccumulator {
                 }
             })
             .collect()
+    }
+}
+
+/// How the two solvers' first contacts differ (candidate − reference).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactComparison {
+    /// Both solvers hit the same panel first.
+    pub same_panel: bool,
+    pub t_s_diff: f64,
+    pub closing_speed_diff_m_per_s: f64,
+    /// `closing_speed_diff_m_per_s` / |reference closing speed|.
+    pub closing_speed_diff_rel: f64,
+}
+
+impl ContactComparison {
+    pub fn new(reference: &ContactEvent, candidate: &ContactEvent) -> ContactComparison {
+        let dv = candidate.closing_speed_m_per_s - reference.closing_speed_m_per_s;
+        ContactComparison {
+            same_panel: reference.panel == candidate.panel,
+            t_s_diff: candidate.t_s - reference.t_s,
+            closing_speed_diff_m_per_s: dv,
+            closing_speed_diff_rel: dv / reference.closing_speed_m_per_s.abs(),
+        }
     }
 }
 

@@ -13,6 +13,7 @@ mod state;
 pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
+use crate::contact::{ContactGeometry, Head, Panel};
 use crate::scenario::Scenario;
 use equations::Trig;
 
@@ -79,6 +80,9 @@ pub struct Model {
     pub gravity_m_per_s2: f64,
     /// State at t = 0.
     pub initial: State,
+    /// The head circle and the panels fixed to body 1, when the scenario has
+    /// panels.
+    pub contact: Option<ContactGeometry>,
 }
 
 impl Model {
@@ -108,7 +112,41 @@ impl Model {
                 omega2_rad_per_s: s.initial.omega2_rad_per_s,
                 omega3_rad_per_s: s.initial.omega3_rad_per_s,
             },
+            contact: s
+                .head
+                .as_ref()
+                .filter(|_| !s.panels.is_empty())
+                .map(|h| ContactGeometry {
+                    head: Head {
+                        radius_m: h.radius_m,
+                        center_from_neck_m: h.center_from_neck_m,
+                    },
+                    panels: s
+                        .panels
+                        .iter()
+                        .map(|p| {
+                            Panel::new(&p.name, &p.points_m).expect("validated with the scenario")
+                        })
+                        .collect(),
+                }),
         }
+    }
+
+    /// Where the head's centre sits along body 3 (its CG when no `[head]`).
+    pub fn head_center_from_neck_m(&self) -> f64 {
+        self.contact
+            .as_ref()
+            .map_or(self.head.cg_from_joint_m(), |c| c.head.center_from_neck_m)
+    }
+
+    /// The head centre relative to the hip.
+    pub fn head_center_rel_m(&self, s: &State) -> [f64; 2] {
+        self.head_point_rel_m(s, self.head_center_from_neck_m())
+    }
+
+    /// The head centre's velocity relative to body 1.
+    pub fn head_center_velocity_rel_m_per_s(&self, s: &State) -> [f64; 2] {
+        self.head_point_velocity_rel_m_per_s(s, self.head_center_from_neck_m())
     }
 
     /// Position of the neck joint (top of body 2) relative to the hip.

@@ -2,5 +2,6 @@
 //! of a run, `table` the text the CLI prints.
 
 pub mod comparison;
+pub mod poses;
 pub mod summary;
 pub mod table;

@@ -1,7 +1,9 @@
 //! `summary.json`: one serde record per run, unit-suffixed keys.
 
-use crate::compare::ChannelComparison;
+use crate::compare::{ChannelComparison, ContactComparison};
+use crate::contact::ContactEvent;
 use crate::history::KeyFigures;
+use crate::run::{Comparison, SolverResult};
 use crate::scenario::Scenario;
 use serde::Serialize;
 use std::path::Path;
@@ -16,27 +18,49 @@ pub struct SolverSummary {
     pub richardson: Option<bool>,
     #[serde(flatten)]
     pub figures: KeyFigures,
+    /// The head's first contact with a panel; `null` when it never reaches
+    /// one (or the scenario has none).
+    pub contact: Option<ContactEvent>,
 }
 
 impl SolverSummary {
-    pub fn analytic(scenario: &Scenario, figures: KeyFigures) -> SolverSummary {
+    pub fn analytic(scenario: &Scenario, result: SolverResult) -> SolverSummary {
         SolverSummary {
             dt_s: scenario.analytic.dt_s,
             substeps: None,
             richardson: None,
-            figures,
+            figures: result.figures,
+            contact: result.contact,
         }
     }
 
-    pub fn engine(scenario: &Scenario, figures: KeyFigures) -> SolverSummary {
+    pub fn engine(scenario: &Scenario, result: SolverResult) -> SolverSummary {
         SolverSummary {
             dt_s: scenario.engine.dt_s,
             substeps: Some(scenario.engine.substeps),
             richardson: Some(scenario.engine.richardson),
-            figures,
+            figures: result.figures,
+            contact: result.contact,
         }
     }
 }
+
+/// The run's time span and what happens at a contact.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SimulationSummary {
+    pub t_end_s: f64,
+    pub output_interval_s: f64,
+    pub panels: Vec<String>,
+    pub stop_at_contact: bool,
+    /// In words, for readers of the summary.
+    pub after_contact: &'static str,
+}
+
+/// What `after_contact` says when the runs go on through the panel.
+pub const RUNS_THROUGH: &str = "not modelled: no contact force; the histories run on as if the head passed through the panel, as the paper's curves do";
+/// What `after_contact` says when the runs stop at the contact.
+pub const STOPS_AT_CONTACT: &str =
+    "each solver's histories end at its last output time before its first contact";
 
 /// Analytic (reference) against engine (candidate), channel by channel.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -44,6 +68,8 @@ pub struct ComparisonSummary {
     pub reference: &'static str,
     pub candidate: &'static str,
     pub channels: Vec<ChannelComparison>,
+    /// The difference of the contacts, when both solvers saw one.
+    pub contact: Option<ContactComparison>,
 }
 
 /// Everything `summary.json` holds.
@@ -53,6 +79,7 @@ pub struct RunSummary {
     pub description: Option<String>,
     pub source: String,
     pub tool: String,
+    pub simulation: SimulationSummary,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analytic: Option<SolverSummary>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -67,19 +94,31 @@ impl RunSummary {
         source: &Path,
         analytic: Option<SolverSummary>,
         engine: Option<SolverSummary>,
-        comparison: Option<Vec<ChannelComparison>>,
+        comparison: Option<Comparison>,
     ) -> RunSummary {
         RunSummary {
             scenario: scenario.name.clone(),
             description: scenario.description.clone(),
             source: source.display().to_string(),
             tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
+            simulation: SimulationSummary {
+                t_end_s: scenario.simulation.t_end_s,
+                output_interval_s: scenario.simulation.output_interval_s,
+                panels: scenario.panels.iter().map(|p| p.name.clone()).collect(),
+                stop_at_contact: scenario.simulation.stop_at_contact,
+                after_contact: if scenario.simulation.stop_at_contact {
+                    STOPS_AT_CONTACT
+                } else {
+                    RUNS_THROUGH
+                },
+            },
             analytic,
             engine,
-            comparison: comparison.map(|channels| ComparisonSummary {
+            comparison: comparison.map(|c| ComparisonSummary {
                 reference: "analytic",
                 candidate: "engine",
-                channels,
+                channels: c.channels,
+                contact: c.contact,
             }),
         }
     }

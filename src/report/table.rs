@@ -1,7 +1,8 @@
 //! The text tables `occupant run` prints: key figures per solver side by
 //! side, then the channel-by-channel comparison.
 
-use super::summary::RunSummary;
+use super::summary::{RunSummary, SolverSummary};
+use crate::contact::ContactEvent;
 use crate::history::KeyFigures;
 use std::fmt::Write;
 
@@ -13,6 +14,19 @@ fn never_or(x: Option<f64>, scale: f64, digits: usize) -> String {
 }
 
 type Figure = (&'static str, fn(&KeyFigures) -> String);
+type ContactFigure = (&'static str, fn(&ContactEvent) -> String);
+
+const CONTACT_FIGURES: [ContactFigure; 5] = [
+    ("  at t [ms]", |c| format!("{:.5}", c.t_s * 1e3)),
+    ("  closing speed [m/s]", |c| {
+        format!("{:.5}", c.closing_speed_m_per_s)
+    }),
+    ("  head speed rel [m/s]", |c| {
+        format!("{:.5}", c.head_speed_rel_m_per_s)
+    }),
+    ("  theta2 [rad]", |c| format!("{:.6}", c.theta2_rad)),
+    ("  theta3 [rad]", |c| format!("{:.6}", c.theta3_rad)),
+];
 
 const FIGURES: [Figure; 9] = [
     ("max x1 [m]", |f| format!("{:.6}", f.max_x1_m)),
@@ -40,15 +54,16 @@ const FIGURES: [Figure; 9] = [
 
 /// Key figures, one line each, solvers side by side.
 pub fn key_figures(summary: &RunSummary) -> String {
-    let columns: Vec<(&str, &KeyFigures)> = [
+    let columns: Vec<(&str, &SolverSummary)> = [
         ("analytic", summary.analytic.as_ref()),
         ("engine", summary.engine.as_ref()),
     ]
     .into_iter()
-    .filter_map(|(name, s)| s.map(|s| (name, &s.figures)))
+    .filter_map(|(name, s)| s.map(|s| (name, s)))
     .collect();
     let mut out = String::new();
     if let Some((_, first)) = columns.first() {
+        let first = &first.figures;
         let _ = writeln!(
             out,
             "scenario {} (t_end {} s, {} rows)",
@@ -62,10 +77,36 @@ pub fn key_figures(summary: &RunSummary) -> String {
     out.push('\n');
     for (label, show) in FIGURES {
         let _ = write!(out, "{label:<24}");
-        for (_, figures) in &columns {
-            let _ = write!(out, " {:>14}", show(figures));
+        for (_, s) in &columns {
+            let _ = write!(out, " {:>14}", show(&s.figures));
         }
         out.push('\n');
+    }
+    if !summary.simulation.panels.is_empty() {
+        let _ = write!(out, "{:<24}", "contact with");
+        for (_, s) in &columns {
+            let panel = s.contact.as_ref().map_or("none", |c| c.panel.as_str());
+            let _ = write!(out, " {panel:>14}");
+        }
+        out.push('\n');
+        if columns.iter().any(|(_, s)| s.contact.is_some()) {
+            for (label, show) in CONTACT_FIGURES {
+                let _ = write!(out, "{label:<24}");
+                for (_, s) in &columns {
+                    let text = s.contact.as_ref().map_or_else(|| "-".to_owned(), show);
+                    let _ = write!(out, " {text:>14}");
+                }
+                out.push('\n');
+            }
+        }
+        if let Some(c) = summary.comparison.as_ref().and_then(|c| c.contact.as_ref()) {
+            let _ = writeln!(
+                out,
+                "contact, engine - analytic: {:+.3e} s in time, {:+.3e} m/s ({:+.2e} rel.) in closing speed",
+                c.t_s_diff, c.closing_speed_diff_m_per_s, c.closing_speed_diff_rel
+            );
+        }
+        let _ = writeln!(out, "after contact: {}", summary.simulation.after_contact);
     }
     out
 }

@@ -53,6 +53,25 @@ pub struct Scenario {
     pub simulation: Simulation,
     pub analytic: AnalyticSettings,
     pub engine: EngineSettings,
+    /// The head circle; required when there are panels.
+    pub head: Option<HeadSpec>,
+    /// Convex panels fixed to body 1; none means no contact.
+    pub panels: Vec<PanelSpec>,
+}
+
+/// `[head]`: the head as a circle on body 3.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HeadSpec {
+    pub radius_m: f64,
+    pub center_from_neck_m: f64,
+}
+
+/// One `[[panel]]`: a convex polygon in body 1's frame (x forward, y up,
+/// origin at the hip joint).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PanelSpec {
+    pub name: String,
+    pub points_m: Vec<[f64; 2]>,
 }
 
 /// Body 1: car, legs and pelvis.
@@ -89,6 +108,9 @@ pub struct Initial {
 pub struct Simulation {
     pub t_end_s: f64,
     pub output_interval_s: f64,
+    /// End both runs at the head's first contact with a panel (default: run
+    /// on through the panel, as the paper's curves do, with no contact force).
+    pub stop_at_contact: bool,
 }
 
 /// Settings of the analytic (RK4) solver.
@@ -154,6 +176,8 @@ impl Scenario {
                 "simulation",
                 "analytic",
                 "engine",
+                "head",
+                "panel",
             ],
         )?;
         let name = root.require_string("name", "the output folder name")?;
@@ -228,7 +252,10 @@ impl Scenario {
             )?,
         };
 
-        let s = root.required_table("simulation", &["t_end_s", "output_interval_s"])?;
+        let s = root.required_table(
+            "simulation",
+            &["t_end_s", "output_interval_s", "stop_at_contact"],
+        )?;
         let t_end_s = s.require("t_end_s", Rule::Positive)?;
         let output_interval_s = s.number_or(
             "output_interval_s",
@@ -244,6 +271,7 @@ impl Scenario {
         let simulation = Simulation {
             t_end_s,
             output_interval_s,
+            stop_at_contact: s.bool_or("stop_at_contact", false)?,
         };
         let rows = simulation.grid().len() as u64;
         if rows > MAX_ROWS {
@@ -300,7 +328,53 @@ impl Scenario {
             }
         };
 
-        Ok(Scenario {
+        let head = match root.table("head", &["radius_m", "center_from_neck_m"])? {
+            None => None,
+            Some(h) => {
+                let center = h.require("center_from_neck_m", Rule::NonNegative)?;
+                if center > occupant.head_length_m {
+                    return Err(h.invalid(
+                        "center_from_neck_m",
+                        format!(
+                            "must lie on body 3: within [0, occupant.head_length_m = {}]",
+                            occupant.head_length_m
+                        ),
+                    ));
+                }
+                Some(HeadSpec {
+                    radius_m: h.require("radius_m", Rule::Positive)?,
+                    center_from_neck_m: center,
+                })
+            }
+        };
+        let mut panels: Vec<PanelSpec> = Vec::new();
+        for p in root.tables("panel", &["name", "points_m"])? {
+            let name = p.require_string("name", "the panel's name, unique in the scenario")?;
+            if name.is_empty() {
+                return Err(p.invalid("name", "must not be empty"));
+            }
+            if panels.iter().any(|q| q.name == name) {
+                return Err(p.invalid("name", "another panel has this name: names must be unique"));
+            }
+            let points_m = p.points("points_m")?;
+            if let Err(rule) = crate::contact::Panel::new(name, &points_m) {
+                return Err(p.invalid("points_m", format!("panel {name:?}: {rule}")));
+            }
+            panels.push(PanelSpec {
+                name: name.to_owned(),
+                points_m,
+            });
+        }
+        if !panels.is_empty() && head.is_none() {
+            return Err(ScenarioError::Missing {
+                file: file.to_owned(),
+                key: "head".to_owned(),
+                rule: "a [head] table (radius_m, center_from_neck_m) is required with [[panel]]"
+                    .to_owned(),
+            });
+        }
+
+        let scenario = Scenario {
             name: name.to_owned(),
             description,
             vehicle,
@@ -310,7 +384,29 @@ impl Scenario {
             simulation,
             analytic,
             engine,
-        })
+            head,
+            panels,
+        };
+        // The head must start clear of every panel.
+        let model = crate::model::Model::from_scenario(&scenario);
+        if let Some(geometry) = &model.contact {
+            let center = model.head_center_rel_m(&model.initial);
+            for (i, panel) in geometry.panels.iter().enumerate() {
+                let g = crate::contact::gap(&geometry.head, center, panel, i);
+                if g.distance_m <= 0.0 {
+                    return Err(ScenarioError::Invalid {
+                        file: file.to_owned(),
+                        key: format!("panel[{i}]"),
+                        value: format!("{:?}", panel.name),
+                        rule: format!(
+                            "the head already touches or overlaps this panel at t = 0 (gap {:.6} m, head centre at [{:.6}, {:.6}] m): the head must start clear of every panel",
+                            g.distance_m, center[0], center[1]
+                        ),
+                    });
+                }
+            }
+        }
+        Ok(scenario)
     }
 }
 

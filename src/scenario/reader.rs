@@ -20,7 +20,10 @@ fn show(value: &Value) -> String {
     match value {
         Value::String(s) => format!("{s:?}"),
         Value::Table(_) => "a table".to_owned(),
-        Value::Array(_) => "an array".to_owned(),
+        Value::Array(items) => {
+            let inner: Vec<String> = items.iter().map(show).collect();
+            format!("[{}]", inner.join(", "))
+        }
         other => other.to_string(),
     }
 }
@@ -93,6 +96,60 @@ impl<'a> Section<'a> {
             }
             Some(_) => Err(self.invalid(key, "must be a table")),
         }
+    }
+
+    /// An optional array of tables (`[[key]]`), each opened with `allowed`;
+    /// the i-th is named `key[i]` in messages.
+    pub fn tables(&self, key: &str, allowed: &[&str]) -> Result<Vec<Section<'a>>, ScenarioError> {
+        let items = match self.table.get(key) {
+            None => return Ok(Vec::new()),
+            Some(Value::Array(items)) => items,
+            Some(_) => {
+                return Err(self.invalid(key, format!("must be an array of tables ([[{key}]])")));
+            }
+        };
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| match item {
+                Value::Table(table) => {
+                    let section = Section {
+                        file: self.file,
+                        path: format!("{}[{i}]", self.key(key)),
+                        table,
+                    };
+                    section.check_keys(allowed)?;
+                    Ok(section)
+                }
+                _ => Err(self.invalid(key, format!("must be an array of tables ([[{key}]])"))),
+            })
+            .collect()
+    }
+
+    /// A required list of finite 2-D points, `[[x, y], ...]`.
+    pub fn points(&self, key: &str) -> Result<Vec<[f64; 2]>, ScenarioError> {
+        const RULE: &str = "must be an array of [x, y] pairs of finite numbers";
+        let items = match self.table.get(key) {
+            None => return Err(self.missing(key, RULE)),
+            Some(Value::Array(items)) => items,
+            Some(_) => return Err(self.invalid(key, RULE)),
+        };
+        let number = |v: &Value| match v {
+            Value::Float(x) if x.is_finite() => Some(*x),
+            Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        };
+        items
+            .iter()
+            .enumerate()
+            .map(|(i, item)| match item {
+                Value::Array(xy) if xy.len() == 2 => match (number(&xy[0]), number(&xy[1])) {
+                    (Some(x), Some(y)) => Ok([x, y]),
+                    _ => Err(self.invalid(key, format!("point {i} {}: {RULE}", show(item)))),
+                },
+                _ => Err(self.invalid(key, format!("point {i} {}: {RULE}", show(item)))),
+            })
+            .collect()
     }
 
     /// A required sub-table.

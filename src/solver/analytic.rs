@@ -1,8 +1,9 @@
 //! The analytic solver: the paper's equations of motion integrated by the
 //! fixed-step RK4 of [`ode`](super::ode).
 
-use super::ode::{OdeFailure, OdeSystem, Rk4};
+use super::ode::{AtEvent, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
+use crate::contact::{ContactEvent, head_gap};
 use crate::history::Sample;
 use crate::model::{Accelerations, Dynamics, Model, State};
 
@@ -26,11 +27,18 @@ impl OdeSystem<6> for Equations {
 
 /// RK4 on A(q)·q̈ = F(q, q̇); accelerations in the samples come from the
 /// equations of motion at the sampled state.
+///
+/// With panels, the head's gap is watched at every RK4 step and its first
+/// zero crossing refined along the integrator's own trajectory (see
+/// [`Rk4::advance_watching`]) to 1e-12 s.
 pub struct AnalyticSolver<'m> {
     model: &'m Model,
     equations: Equations,
     dt_s: f64,
     rk4: Rk4<6>,
+    stop_at_contact: bool,
+    contact: Option<ContactEvent>,
+    stopped: bool,
 }
 
 impl<'m> AnalyticSolver<'m> {
@@ -40,7 +48,16 @@ impl<'m> AnalyticSolver<'m> {
             equations: Equations(model.dynamics()),
             dt_s,
             rk4: Rk4::new(0.0, model.initial.to_array(), dt_s),
+            stop_at_contact: false,
+            contact: None,
+            stopped: false,
         }
+    }
+
+    /// End the run at the first contact instead of running on through it.
+    pub fn stop_at_contact(mut self, stop: bool) -> Self {
+        self.stop_at_contact = stop;
+        self
     }
 
     pub fn state(&self) -> State {
@@ -53,14 +70,48 @@ impl Solver for AnalyticSolver<'_> {
         SolverKind::Analytic
     }
 
-    fn advance_to(&mut self, t_s: f64) -> Result<Sample, SolveError> {
-        self.rk4
-            .advance_to(&self.equations, t_s)
-            .map_err(|OdeFailure::NonFinite { t }| SolveError::NonFinite {
-                solver: SolverKind::Analytic,
-                t_s: t,
-                dt_s: self.dt_s,
-            })?;
+    fn contact(&self) -> Option<&ContactEvent> {
+        self.contact.as_ref()
+    }
+
+    fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
+        if self.stopped {
+            return Ok(None);
+        }
+        let failed = |OdeFailure::NonFinite { t }| SolveError::NonFinite {
+            solver: SolverKind::Analytic,
+            t_s: t,
+            dt_s: self.dt_s,
+        };
+        let watched = self
+            .model
+            .contact
+            .as_ref()
+            .filter(|_| self.contact.is_none());
+        if let Some(geometry) = watched {
+            let model = self.model;
+            let gap =
+                |_t: f64, y: &[f64; 6]| head_gap(model, geometry, &State::from_array(y)).distance_m;
+            let at_event = if self.stop_at_contact {
+                AtEvent::Stop
+            } else {
+                AtEvent::Continue
+            };
+            let hit = self
+                .rk4
+                .advance_watching(&self.equations, t_s, Some(gap), at_event)
+                .map_err(failed)?;
+            if let Some(hit) = hit {
+                let state = State::from_array(&hit.y);
+                self.contact = Some(ContactEvent::at(model, geometry, hit.t, &state));
+                if self.stop_at_contact {
+                    self.stopped = true;
+                    return Ok(None);
+                }
+            }
+        } else {
+            self.rk4.advance_to(&self.equations, t_s).map_err(failed)?;
+        }
         // y' = (q̇, q̈): the sample's accelerations are the equations' own,
         // and the next step reuses them as its first stage.
         let dydt = self.rk4.derivative(&self.equations);
@@ -69,11 +120,11 @@ impl Solver for AnalyticSolver<'_> {
             eps2_rad_per_s2: dydt[4],
             eps3_rad_per_s2: dydt[5],
         };
-        Ok(Sample::new(
+        Ok(Some(Sample::new(
             self.model,
             self.rk4.t(),
             self.state(),
             accelerations,
-        ))
+        )))
     }
 }

@@ -42,6 +42,8 @@
 //! every output time but t = 0, where the two steps after are used.
 
 use super::{SolveError, Solver, SolverKind};
+use crate::contact::{ContactEvent, Gap, head_gap};
+use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
 use crate::model::{Accelerations, BaseMotion, Model, State};
 use crate::scenario::EngineSettings;
@@ -72,6 +74,9 @@ struct RapierOccupant {
     links: [usize; 3],
     /// Their offsets in the generalized coordinate and velocity vectors.
     dofs: [usize; 3],
+    /// Bodies 1, 2 and 3.
+    #[cfg_attr(not(test), allow(dead_code))]
+    bodies: [RigidBodyHandle; 3],
 }
 
 impl RapierOccupant {
@@ -159,6 +164,7 @@ impl RapierOccupant {
             handle: handles[0],
             links,
             dofs,
+            bodies: [b1, b2, b3],
         }
     }
 
@@ -265,37 +271,80 @@ fn parabola_slope(p: [(f64, f64); 3], t: f64) -> f64 {
         + y2 * ((t - t0) + (t - t1)) / ((t2 - t0) * (t2 - t1))
 }
 
+/// The state at `t` between two step states: cubic Hermite for the
+/// coordinates (their derivatives are the velocities), linear for the
+/// velocities (the engine is first-order accurate anyway).
+fn interpolate_state(a: (f64, State), b: (f64, State), t: f64) -> State {
+    let (ya, yb) = (a.1.to_array(), b.1.to_array());
+    let s = (t - a.0) / (b.0 - a.0);
+    let y: [f64; 6] = std::array::from_fn(|i| {
+        if i < 3 {
+            Hermite {
+                t0: a.0,
+                t1: b.0,
+                y0: ya[i],
+                y1: yb[i],
+                d0: ya[i + 3],
+                d1: yb[i + 3],
+            }
+            .value(t)
+        } else {
+            ya[i] + s * (yb[i] - ya[i])
+        }
+    });
+    State::from_array(&y)
+}
+
+/// Time resolution of the contact crossing inside a step [s].
+const CONTACT_ROOT_TOL_S: f64 = 1e-12;
+
 /// One engine run at one step length.
-struct EngineRun {
+struct EngineRun<'m> {
+    model: &'m Model,
     occupant: RapierOccupant,
     schedule: Schedule,
     /// The latest step states, oldest first: at most three are kept.
     window: VecDeque<(f64, State)>,
     dt_s: f64,
+    /// The head's gap at the latest step, while watching for contact.
+    gap: Option<Gap>,
+    contact: Option<ContactEvent>,
+    stop_at_contact: bool,
 }
 
-impl EngineRun {
-    fn new(model: &Model, settings: &EngineSettings, dt_s: f64, grid: OutputGrid) -> EngineRun {
+impl<'m> EngineRun<'m> {
+    fn new(
+        model: &'m Model,
+        settings: &EngineSettings,
+        dt_s: f64,
+        grid: OutputGrid,
+        stop_at_contact: bool,
+    ) -> EngineRun<'m> {
         let occupant = RapierOccupant::new(model, settings.substeps);
+        let state = occupant.state();
         let mut window = VecDeque::with_capacity(4);
-        window.push_back((0.0, occupant.state()));
+        window.push_back((0.0, state));
         EngineRun {
+            model,
+            gap: model.contact.as_ref().map(|g| head_gap(model, g, &state)),
             occupant,
             schedule: Schedule::new(grid, dt_s),
             window,
             dt_s,
+            contact: None,
+            stop_at_contact,
         }
     }
 
     fn step(&mut self) -> Result<(), SolveError> {
         let (h, t) = self.schedule.next();
-        let t_before = self.window.back().map_or(0.0, |w| w.0);
+        let before = *self.window.back().expect("the window is never empty");
         self.occupant.step(h);
         let state = self.occupant.state();
         if !state.is_finite() {
             return Err(SolveError::NonFinite {
                 solver: SolverKind::Engine,
-                t_s: t_before,
+                t_s: before.0,
                 dt_s: self.dt_s,
             });
         }
@@ -303,14 +352,52 @@ impl EngineRun {
             self.window.pop_front();
         }
         self.window.push_back((t, state));
+        self.watch_contact(before, (t, state));
         Ok(())
     }
 
-    /// State and accelerations at output time `t`.
-    fn sample_at(&mut self, t: f64) -> Result<(State, Accelerations), SolveError> {
+    /// Checks the head's gap after a step; on its first crossing, locates the
+    /// contact inside the step on the cubic through the gaps and their rates
+    /// ġ = n·v at both ends.
+    fn watch_contact(&mut self, before: (f64, State), after: (f64, State)) {
+        let (Some(geometry), Some(g0)) = (&self.model.contact, self.gap) else {
+            return;
+        };
+        let g1 = head_gap(self.model, geometry, &after.1);
+        self.gap = Some(g1);
+        if g0.distance_m <= 0.0 || g1.distance_m > 0.0 {
+            return;
+        }
+        let rate =
+            |g: &Gap, s: &State| g.rate_m_per_s(self.model.head_center_velocity_rel_m_per_s(s));
+        let crossing = Hermite {
+            t0: before.0,
+            t1: after.0,
+            y0: g0.distance_m,
+            y1: g1.distance_m,
+            d0: rate(&g0, &before.1),
+            d1: rate(&g1, &after.1),
+        };
+        let t_c = crossing.root(CONTACT_ROOT_TOL_S).unwrap_or(after.0);
+        let state = interpolate_state(before, after, t_c);
+        self.contact = Some(ContactEvent::at(self.model, geometry, t_c, &state));
+        self.gap = None; // the first contact only
+    }
+
+    /// Whether the run has ended at a contact before `t`.
+    fn stopped_before(&self, t: f64) -> bool {
+        self.stop_at_contact && self.contact.as_ref().is_some_and(|c| c.t_s < t)
+    }
+
+    /// State and accelerations at output time `t`; `None` when the run
+    /// stopped at a contact before it.
+    fn sample_at(&mut self, t: f64) -> Result<Option<(State, Accelerations)>, SolveError> {
         // Step until `t` is in the window with the neighbours its difference
         // needs: one step after it, or two after at the very start.
         loop {
+            if self.stopped_before(t) {
+                return Ok(None);
+            }
             let position = self.window.iter().position(|w| w.0 == t);
             match position {
                 Some(i) if i >= 1 && i + 1 < self.window.len() => break,
@@ -336,26 +423,35 @@ impl EngineRun {
             eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
             eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
         };
-        Ok((self.window[i].1, accelerations))
+        Ok(Some((self.window[i].1, accelerations)))
     }
 }
 
 /// The Rapier solver: one run, or two combined by Richardson extrapolation.
 pub struct EngineSolver<'m> {
     model: &'m Model,
-    run: EngineRun,
+    run: EngineRun<'m>,
     /// With `richardson`: the run at dt/2; the sample is 2·y(dt/2) − y(dt).
-    half: Option<EngineRun>,
+    half: Option<EngineRun<'m>>,
+    /// The contact reported: the run's, or with `richardson` the
+    /// extrapolation of both runs' contacts.
+    contact: Option<ContactEvent>,
 }
 
 impl<'m> EngineSolver<'m> {
-    pub fn new(model: &'m Model, settings: &EngineSettings, grid: OutputGrid) -> Self {
+    pub fn new(
+        model: &'m Model,
+        settings: &EngineSettings,
+        grid: OutputGrid,
+        stop_at_contact: bool,
+    ) -> Self {
         EngineSolver {
             model,
-            run: EngineRun::new(model, settings, settings.dt_s, grid),
-            half: settings
-                .richardson
-                .then(|| EngineRun::new(model, settings, 0.5 * settings.dt_s, grid)),
+            run: EngineRun::new(model, settings, settings.dt_s, grid, stop_at_contact),
+            half: settings.richardson.then(|| {
+                EngineRun::new(model, settings, 0.5 * settings.dt_s, grid, stop_at_contact)
+            }),
+            contact: None,
         }
     }
 }
@@ -364,24 +460,68 @@ fn extrapolate(coarse: f64, fine: f64) -> f64 {
     2.0 * fine - coarse
 }
 
+fn extrapolate_pair(coarse: [f64; 2], fine: [f64; 2]) -> [f64; 2] {
+    [
+        extrapolate(coarse[0], fine[0]),
+        extrapolate(coarse[1], fine[1]),
+    ]
+}
+
+/// Richardson extrapolation of a contact seen by the runs at dt and dt/2
+/// (the contact time and state are smooth in the step before the impact).
+fn extrapolate_contact(coarse: &ContactEvent, fine: &ContactEvent) -> ContactEvent {
+    let velocity = extrapolate_pair(
+        coarse.head_velocity_rel_m_per_s,
+        fine.head_velocity_rel_m_per_s,
+    );
+    let n = extrapolate_pair(coarse.normal, fine.normal);
+    let norm = n[0].hypot(n[1]);
+    let normal = [n[0] / norm, n[1] / norm];
+    ContactEvent {
+        panel: fine.panel.clone(),
+        t_s: extrapolate(coarse.t_s, fine.t_s),
+        head_center_rel_m: extrapolate_pair(coarse.head_center_rel_m, fine.head_center_rel_m),
+        head_velocity_rel_m_per_s: velocity,
+        head_speed_rel_m_per_s: velocity[0].hypot(velocity[1]),
+        closing_speed_m_per_s: -(normal[0] * velocity[0] + normal[1] * velocity[1]),
+        contact_point_m: extrapolate_pair(coarse.contact_point_m, fine.contact_point_m),
+        normal,
+        theta2_rad: extrapolate(coarse.theta2_rad, fine.theta2_rad),
+        theta3_rad: extrapolate(coarse.theta3_rad, fine.theta3_rad),
+    }
+}
+
 impl Solver for EngineSolver<'_> {
     fn kind(&self) -> SolverKind {
         SolverKind::Engine
     }
 
-    fn advance_to(&mut self, t_s: f64) -> Result<Sample, SolveError> {
-        let (mut state, mut acc) = self.run.sample_at(t_s)?;
-        if let Some(half) = &mut self.half {
-            let (s2, a2) = half.sample_at(t_s)?;
-            let (y1, y2) = (state.to_array(), s2.to_array());
-            state = State::from_array(&std::array::from_fn(|i| extrapolate(y1[i], y2[i])));
-            acc = Accelerations {
-                a1_m_per_s2: extrapolate(acc.a1_m_per_s2, a2.a1_m_per_s2),
-                eps2_rad_per_s2: extrapolate(acc.eps2_rad_per_s2, a2.eps2_rad_per_s2),
-                eps3_rad_per_s2: extrapolate(acc.eps3_rad_per_s2, a2.eps3_rad_per_s2),
-            };
-        }
-        Ok(Sample::new(self.model, t_s, state, acc))
+    fn contact(&self) -> Option<&ContactEvent> {
+        self.contact.as_ref()
+    }
+
+    fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
+        let coarse = self.run.sample_at(t_s)?;
+        let Some(half) = &mut self.half else {
+            self.contact = self.run.contact.clone();
+            return Ok(coarse.map(|(state, acc)| Sample::new(self.model, t_s, state, acc)));
+        };
+        let fine = half.sample_at(t_s)?;
+        self.contact = match (&self.run.contact, &half.contact) {
+            (Some(c), Some(f)) if c.panel == f.panel => Some(extrapolate_contact(c, f)),
+            (c, f) => f.clone().or_else(|| c.clone()),
+        };
+        let (Some((s1, a1)), Some((s2, a2))) = (coarse, fine) else {
+            return Ok(None);
+        };
+        let (y1, y2) = (s1.to_array(), s2.to_array());
+        let state = State::from_array(&std::array::from_fn(|i| extrapolate(y1[i], y2[i])));
+        let acc = Accelerations {
+            a1_m_per_s2: extrapolate(a1.a1_m_per_s2, a2.a1_m_per_s2),
+            eps2_rad_per_s2: extrapolate(a1.eps2_rad_per_s2, a2.eps2_rad_per_s2),
+            eps3_rad_per_s2: extrapolate(a1.eps3_rad_per_s2, a2.eps3_rad_per_s2),
+        };
+        Ok(Some(Sample::new(self.model, t_s, state, acc)))
     }
 }
 
@@ -396,6 +536,42 @@ mod tests {
         assert!((q[2] - 0.9).abs() < 1e-15, "neck: −(θ3 − θ2)");
         let back = to_model(q);
         assert!((back[1] - 0.7).abs() < 1e-15 && (back[2] + 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn rigid_body_poses_follow_the_models_kinematics() {
+        // Bodies placed by Rapier's forward kinematics from the joint
+        // coordinates sit where the model's formulas put the CGs: the
+        // anchors, lengths and sign conventions of the chain are right.
+        let mut scenario = crate::Scenario::built_in();
+        scenario.initial.theta2_rad = 0.4;
+        scenario.initial.theta3_rad = -0.3;
+        scenario.initial.omega3_rad_per_s = 5.0;
+        let model = Model::from_scenario(&scenario);
+        let mut occupant = RapierOccupant::new(&model, 4);
+        for _ in 0..2000 {
+            occupant.step(1e-5);
+        }
+        let s = occupant.state();
+        let body = |i: usize| occupant.world.bodies[occupant.bodies[i]].translation();
+        let [b1, b2, b3] = [body(0), body(1), body(2)];
+        let neck = model.head_point_rel_m(&s, 0.0);
+        let d2 = model.torso.cg_from_joint_m();
+        let (sin2, cos2) = s.theta2_rad.sin_cos();
+        let cg3 = model.head_point_rel_m(&s, model.head.cg_from_joint_m());
+        let tol = 1e-12;
+        assert!(
+            (b1.x - s.x1_m).abs() < tol && b1.y.abs() < tol,
+            "body 1 at x1"
+        );
+        assert!((b2.x - b1.x - d2 * sin2).abs() < tol && (b2.y - d2 * cos2).abs() < tol);
+        assert!((b3.x - b1.x - cg3[0]).abs() < tol && (b3.y - cg3[1]).abs() < tol);
+        assert!(
+            (neck[0] - model.torso.length_m * sin2).abs() < tol,
+            "neck at l2 along body 2"
+        );
+        let angle3 = occupant.world.bodies[occupant.bodies[2]].rotation().angle();
+        assert!((angle3 + s.theta3_rad).abs() < tol, "engine angle = −θ3");
     }
 
     #[test]

@@ -8,6 +8,7 @@ pub mod ode;
 pub use analytic::AnalyticSolver;
 pub use engine::EngineSolver;
 
+use crate::contact::ContactEvent;
 use crate::history::{HistorySink, OutputGrid, Sample};
 use crate::output::OutputError;
 
@@ -54,8 +55,13 @@ pub trait Solver {
     fn kind(&self) -> SolverKind;
 
     /// Advances to `t_s` (not earlier than the last time asked for) and
-    /// returns the sample there. The first call may ask for t = 0.
-    fn advance_to(&mut self, t_s: f64) -> Result<Sample, SolveError>;
+    /// returns the sample there; `None` once the run has stopped at a
+    /// contact before `t_s` (with `stop_at_contact`). The first call may ask
+    /// for t = 0.
+    fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError>;
+
+    /// The head's first contact with a panel, once it has happened.
+    fn contact(&self) -> Option<&ContactEvent>;
 }
 
 /// Why a run stopped.
@@ -74,7 +80,9 @@ pub fn run(
     sinks: &mut [&mut dyn HistorySink],
 ) -> Result<(), RunError> {
     for t in grid.times() {
-        let sample = solver.advance_to(t)?;
+        let Some(sample) = solver.advance_to(t)? else {
+            break;
+        };
         for sink in sinks.iter_mut() {
             sink.record(&sample)?;
         }

@@ -40,6 +40,57 @@ pub fn steps_between(t0: f64, t1: f64, max_step: f64) -> u64 {
     (ratio - 1e-9).ceil().max(1.0) as u64
 }
 
+/// Where an event function g(t, y) crossed from positive to zero or below.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Event<const N: usize> {
+    pub t: f64,
+    pub y: [f64; N],
+}
+
+/// Time resolution of event refinement [in the system's time unit].
+pub const EVENT_TOL: f64 = 1e-12;
+
+/// What to do at an event.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AtEvent {
+    /// Report it and go on to the target time on the usual steps, so that
+    /// watching for an event never changes the trajectory.
+    Continue,
+    /// Report it and stop there: the integrator's point becomes the event.
+    Stop,
+}
+
+/// The root in s ∈ (0, h] of g(s), given g(0) > 0 ≥ g(h), by the Illinois
+/// variant of regula falsi (superlinear, and the bracket always holds).
+fn bracketed_root(mut g: impl FnMut(f64) -> f64, g0: f64, h: f64, gh: f64, tol: f64) -> f64 {
+    let (mut a, mut ga, mut b, mut gb) = (0.0, g0, h, gh);
+    let mut side = 0i8;
+    for _ in 0..200 {
+        if b - a <= tol || gb == 0.0 {
+            break;
+        }
+        let c = (a * gb - b * ga) / (gb - ga);
+        let c = if c > a && c < b { c } else { 0.5 * (a + b) };
+        let gc = g(c);
+        if gc > 0.0 {
+            a = c;
+            ga = gc;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        } else {
+            b = c;
+            gb = gc;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        }
+    }
+    b
+}
+
 /// Fixed-step RK4 from a current point (t, y), which also keeps f(t, y) once
 /// asked for, so a caller that samples the derivative at an output time pays
 /// nothing extra: it is the next step's first stage.
@@ -80,29 +131,73 @@ impl<const N: usize> Rk4<N> {
     /// the last step lands on `t1` whether or not `max_step` divides the span.
     /// Step times are t0 + i·h, never summed.
     pub fn advance_to<S: OdeSystem<N>>(&mut self, system: &S, t1: f64) -> Result<(), OdeFailure> {
+        self.advance_watching(
+            system,
+            t1,
+            None::<fn(f64, &[f64; N]) -> f64>,
+            AtEvent::Continue,
+        )
+        .map(|_| ())
+    }
+
+    /// As [`advance_to`](Self::advance_to), also watching the event function
+    /// g(t, y) at every step. The first crossing from g > 0 to g ≤ 0 is
+    /// refined to [`EVENT_TOL`] along the integrator's own trajectory: a
+    /// root of g(t + s, RK4 step of size s from the step's start).
+    pub fn advance_watching<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
+        &mut self,
+        system: &S,
+        t1: f64,
+        event: Option<G>,
+        at_event: AtEvent,
+    ) -> Result<Option<Event<N>>, OdeFailure> {
         if t1 <= self.t {
-            return Ok(());
+            return Ok(None);
         }
         let t0 = self.t;
         let n = steps_between(t0, t1, self.max_step);
         let h = (t1 - t0) / n as f64;
         let mut y = self.y;
         let mut k1 = self.derivative(system);
+        let mut g = event.as_ref().map(|g| g(t0, &y));
+        let mut found = None;
         for i in 0..n {
             let t = t0 + i as f64 * h;
             let step = if i + 1 == n { t1 - t } else { h };
             if i > 0 {
                 k1 = system.derivative(t, &y);
             }
-            y = rk4_step(system, t, &y, &k1, step);
-            if !y.iter().all(|v| v.is_finite()) {
+            let y_next = rk4_step(system, t, &y, &k1, step);
+            if !y_next.iter().all(|v| v.is_finite()) {
                 return Err(OdeFailure::NonFinite { t });
             }
+            if let (Some(event), Some(g0)) = (&event, g) {
+                let t_next = if i + 1 == n {
+                    t1
+                } else {
+                    t0 + (i + 1) as f64 * h
+                };
+                let g1 = event(t_next, &y_next);
+                if found.is_none() && g0 > 0.0 && g1 <= 0.0 {
+                    let at = |s: f64| rk4_step(system, t, &y, &k1, s);
+                    let s = bracketed_root(|s| event(t + s, &at(s)), g0, step, g1, EVENT_TOL);
+                    let hit = Event { t: t + s, y: at(s) };
+                    if at_event == AtEvent::Stop {
+                        self.t = hit.t;
+                        self.y = hit.y;
+                        self.dydt = None;
+                        return Ok(Some(hit));
+                    }
+                    found = Some(hit);
+                }
+                g = Some(g1);
+            }
+            y = y_next;
         }
         self.t = t1;
         self.y = y;
         self.dydt = None;
-        Ok(())
+        Ok(found)
     }
 }
 
@@ -164,6 +259,61 @@ mod tests {
         }
         assert!((whole.y()[0] - pieces.y()[0]).abs() < 1e-15);
         assert_eq!(pieces.t(), 1.0);
+    }
+
+    #[test]
+    fn val_event_time_of_the_oscillator_crossing_zero() {
+        // cos t crosses zero at π/2: found along RK4's trajectory, whose
+        // own phase error at h = 1e-3 (≈ h⁴·t/120 ≈ 1e-14) is far below the
+        // tolerance asked here (at h = 1e-2 it is 1.3e-10, and shows).
+        let mut rk = Rk4::new(0.0, [1.0, 0.0], 1e-3);
+        let event = rk
+            .advance_watching(
+                &Oscillator,
+                3.0,
+                Some(|_t: f64, y: &[f64; 2]| y[0]),
+                AtEvent::Continue,
+            )
+            .unwrap()
+            .expect("an event");
+        assert!(
+            (event.t - std::f64::consts::FRAC_PI_2).abs() < 1e-10,
+            "t = {}",
+            event.t
+        );
+        assert!(event.y[0].abs() < 1e-11);
+        assert_eq!(rk.t(), 3.0, "went on to the target");
+        // watching does not change the trajectory
+        let mut plain = Rk4::new(0.0, [1.0, 0.0], 1e-3);
+        plain.advance_to(&Oscillator, 3.0).unwrap();
+        assert_eq!(plain.y(), rk.y());
+        // stopping leaves the integrator at the event
+        let mut stop = Rk4::new(0.0, [1.0, 0.0], 0.01);
+        let hit = stop
+            .advance_watching(
+                &Oscillator,
+                3.0,
+                Some(|_t: f64, y: &[f64; 2]| y[0]),
+                AtEvent::Stop,
+            )
+            .unwrap()
+            .unwrap();
+        assert_eq!((stop.t(), *stop.y()), (hit.t, hit.y));
+    }
+
+    #[test]
+    fn only_crossings_into_the_event_count() {
+        // y[0] = cos t starts positive; a crossing from ≤ 0 to > 0 is not an event
+        let mut rk = Rk4::new(0.0, [-1.0, 0.0], 0.01);
+        let e = rk
+            .advance_watching(
+                &Oscillator,
+                3.0,
+                Some(|_t: f64, y: &[f64; 2]| y[0]),
+                AtEvent::Continue,
+            )
+            .unwrap();
+        assert_eq!(e, None);
     }
 
     #[test]

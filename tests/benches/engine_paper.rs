@@ -2,7 +2,7 @@
 //! `[engine]` settings, in-process, no I/O; and the same with `richardson`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use occupant::run::solve_figures;
+use occupant::run::solve;
 use occupant::scenario::Scenario;
 use occupant::solver::SolverKind;
 use std::hint::black_box;
@@ -14,10 +14,10 @@ fn engine_paper(c: &mut Criterion) {
     let mut group = c.benchmark_group("engine");
     group.sample_size(20);
     group.bench_function("engine_paper", |b| {
-        b.iter(|| solve_figures(black_box(&scenario), SolverKind::Engine).unwrap())
+        b.iter(|| solve(black_box(&scenario), SolverKind::Engine).unwrap())
     });
     group.bench_function("engine_paper_richardson", |b| {
-        b.iter(|| solve_figures(black_box(&richardson), SolverKind::Engine).unwrap())
+        b.iter(|| solve(black_box(&richardson), SolverKind::Engine).unwrap())
     });
     group.finish();
 }

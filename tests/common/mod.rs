@@ -48,7 +48,8 @@ pub fn assert_close(a: f64, b: f64, tol: f64, what: &str) {
 pub fn analytic_samples(scenario: &Scenario) -> Vec<Sample> {
     let model = Model::from_scenario(scenario);
     let mut samples = Vec::new();
-    let mut s = AnalyticSolver::new(&model, scenario.analytic.dt_s);
+    let mut s = AnalyticSolver::new(&model, scenario.analytic.dt_s)
+        .stop_at_contact(scenario.simulation.stop_at_contact);
     solver::run(&mut s, &scenario.simulation.grid(), &mut [&mut samples]).expect("run succeeds");
     samples
 }
@@ -58,7 +59,12 @@ pub fn engine_samples(scenario: &Scenario) -> Vec<Sample> {
     let model = Model::from_scenario(scenario);
     let mut samples = Vec::new();
     let grid = scenario.simulation.grid();
-    let mut s = occupant::solver::EngineSolver::new(&model, &scenario.engine, grid);
+    let mut s = occupant::solver::EngineSolver::new(
+        &model,
+        &scenario.engine,
+        grid,
+        scenario.simulation.stop_at_contact,
+    );
     solver::run(&mut s, &grid, &mut [&mut samples]).expect("run succeeds");
     samples
 }

@@ -1,0 +1,357 @@
+//! Head-to-panel contact geometry, in one place for both solvers, on parry
+//! shapes and parry queries.
+//!
+//! # Conventions
+//! - Everything is in **body 1's frame**: origin at the hip joint (body 1's
+//!   CG), x forward, y up. Panels are fixed in it; the head moves.
+//! - The head is a circle (a parry `Ball`) of `radius_m`, centred on body 3
+//!   at `center_from_neck_m` from the neck joint.
+//! - Each panel is a convex polygon (a parry `ConvexPolygon`), its points
+//!   stored counter-clockwise.
+//! - The **gap** is the signed distance between the head circle and a panel:
+//!   > 0 separated, 0 touching, < 0 penetrating (minus the depth).
+//! - The **normal** is a unit vector on the panel's surface pointing from the
+//!   panel toward the head; the **contact point** is the closest point of the
+//!   panel to the head's centre, on the panel's surface.
+//! - The gap changes at the rate ġ = n · v, where v is the head centre's
+//!   velocity relative to body 1; the **closing speed** is −n · v, positive
+//!   while the head approaches the panel.
+
+use crate::model::{Model, State};
+use rapier2d_f64::parry::math::{Pose, Vector};
+use rapier2d_f64::parry::query;
+use rapier2d_f64::parry::shape::{Ball, ConvexPolygon};
+use serde::Serialize;
+
+/// The head as a circle on body 3.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Head {
+    pub radius_m: f64,
+    /// Along body 3 from the neck joint.
+    pub center_from_neck_m: f64,
+}
+
+/// A convex panel fixed to body 1.
+#[derive(Clone, Debug)]
+pub struct Panel {
+    pub name: String,
+    /// Counter-clockwise.
+    points: Vec<[f64; 2]>,
+    shape: ConvexPolygon,
+}
+
+impl PartialEq for Panel {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name && self.points == other.points
+    }
+}
+
+/// Coincident points closer than this are "repeated" [m].
+const SAME_POINT_M: f64 = 1e-12;
+
+impl Panel {
+    /// A panel from its points, in either winding; the error is the rule
+    /// the points break.
+    pub fn new(name: &str, points: &[[f64; 2]]) -> Result<Panel, String> {
+        let n = points.len();
+        if n < 3 {
+            return Err(format!("a panel needs at least 3 points, got {n}"));
+        }
+        if let Some(p) = points.iter().flatten().find(|v| !v.is_finite()) {
+            return Err(format!("coordinate {p} is not finite"));
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                let d = (points[i][0] - points[j][0]).hypot(points[i][1] - points[j][1]);
+                if d <= SAME_POINT_M {
+                    return Err(format!("points {i} and {j} are the same point"));
+                }
+            }
+        }
+        // Convex: every turn the same way, none straight, turning once round.
+        let turn = |i: usize| {
+            let (a, b, c) = (points[i], points[(i + 1) % n], points[(i + 2) % n]);
+            let (e1, e2) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
+            let cross = e1[0] * e2[1] - e1[1] * e2[0];
+            let dot = e1[0] * e2[0] + e1[1] * e2[1];
+            (cross, cross.atan2(dot))
+        };
+        let turns: Vec<(f64, f64)> = (0..n).map(turn).collect();
+        let scale = points
+            .iter()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()))
+            .max(1.0);
+        if let Some(i) = turns
+            .iter()
+            .position(|t| t.0.abs() <= 1e-12 * scale * scale)
+        {
+            return Err(format!(
+                "points {}, {} and {} are collinear: a convex polygon turns at every point",
+                i,
+                (i + 1) % n,
+                (i + 2) % n
+            ));
+        }
+        let counter_clockwise = turns[0].0 > 0.0;
+        let total: f64 = turns.iter().map(|t| t.1).sum();
+        if turns.iter().any(|t| (t.0 > 0.0) != counter_clockwise)
+            || (total.abs() - std::f64::consts::TAU).abs() > 1e-6
+        {
+            return Err(
+                "the points do not form a convex polygon (listed in order around it)".into(),
+            );
+        }
+        let mut ccw = points.to_vec();
+        if !counter_clockwise {
+            ccw.reverse();
+        }
+        let shape = ConvexPolygon::from_convex_polyline_unmodified(
+            ccw.iter().map(|p| Vector::new(p[0], p[1])).collect(),
+        )
+        .ok_or_else(|| "the points do not form a convex polygon".to_owned())?;
+        Ok(Panel {
+            name: name.to_owned(),
+            points: ccw,
+            shape,
+        })
+    }
+
+    /// The points, counter-clockwise, in body 1's frame [m].
+    pub fn points(&self) -> &[[f64; 2]] {
+        &self.points
+    }
+}
+
+/// The head and the panels it may hit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactGeometry {
+    pub head: Head,
+    pub panels: Vec<Panel>,
+}
+
+/// The signed gap between the head and one panel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Gap {
+    /// Index of the panel in [`ContactGeometry::panels`].
+    pub panel: usize,
+    /// > 0 separated, < 0 penetrating [m].
+    pub distance_m: f64,
+    /// Unit normal from the panel toward the head.
+    pub normal: [f64; 2],
+    /// Closest point of the panel to the head's centre [m].
+    pub point_m: [f64; 2],
+}
+
+impl Gap {
+    /// ġ = n · v for the head centre's velocity v relative to body 1.
+    pub fn rate_m_per_s(&self, velocity: [f64; 2]) -> f64 {
+        self.normal[0] * velocity[0] + self.normal[1] * velocity[1]
+    }
+}
+
+/// The gap between a head circle centred at `center` and `panel`.
+pub fn gap(head: &Head, center: [f64; 2], panel: &Panel, index: usize) -> Gap {
+    let ball = Ball::new(head.radius_m);
+    // Shape 1 is the panel, shape 2 the ball: parry's `normal1` then points
+    // from the panel toward the head, and `point1` lies on the panel. An
+    // infinite prediction distance makes the query answer at any gap.
+    let c = query::contact(
+        &Pose::IDENTITY,
+        &panel.shape,
+        &Pose::translation(center[0], center[1]),
+        &ball,
+        f64::INFINITY,
+    )
+    .expect("ball against convex polygon is supported")
+    .expect("an infinite prediction distance always gives a contact");
+    Gap {
+        panel: index,
+        distance_m: c.dist,
+        normal: [c.normal1.x, c.normal1.y],
+        point_m: [c.point1.x, c.point1.y],
+    }
+}
+
+impl ContactGeometry {
+    /// The smallest gap over all panels (the first panel on ties).
+    pub fn nearest(&self, center: [f64; 2]) -> Gap {
+        self.panels
+            .iter()
+            .enumerate()
+            .map(|(i, p)| gap(&self.head, center, p, i))
+            .reduce(|a, b| if b.distance_m < a.distance_m { b } else { a })
+            .expect("a contact geometry has at least one panel")
+    }
+}
+
+/// The head's first contact with a panel, as both solvers report it.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactEvent {
+    pub panel: String,
+    pub t_s: f64,
+    /// Head centre relative to the hip, in body 1's frame.
+    pub head_center_rel_m: [f64; 2],
+    /// Head centre's velocity relative to body 1.
+    pub head_velocity_rel_m_per_s: [f64; 2],
+    pub head_speed_rel_m_per_s: f64,
+    /// −n · v: the normal approach speed, positive when approaching.
+    pub closing_speed_m_per_s: f64,
+    /// Closest point of the panel, on its surface.
+    pub contact_point_m: [f64; 2],
+    /// Unit normal from the panel toward the head.
+    pub normal: [f64; 2],
+    pub theta2_rad: f64,
+    pub theta3_rad: f64,
+}
+
+/// The head's gap to the nearest panel at a state of the model.
+pub fn head_gap(model: &Model, geometry: &ContactGeometry, state: &State) -> Gap {
+    geometry.nearest(model.head_center_rel_m(state))
+}
+
+impl ContactEvent {
+    /// The contact as seen at `state`, the state at the contact time.
+    pub fn at(model: &Model, geometry: &ContactGeometry, t_s: f64, state: &State) -> ContactEvent {
+        let center = model.head_center_rel_m(state);
+        let velocity = model.head_center_velocity_rel_m_per_s(state);
+        let g = geometry.nearest(center);
+        ContactEvent {
+            panel: geometry.panels[g.panel].name.clone(),
+            t_s,
+            head_center_rel_m: center,
+            head_velocity_rel_m_per_s: velocity,
+            head_speed_rel_m_per_s: velocity[0].hypot(velocity[1]),
+            closing_speed_m_per_s: -g.rate_m_per_s(velocity),
+            contact_point_m: g.point_m,
+            normal: g.normal,
+            theta2_rad: state.theta2_rad,
+            theta3_rad: state.theta3_rad,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TOL: f64 = 1e-12;
+
+    fn head(r: f64) -> Head {
+        Head {
+            radius_m: r,
+            center_from_neck_m: 0.1,
+        }
+    }
+
+    /// The square [0, 1] × [0, 1].
+    fn square() -> Panel {
+        Panel::new("sq", &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap()
+    }
+
+    #[test]
+    fn separated_head_has_the_positive_gap_and_outward_normal() {
+        let g = gap(&head(0.1), [-0.5, 0.5], &square(), 0);
+        assert!((g.distance_m - 0.4).abs() < TOL, "{g:?}");
+        assert!((g.normal[0] + 1.0).abs() < TOL && g.normal[1].abs() < TOL);
+        assert!(g.point_m[0].abs() < TOL && (g.point_m[1] - 0.5).abs() < TOL);
+        // approaching along +x closes the gap
+        assert!(g.rate_m_per_s([2.0, 0.0]) < 0.0);
+    }
+
+    #[test]
+    fn touching_head_has_zero_gap() {
+        let g = gap(&head(0.25), [0.5, 1.25], &square(), 0);
+        assert!(g.distance_m.abs() < TOL, "{g:?}");
+        assert!((g.normal[1] - 1.0).abs() < TOL);
+    }
+
+    #[test]
+    fn penetrating_head_has_minus_the_depth() {
+        // centre 0.05 outside the left face, radius 0.1: 0.05 deep
+        let g = gap(&head(0.1), [-0.05, 0.5], &square(), 0);
+        assert!((g.distance_m + 0.05).abs() < TOL, "{g:?}");
+        assert!((g.normal[0] + 1.0).abs() < TOL);
+        // centre inside the panel: depth = distance to the nearest face + radius
+        let g = gap(&head(0.1), [0.2, 0.5], &square(), 0);
+        assert!((g.distance_m + 0.3).abs() < TOL, "{g:?}");
+        assert!(
+            (g.normal[0] + 1.0).abs() < TOL,
+            "normal still toward the head's side"
+        );
+    }
+
+    #[test]
+    fn corner_contact_points_along_the_diagonal() {
+        let d = 0.3 / 2f64.sqrt();
+        let g = gap(&head(0.1), [1.0 + d, 1.0 + d], &square(), 0);
+        assert!((g.distance_m - 0.2).abs() < TOL, "{g:?}");
+        let s = 1.0 / 2f64.sqrt();
+        assert!((g.normal[0] - s).abs() < TOL && (g.normal[1] - s).abs() < TOL);
+        assert!((g.point_m[0] - 1.0).abs() < TOL && (g.point_m[1] - 1.0).abs() < TOL);
+    }
+
+    #[test]
+    fn both_argument_orders_agree() {
+        // parry's query with the ball first: same distance, flipped normal
+        let panel = square();
+        let center = [1.3, 0.4];
+        let ours = gap(&head(0.1), center, &panel, 0);
+        let flipped = query::contact(
+            &Pose::translation(center[0], center[1]),
+            &Ball::new(0.1),
+            &Pose::IDENTITY,
+            &panel.shape,
+            f64::INFINITY,
+        )
+        .unwrap()
+        .unwrap();
+        assert!((flipped.dist - ours.distance_m).abs() < TOL);
+        assert!((flipped.normal2.x - ours.normal[0]).abs() < TOL);
+        assert!((flipped.normal2.y - ours.normal[1]).abs() < TOL);
+        assert!((flipped.point2.x - ours.point_m[0]).abs() < TOL);
+    }
+
+    #[test]
+    fn clockwise_points_are_accepted_and_stored_counter_clockwise() {
+        let cw = Panel::new("cw", &[[0.0, 0.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]]).unwrap();
+        let g = gap(&head(0.1), [-0.5, 0.5], &cw, 0);
+        assert!((g.distance_m - 0.4).abs() < TOL);
+        let p = cw.points();
+        let area2: f64 = (0..4)
+            .map(|i| p[i][0] * p[(i + 1) % 4][1] - p[(i + 1) % 4][0] * p[i][1])
+            .sum();
+        assert!(area2 > 0.0, "counter-clockwise");
+    }
+
+    #[test]
+    fn bad_polygons_are_refused_with_the_rule() {
+        let e = |pts: &[[f64; 2]]| Panel::new("p", pts).unwrap_err();
+        assert!(e(&[[0.0, 0.0], [1.0, 0.0]]).contains("at least 3 points"));
+        assert!(e(&[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [0.0, 1.0]]).contains("same point"));
+        assert!(
+            e(&[[0.0, 0.0], [2.0, 0.0], [1.0, 0.5], [2.0, 2.0], [0.0, 2.0]]).contains("convex")
+        );
+        assert!(e(&[[0.0, 0.0], [1.0, 0.0], [2.0, 0.0], [0.0, 1.0]]).contains("collinear"));
+        assert!(e(&[[0.0, 0.0], [f64::NAN, 0.0], [0.0, 1.0]]).contains("not finite"));
+        // a pentagram turns the same way at every point but twice round
+        let star: Vec<[f64; 2]> = (0..5)
+            .map(|k| {
+                let a = std::f64::consts::TAU * (2 * k) as f64 / 5.0;
+                [a.cos(), a.sin()]
+            })
+            .collect();
+        assert!(e(&star).contains("convex"));
+    }
+
+    #[test]
+    fn nearest_panel_wins() {
+        let far = Panel::new("far", &[[5.0, 0.0], [6.0, 0.0], [6.0, 1.0]]).unwrap();
+        let geometry = ContactGeometry {
+            head: head(0.1),
+            panels: vec![far, square()],
+        };
+        let g = geometry.nearest([-0.5, 0.5]);
+        assert_eq!(g.panel, 1);
+    }
+}

@@ -1,0 +1,172 @@
+//! `poses.svg`, the paper's fig. 3: the occupant's segments and head circle
+//! at six equal intervals up to the contact (or the end of the run), with the
+//! panels, in body 1's frame (origin at the hip joint, x forward, y up).
+//!
+//! The poses come from the analytic solver, re-run to each pose time (it
+//! costs a fraction of a millisecond), so no history is held in memory.
+
+use crate::model::{Model, State};
+use crate::solver::{AnalyticSolver, SolveError, Solver};
+use plotters::prelude::*;
+
+/// Number of equal intervals drawn: 7 poses, from t = 0 to the last time.
+pub const INTERVALS: usize = 6;
+
+/// One drawn pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pose {
+    pub t_s: f64,
+    pub state: State,
+}
+
+/// The poses at i·t_last/6, i = 0…6, from the analytic solver at `dt_s`.
+pub fn poses(model: &Model, dt_s: f64, t_last_s: f64) -> Result<Vec<Pose>, SolveError> {
+    let mut solver = AnalyticSolver::new(model, dt_s);
+    (0..=INTERVALS)
+        .map(|i| {
+            let t = if i == INTERVALS {
+                t_last_s
+            } else {
+                t_last_s * i as f64 / INTERVALS as f64
+            };
+            let sample = solver
+                .advance_to(t)?
+                .expect("a solver that does not stop at contact always samples");
+            Ok(Pose {
+                t_s: t,
+                state: sample.state,
+            })
+        })
+        .collect()
+}
+
+/// Points of a circle, as a closed polyline.
+fn circle(center: [f64; 2], r: f64) -> Vec<(f64, f64)> {
+    (0..=72)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 72.0;
+            (center[0] + r * a.cos(), center[1] + r * a.sin())
+        })
+        .collect()
+}
+
+/// The SVG text of the figure; `title` says what ends the poses.
+pub fn svg(model: &Model, poses: &[Pose], title: &str) -> Result<String, String> {
+    let head = model.contact.as_ref().map(|c| &c.head);
+    let l3 = model.head.length_m;
+    let mut segments = Vec::new();
+    let mut bounds = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+    let mut extend = |p: (f64, f64)| {
+        bounds = (
+            bounds.0.min(p.0),
+            bounds.1.max(p.0),
+            bounds.2.min(p.1),
+            bounds.3.max(p.1),
+        );
+    };
+    for pose in poses {
+        let neck = model.neck_rel_m(&pose.state);
+        let top = model.head_point_rel_m(&pose.state, l3);
+        let line = vec![(0.0, 0.0), (neck[0], neck[1]), (top[0], top[1])];
+        line.iter().for_each(|p| extend(*p));
+        let ring = head.map(|h| circle(model.head_center_rel_m(&pose.state), h.radius_m));
+        ring.iter().flatten().for_each(|p| extend(*p));
+        segments.push((pose.t_s, line, ring));
+    }
+    let panels: Vec<(String, Vec<(f64, f64)>)> = model
+        .contact
+        .iter()
+        .flat_map(|c| &c.panels)
+        .map(|p| {
+            let pts: Vec<(f64, f64)> = p.points().iter().map(|q| (q[0], q[1])).collect();
+            pts.iter().for_each(|q| extend(*q));
+            (p.name.clone(), pts)
+        })
+        .collect();
+    // Equal scales on both axes, with a margin.
+    let margin = 0.05;
+    let (x0, x1) = (bounds.0 - margin, bounds.1 + margin);
+    let (y0, y1) = (bounds.2 - margin, bounds.3 + margin);
+    let plot_w = 760.0;
+    let plot_h = (plot_w * (y1 - y0) / (x1 - x0)).clamp(200.0, 1200.0);
+    let size = ((plot_w + 90.0) as u32, (plot_h + 110.0) as u32);
+
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+        let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+        root.fill(&WHITE).map_err(e)?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 16))
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(55)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(e)?;
+        chart
+            .configure_mesh()
+            .x_desc("x [m], forward from the hip joint (body 1's frame)")
+            .y_desc("y [m], up")
+            .draw()
+            .map_err(e)?;
+        const PANEL_COLORS: [RGBColor; 3] = [
+            RGBColor(200, 30, 30),
+            RGBColor(220, 120, 0),
+            RGBColor(140, 40, 160),
+        ];
+        for (i, (name, pts)) in panels.iter().enumerate() {
+            let color = PANEL_COLORS[i % PANEL_COLORS.len()];
+            chart
+                .draw_series(std::iter::once(Polygon::new(pts.clone(), color.mix(0.25))))
+                .map_err(e)?;
+            let mut outline = pts.clone();
+            outline.push(pts[0]);
+            chart
+                .draw_series(std::iter::once(PathElement::new(
+                    outline,
+                    color.stroke_width(2),
+                )))
+                .map_err(e)?
+                .label(format!("panel {name}"))
+                .legend(move |(x, y)| {
+                    Rectangle::new([(x, y - 5), (x + 20, y + 5)], color.mix(0.4).filled())
+                });
+        }
+        let n = segments.len().max(2) - 1;
+        for (k, (t, line, ring)) in segments.into_iter().enumerate() {
+            let line_joints = [line[0], line[1]]; // hip and neck
+            // from light to dark blue as time goes on
+            let f = k as f64 / n as f64;
+            let mix = |light: f64, dark: f64| (light + f * (dark - light)).round() as u8;
+            let color = RGBColor(mix(160.0, 10.0), mix(190.0, 30.0), mix(235.0, 110.0));
+            chart
+                .draw_series(LineSeries::new(line, color.stroke_width(3)))
+                .map_err(e)?
+                .label(format!("t = {:.2} ms", t * 1e3))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
+                });
+            chart
+                .draw_series(
+                    line_joints
+                        .iter()
+                        .map(|p| Circle::new(*p, 3, color.filled())),
+                )
+                .map_err(e)?;
+            if let Some(ring) = ring {
+                chart
+                    .draw_series(LineSeries::new(ring, color.stroke_width(1)))
+                    .map_err(e)?;
+            }
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()
+            .map_err(e)?;
+        root.present().map_err(e)?;
+    }
+    Ok(text)
+}
