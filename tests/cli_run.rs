@@ -57,6 +57,18 @@ fn analytic_dt(text: &str, dt: &str) -> String {
     text.replace(old, &format!("[analytic]\ndt_s = {dt}"))
 }
 
+/// `occupant run --out TMP/o` on the built-in scenario: the directory (kept
+/// alive by the caller), the output folder and the process output.
+fn run_built_in() -> (TempDir, PathBuf, std::process::Output) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let result = occupant()
+        .args(["run", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    (dir, out, result)
+}
+
 /// What a run of both solvers writes, sorted.
 const ALL_OUTPUTS: [&str; 5] = [
     "analytic.csv",
@@ -87,12 +99,7 @@ fn csv_header(path: &Path) -> String {
 
 #[test]
 fn default_run_writes_the_paper_histories_and_summary() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("o");
-    let result = occupant()
-        .args(["run", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let (_dir, out, result) = run_built_in();
     assert!(result.status.success(), "{result:?}");
     let stdout = String::from_utf8_lossy(&result.stdout);
     for figure in [
@@ -183,12 +190,8 @@ fn default_run_writes_the_paper_histories_and_summary() {
 
 #[test]
 fn t0_rows_of_both_csvs_agree_channel_by_channel() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("o");
-    occupant()
-        .args(["run", "--out", out.to_str().unwrap()])
-        .assert()
-        .success();
+    let (_dir, out, result) = run_built_in();
+    assert!(result.status.success(), "{result:?}");
     let row = |name: &str| -> Vec<(String, f64)> {
         let text = std::fs::read_to_string(out.join("paper").join(name)).unwrap();
         let mut lines = text.lines();
@@ -285,12 +288,8 @@ fn bad_engine_settings() {
 
 #[test]
 fn csv_values_round_trip_at_full_precision() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("o");
-    occupant()
-        .args(["run", "--out", out.to_str().unwrap()])
-        .assert()
-        .success();
+    let (_dir, out, result) = run_built_in();
+    assert!(result.status.success(), "{result:?}");
     let text = std::fs::read_to_string(out.join("paper/analytic.csv")).unwrap();
     let row: Vec<f64> = text
         .lines()
@@ -481,12 +480,8 @@ fn bad_non_finite_state_names_the_time_and_suggests_a_smaller_step() {
 
 #[test]
 fn failed_run_keeps_the_previous_good_output() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("o");
-    occupant()
-        .args(["run", "--out", out.to_str().unwrap()])
-        .assert()
-        .success();
+    let (dir, out, result) = run_built_in();
+    assert!(result.status.success(), "{result:?}");
     let good = std::fs::read(out.join("paper/analytic.csv")).unwrap();
     let text = paper_with("front_stiffness_n_per_m", "front_stiffness_n_per_m = 1e12")
         .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3");
@@ -598,12 +593,7 @@ fn bad_head() {
 
 #[test]
 fn contact_is_reported_in_the_summary_and_the_table() {
-    let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("o");
-    let result = occupant()
-        .args(["run", "--out", out.to_str().unwrap()])
-        .output()
-        .unwrap();
+    let (_dir, out, result) = run_built_in();
     assert!(result.status.success());
     let stdout = String::from_utf8_lossy(&result.stdout);
     assert!(
