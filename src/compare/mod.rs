@@ -2,6 +2,8 @@
 //! (analytic as the reference, engine as the candidate), accumulated while
 //! both stream by.
 
+pub mod iso18571;
+
 use crate::contact::ContactEvent;
 use crate::history::{Channel, Sample};
 use serde::Serialize;

@@ -1,0 +1,433 @@
+//! The ISO/TS 18571 objective rating of a comparison curve C against a
+//! reference T, written from the description in
+//! `shared/notes/crash-conventions.md` (the TU Graz reference implementation
+//! of ISO/TS 18571:2014, ed. 2 2024).
+//!
+//! Both curves are sampled on one uniform grid (10 kHz in the standard: see
+//! [`resample`]) over the same interval. The rating combines four scores in
+//! [0, 1]: R = 0.4·Z + 0.2·E_P + 0.2·E_M + 0.2·E_S, where
+//! - **Z, corridor**: per sample, 1 inside an inner corridor of ±5 % of
+//!   max|T|, 0 outside an outer one of ±50 %, a quadratic fall in between;
+//!   the mean over the samples.
+//! - **E_P, phase**: C is shifted against T by up to 20 % of the samples
+//!   each way, to the shift of highest Pearson correlation of the
+//!   overlapping parts (the smallest shift wins ties); 1 at no shift,
+//!   falling linearly to 0 at 20 %. The shifted, truncated pair is used by
+//!   the two scores below.
+//! - **E_M, magnitude**: the relative L1 difference of the pair after dynamic
+//!   time warping (squared local cost, unit steps, a Sakoe–Chiba band of
+//!   10 %), 1 at no difference, 0 at 50 %.
+//! - **E_S, slope**: the relative L1 difference of the smoothed derivatives
+//!   (central differences, a 9-point moving average), 1 at no difference,
+//!   0 at 200 %.
+
+use serde::Serialize;
+
+/// Inner and outer corridor half-widths, as fractions of max|T|.
+const CORRIDOR_INNER: f64 = 0.05;
+const CORRIDOR_OUTER: f64 = 0.5;
+const CORRIDOR_EXPONENT: i32 = 2;
+/// Largest phase shift, as a fraction of the samples.
+const PHASE_MAX: f64 = 0.2;
+const PHASE_EXPONENT: i32 = 1;
+/// Sakoe–Chiba band of the warping, as a fraction of the samples.
+const WARP_BAND: f64 = 0.1;
+const MAGNITUDE_MAX: f64 = 0.5;
+const MAGNITUDE_EXPONENT: i32 = 1;
+const SLOPE_MAX: f64 = 2.0;
+/// Weights of Z, E_P, E_M and E_S in R.
+const WEIGHTS: [f64; 4] = [0.4, 0.2, 0.2, 0.2];
+
+/// The rating's grade.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Grade {
+    Excellent,
+    Good,
+    Fair,
+    Poor,
+}
+
+impl Grade {
+    /// excellent > 0.94, good > 0.80, fair > 0.58, else poor.
+    pub fn of(r: f64) -> Grade {
+        if r > 0.94 {
+            Grade::Excellent
+        } else if r > 0.80 {
+            Grade::Good
+        } else if r > 0.58 {
+            Grade::Fair
+        } else {
+            Grade::Poor
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Grade::Excellent => "excellent",
+            Grade::Good => "good",
+            Grade::Fair => "fair",
+            Grade::Poor => "poor",
+        }
+    }
+}
+
+/// One channel's rating.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Rating {
+    pub corridor: f64,
+    pub phase: f64,
+    pub magnitude: f64,
+    pub slope: f64,
+    pub overall: f64,
+    pub grade: Grade,
+    /// The phase shift kept, in samples (C later than T when positive).
+    pub shift_samples: i64,
+}
+
+/// Rates `candidate` against `reference`, sampled on the same uniform grid.
+///
+/// # Panics
+/// When the lengths differ or there are fewer than 10 samples: callers
+/// resample first.
+pub fn rate(reference: &[f64], candidate: &[f64]) -> Rating {
+    assert_eq!(reference.len(), candidate.len(), "curves on one grid");
+    assert!(reference.len() >= 10, "at least 10 samples");
+    let corridor = corridor_score(reference, candidate);
+    let (shift, phase) = phase_score(reference, candidate);
+    let (t, c) = shifted(reference, candidate, shift);
+    let magnitude = magnitude_score(t, c);
+    let slope = slope_score(t, c);
+    let overall = WEIGHTS[0] * corridor + WEIGHTS[1] * phase + WEIGHTS[2] * magnitude + WEIGHTS[3] * slope;
+    Rating {
+        corridor,
+        phase,
+        magnitude,
+        slope,
+        overall,
+        grade: Grade::of(overall),
+        shift_samples: shift,
+    }
+}
+
+/// Z: the mean corridor score of the unshifted pair.
+pub fn corridor_score(t: &[f64], c: &[f64]) -> f64 {
+    let peak = t.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (inner, outer) = (CORRIDOR_INNER * peak, CORRIDOR_OUTER * peak);
+    let score = |d: f64| {
+        if d < inner || (d == 0.0 && inner == 0.0) {
+            1.0
+        } else if d > outer || outer == inner {
+            0.0
+        } else {
+            ((outer - d) / (outer - inner)).powi(CORRIDOR_EXPONENT)
+        }
+    };
+    t.iter().zip(c).map(|(t, c)| score((c - t).abs())).sum::<f64>() / t.len() as f64
+}
+
+/// The pair with C shifted by `shift` samples and both truncated to their
+/// overlap: a positive shift pairs T[i] with C[i + shift].
+fn shifted<'a>(t: &'a [f64], c: &'a [f64], shift: i64) -> (&'a [f64], &'a [f64]) {
+    let n = t.len();
+    let s = shift.unsigned_abs() as usize;
+    if shift >= 0 {
+        (&t[..n - s], &c[s..])
+    } else {
+        (&t[s..], &c[..n - s])
+    }
+}
+
+fn pearson(x: &[f64], y: &[f64]) -> f64 {
+    let n = x.len() as f64;
+    let (mx, my) = (x.iter().sum::<f64>() / n, y.iter().sum::<f64>() / n);
+    let (mut sxy, mut sxx, mut syy) = (0.0, 0.0, 0.0);
+    for (a, b) in x.iter().zip(y) {
+        let (dx, dy) = (a - mx, b - my);
+        sxy += dx * dy;
+        sxx += dx * dx;
+        syy += dy * dy;
+    }
+    if sxx == 0.0 || syy == 0.0 {
+        // a constant curve correlates with nothing but its equal
+        return if x == y { 1.0 } else { 0.0 };
+    }
+    sxy / (sxx * syy).sqrt()
+}
+
+/// (shift, E_P): the shift of highest correlation and its phase score.
+pub fn phase_score(t: &[f64], c: &[f64]) -> (i64, f64) {
+    let n = t.len();
+    let max_shift = (PHASE_MAX * n as f64).floor() as i64;
+    let mut best = (0i64, pearson(t, c));
+    for s in 1..=max_shift {
+        for shift in [s, -s] {
+            let (a, b) = shifted(t, c, shift);
+            let rho = pearson(a, b);
+            // strictly better only: the smallest shift wins ties
+            if rho > best.1 {
+                best = (shift, rho);
+            }
+        }
+    }
+    let limit = PHASE_MAX * n as f64;
+    let s = best.0.unsigned_abs() as f64;
+    let score = if s >= limit {
+        0.0
+    } else {
+        ((limit - s) / limit).powi(PHASE_EXPONENT)
+    };
+    (best.0, score)
+}
+
+/// E_M: the relative L1 difference of the dynamically time-warped pair.
+pub fn magnitude_score(t: &[f64], c: &[f64]) -> f64 {
+    let (diff, norm) = warped_l1(t, c);
+    let eps = if norm == 0.0 {
+        if diff == 0.0 { 0.0 } else { f64::INFINITY }
+    } else {
+        diff / norm
+    };
+    if eps == 0.0 {
+        1.0
+    } else if eps > MAGNITUDE_MAX {
+        0.0
+    } else {
+        ((MAGNITUDE_MAX - eps) / MAGNITUDE_MAX).powi(MAGNITUDE_EXPONENT)
+    }
+}
+
+/// Dynamic time warping of C against T within a Sakoe–Chiba band
+/// |i − j| < ⌈0.1·n⌉, local cost (C_i − T_j)², steps (i−1, j), (i, j−1),
+/// (i−1, j−1) of unit weight; returns (‖Cw − Tw‖₁, ‖Tw‖₁) along the optimal
+/// path from (0, 0) to (n−1, n−1).
+fn warped_l1(t: &[f64], c: &[f64]) -> (f64, f64) {
+    let n = t.len();
+    let band = ((WARP_BAND * n as f64).ceil() as usize).max(1);
+    // Row i holds columns j in (i − band, i + band), stored at j + band − i.
+    let width = 2 * band - 1;
+    let mut cost = vec![f64::INFINITY; n * width];
+    let at = |i: usize, j: usize| i * width + (j + band - 1 - i);
+    let inside = |i: usize, j: usize| i.abs_diff(j) < band;
+    for i in 0..n {
+        let lo = i.saturating_sub(band - 1);
+        let hi = (i + band - 1).min(n - 1);
+        for j in lo..=hi {
+            let local = (c[i] - t[j]) * (c[i] - t[j]);
+            let prior = if i == 0 && j == 0 {
+                0.0
+            } else {
+                let mut m = f64::INFINITY;
+                if i > 0 && inside(i - 1, j) {
+                    m = m.min(cost[at(i - 1, j)]);
+                }
+                if j > 0 && inside(i, j - 1) {
+                    m = m.min(cost[at(i, j - 1)]);
+                }
+                if i > 0 && j > 0 {
+                    m = m.min(cost[at(i - 1, j - 1)]);
+                }
+                m
+            };
+            cost[at(i, j)] = prior + local;
+        }
+    }
+    // Back along the optimal path; the diagonal wins ties.
+    let (mut i, mut j) = (n - 1, n - 1);
+    let (mut diff, mut norm) = (0.0, 0.0);
+    loop {
+        diff += (c[i] - t[j]).abs();
+        norm += t[j].abs();
+        if i == 0 && j == 0 {
+            break;
+        }
+        let candidates = [
+            (i > 0 && j > 0).then(|| (i - 1, j - 1)),
+            (i > 0 && inside(i - 1, j)).then(|| (i - 1, j)),
+            (j > 0 && inside(i, j - 1)).then(|| (i, j - 1)),
+        ];
+        let (ni, nj) = candidates
+            .into_iter()
+            .flatten()
+            .fold(None::<(usize, usize)>, |best, p| match best {
+                Some(b) if cost[at(b.0, b.1)] <= cost[at(p.0, p.1)] => Some(b),
+                _ => Some(p),
+            })
+            .expect("a cell other than the origin has a predecessor");
+        i = ni;
+        j = nj;
+    }
+    (diff, norm)
+}
+
+/// Derivative by central differences (one-sided at the ends), smoothed by a
+/// centred 9-point moving average; the first and last four samples average
+/// the first (last) 1, 3, 5 and 7 derivative samples. The sample period is
+/// taken as 1e-4 s; it cancels in E_S.
+fn smoothed_slope(y: &[f64]) -> Vec<f64> {
+    const DT: f64 = 1e-4;
+    let n = y.len();
+    let d: Vec<f64> = (0..n)
+        .map(|i| match i {
+            0 => (y[1] - y[0]) / DT,
+            _ if i == n - 1 => (y[n - 1] - y[n - 2]) / DT,
+            _ => (y[i + 1] - y[i - 1]) / (2.0 * DT),
+        })
+        .collect();
+    let mean = |a: usize, b: usize| d[a..b].iter().sum::<f64>() / (b - a) as f64;
+    (0..n)
+        .map(|i| {
+            if i < 4 {
+                mean(0, 2 * i + 1)
+            } else if i + 4 >= n {
+                let k = n - 1 - i;
+                mean(n - (2 * k + 1), n)
+            } else {
+                mean(i - 4, i + 5)
+            }
+        })
+        .collect()
+}
+
+/// E_S: the relative L1 difference of the smoothed derivatives.
+pub fn slope_score(t: &[f64], c: &[f64]) -> f64 {
+    let (dt, dc) = (smoothed_slope(t), smoothed_slope(c));
+    let diff: f64 = dt.iter().zip(&dc).map(|(a, b)| (a - b).abs()).sum();
+    let norm: f64 = dt.iter().map(|a| a.abs()).sum();
+    let eps = if norm == 0.0 {
+        if diff == 0.0 { 0.0 } else { f64::INFINITY }
+    } else {
+        diff / norm
+    };
+    ((SLOPE_MAX - eps) / SLOPE_MAX).clamp(0.0, 1.0)
+}
+
+/// Linear interpolation of (times, values) onto `grid` (both increasing);
+/// grid points outside the data take the end values.
+pub fn resample(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
+    let mut k = 0;
+    grid.iter()
+        .map(|&t| {
+            while k + 2 < times.len() && times[k + 1] < t {
+                k += 1;
+            }
+            if t <= times[0] {
+                values[0]
+            } else if t >= times[times.len() - 1] {
+                values[values.len() - 1]
+            } else {
+                let (t0, t1) = (times[k], times[k + 1]);
+                let s = (t - t0) / (t1 - t0);
+                values[k] + s * (values[k + 1] - values[k])
+            }
+        })
+        .collect()
+}
+
+/// The standard's 10 kHz grid over [t0, t1], the last point at t1 or before.
+pub fn grid_10khz(t0: f64, t1: f64) -> Vec<f64> {
+    let n = ((t1 - t0) * 1e4 + 1e-9).floor() as usize;
+    (0..=n).map(|k| t0 + k as f64 / 1e4).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sine(scale: f64, shift_s: f64) -> Vec<f64> {
+        (0..1501)
+            .map(|k| scale * (20.0 * (k as f64 * 1e-4 - shift_s)).sin())
+            .collect()
+    }
+
+    #[test]
+    fn val_published_example() {
+        // sin(20t) against 1.3·sin(20t), 0–150 ms at 10 kHz → R = 0.713.
+        let r = rate(&sine(1.0, 0.0), &sine(1.3, 0.0));
+        assert!((r.overall - 0.713).abs() <= 0.002, "{r:?}");
+        assert!((r.corridor - 0.4782).abs() < 5e-4, "Z {r:?}");
+        assert_eq!(r.phase, 1.0);
+        assert!((r.magnitude - 0.7606).abs() < 5e-4, "E_M {r:?}");
+        assert!((r.slope - 0.85).abs() < 1e-9, "E_S {r:?}");
+        assert_eq!(r.grade, Grade::Fair);
+    }
+
+    #[test]
+    fn identical_curves_score_one() {
+        let t = sine(1.0, 0.0);
+        let r = rate(&t, &t);
+        for (name, v) in [
+            ("corridor", r.corridor),
+            ("phase", r.phase),
+            ("magnitude", r.magnitude),
+            ("slope", r.slope),
+            ("overall", r.overall),
+        ] {
+            assert_eq!(v, 1.0, "{name}");
+        }
+        assert_eq!(r.grade, Grade::Excellent);
+    }
+
+    #[test]
+    fn a_pure_time_shift_scores_through_the_phase_term() {
+        // C is T delayed by 10 ms = 100 samples of 1501: the phase score is
+        // (0.2·1501 − 100)/(0.2·1501); on the shifted pair the curves agree.
+        let (t, c) = (sine(1.0, 0.0), sine(1.0, 0.01));
+        let r = rate(&t, &c);
+        assert_eq!(r.shift_samples, 100);
+        let limit = 0.2 * 1501.0;
+        assert!((r.phase - (limit - 100.0) / limit).abs() < 1e-12, "{r:?}");
+        assert!(r.magnitude > 0.999 && r.slope > 0.999, "{r:?}");
+        assert!(r.corridor < 0.9, "the unshifted corridor sees the shift: {r:?}");
+    }
+
+    #[test]
+    fn corridor_by_hand() {
+        // T = 1 everywhere: inner ±0.05, outer ±0.5.
+        let t = vec![1.0; 4];
+        // d = 0 → 1; d = 0.6 → 0; d = 0.275 (midway) → 0.5² = 0.25; d = 0.04 → 1
+        let c = vec![1.0, 1.6, 1.275, 0.96];
+        let z = corridor_score(&t, &c);
+        assert!((z - (1.0 + 0.0 + 0.25 + 1.0) / 4.0).abs() < 1e-12, "{z}");
+    }
+
+    #[test]
+    fn magnitude_by_hand() {
+        // Equal shapes scaled by 1.2 on a constant: no warping can help, so
+        // ε = 0.2 and E_M = (0.5 − 0.2)/0.5 = 0.6.
+        let t = vec![2.0; 20];
+        let c = vec![2.4; 20];
+        assert!((magnitude_score(&t, &c) - 0.6).abs() < 1e-12);
+        // more than 50 % off: 0
+        assert_eq!(magnitude_score(&t, &vec![3.5; 20]), 0.0);
+    }
+
+    #[test]
+    fn slope_by_hand() {
+        // Ramps of slopes 1 and 1.5: ε = 0.5, E_S = (2 − 0.5)/2 = 0.75.
+        let t: Vec<f64> = (0..50).map(|k| k as f64).collect();
+        let c: Vec<f64> = (0..50).map(|k| 1.5 * k as f64 + 3.0).collect();
+        assert!((slope_score(&t, &c) - 0.75).abs() < 1e-12);
+        // opposite slopes of triple size: ε = 4 → clipped to 0
+        let c: Vec<f64> = (0..50).map(|k| -3.0 * k as f64).collect();
+        assert_eq!(slope_score(&t, &c), 0.0);
+    }
+
+    #[test]
+    fn phase_by_hand() {
+        let t = sine(1.0, 0.0);
+        let (shift, score) = phase_score(&t, &t);
+        assert_eq!((shift, score), (0, 1.0));
+        // an early candidate shifts the other way
+        let (shift, _) = phase_score(&t, &sine(1.0, -0.005));
+        assert_eq!(shift, -50);
+    }
+
+    #[test]
+    fn resampling_is_linear_and_holds_the_ends() {
+        let t = [0.0, 1.0, 3.0];
+        let v = [0.0, 2.0, 6.0];
+        assert_eq!(resample(&t, &v, &[-1.0, 0.5, 2.0, 3.0, 4.0]), vec![0.0, 1.0, 4.0, 6.0, 6.0]);
+        assert_eq!(grid_10khz(0.0, 0.001).len(), 11);
+    }
+}
