@@ -8,7 +8,9 @@ use std::path::PathBuf;
 /// "Study of the occupant's kinematics during the frontal impact", solved by
 /// RK4 on its Lagrange equations.
 ///
-/// Exit status: 0 success, 2 error (bad input, failed run, unwritable output).
+/// Exit status: 0 success (for `check` and `compare`: every case within its
+/// tolerances), 1 some case out of tolerance (`check`, `compare`), 2 error
+/// (bad input, failed run, unwritable output).
 #[derive(Debug, Parser)]
 #[command(name = "occupant", version, about, long_about)]
 pub struct Cli {
@@ -39,6 +41,74 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = SolverChoice::Both)]
         solver: SolverChoice,
     },
+
+    /// Run scenarios with both solvers, judge the engine against the analytic
+    /// solver by each scenario's [tolerance] table, and write CI reports.
+    ///
+    /// Writes DIR/report.md (also appended to $GITHUB_STEP_SUMMARY when set),
+    /// DIR/report.html (self-contained), DIR/junit.xml and DIR/summary.json,
+    /// and per scenario DIR/<name>/: what `run` writes, the paper's figures
+    /// (fig4_x1.svg, fig4_v1.svg, fig4_a1.svg, fig5_theta.svg, fig5_omega.svg,
+    /// fig5_eps.svg, fig6_v_cg3_rel.svg) and a diff_<channel>.svg per channel.
+    /// Scenarios run in parallel. Exit 0 when all pass, 1 when any fails, 2 on
+    /// an error.
+    Check {
+        /// Scenario files, or folders of *.toml files.
+        #[arg(value_name = "PATHS", default_value = "scenarios")]
+        paths: Vec<PathBuf>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
+    /// Compare two time-history CSVs that have a t_s column (a test against
+    /// the model, two codes, two versions): per channel the differences and
+    /// the ISO/TS 18571 rating, the candidate resampled linearly onto the
+    /// reference's times. Writes the same reports as `check` (the figures
+    /// under DIR/compare/). Exit 0 when all pass, 1 when any fails, 2 on an
+    /// error.
+    Compare {
+        /// The reference CSV.
+        reference: PathBuf,
+        /// The candidate CSV.
+        candidate: PathBuf,
+        /// Channels (column names) to compare; default: every column both
+        /// files have.
+        #[arg(long = "channel", value_name = "NAME")]
+        channels: Vec<String>,
+        /// Output directory.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+        /// Judge NAME by its max |difference| in its own unit (repeatable).
+        #[arg(long = "max-abs", value_name = "NAME=VALUE", value_parser = parse_max_abs)]
+        max_abs: Vec<(String, f64)>,
+        /// Every other channel: max |difference| / max |reference| at most this.
+        #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_MAX_REL_TO_PEAK, value_parser = parse_positive)]
+        max_rel_to_peak: f64,
+        /// Least ISO/TS 18571 overall rating of every channel, in [0, 1].
+        #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_ISO18571_MIN, value_parser = parse_unit_interval)]
+        iso18571_min: f64,
+    },
+}
+
+fn parse_positive(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!("{s:?} must be a finite number > 0")),
+    }
+}
+
+fn parse_unit_interval(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if (0.0..=1.0).contains(&x) => Ok(x),
+        _ => Err(format!("{s:?} must be a number from 0 to 1")),
+    }
+}
+
+fn parse_max_abs(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("{s:?} must be NAME=VALUE, e.g. theta2_rad=2e-4"))?;
+    Ok((name.trim().to_owned(), parse_positive(value.trim())?))
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -6,6 +6,7 @@
 //! [`model`] (the one model description) → [`solver`] → [`history`]
 //! (channels, samples, sinks) → [`report`]; [`run`] ties them together.
 
+pub mod check;
 pub mod compare;
 pub mod contact;
 pub mod history;

@@ -1,10 +1,12 @@
 //! Thin `main`: parse the command line, call the library, map the outcome to
-//! an exit status (0 ok, 2 error). Errors are printed once, to stderr.
+//! an exit status (0 ok, 1 out of tolerance, 2 error). Errors are printed
+//! once, to stderr.
 
 mod cli;
 
 use clap::Parser;
 use cli::{Cli, Command, SolverChoice};
+use occupant::compare::verdict::Criteria;
 use occupant::report::table;
 use occupant::run::{self, Error, Selection};
 use occupant::scenario::{BUILT_IN_NAME, Scenario};
@@ -14,7 +16,8 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match execute(cli.command) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(true) => ExitCode::SUCCESS,
+        Ok(false) => ExitCode::from(1),
         Err(e) => {
             eprintln!("error: {}", chain(&e));
             ExitCode::from(2)
@@ -22,7 +25,9 @@ fn main() -> ExitCode {
     }
 }
 
-fn execute(command: Command) -> Result<(), Error> {
+/// Runs a command; `Ok(false)` when a check or comparison is out of
+/// tolerance.
+fn execute(command: Command) -> Result<bool, Error> {
     match command {
         Command::Run {
             scenario,
@@ -39,9 +44,64 @@ fn execute(command: Command) -> Result<(), Error> {
             print!("{}", table::key_figures(&outcome.summary));
             print!("{}", table::comparison(&outcome.summary));
             println!("wrote {}", outcome.folder.display());
-            Ok(())
+            Ok(true)
+        }
+        Command::Check { paths, out } => {
+            let files = occupant::check::scenario_files(&paths)?;
+            let bar = progress_bar(files.len() as u64);
+            let outcome = occupant::check::check(&paths, &out, &|name| {
+                bar.set_message(name.to_owned());
+                bar.inc(1);
+            })?;
+            bar.finish_and_clear();
+            print!("{}", table::check(&outcome));
+            println!(
+                "wrote {}",
+                out.join(occupant::report::check::MARKDOWN_FILE).display()
+            );
+            Ok(outcome.pass())
+        }
+        Command::Compare {
+            reference,
+            candidate,
+            channels,
+            out,
+            max_abs,
+            max_rel_to_peak,
+            iso18571_min,
+        } => {
+            let criteria = Criteria {
+                max_abs,
+                max_rel_to_peak,
+                iso18571_min,
+                ..Criteria::from(&occupant::scenario::Tolerances::default())
+            };
+            let outcome =
+                occupant::check::compare_files(&reference, &candidate, &channels, &criteria, &out)?;
+            print!("{}", table::check(&outcome));
+            println!(
+                "wrote {}",
+                out.join(occupant::report::check::MARKDOWN_FILE).display()
+            );
+            Ok(outcome.pass())
         }
     }
+}
+
+/// A progress bar on stderr, hidden when stderr is not a terminal or `CI`
+/// is set.
+fn progress_bar(len: u64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() || std::env::var_os("CI").is_some() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} scenarios, last: {msg}")
+    {
+        bar.set_style(style);
+    }
+    bar
 }
 
 fn load(path: Option<PathBuf>) -> Result<(Scenario, PathBuf), Error> {

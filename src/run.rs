@@ -21,6 +21,9 @@ pub enum Error {
     Run(#[from] RunError),
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// Any other input that cannot be used: a path, a CSV file.
+    #[error("{path}: {message}")]
+    Input { path: PathBuf, message: String },
 }
 
 /// Which solvers a run uses.
@@ -76,6 +79,23 @@ pub struct Results {
     pub comparison: Option<Comparison>,
 }
 
+/// Whether [`simulate`] keeps every sample in memory (for ratings and
+/// plots) or only streams them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Keep {
+    Figures,
+    Histories,
+}
+
+/// What [`simulate`] produced.
+pub struct Simulated {
+    pub results: Results,
+    /// The history files, still under their temporary names.
+    pub csvs: Vec<CsvHistory>,
+    /// Per selected solver, in [`Selection::kinds`] order; empty unless kept.
+    pub histories: Vec<Vec<Sample>>,
+}
+
 /// What a run wrote.
 #[derive(Debug)]
 pub struct RunOutcome {
@@ -110,7 +130,8 @@ pub fn simulate(
     scenario: &Scenario,
     selection: Selection,
     folder: Option<&Path>,
-) -> Result<(Results, Vec<CsvHistory>), RunError> {
+    keep: Keep,
+) -> Result<Simulated, RunError> {
     let model = Model::from_scenario(scenario);
     let grid = scenario.simulation.grid();
     let kinds = selection.kinds();
@@ -129,6 +150,7 @@ pub fn simulate(
     };
     let mut comparison = (kinds.len() == 2).then(ComparisonAccumulator::new);
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
+    let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
     for t in grid.times() {
         for (i, solver) in solvers.iter_mut().enumerate() {
             // A solver that stopped at a contact stays stopped.
@@ -138,6 +160,9 @@ pub fn simulate(
             samples[i] = solver.advance_to(t)?;
             if let Some(sample) = &samples[i] {
                 figures[i].push(sample);
+                if keep == Keep::Histories {
+                    histories[i].push(*sample);
+                }
                 if let Some(csv) = csvs.get_mut(i) {
                     crate::history::HistorySink::record(csv, sample)?;
                 }
@@ -174,7 +199,11 @@ pub fn simulate(
         engine,
         comparison,
     };
-    Ok((results, csvs))
+    Ok(Simulated {
+        results,
+        csvs,
+        histories,
+    })
 }
 
 /// The results of one solver, nothing written.
@@ -183,7 +212,7 @@ pub fn solve(scenario: &Scenario, kind: SolverKind) -> Result<SolverResult, RunE
         SolverKind::Analytic => Selection::Analytic,
         SolverKind::Engine => Selection::Engine,
     };
-    let (results, _) = simulate(scenario, selection, None)?;
+    let results = simulate(scenario, selection, None, Keep::Figures)?.results;
     Ok(match kind {
         SolverKind::Analytic => results.analytic,
         SolverKind::Engine => results.engine,
@@ -202,24 +231,26 @@ pub fn run_scenario(
     selection: Selection,
 ) -> Result<RunOutcome, Error> {
     let folder = out_dir.join(&scenario.name);
-    let created = !folder.exists();
-    std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
-    let result = write_run(scenario, source, &folder, selection);
-    if result.is_err() && created {
-        // Leave no trace of a failed run: the folder holds no file yet, since
-        // every file is renamed into place only after the run succeeded.
-        let _ = std::fs::remove_dir(&folder);
-    }
-    result.map(|summary| RunOutcome { folder, summary })
+    in_folder(&folder, |folder| {
+        write_run(scenario, source, folder, selection, Keep::Figures)
+    })
+    .map(|(summary, _, _)| RunOutcome { folder, summary })
 }
 
-fn write_run(
+/// Runs and writes everything `occupant run` writes into `folder` (which
+/// exists); returns the summary and what [`simulate`] produced.
+pub fn write_run(
     scenario: &Scenario,
     source: &Path,
     folder: &Path,
     selection: Selection,
-) -> Result<RunSummary, Error> {
-    let (results, csvs) = simulate(scenario, selection, Some(folder))?;
+    keep: Keep,
+) -> Result<(RunSummary, Results, Vec<Vec<Sample>>), Error> {
+    let Simulated {
+        results,
+        csvs,
+        histories,
+    } = simulate(scenario, selection, Some(folder), keep)?;
     let summary = RunSummary::new(
         scenario,
         source,
@@ -257,7 +288,7 @@ fn write_run(
     }
     crate::output::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
     crate::output::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
-    Ok(summary)
+    Ok((summary, results, histories))
 }
 
 /// Fig. 3: the analytic poses up to the analytic contact (or the engine's,
@@ -307,6 +338,22 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
             std::io::Error::other(e),
         ))
     })
+}
+
+/// Runs `work` with `folder` created; a failure leaves no trace of a folder
+/// it created (every file is renamed into place only once all succeeded, so
+/// the folder is then empty).
+pub fn in_folder<T>(
+    folder: &Path,
+    work: impl FnOnce(&Path) -> Result<T, Error>,
+) -> Result<T, Error> {
+    let created = !folder.exists();
+    std::fs::create_dir_all(folder).map_err(|e| OutputError::new(folder, e))?;
+    let result = work(folder);
+    if result.is_err() && created {
+        let _ = std::fs::remove_dir(folder);
+    }
+    result
 }
 
 fn remove_stale(path: &Path) -> Result<(), OutputError> {

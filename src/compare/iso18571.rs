@@ -98,7 +98,8 @@ pub fn rate(reference: &[f64], candidate: &[f64]) -> Rating {
     let (t, c) = shifted(reference, candidate, shift);
     let magnitude = magnitude_score(t, c);
     let slope = slope_score(t, c);
-    let overall = WEIGHTS[0] * corridor + WEIGHTS[1] * phase + WEIGHTS[2] * magnitude + WEIGHTS[3] * slope;
+    let overall =
+        WEIGHTS[0] * corridor + WEIGHTS[1] * phase + WEIGHTS[2] * magnitude + WEIGHTS[3] * slope;
     Rating {
         corridor,
         phase,
@@ -123,7 +124,11 @@ pub fn corridor_score(t: &[f64], c: &[f64]) -> f64 {
             ((outer - d) / (outer - inner)).powi(CORRIDOR_EXPONENT)
         }
     };
-    t.iter().zip(c).map(|(t, c)| score((c - t).abs())).sum::<f64>() / t.len() as f64
+    t.iter()
+        .zip(c)
+        .map(|(t, c)| score((c - t).abs()))
+        .sum::<f64>()
+        / t.len() as f64
 }
 
 /// The pair with C shifted by `shift` samples and both truncated to their
@@ -324,6 +329,21 @@ pub fn resample(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// Rates two series sampled at the same `times` after resampling both onto
+/// the standard's 10 kHz grid over those times; `None` when that grid has
+/// fewer than 10 points (a run shorter than 1 ms).
+pub fn rate_sampled(times: &[f64], reference: &[f64], candidate: &[f64]) -> Option<Rating> {
+    let (first, last) = (*times.first()?, *times.last()?);
+    let grid = grid_10khz(first, last);
+    if grid.len() < 10 {
+        return None;
+    }
+    Some(rate(
+        &resample(times, reference, &grid),
+        &resample(times, candidate, &grid),
+    ))
+}
+
 /// The standard's 10 kHz grid over [t0, t1], the last point at t1 or before.
 pub fn grid_10khz(t0: f64, t1: f64) -> Vec<f64> {
     let n = ((t1 - t0) * 1e4 + 1e-9).floor() as usize;
@@ -378,7 +398,10 @@ mod tests {
         let limit = 0.2 * 1501.0;
         assert!((r.phase - (limit - 100.0) / limit).abs() < 1e-12, "{r:?}");
         assert!(r.magnitude > 0.999 && r.slope > 0.999, "{r:?}");
-        assert!(r.corridor < 0.9, "the unshifted corridor sees the shift: {r:?}");
+        assert!(
+            r.corridor < 0.9,
+            "the unshifted corridor sees the shift: {r:?}"
+        );
     }
 
     #[test]
@@ -399,7 +422,7 @@ mod tests {
         let c = vec![2.4; 20];
         assert!((magnitude_score(&t, &c) - 0.6).abs() < 1e-12);
         // more than 50 % off: 0
-        assert_eq!(magnitude_score(&t, &vec![3.5; 20]), 0.0);
+        assert_eq!(magnitude_score(&t, &[3.5; 20]), 0.0);
     }
 
     #[test]
@@ -427,7 +450,10 @@ mod tests {
     fn resampling_is_linear_and_holds_the_ends() {
         let t = [0.0, 1.0, 3.0];
         let v = [0.0, 2.0, 6.0];
-        assert_eq!(resample(&t, &v, &[-1.0, 0.5, 2.0, 3.0, 4.0]), vec![0.0, 1.0, 4.0, 6.0, 6.0]);
+        assert_eq!(
+            resample(&t, &v, &[-1.0, 0.5, 2.0, 3.0, 4.0]),
+            vec![0.0, 1.0, 4.0, 6.0, 6.0]
+        );
         assert_eq!(grid_10khz(0.0, 0.001).len(), 11);
     }
 }

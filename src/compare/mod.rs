@@ -3,6 +3,7 @@
 //! both stream by.
 
 pub mod iso18571;
+pub mod verdict;
 
 use crate::contact::ContactEvent;
 use crate::history::{Channel, Sample};
@@ -11,8 +12,8 @@ use serde::Serialize;
 /// The figures of one channel's comparison.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelComparison {
-    pub channel: &'static str,
-    pub unit: &'static str,
+    pub channel: String,
+    pub unit: String,
     /// max over the run of |reference − candidate|
     pub max_abs_diff: f64,
     /// when that maximum occurs, and both values there
@@ -31,8 +32,9 @@ pub struct ChannelComparison {
     pub candidate_peak_t_s: f64,
 }
 
+/// Running figures of one series pair, fed sample by sample.
 #[derive(Clone, Copy, Debug, Default)]
-struct Running {
+pub struct SeriesComparison {
     max_abs_diff: f64,
     t_max: f64,
     ref_at_max: f64,
@@ -40,6 +42,7 @@ struct Running {
     sum_sq: f64,
     ref_peak: (f64, f64),
     cand_peak: (f64, f64),
+    samples: u64,
 }
 
 fn larger_magnitude(peak: &mut (f64, f64), value: f64, t: f64) {
@@ -48,11 +51,49 @@ fn larger_magnitude(peak: &mut (f64, f64), value: f64, t: f64) {
     }
 }
 
-/// Accumulates a [`ChannelComparison`] for every channel.
+impl SeriesComparison {
+    /// Adds the reference and candidate values at time `t`.
+    pub fn push(&mut self, t: f64, reference: f64, candidate: f64) {
+        let diff = (reference - candidate).abs();
+        if diff > self.max_abs_diff || self.samples == 0 {
+            self.max_abs_diff = diff;
+            self.t_max = t;
+            self.ref_at_max = reference;
+            self.cand_at_max = candidate;
+        }
+        self.sum_sq += diff * diff;
+        larger_magnitude(&mut self.ref_peak, reference, t);
+        larger_magnitude(&mut self.cand_peak, candidate, t);
+        self.samples += 1;
+    }
+
+    pub fn result(&self, channel: &str, unit: &str) -> ChannelComparison {
+        let peak = self.ref_peak.0.abs();
+        ChannelComparison {
+            channel: channel.to_owned(),
+            unit: unit.to_owned(),
+            max_abs_diff: self.max_abs_diff,
+            t_max_abs_diff_s: self.t_max,
+            reference_at_max_diff: self.ref_at_max,
+            candidate_at_max_diff: self.cand_at_max,
+            max_abs_diff_rel_to_peak: if peak > 0.0 {
+                self.max_abs_diff / peak
+            } else {
+                0.0
+            },
+            rms_diff: (self.sum_sq / self.samples.max(1) as f64).sqrt(),
+            reference_peak: self.ref_peak.0,
+            reference_peak_t_s: self.ref_peak.1,
+            candidate_peak: self.cand_peak.0,
+            candidate_peak_t_s: self.cand_peak.1,
+        }
+    }
+}
+
+/// Accumulates a [`ChannelComparison`] for every channel of two histories.
 #[derive(Clone, Debug)]
 pub struct ComparisonAccumulator {
-    channels: [Running; Channel::ALL.len()],
-    samples: u64,
+    channels: [SeriesComparison; Channel::ALL.len()],
 }
 
 impl Default for ComparisonAccumulator {
@@ -64,29 +105,17 @@ impl Default for ComparisonAccumulator {
 impl ComparisonAccumulator {
     pub fn new() -> Self {
         ComparisonAccumulator {
-            channels: [Running::default(); Channel::ALL.len()],
-            samples: 0,
+            channels: [SeriesComparison::default(); Channel::ALL.len()],
         }
     }
 
     /// Adds one pair of samples taken at the same time.
     pub fn push(&mut self, reference: &Sample, candidate: &Sample) {
         debug_assert_eq!(reference.t_s, candidate.t_s, "samples at the same time");
-        let t = reference.t_s;
         let (r, c) = (reference.values(), candidate.values());
-        for (i, run) in self.channels.iter_mut().enumerate() {
-            let diff = (r[i] - c[i]).abs();
-            if diff > run.max_abs_diff || self.samples == 0 {
-                run.max_abs_diff = diff;
-                run.t_max = t;
-                run.ref_at_max = r[i];
-                run.cand_at_max = c[i];
-            }
-            run.sum_sq += diff * diff;
-            larger_magnitude(&mut run.ref_peak, r[i], t);
-            larger_magnitude(&mut run.cand_peak, c[i], t);
+        for (i, series) in self.channels.iter_mut().enumerate() {
+            series.push(reference.t_s, r[i], c[i]);
         }
-        self.samples += 1;
     }
 
     /// The comparison of every channel, in [`Channel::ALL`] order.
@@ -94,29 +123,27 @@ impl ComparisonAccumulator {
         Channel::ALL
             .iter()
             .zip(&self.channels)
-            .map(|(channel, run)| {
-                let peak = run.ref_peak.0.abs();
-                ChannelComparison {
-                    channel: channel.name(),
-                    unit: channel.unit(),
-                    max_abs_diff: run.max_abs_diff,
-                    t_max_abs_diff_s: run.t_max,
-                    reference_at_max_diff: run.ref_at_max,
-                    candidate_at_max_diff: run.cand_at_max,
-                    max_abs_diff_rel_to_peak: if peak > 0.0 {
-                        run.max_abs_diff / peak
-                    } else {
-                        0.0
-                    },
-                    rms_diff: (run.sum_sq / self.samples.max(1) as f64).sqrt(),
-                    reference_peak: run.ref_peak.0,
-                    reference_peak_t_s: run.ref_peak.1,
-                    candidate_peak: run.cand_peak.0,
-                    candidate_peak_t_s: run.cand_peak.1,
-                }
-            })
+            .map(|(channel, series)| series.result(channel.name(), channel.unit()))
             .collect()
     }
+}
+
+/// The ISO/TS 18571 rating of every rated channel of two histories on one
+/// output grid, over the times both have (`None` for unrated channels).
+pub fn rate_histories(reference: &[Sample], candidate: &[Sample]) -> Vec<Option<iso18571::Rating>> {
+    let n = reference.len().min(candidate.len());
+    let times: Vec<f64> = reference[..n].iter().map(|s| s.t_s).collect();
+    Channel::ALL
+        .iter()
+        .map(|&channel| {
+            if !channel.iso18571_rated() {
+                return None;
+            }
+            let r: Vec<f64> = reference[..n].iter().map(|s| s.value(channel)).collect();
+            let c: Vec<f64> = candidate[..n].iter().map(|s| s.value(channel)).collect();
+            iso18571::rate_sampled(&times, &r, &c)
+        })
+        .collect()
 }
 
 /// How the two solvers' first contacts differ (candidate − reference).

@@ -80,6 +80,13 @@ impl Channel {
         }
     }
 
+    /// Whether the ISO/TS 18571 rating applies: not to the energy, a
+    /// conserved quantity whose reference slope is zero (E_S would only
+    /// measure the candidate's drift, which the tolerance judges already).
+    pub const fn iso18571_rated(self) -> bool {
+        !matches!(self, Channel::Energy)
+    }
+
     pub fn from_name(name: &str) -> Option<Channel> {
         Channel::ALL.into_iter().find(|c| c.name() == name)
     }

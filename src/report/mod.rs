@@ -1,7 +1,9 @@
 //! Reports: they only read results. `summary` is the machine-readable record
 //! of a run, `table` the text the CLI prints.
 
+pub mod check;
 pub mod comparison;
+pub mod plots;
 pub mod poses;
 pub mod summary;
 pub mod table;

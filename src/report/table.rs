@@ -147,3 +147,36 @@ pub fn comparison(summary: &RunSummary) -> String {
     }
     out
 }
+
+/// The verdict of a check or comparison: a line per case, then every failure.
+pub fn check(outcome: &crate::check::CheckOutcome) -> String {
+    let mut out = String::new();
+    for case in &outcome.cases {
+        let worst = case.worst_channel().map_or_else(String::new, |w| {
+            format!(
+                "worst {} at {:.2} of its tolerance",
+                w.comparison.channel, w.error_to_tolerance
+            )
+        });
+        let lowest = case.lowest_rating().map_or_else(String::new, |(c, r)| {
+            format!(", lowest ISO 18571 {:.4} ({c})", r.overall)
+        });
+        let _ = writeln!(
+            out,
+            "{:<5} {:<24} {worst}{lowest}",
+            if case.pass { "pass" } else { "FAIL" },
+            case.name
+        );
+        for failure in case.failures() {
+            let _ = writeln!(out, "      {failure}");
+        }
+    }
+    let failed = outcome.cases.iter().filter(|c| !c.pass).count();
+    let _ = writeln!(
+        out,
+        "{} of {} cases within tolerance",
+        outcome.cases.len() - failed,
+        outcome.cases.len()
+    );
+    out
+}

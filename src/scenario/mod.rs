@@ -10,6 +10,7 @@ mod reader;
 
 pub use error::ScenarioError;
 
+use crate::history::Channel;
 use reader::{Rule, Section};
 use std::path::Path;
 
@@ -57,6 +58,52 @@ pub struct Scenario {
     pub head: Option<HeadSpec>,
     /// Convex panels fixed to body 1; none means no contact.
     pub panels: Vec<PanelSpec>,
+    pub tolerance: Tolerances,
+}
+
+/// `[tolerance]`: what `occupant check` accepts between the engine and
+/// the analytic solver.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tolerances {
+    /// Channels judged by their max |difference| in their own unit; every
+    /// other channel by max |difference| / max |reference|.
+    pub max_abs: Vec<(Channel, f64)>,
+    pub max_rel_to_peak: f64,
+    pub contact_time_s: f64,
+    pub closing_speed_rel: f64,
+    /// Least ISO/TS 18571 overall rating of every rated channel.
+    pub iso18571_min: f64,
+}
+
+/// Default `[tolerance] max_abs`: the bounds the engine meets on the paper
+/// scenario at its default step with margin (issue figures: x1 3.4e-5 m, v1
+/// 1.2e-3 m/s, θ2 6.5e-5 rad, θ3 1.6e-4 rad).
+pub const DEFAULT_MAX_ABS: [(Channel, f64); 4] = [
+    (Channel::X1, 1e-4),
+    (Channel::V1, 5e-3),
+    (Channel::Theta2, 2e-4),
+    (Channel::Theta3, 5e-4),
+];
+/// Default `[tolerance] max_rel_to_peak`: 0.05 % of the channel's peak (the
+/// engine's rates are within 1.8e-4 on the paper scenario).
+pub const DEFAULT_MAX_REL_TO_PEAK: f64 = 5e-4;
+/// Default `[tolerance] contact_time_s` (measured 1.8e-6 s on the paper).
+pub const DEFAULT_CONTACT_TIME_S: f64 = 1e-5;
+/// Default `[tolerance] closing_speed_rel` (measured 8e-5 on the paper).
+pub const DEFAULT_CLOSING_SPEED_REL: f64 = 2e-3;
+/// Default `[tolerance] iso18571_min`: the standard's "excellent" grade.
+pub const DEFAULT_ISO18571_MIN: f64 = 0.94;
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            max_abs: DEFAULT_MAX_ABS.to_vec(),
+            max_rel_to_peak: DEFAULT_MAX_REL_TO_PEAK,
+            contact_time_s: DEFAULT_CONTACT_TIME_S,
+            closing_speed_rel: DEFAULT_CLOSING_SPEED_REL,
+            iso18571_min: DEFAULT_ISO18571_MIN,
+        }
+    }
 }
 
 /// `[head]`: the head as a circle on body 3.
@@ -178,6 +225,7 @@ impl Scenario {
                 "engine",
                 "head",
                 "panel",
+                "tolerance",
             ],
         )?;
         let name = root.require_string("name", "the output folder name")?;
@@ -374,6 +422,53 @@ impl Scenario {
             });
         }
 
+        let tolerance = match root.table(
+            "tolerance",
+            &[
+                "max_abs",
+                "max_rel_to_peak",
+                "contact_time_s",
+                "closing_speed_rel",
+                "iso18571_min",
+            ],
+        )? {
+            None => Tolerances::default(),
+            Some(t) => {
+                let names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
+                let max_abs = match t.table("max_abs", &names)? {
+                    None => DEFAULT_MAX_ABS.to_vec(),
+                    Some(m) => {
+                        let mut list = Vec::new();
+                        for channel in Channel::ALL {
+                            if let Some(v) = m.optional(channel.name(), Rule::Positive)? {
+                                list.push((channel, v));
+                            }
+                        }
+                        list
+                    }
+                };
+                Tolerances {
+                    max_abs,
+                    max_rel_to_peak: t.number_or(
+                        "max_rel_to_peak",
+                        DEFAULT_MAX_REL_TO_PEAK,
+                        Rule::Positive,
+                    )?,
+                    contact_time_s: t.number_or(
+                        "contact_time_s",
+                        DEFAULT_CONTACT_TIME_S,
+                        Rule::Positive,
+                    )?,
+                    closing_speed_rel: t.number_or(
+                        "closing_speed_rel",
+                        DEFAULT_CLOSING_SPEED_REL,
+                        Rule::Positive,
+                    )?,
+                    iso18571_min: t.number_in("iso18571_min", DEFAULT_ISO18571_MIN, 0.0, 1.0)?,
+                }
+            }
+        };
+
         let scenario = Scenario {
             name: name.to_owned(),
             description,
@@ -386,6 +481,7 @@ impl Scenario {
             engine,
             head,
             panels,
+            tolerance,
         };
         // The head must start clear of every panel.
         let model = crate::model::Model::from_scenario(&scenario);

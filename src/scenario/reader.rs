@@ -188,6 +188,28 @@ impl<'a> Section<'a> {
         self.checked(key, x, rule)
     }
 
+    /// An optional number obeying `rule`.
+    pub fn optional(&self, key: &str, rule: Rule) -> Result<Option<f64>, ScenarioError> {
+        self.number(key)?
+            .map(|x| self.checked(key, x, rule))
+            .transpose()
+    }
+
+    /// An optional number in [lo, hi], else `default`.
+    pub fn number_in(
+        &self,
+        key: &str,
+        default: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Result<f64, ScenarioError> {
+        match self.number(key)? {
+            None => Ok(default),
+            Some(x) if x.is_finite() && (lo..=hi).contains(&x) => Ok(x),
+            Some(_) => Err(self.invalid(key, format!("must be a number from {lo} to {hi}"))),
+        }
+    }
+
     /// An optional number obeying `rule`, else `default`.
     pub fn number_or(&self, key: &str, default: f64, rule: Rule) -> Result<f64, ScenarioError> {
         match self.number(key)? {

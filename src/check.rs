@@ -1,0 +1,325 @@
+//! `occupant check` and `occupant compare`: cases run (or read), compared,
+//! judged against their tolerances, and reported for CI.
+//!
+//! Exit-code contract (see `main.rs`): 0 when every case is within its
+//! tolerances, 1 when any is not, 2 on an error.
+
+use crate::compare::iso18571;
+use crate::compare::verdict::{CaseVerdict, Criteria};
+use crate::compare::{SeriesComparison, rate_histories};
+use crate::history::{Channel, Sample};
+use crate::output::{OutputError, write_atomic};
+use crate::report::plots;
+use crate::run::{self, Error, Keep, Selection};
+use crate::scenario::Scenario;
+use crate::solver::SolverKind;
+use rayon::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// The outcome of a check or a comparison.
+#[derive(Clone, Debug)]
+pub struct CheckOutcome {
+    pub cases: Vec<CaseVerdict>,
+}
+
+impl CheckOutcome {
+    pub fn pass(&self) -> bool {
+        self.cases.iter().all(|c| c.pass)
+    }
+}
+
+fn input_error(path: &Path, message: impl Into<String>) -> Error {
+    Error::Input {
+        path: path.to_owned(),
+        message: message.into(),
+    }
+}
+
+/// The scenario files named by `paths`: files as given, folders by their
+/// `*.toml` files in name order.
+pub fn scenario_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let mut files = Vec::new();
+    for path in paths {
+        if path.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(path)
+                .map_err(|e| input_error(path, format!("cannot read the folder: {e}")))?
+                .filter_map(|entry| entry.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "toml") && p.is_file())
+                .collect();
+            if found.is_empty() {
+                return Err(input_error(path, "the folder holds no *.toml scenario"));
+            }
+            found.sort();
+            files.extend(found);
+        } else if path.is_file() {
+            files.push(path.clone());
+        } else {
+            return Err(input_error(path, "no such file or folder"));
+        }
+    }
+    Ok(files)
+}
+
+/// Runs every scenario with both solvers (in parallel), judges each against
+/// its `[tolerance]`, and writes the per-scenario outputs and figures under
+/// `out_dir/<name>/` and the reports in `out_dir`. `progress` is called once
+/// per finished scenario.
+pub fn check(
+    paths: &[PathBuf],
+    out_dir: &Path,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<CheckOutcome, Error> {
+    let files = scenario_files(paths)?;
+    // Every file is read and validated before anything runs.
+    let scenarios: Vec<(Scenario, PathBuf)> = files
+        .into_iter()
+        .map(|f| Scenario::load(&f).map(|s| (s, f)))
+        .collect::<Result<_, _>>()?;
+    for (i, (s, f)) in scenarios.iter().enumerate() {
+        if let Some((_, other)) = scenarios[..i].iter().find(|(o, _)| o.name == s.name) {
+            return Err(input_error(
+                f,
+                format!(
+                    "scenario name {:?} is also used by {}: names must differ, they name the output folders",
+                    s.name,
+                    other.display()
+                ),
+            ));
+        }
+    }
+    std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
+    let cases = scenarios
+        .par_iter()
+        .map(|(scenario, file)| {
+            let verdict = check_scenario(scenario, file, out_dir);
+            progress(&scenario.name);
+            verdict
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let outcome = CheckOutcome { cases };
+    crate::report::check::write_reports(&outcome, out_dir)?;
+    Ok(outcome)
+}
+
+/// One scenario: run, write, rate, judge, plot.
+pub fn check_scenario(
+    scenario: &Scenario,
+    source: &Path,
+    out_dir: &Path,
+) -> Result<CaseVerdict, Error> {
+    let folder = out_dir.join(&scenario.name);
+    run::in_folder(&folder, |folder| {
+        let (_, results, histories) =
+            run::write_run(scenario, source, folder, Selection::Both, Keep::Histories)?;
+        let (analytic, engine) = (&histories[0], &histories[1]);
+        let criteria = Criteria::from(&scenario.tolerance);
+        let comparison = results.comparison.expect("both solvers ran");
+        let channels = comparison
+            .channels
+            .into_iter()
+            .zip(rate_histories(analytic, engine))
+            .map(|(c, r)| criteria.judge(c, r))
+            .collect();
+        let contact_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
+        let (ca, ce) = (contact_of(&results.analytic), contact_of(&results.engine));
+        let contact =
+            (!scenario.panels.is_empty()).then(|| criteria.judge_contact(ca.as_ref(), ce.as_ref()));
+        write_figures(folder, analytic, engine, ca.as_ref().map(|c| c.t_s))?;
+        Ok(CaseVerdict::new(
+            &scenario.name,
+            &source.display().to_string(),
+            (SolverKind::Analytic.name(), SolverKind::Engine.name()),
+            channels,
+            contact,
+        ))
+    })
+}
+
+fn figure_error(folder: &Path, file: &str, message: String) -> Error {
+    Error::Output(OutputError::new(
+        &folder.join(file),
+        std::io::Error::other(message),
+    ))
+}
+
+/// The paper's figures and one difference plot per channel.
+fn write_figures(
+    folder: &Path,
+    analytic: &[Sample],
+    engine: &[Sample],
+    contact_s: Option<f64>,
+) -> Result<(), Error> {
+    for figure in &plots::PAPER_FIGURES {
+        let svg = plots::paper_figure(figure, analytic, engine, contact_s)
+            .map_err(|e| figure_error(folder, figure.file, e))?;
+        write_atomic(&folder.join(figure.file), svg.as_bytes())?;
+    }
+    for channel in Channel::ALL {
+        let file = plots::difference_file(channel);
+        let svg = plots::difference_figure(channel, analytic, engine, contact_s)
+            .map_err(|e| figure_error(folder, &file, e))?;
+        write_atomic(&folder.join(&file), svg.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// A time-history CSV read for `occupant compare`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CsvSeries {
+    pub times: Vec<f64>,
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+/// Reads a CSV with a `t_s` column, strictly increasing, every other column
+/// numeric.
+pub fn read_csv(path: &Path) -> Result<CsvSeries, Error> {
+    let mut reader =
+        csv::Reader::from_path(path).map_err(|e| input_error(path, format!("cannot read: {e}")))?;
+    let headers: Vec<String> = reader
+        .headers()
+        .map_err(|e| input_error(path, format!("cannot read the header: {e}")))?
+        .iter()
+        .map(|h| h.trim().to_owned())
+        .collect();
+    let time_col = headers
+        .iter()
+        .position(|h| h == crate::history::TIME_COLUMN)
+        .ok_or_else(|| {
+            input_error(
+                path,
+                format!("no `{}` column in the header", crate::history::TIME_COLUMN),
+            )
+        })?;
+    let mut times = Vec::new();
+    let mut columns: Vec<(String, Vec<f64>)> = headers
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != time_col)
+        .map(|(_, h)| (h.clone(), Vec::new()))
+        .collect();
+    for (row, record) in reader.records().enumerate() {
+        let line = row + 2; // 1-based, after the header
+        let record = record.map_err(|e| input_error(path, format!("row {line}: {e}")))?;
+        let mut k = 0;
+        for (i, field) in record.iter().enumerate() {
+            let value: f64 = field.trim().parse().map_err(|_| {
+                input_error(
+                    path,
+                    format!(
+                        "row {line}, column `{}`: {field:?} is not a number",
+                        headers[i]
+                    ),
+                )
+            })?;
+            if i == time_col {
+                if !value.is_finite() {
+                    return Err(input_error(
+                        path,
+                        format!("row {line}: t_s = {value} is not finite"),
+                    ));
+                }
+                if let Some(&last) = times.last()
+                    && value <= last
+                {
+                    return Err(input_error(
+                        path,
+                        format!(
+                            "row {line}: t_s = {value} does not increase (previous {last}): times must strictly increase"
+                        ),
+                    ));
+                }
+                times.push(value);
+            } else {
+                columns[k].1.push(value);
+                k += 1;
+            }
+        }
+    }
+    if times.len() < 2 {
+        return Err(input_error(path, "fewer than 2 rows of data"));
+    }
+    Ok(CsvSeries { times, columns })
+}
+
+/// `occupant compare`: the candidate resampled (linearly) onto the
+/// reference's times within their common span, compared channel by channel
+/// and rated, judged by `criteria`, reported in `out_dir`.
+pub fn compare_files(
+    reference: &Path,
+    candidate: &Path,
+    channels: &[String],
+    criteria: &Criteria,
+    out_dir: &Path,
+) -> Result<CheckOutcome, Error> {
+    let (r, c) = (read_csv(reference)?, read_csv(candidate)?);
+    let names: Vec<String> = if channels.is_empty() {
+        r.columns
+            .iter()
+            .map(|(n, _)| n.clone())
+            .filter(|n| c.columns.iter().any(|(m, _)| m == n))
+            .collect()
+    } else {
+        channels.to_vec()
+    };
+    if names.is_empty() {
+        return Err(input_error(
+            candidate,
+            "no channel in common with the reference",
+        ));
+    }
+    let column = |s: &CsvSeries, path: &Path, name: &str| {
+        s.columns
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.clone())
+            .ok_or_else(|| input_error(path, format!("no channel `{name}` in the header")))
+    };
+    let (c0, c1) = (c.times[0], *c.times.last().expect("two rows at least"));
+    let keep: Vec<usize> = (0..r.times.len())
+        .filter(|&i| r.times[i] >= c0 && r.times[i] <= c1)
+        .collect();
+    if keep.len() < 2 {
+        return Err(input_error(
+            candidate,
+            "its time span does not overlap the reference's",
+        ));
+    }
+    let times: Vec<f64> = keep.iter().map(|&i| r.times[i]).collect();
+    let name = "compare";
+    let folder = out_dir.join(name);
+    let verdicts = run::in_folder(&folder, |folder| {
+        let mut verdicts = Vec::new();
+        for channel in &names {
+            let rv: Vec<f64> = {
+                let all = column(&r, reference, channel)?;
+                keep.iter().map(|&i| all[i]).collect()
+            };
+            let cv = iso18571::resample(&c.times, &column(&c, candidate, channel)?, &times);
+            let mut series = SeriesComparison::default();
+            for ((t, a), b) in times.iter().zip(&rv).zip(&cv) {
+                series.push(*t, *a, *b);
+            }
+            let unit = Channel::from_name(channel).map_or("", |c| c.unit());
+            let rating = iso18571::rate_sampled(&times, &rv, &cv);
+            verdicts.push(criteria.judge(series.result(channel, unit), rating));
+            let svg = plots::pair_figure(channel, &times, &rv, &cv)
+                .map_err(|e| figure_error(folder, channel, e))?;
+            write_atomic(&folder.join(format!("{channel}.svg")), svg.as_bytes())?;
+        }
+        Ok(verdicts)
+    })?;
+    let outcome = CheckOutcome {
+        cases: vec![CaseVerdict::new(
+            name,
+            &format!("{} against {}", candidate.display(), reference.display()),
+            (
+                &reference.display().to_string(),
+                &candidate.display().to_string(),
+            ),
+            verdicts,
+            None,
+        )],
+    };
+    crate::report::check::write_reports(&outcome, out_dir)?;
+    Ok(outcome)
+}

@@ -1,0 +1,264 @@
+//! Judging a comparison against tolerances: per channel (max difference,
+//! ISO/TS 18571 rating) and for the contact (time, closing speed).
+
+use super::iso18571::Rating;
+use super::{ChannelComparison, ContactComparison};
+use crate::contact::ContactEvent;
+use crate::scenario::Tolerances;
+use serde::Serialize;
+
+/// What a comparison must meet.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Criteria {
+    /// Channels judged by max |difference| in their own unit.
+    pub max_abs: Vec<(String, f64)>,
+    /// Every other channel: max |difference| / max |reference|.
+    pub max_rel_to_peak: f64,
+    pub contact_time_s: f64,
+    pub closing_speed_rel: f64,
+    pub iso18571_min: f64,
+}
+
+impl From<&Tolerances> for Criteria {
+    fn from(t: &Tolerances) -> Criteria {
+        Criteria {
+            max_abs: t
+                .max_abs
+                .iter()
+                .map(|(c, v)| (c.name().to_owned(), *v))
+                .collect(),
+            max_rel_to_peak: t.max_rel_to_peak,
+            contact_time_s: t.contact_time_s,
+            closing_speed_rel: t.closing_speed_rel,
+            iso18571_min: t.iso18571_min,
+        }
+    }
+}
+
+/// How a channel's difference is measured against its tolerance.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LimitKind {
+    /// max |difference|, in the channel's unit
+    MaxAbs,
+    /// max |difference| / max |reference|
+    MaxRelToPeak,
+}
+
+/// One channel, judged.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelVerdict {
+    #[serde(flatten)]
+    pub comparison: ChannelComparison,
+    pub tolerance_kind: LimitKind,
+    pub tolerance: f64,
+    /// The difference measured the tolerance's way.
+    pub error: f64,
+    /// `error` / `tolerance`: above 1 fails.
+    pub error_to_tolerance: f64,
+    /// `null` for channels the rating does not apply to.
+    pub iso18571: Option<Rating>,
+    pub iso18571_min: f64,
+    pub pass: bool,
+    /// Why it failed, with the figures; empty when it passed.
+    pub failures: Vec<String>,
+}
+
+impl Criteria {
+    fn limit(&self, channel: &str) -> (LimitKind, f64) {
+        self.max_abs
+            .iter()
+            .find(|(c, _)| c == channel)
+            .map_or((LimitKind::MaxRelToPeak, self.max_rel_to_peak), |(_, v)| {
+                (LimitKind::MaxAbs, *v)
+            })
+    }
+
+    /// Judges one channel.
+    pub fn judge(&self, comparison: ChannelComparison, rating: Option<Rating>) -> ChannelVerdict {
+        let (kind, tolerance) = self.limit(&comparison.channel);
+        let error = match kind {
+            LimitKind::MaxAbs => comparison.max_abs_diff,
+            LimitKind::MaxRelToPeak => comparison.max_abs_diff_rel_to_peak,
+        };
+        let mut failures = Vec::new();
+        if error > tolerance || error.is_nan() {
+            let what = match kind {
+                LimitKind::MaxAbs => format!("max |difference| {error:.3e} {}", comparison.unit),
+                LimitKind::MaxRelToPeak => format!("max |difference| / peak {error:.3e}"),
+            };
+            failures.push(format!(
+                "{}: {what} > tolerance {tolerance:.1e}, worst at t = {} s: reference {}, candidate {}",
+                comparison.channel,
+                comparison.t_max_abs_diff_s,
+                comparison.reference_at_max_diff,
+                comparison.candidate_at_max_diff
+            ));
+        }
+        if let Some(r) = &rating
+            && (r.overall < self.iso18571_min || r.overall.is_nan())
+        {
+            failures.push(format!(
+                "{}: ISO/TS 18571 rating {:.4} ({}) < minimum {} (corridor {:.4}, phase {:.4}, magnitude {:.4}, slope {:.4})",
+                comparison.channel,
+                r.overall,
+                r.grade.name(),
+                self.iso18571_min,
+                r.corridor,
+                r.phase,
+                r.magnitude,
+                r.slope
+            ));
+        }
+        ChannelVerdict {
+            tolerance_kind: kind,
+            tolerance,
+            error,
+            error_to_tolerance: error / tolerance,
+            iso18571: rating,
+            iso18571_min: self.iso18571_min,
+            pass: failures.is_empty(),
+            failures,
+            comparison,
+        }
+    }
+
+    /// Judges the two solvers' first contacts.
+    pub fn judge_contact(
+        &self,
+        reference: Option<&ContactEvent>,
+        candidate: Option<&ContactEvent>,
+    ) -> ContactVerdict {
+        let mut failures = Vec::new();
+        let difference = match (reference, candidate) {
+            (Some(r), Some(c)) => {
+                let d = ContactComparison::new(r, c);
+                if !d.same_panel {
+                    failures.push(format!(
+                        "contact: the reference hits {:?} first, the candidate {:?}",
+                        r.panel, c.panel
+                    ));
+                }
+                if d.t_s_diff.abs() > self.contact_time_s || d.t_s_diff.is_nan() {
+                    failures.push(format!(
+                        "contact time: |difference| {:.3e} s > tolerance {:.1e} s (reference {} s, candidate {} s)",
+                        d.t_s_diff.abs(),
+                        self.contact_time_s,
+                        r.t_s,
+                        c.t_s
+                    ));
+                }
+                if d.closing_speed_diff_rel.abs() > self.closing_speed_rel
+                    || d.closing_speed_diff_rel.is_nan()
+                {
+                    failures.push(format!(
+                        "closing speed: relative difference {:.3e} > tolerance {:.1e} (reference {} m/s, candidate {} m/s)",
+                        d.closing_speed_diff_rel.abs(),
+                        self.closing_speed_rel,
+                        r.closing_speed_m_per_s,
+                        c.closing_speed_m_per_s
+                    ));
+                }
+                Some(d)
+            }
+            (Some(r), None) => {
+                failures.push(format!(
+                    "contact: the reference hits {:?} at {} s, the candidate never does",
+                    r.panel, r.t_s
+                ));
+                None
+            }
+            (None, Some(c)) => {
+                failures.push(format!(
+                    "contact: the candidate hits {:?} at {} s, the reference never does",
+                    c.panel, c.t_s
+                ));
+                None
+            }
+            (None, None) => None,
+        };
+        ContactVerdict {
+            reference: reference.cloned(),
+            candidate: candidate.cloned(),
+            difference,
+            contact_time_tolerance_s: self.contact_time_s,
+            closing_speed_tolerance_rel: self.closing_speed_rel,
+            pass: failures.is_empty(),
+            failures,
+        }
+    }
+}
+
+/// The contacts, judged.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ContactVerdict {
+    pub reference: Option<ContactEvent>,
+    pub candidate: Option<ContactEvent>,
+    pub difference: Option<ContactComparison>,
+    pub contact_time_tolerance_s: f64,
+    pub closing_speed_tolerance_rel: f64,
+    pub pass: bool,
+    pub failures: Vec<String>,
+}
+
+/// One case (a scenario, or a pair of files), judged.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CaseVerdict {
+    pub name: String,
+    pub source: String,
+    pub reference: String,
+    pub candidate: String,
+    pub channels: Vec<ChannelVerdict>,
+    pub contact: Option<ContactVerdict>,
+    pub pass: bool,
+}
+
+impl CaseVerdict {
+    pub fn new(
+        name: &str,
+        source: &str,
+        (reference, candidate): (&str, &str),
+        channels: Vec<ChannelVerdict>,
+        contact: Option<ContactVerdict>,
+    ) -> CaseVerdict {
+        let pass = channels.iter().all(|c| c.pass) && contact.as_ref().is_none_or(|c| c.pass);
+        CaseVerdict {
+            name: name.to_owned(),
+            source: source.to_owned(),
+            reference: reference.to_owned(),
+            candidate: candidate.to_owned(),
+            channels,
+            contact,
+            pass,
+        }
+    }
+
+    /// The channel nearest to (or furthest past) its tolerance.
+    pub fn worst_channel(&self) -> Option<&ChannelVerdict> {
+        self.channels
+            .iter()
+            .max_by(|a, b| a.error_to_tolerance.total_cmp(&b.error_to_tolerance))
+    }
+
+    /// The lowest ISO/TS 18571 rating, and its channel.
+    pub fn lowest_rating(&self) -> Option<(&str, &Rating)> {
+        self.channels
+            .iter()
+            .filter_map(|c| {
+                c.iso18571
+                    .as_ref()
+                    .map(|r| (c.comparison.channel.as_str(), r))
+            })
+            .min_by(|a, b| a.1.overall.total_cmp(&b.1.overall))
+    }
+
+    /// Every failure message, channels first.
+    pub fn failures(&self) -> Vec<&str> {
+        self.channels
+            .iter()
+            .flat_map(|c| c.failures.iter())
+            .chain(self.contact.iter().flat_map(|c| c.failures.iter()))
+            .map(String::as_str)
+            .collect()
+    }
+}
