@@ -1,0 +1,152 @@
+//! Snapshot tests of the text reports for one fixed, hand-made comparison:
+//! the Markdown tables and the JUnit XML. The expected files are in
+//! `tests/snapshots/`; after an intended change of format, regenerate them
+//! with `UPDATE_SNAPSHOTS=1 cargo test --test report_snapshots` and review
+//! the diff before committing.
+
+use occupant::check::CheckOutcome;
+use occupant::compare::ChannelComparison;
+use occupant::compare::iso18571::{Grade, Rating};
+use occupant::compare::verdict::{CaseVerdict, Criteria};
+use occupant::contact::ContactEvent;
+use occupant::report::check::{channel_table, junit, summary_table};
+use std::path::Path;
+
+fn comparison(channel: &str, unit: &str, max_abs_diff: f64, peak: f64) -> ChannelComparison {
+    ChannelComparison {
+        channel: channel.to_owned(),
+        unit: unit.to_owned(),
+        max_abs_diff,
+        t_max_abs_diff_s: 0.0612,
+        reference_at_max_diff: 0.5,
+        candidate_at_max_diff: 0.5 + max_abs_diff,
+        max_abs_diff_rel_to_peak: max_abs_diff / peak,
+        rms_diff: max_abs_diff / 2.0,
+        reference_peak: peak,
+        reference_peak_t_s: 0.1,
+        candidate_peak: peak,
+        candidate_peak_t_s: 0.1,
+    }
+}
+
+fn rating(overall: f64) -> Rating {
+    Rating {
+        corridor: 1.0,
+        phase: 1.0,
+        magnitude: overall,
+        slope: overall,
+        overall: 0.6 + 0.4 * overall,
+        grade: Grade::of(0.6 + 0.4 * overall),
+        shift_samples: 0,
+    }
+}
+
+fn contact(t_s: f64, closing: f64) -> ContactEvent {
+    ContactEvent {
+        panel: "instrument_panel".into(),
+        t_s,
+        head_center_rel_m: [0.45, 0.3],
+        head_velocity_rel_m_per_s: [closing, -20.0],
+        head_speed_rel_m_per_s: closing.hypot(20.0),
+        closing_speed_m_per_s: closing,
+        contact_point_m: [0.55, 0.3],
+        normal: [-1.0, 0.0],
+        theta2_rad: 1.07,
+        theta3_rad: 0.69,
+    }
+}
+
+/// Two cases: one within every tolerance, one with a channel past its
+/// absolute tolerance and a contact too late.
+fn outcome() -> CheckOutcome {
+    let criteria = Criteria {
+        max_abs: vec![("theta3_rad".into(), 5e-4)],
+        max_rel_to_peak: 5e-4,
+        contact_time_s: 1e-5,
+        closing_speed_rel: 2e-3,
+        iso18571_min: 0.94,
+    };
+    let good = CaseVerdict::new(
+        "good",
+        "scenarios/good.toml",
+        ("analytic", "engine"),
+        vec![
+            criteria.judge(
+                comparison("theta3_rad", "rad", 1.5e-4, 2.75),
+                Some(rating(1.0)),
+            ),
+            criteria.judge(
+                comparison("omega3_rad_per_s", "rad/s", 8.9e-3, 98.9),
+                Some(rating(0.99)),
+            ),
+        ],
+        Some(criteria.judge_contact(
+            Some(&contact(0.0611797, 15.3415)),
+            Some(&contact(0.0611779, 15.3403)),
+        )),
+    );
+    let bad = CaseVerdict::new(
+        "bad <&>",
+        "scenarios/bad.toml",
+        ("analytic", "engine"),
+        vec![
+            criteria.judge(
+                comparison("theta3_rad", "rad", 1.6e-2, 2.75),
+                Some(rating(0.5)),
+            ),
+            criteria.judge(comparison("energy_j", "J", 21.9, 121430.0), None),
+        ],
+        Some(criteria.judge_contact(
+            Some(&contact(0.0611797, 15.3415)),
+            Some(&contact(0.0613, 15.2)),
+        )),
+    );
+    CheckOutcome {
+        cases: vec![good, bad],
+    }
+}
+
+fn snapshot(name: &str, actual: &str) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/snapshots")
+        .join(name);
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        std::fs::write(&path, actual).unwrap();
+    }
+    let expected = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_SNAPSHOTS=1 writes it)", path.display()));
+    assert_eq!(actual, expected, "{name} differs from its snapshot");
+}
+
+#[test]
+fn regress_markdown_tables() {
+    let outcome = outcome();
+    let mut text = summary_table(&outcome.cases);
+    for case in &outcome.cases {
+        text.push('\n');
+        text.push_str(&channel_table(case));
+    }
+    snapshot("report_tables.md", &text);
+}
+
+#[test]
+fn regress_junit_xml() {
+    snapshot("junit.xml", &junit(&outcome()));
+}
+
+#[test]
+fn verdicts_of_the_fixed_comparison() {
+    let o = outcome();
+    assert!(o.cases[0].pass && !o.cases[1].pass && !o.pass());
+    let failures = o.cases[1].failures();
+    assert_eq!(failures.len(), 4, "{failures:#?}");
+    assert!(
+        failures[0].starts_with("theta3_rad: max |difference| 1.600e-2 rad > tolerance 5.0e-4")
+    );
+    // 0.80 is not above the "good" threshold of 0.80: fair
+    assert!(
+        failures[1].starts_with("theta3_rad: ISO/TS 18571 rating 0.8000 (fair) < minimum 0.94")
+    );
+    assert!(failures[2].starts_with("contact time: |difference| 1.203e-4 s > tolerance 1.0e-5 s"));
+    assert!(failures[3].starts_with("closing speed: relative difference"));
+}
