@@ -329,9 +329,16 @@ pub fn html(outcome: &CheckOutcome, out_dir: &Path) -> String {
             }
         }
     }
+    // On load, count the figures the browser laid out with a non-empty box
+    // and record it on <body>: what a headless browser test reads back.
+    out.push_str(RENDER_CHECK);
     out.push_str("</body>\n</html>\n");
     out
 }
+
+/// Marks `<body data-figures="N" data-figures-rendered="M">` once the page
+/// has loaded; no network, no external script.
+const RENDER_CHECK: &str = "<script>\nwindow.addEventListener('load', function () {\n  var figures = document.querySelectorAll('figure svg');\n  var rendered = 0;\n  figures.forEach(function (svg) {\n    var box = svg.getBoundingClientRect();\n    var drawn = svg.querySelectorAll('polyline, path, line, polygon, circle, rect').length;\n    if (box.width > 0 && box.height > 0 && drawn > 0) { rendered += 1; }\n  });\n  document.body.setAttribute('data-figures', String(figures.length));\n  document.body.setAttribute('data-figures-rendered', String(rendered));\n});\n</script>\n";
 
 #[derive(Serialize)]
 struct CheckSummary<'a> {
