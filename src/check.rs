@@ -7,7 +7,7 @@
 use crate::compare::iso18571;
 use crate::compare::verdict::{CaseVerdict, Criteria};
 use crate::compare::{SeriesComparison, rate_histories};
-use crate::history::{Channel, Sample};
+use crate::history::{Channel, CsvSeries, Sample};
 use crate::output::{OutputError, write_atomic};
 use crate::report::plots;
 use crate::run::{self, Error, Keep, Selection};
@@ -28,7 +28,7 @@ impl CheckOutcome {
     }
 }
 
-fn input_error(path: &Path, message: impl Into<String>) -> Error {
+pub(crate) fn input_error(path: &Path, message: impl Into<String>) -> Error {
     Error::Input {
         path: path.to_owned(),
         message: message.into(),
@@ -163,84 +163,6 @@ fn write_figures(
     Ok(())
 }
 
-/// A time-history CSV read for `occupant compare`.
-#[derive(Clone, Debug, PartialEq)]
-pub struct CsvSeries {
-    pub times: Vec<f64>,
-    pub columns: Vec<(String, Vec<f64>)>,
-}
-
-/// Reads a CSV with a `t_s` column, strictly increasing, every other column
-/// numeric.
-pub fn read_csv(path: &Path) -> Result<CsvSeries, Error> {
-    let mut reader =
-        csv::Reader::from_path(path).map_err(|e| input_error(path, format!("cannot read: {e}")))?;
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| input_error(path, format!("cannot read the header: {e}")))?
-        .iter()
-        .map(|h| h.trim().to_owned())
-        .collect();
-    let time_col = headers
-        .iter()
-        .position(|h| h == crate::history::TIME_COLUMN)
-        .ok_or_else(|| {
-            input_error(
-                path,
-                format!("no `{}` column in the header", crate::history::TIME_COLUMN),
-            )
-        })?;
-    let mut times = Vec::new();
-    let mut columns: Vec<(String, Vec<f64>)> = headers
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| *i != time_col)
-        .map(|(_, h)| (h.clone(), Vec::new()))
-        .collect();
-    for (row, record) in reader.records().enumerate() {
-        let line = row + 2; // 1-based, after the header
-        let record = record.map_err(|e| input_error(path, format!("row {line}: {e}")))?;
-        let mut k = 0;
-        for (i, field) in record.iter().enumerate() {
-            let value: f64 = field.trim().parse().map_err(|_| {
-                input_error(
-                    path,
-                    format!(
-                        "row {line}, column `{}`: {field:?} is not a number",
-                        headers[i]
-                    ),
-                )
-            })?;
-            if i == time_col {
-                if !value.is_finite() {
-                    return Err(input_error(
-                        path,
-                        format!("row {line}: t_s = {value} is not finite"),
-                    ));
-                }
-                if let Some(&last) = times.last()
-                    && value <= last
-                {
-                    return Err(input_error(
-                        path,
-                        format!(
-                            "row {line}: t_s = {value} does not increase (previous {last}): times must strictly increase"
-                        ),
-                    ));
-                }
-                times.push(value);
-            } else {
-                columns[k].1.push(value);
-                k += 1;
-            }
-        }
-    }
-    if times.len() < 2 {
-        return Err(input_error(path, "fewer than 2 rows of data"));
-    }
-    Ok(CsvSeries { times, columns })
-}
-
 /// `occupant compare`: the candidate resampled (linearly) onto the
 /// reference's times within their common span, compared channel by channel
 /// and rated, judged by `criteria`, reported in `out_dir`.
@@ -251,7 +173,10 @@ pub fn compare_files(
     criteria: &Criteria,
     out_dir: &Path,
 ) -> Result<CheckOutcome, Error> {
-    let (r, c) = (read_csv(reference)?, read_csv(candidate)?);
+    let (r, c) = (
+        crate::history::read_csv(reference)?,
+        crate::history::read_csv(candidate)?,
+    );
     let names: Vec<String> = if channels.is_empty() {
         r.columns
             .iter()
@@ -267,13 +192,7 @@ pub fn compare_files(
             "no channel in common with the reference",
         ));
     }
-    let column = |s: &CsvSeries, path: &Path, name: &str| {
-        s.columns
-            .iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v.clone())
-            .ok_or_else(|| input_error(path, format!("no channel `{name}` in the header")))
-    };
+    let column = |s: &CsvSeries, path: &Path, name: &str| s.column(path, name).map(<[f64]>::to_vec);
     let (c0, c1) = (c.times[0], *c.times.last().expect("two rows at least"));
     let keep: Vec<usize> = (0..r.times.len())
         .filter(|&i| r.times[i] >= c0 && r.times[i] <= c1)

@@ -88,6 +88,71 @@ pub enum Command {
         #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_ISO18571_MIN, value_parser = parse_unit_interval)]
         iso18571_min: f64,
     },
+    /// HIC15 and HIC36 (exact, over every sub-window up to 15 / 36 ms, with
+    /// their windows), the cumulative 3 ms acceleration and the peak, of one
+    /// acceleration channel of a uniformly sampled CSV with a t_s column.
+    Hic {
+        /// The CSV file.
+        file: PathBuf,
+        /// The acceleration channel (a resultant, for the regulations' HIC).
+        #[arg(long, value_name = "NAME")]
+        channel: String,
+        /// The channel's unit.
+        #[arg(long, value_enum, default_value_t = UnitChoice::G)]
+        unit: UnitChoice,
+        /// SAE J211 filter applied first (the regulations use CFC 1000 on
+        /// each axis before the resultant).
+        #[arg(long, value_name = "CLASS", default_value = "1000", value_parser = parse_cfc)]
+        cfc: CfcOrNone,
+        /// Print one JSON object: hic15, hic15_t1_s, hic15_t2_s, hic36,
+        /// hic36_t1_s, hic36_t2_s, a3ms_g, peak_g.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Apply the SAE J211 / ISO 6487 channel filter (zero-phase 2-pole
+    /// Butterworth, forward and backward) to channels of a uniformly sampled
+    /// CSV; every other column is copied as it is.
+    Filter {
+        /// The CSV file.
+        file: PathBuf,
+        /// Channel frequency class: 1000, 600, 180 or 60.
+        #[arg(long, value_name = "CLASS", value_parser = parse_cfc_class)]
+        cfc: occupant::injury::cfc::Cfc,
+        /// A channel to filter (repeatable, at least one).
+        #[arg(long = "channel", value_name = "NAME", required = true)]
+        channels: Vec<String>,
+        /// The output CSV (written under a temporary name, then renamed).
+        #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+        output: PathBuf,
+    },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum UnitChoice {
+    /// standard gravities (9.80665 m/s²)
+    G,
+    /// m/s²
+    #[value(name = "m_per_s2")]
+    MPerS2,
+}
+
+fn parse_cfc_class(s: &str) -> Result<occupant::injury::cfc::Cfc, String> {
+    occupant::injury::cfc::Cfc::from_class(s)
+        .ok_or_else(|| format!("{s:?} is not a channel class: use 1000, 600, 180 or 60"))
+}
+
+/// A channel class, or `none` for no filter.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CfcOrNone(pub Option<occupant::injury::cfc::Cfc>);
+
+fn parse_cfc(s: &str) -> Result<CfcOrNone, String> {
+    if s == "none" {
+        Ok(CfcOrNone(None))
+    } else {
+        parse_cfc_class(s)
+            .map(|c| CfcOrNone(Some(c)))
+            .map_err(|e| format!("{e}, or none"))
+    }
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {

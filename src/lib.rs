@@ -10,6 +10,7 @@ pub mod check;
 pub mod compare;
 pub mod contact;
 pub mod history;
+pub mod injury;
 pub mod model;
 pub mod output;
 pub mod report;

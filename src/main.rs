@@ -5,8 +5,9 @@
 mod cli;
 
 use clap::Parser;
-use cli::{Cli, Command, SolverChoice};
+use cli::{Cli, Command, SolverChoice, UnitChoice};
 use occupant::compare::verdict::Criteria;
+use occupant::injury::tools::AccelUnit;
 use occupant::report::table;
 use occupant::run::{self, Error, Selection};
 use occupant::scenario::{BUILT_IN_NAME, Scenario};
@@ -84,6 +85,38 @@ fn execute(command: Command) -> Result<bool, Error> {
                 out.join(occupant::report::check::MARKDOWN_FILE).display()
             );
             Ok(outcome.pass())
+        }
+        Command::Hic {
+            file,
+            channel,
+            unit,
+            cfc,
+            json,
+        } => {
+            let unit = match unit {
+                UnitChoice::G => AccelUnit::G,
+                UnitChoice::MPerS2 => AccelUnit::MPerS2,
+            };
+            let figures = occupant::injury::tools::hic_of_csv(&file, &channel, unit, cfc.0)?;
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string(&figures).expect("figures serialize")
+                );
+            } else {
+                print!("{}", table::head_figures(&figures));
+            }
+            Ok(true)
+        }
+        Command::Filter {
+            file,
+            cfc,
+            channels,
+            output,
+        } => {
+            occupant::injury::tools::filter_csv(&file, cfc, &channels, &output)?;
+            println!("wrote {}", output.display());
+            Ok(true)
         }
     }
 }

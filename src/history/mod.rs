@@ -3,6 +3,7 @@
 
 mod channel;
 mod csv_file;
+mod csv_read;
 mod figures;
 mod grid;
 pub mod interp;
@@ -10,6 +11,7 @@ mod sample;
 
 pub use channel::{Channel, TIME_COLUMN};
 pub use csv_file::CsvHistory;
+pub use csv_read::{CsvSeries, read_csv};
 pub use figures::{FigureAccumulator, KeyFigures};
 pub use grid::OutputGrid;
 pub use sample::Sample;

@@ -180,3 +180,18 @@ pub fn check(outcome: &crate::check::CheckOutcome) -> String {
     );
     out
 }
+
+/// `occupant hic`'s table.
+pub fn head_figures(f: &crate::injury::hic::HeadFigures) -> String {
+    format!(
+        "HIC15 {:.1} from {:.4} s to {:.4} s\nHIC36 {:.1} from {:.4} s to {:.4} s\n3 ms (cumulative) {:.2} g\npeak {:.2} g\n",
+        f.hic15,
+        f.hic15_t1_s,
+        f.hic15_t2_s,
+        f.hic36,
+        f.hic36_t1_s,
+        f.hic36_t2_s,
+        f.a3ms_g,
+        f.peak_g
+    )
+}

@@ -1,0 +1,192 @@
+//! SAE J211-1 / ISO 6487 channel frequency class (CFC) filters: a 2-pole
+//! Butterworth recursion run once forward and once backward (zero phase),
+//! with the coefficients of `shared/notes/crash-conventions.md`.
+//!
+//! Start-up is not fixed by the standard; here each pass starts from rest at
+//! the first sample's value (the recursion's history is filled with it), so a
+//! constant signal passes unchanged. Values differ between tools only near
+//! the ends; J211 asks for pre-event data ahead of the event.
+
+/// The channel frequency classes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Cfc {
+    Cfc1000,
+    Cfc600,
+    Cfc180,
+    Cfc60,
+}
+
+impl Cfc {
+    pub const ALL: [Cfc; 4] = [Cfc::Cfc1000, Cfc::Cfc600, Cfc::Cfc180, Cfc::Cfc60];
+
+    pub fn class(self) -> f64 {
+        match self {
+            Cfc::Cfc1000 => 1000.0,
+            Cfc::Cfc600 => 600.0,
+            Cfc::Cfc180 => 180.0,
+            Cfc::Cfc60 => 60.0,
+        }
+    }
+
+    pub fn from_class(class: &str) -> Option<Cfc> {
+        Cfc::ALL
+            .into_iter()
+            .find(|c| c.class().to_string() == class)
+    }
+}
+
+/// The recursion Y[n] = a0·X[n] + a1·X[n−1] + a2·X[n−2] + b1·Y[n−1] + b2·Y[n−2].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Coefficients {
+    pub a0: f64,
+    pub a1: f64,
+    pub a2: f64,
+    pub b1: f64,
+    pub b2: f64,
+}
+
+impl Coefficients {
+    /// J211's design: ωd = 2π·CFC·2.0775, ωa = tan(ωd·T/2),
+    /// D = 1 + √2·ωa + ωa², a0 = ωa²/D, a1 = 2·a0, a2 = a0,
+    /// b1 = −2(ωa² − 1)/D, b2 = (−1 + √2·ωa − ωa²)/D.
+    pub fn new(cfc: Cfc, sample_period_s: f64) -> Coefficients {
+        let wd = std::f64::consts::TAU * cfc.class() * 2.0775;
+        let wa = (wd * sample_period_s / 2.0).tan();
+        let s2 = std::f64::consts::SQRT_2;
+        let d = 1.0 + s2 * wa + wa * wa;
+        let a0 = wa * wa / d;
+        Coefficients {
+            a0,
+            a1: 2.0 * a0,
+            a2: a0,
+            b1: -2.0 * (wa * wa - 1.0) / d,
+            b2: (-1.0 + s2 * wa - wa * wa) / d,
+        }
+    }
+
+    fn pass(&self, x: &[f64]) -> Vec<f64> {
+        let Some(&first) = x.first() else {
+            return Vec::new();
+        };
+        let (mut x1, mut x2, mut y1, mut y2) = (first, first, first, first);
+        x.iter()
+            .map(|&x0| {
+                let y0 = self.a0 * x0 + self.a1 * x1 + self.a2 * x2 + self.b1 * y1 + self.b2 * y2;
+                (x2, x1, y2, y1) = (x1, x0, y1, y0);
+                y0
+            })
+            .collect()
+    }
+
+    /// The zero-phase filter: forward, then backward.
+    pub fn filter(&self, x: &[f64]) -> Vec<f64> {
+        let mut y = self.pass(x);
+        y.reverse();
+        let mut z = self.pass(&y);
+        z.reverse();
+        z
+    }
+
+    /// The magnitude of one pass's frequency response at `f_hz`.
+    pub fn gain(&self, f_hz: f64, sample_period_s: f64) -> f64 {
+        let w = std::f64::consts::TAU * f_hz * sample_period_s;
+        let (c1, s1, c2, s2) = (w.cos(), -w.sin(), (2.0 * w).cos(), -(2.0 * w).sin());
+        let num = (
+            self.a0 + self.a1 * c1 + self.a2 * c2,
+            self.a1 * s1 + self.a2 * s2,
+        );
+        let den = (
+            1.0 - self.b1 * c1 - self.b2 * c2,
+            -self.b1 * s1 - self.b2 * s2,
+        );
+        (num.0.hypot(num.1)) / (den.0.hypot(den.1))
+    }
+}
+
+/// Filters a channel sampled every `sample_period_s` with `cfc`.
+pub fn filter(cfc: Cfc, sample_period_s: f64, x: &[f64]) -> Vec<f64> {
+    Coefficients::new(cfc, sample_period_s).filter(x)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const COEFF_TOL: f64 = 1e-6;
+
+    #[test]
+    fn val_coefficients_match_the_published_values() {
+        let c = Coefficients::new(Cfc::Cfc1000, 1e-4);
+        for (got, want, name) in [
+            (c.a0, 0.219231, "a0"),
+            (c.b1, 0.311897, "b1"),
+            (c.b2, -0.188822, "b2"),
+        ] {
+            assert!(
+                (got - want).abs() < COEFF_TOL,
+                "CFC 1000 {name}: {got} vs {want}"
+            );
+        }
+        let c = Coefficients::new(Cfc::Cfc180, 1e-4);
+        for (got, want, name) in [
+            (c.a0, 0.011796, "a0"),
+            (c.b1, 1.670117, "b1"),
+            (c.b2, -0.717303, "b2"),
+        ] {
+            assert!(
+                (got - want).abs() < COEFF_TOL,
+                "CFC 180 {name}: {got} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn val_dc_and_corner_gains_match_the_exact_response() {
+        for cfc in Cfc::ALL {
+            let c = Coefficients::new(cfc, 1e-4);
+            assert!((c.gain(0.0, 1e-4) - 1.0).abs() < 1e-12, "{cfc:?} DC gain");
+            // One pass is a Butterworth pre-warped to be exactly −3 dB at
+            // ωd/2π = 2.0775·CFC, so the forward–backward pair (the squared
+            // gain) is exactly 1/2 there, and −3 dB near 5/3·CFC.
+            let pair = |f: f64| c.gain(f, 1e-4).powi(2);
+            let corner = pair(cfc.class() * 2.0775);
+            assert!(
+                (corner - 0.5).abs() < 1e-9,
+                "{cfc:?}: pair gain at 2.0775·CFC = {corner}"
+            );
+            // Everywhere: the exact response of the bilinear-transformed
+            // Butterworth, |H|² = 1/(1 + (tan(π f T)/ωa)⁴) per pass.
+            let wa = (std::f64::consts::PI * cfc.class() * 2.0775 * 1e-4).tan();
+            for f in [10.0, 100.0, 500.0, 1000.0, 1666.7, 3000.0, 4500.0] {
+                let exact = 1.0 / (1.0 + ((std::f64::consts::PI * f * 1e-4).tan() / wa).powi(4));
+                assert!(
+                    (pair(f) - exact).abs() < 1e-9,
+                    "{cfc:?} at {f} Hz: {} vs {exact}",
+                    pair(f)
+                );
+            }
+        }
+        // and a constant signal passes unchanged
+        let y = filter(Cfc::Cfc60, 1e-4, &[3.0; 500]);
+        assert!(y.iter().all(|v| (v - 3.0).abs() < 1e-12));
+    }
+
+    #[test]
+    fn val_a_sine_is_attenuated_by_the_squared_gain_without_phase_shift() {
+        let (f, dt) = (1500.0, 1e-4);
+        let x: Vec<f64> = (0..4000)
+            .map(|k| (std::f64::consts::TAU * f * k as f64 * dt).sin())
+            .collect();
+        let y = filter(Cfc::Cfc1000, dt, &x);
+        let g2 = Coefficients::new(Cfc::Cfc1000, dt).gain(f, dt).powi(2);
+        // away from the ends the output is g²·x, in phase
+        for k in 1000..3000 {
+            assert!(
+                (y[k] - g2 * x[k]).abs() < 1e-6,
+                "sample {k}: {} vs {}",
+                y[k],
+                g2 * x[k]
+            );
+        }
+    }
+}
