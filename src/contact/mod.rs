@@ -17,6 +17,8 @@
 //!   velocity relative to body 1; the **closing speed** is −n · v, positive
 //!   while the head approaches the panel.
 
+pub mod law;
+
 use crate::model::{Model, State};
 use rapier2d_f64::parry::math::{Pose, Vector};
 use rapier2d_f64::parry::query;

@@ -133,7 +133,14 @@ impl Dynamics {
     /// q̈ from the equations of motion at a state.
     #[inline]
     pub fn accelerations(&self, s: &State) -> Accelerations {
-        let (a, f) = self.mass_matrix_and_forces(s);
+        self.accelerations_with(s, [0.0; 3])
+    }
+
+    /// q̈ with extra generalized forces `q_extra` on (x1, θ2, θ3) (contact).
+    #[inline]
+    pub fn accelerations_with(&self, s: &State, q_extra: [f64; 3]) -> Accelerations {
+        let (a, mut f) = self.mass_matrix_and_forces(s);
+        f += Vector3::from(q_extra);
         // A is SPD for every finite q, with a condition number near 1e4 for
         // human proportions. nalgebra's closed-form 3×3 inverse (cofactors,
         // one division) measured 1.8× faster here than its Cholesky, whose

@@ -13,6 +13,7 @@ mod state;
 pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
+use crate::contact::law::ContactLaw;
 use crate::contact::{ContactGeometry, Head, Panel};
 use crate::scenario::Scenario;
 use equations::Trig;
@@ -83,6 +84,9 @@ pub struct Model {
     /// The head circle and the panels fixed to body 1, when the scenario has
     /// panels.
     pub contact: Option<ContactGeometry>,
+    /// The compliant law acting while the head penetrates a panel; `None`:
+    /// contact is detected but exerts no force.
+    pub contact_law: Option<ContactLaw>,
 }
 
 impl Model {
@@ -129,6 +133,7 @@ impl Model {
                         })
                         .collect(),
                 }),
+            contact_law: s.contact,
         }
     }
 

@@ -59,6 +59,8 @@ pub struct Scenario {
     /// Convex panels fixed to body 1; none means no contact.
     pub panels: Vec<PanelSpec>,
     pub tolerance: Tolerances,
+    /// The compliant contact law; `None`: no contact force.
+    pub contact: Option<crate::contact::law::ContactLaw>,
 }
 
 /// `[tolerance]`: what `occupant check` accepts between the engine and
@@ -226,6 +228,7 @@ impl Scenario {
                 "head",
                 "panel",
                 "tolerance",
+                "contact",
             ],
         )?;
         let name = root.require_string("name", "the output folder name")?;
@@ -469,6 +472,48 @@ impl Scenario {
             }
         };
 
+        let contact = match root.table(
+            "contact",
+            &[
+                "stiffness_n_per_m",
+                "exponent",
+                "damping_n_s_per_m",
+                "unloading",
+                "friction",
+            ],
+        )? {
+            None => None,
+            Some(c) => {
+                if panels.is_empty() {
+                    return Err(c.invalid(
+                        "stiffness_n_per_m",
+                        "a [contact] law needs at least one [[panel]] to act on",
+                    ));
+                }
+                let exponent = c.number_or("exponent", 1.0, Rule::Positive)?;
+                if exponent < 1.0 {
+                    return Err(c.invalid(
+                        "exponent",
+                        "must be at least 1 (a force that grows no slower than the penetration)",
+                    ));
+                }
+                let unloading = c.number_or("unloading", 1.0, Rule::Positive)?;
+                if unloading > 1.0 {
+                    return Err(c.invalid(
+                        "unloading",
+                        "must lie in (0, 1]: unloading never pushes harder than loading",
+                    ));
+                }
+                Some(crate::contact::law::ContactLaw {
+                    stiffness_n_per_m: c.require("stiffness_n_per_m", Rule::Positive)?,
+                    exponent,
+                    damping_n_s_per_m: c.number_or("damping_n_s_per_m", 0.0, Rule::NonNegative)?,
+                    unloading,
+                    friction: c.number_or("friction", 0.0, Rule::NonNegative)?,
+                })
+            }
+        };
+
         let scenario = Scenario {
             name: name.to_owned(),
             description,
@@ -482,6 +527,7 @@ impl Scenario {
             head,
             panels,
             tolerance,
+            contact,
         };
         // The head must start clear of every panel.
         let model = crate::model::Model::from_scenario(&scenario);

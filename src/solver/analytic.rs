@@ -1,19 +1,59 @@
 //! The analytic solver: the paper's equations of motion integrated by the
 //! fixed-step RK4 of [`ode`](super::ode).
+//!
+//! **Contact.** With panels, the head's gap is watched at every RK4 step and
+//! its first zero crossing refined along the integrator's own trajectory
+//! (see [`Rk4::advance_watching`]) to 1e-12 s. With a `[contact]` law the
+//! impact is resolved by locating every switch of the law as an event and
+//! restarting the steps there: onset (gap = 0), the turn from loading to
+//! unloading (δ̇ = 0), reloading, and release (δ = 0). Between switches the
+//! force is smooth, so RK4 keeps its fourth order through the impact
+//! (measured in `tests/impact_validation.rs`).
 
 use super::ode::{AtEvent, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
-use crate::contact::{ContactEvent, head_gap};
+use crate::contact::law::{Branch, ContactLaw, penetration, response};
+use crate::contact::{ContactEvent, ContactGeometry, head_gap};
 use crate::history::Sample;
 use crate::model::{Accelerations, Dynamics, Model, State};
 
-/// The model's equations as a first-order system in y = (q, q̇).
-struct Equations(Dynamics);
+/// Time scale that turns δ̇ into a length, so "δ reaches 0" and "δ̇
+/// reaches 0" can share one event function [s].
+const RATE_SCALE_S: f64 = 1e-3;
 
-impl OdeSystem<6> for Equations {
+/// Whether the head is free or on a branch of the contact law.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Free,
+    Touching(Branch),
+}
+
+/// The model's equations as a first-order system in y = (q, q̇), with the
+/// contact force of the current mode.
+struct Equations<'m> {
+    dynamics: Dynamics,
+    model: &'m Model,
+    contact: Option<(&'m ContactGeometry, &'m ContactLaw)>,
+    mode: Mode,
+}
+
+impl Equations<'_> {
+    fn accelerations(&self, s: &State) -> Accelerations {
+        match (self.mode, self.contact) {
+            (Mode::Touching(branch), Some((geometry, law))) => {
+                let q = response(self.model, geometry, law, s, branch)
+                    .map_or([0.0; 3], |r| r.generalized);
+                self.dynamics.accelerations_with(s, q)
+            }
+            _ => self.dynamics.accelerations(s),
+        }
+    }
+}
+
+impl OdeSystem<6> for Equations<'_> {
     #[inline]
     fn derivative(&self, _t: f64, y: &[f64; 6]) -> [f64; 6] {
-        let a = self.0.accelerations(&State::from_array(y));
+        let a = self.accelerations(&State::from_array(y));
         [
             y[3],
             y[4],
@@ -25,19 +65,18 @@ impl OdeSystem<6> for Equations {
     }
 }
 
-/// RK4 on A(q)·q̈ = F(q, q̇); accelerations in the samples come from the
-/// equations of motion at the sampled state.
-///
-/// With panels, the head's gap is watched at every RK4 step and its first
-/// zero crossing refined along the integrator's own trajectory (see
-/// [`Rk4::advance_watching`]) to 1e-12 s.
+/// RK4 on A(q)·q̈ = F(q, q̇) + Q_contact; accelerations in the samples come
+/// from the equations of motion at the sampled state.
 pub struct AnalyticSolver<'m> {
     model: &'m Model,
-    equations: Equations,
+    equations: Equations<'m>,
     dt_s: f64,
     rk4: Rk4<6>,
     stop_at_contact: bool,
     contact: Option<ContactEvent>,
+    /// (onset, release) of every contact under the law; release `None`
+    /// while touching.
+    intervals: Vec<(f64, Option<f64>)>,
     stopped: bool,
 }
 
@@ -45,11 +84,17 @@ impl<'m> AnalyticSolver<'m> {
     pub fn new(model: &'m Model, dt_s: f64) -> Self {
         AnalyticSolver {
             model,
-            equations: Equations(model.dynamics()),
+            equations: Equations {
+                dynamics: model.dynamics(),
+                model,
+                contact: model.contact.as_ref().zip(model.contact_law.as_ref()),
+                mode: Mode::Free,
+            },
             dt_s,
             rk4: Rk4::new(0.0, model.initial.to_array(), dt_s),
             stop_at_contact: false,
             contact: None,
+            intervals: Vec::new(),
             stopped: false,
         }
     }
@@ -63,6 +108,109 @@ impl<'m> AnalyticSolver<'m> {
     pub fn state(&self) -> State {
         State::from_array(self.rk4.y())
     }
+
+    /// The contact law's current mode.
+    pub fn mode(&self) -> Mode {
+        self.equations.mode
+    }
+
+    /// The event function of the current mode: its crossing into ≤ 0 ends
+    /// the mode.
+    fn event_value(model: &Model, geometry: &ContactGeometry, mode: Mode, y: &[f64; 6]) -> f64 {
+        let s = State::from_array(y);
+        match mode {
+            Mode::Free => head_gap(model, geometry, &s).distance_m,
+            Mode::Touching(Branch::Loading) => penetration(model, geometry, &s).2,
+            Mode::Touching(Branch::Unloading) => {
+                let (_, delta, rate) = penetration(model, geometry, &s);
+                delta.min(-rate * RATE_SCALE_S)
+            }
+        }
+    }
+
+    /// What follows an event of the current mode at state `y`.
+    fn next_mode(&self, geometry: &ContactGeometry, y: &[f64; 6]) -> Mode {
+        match self.equations.mode {
+            Mode::Free => Mode::Touching(Branch::Loading),
+            Mode::Touching(Branch::Loading) => Mode::Touching(Branch::Unloading),
+            Mode::Touching(Branch::Unloading) => {
+                let (_, delta, rate) = penetration(self.model, geometry, &State::from_array(y));
+                if delta <= -rate * RATE_SCALE_S {
+                    Mode::Free // δ reached 0 first: released
+                } else {
+                    Mode::Touching(Branch::Loading) // δ̇ turned: reloading
+                }
+            }
+        }
+    }
+
+    fn failed(&self) -> impl Fn(OdeFailure) -> SolveError + '_ {
+        |OdeFailure::NonFinite { t }| SolveError::NonFinite {
+            solver: SolverKind::Analytic,
+            t_s: t,
+            dt_s: self.dt_s,
+        }
+    }
+
+    /// Advances to `t_s` through every event on the way; `false` when the
+    /// run stopped at the first contact.
+    fn integrate_to(&mut self, t_s: f64) -> Result<bool, SolveError> {
+        let model = self.model;
+        let Some(geometry) = model.contact.as_ref() else {
+            self.rk4
+                .advance_to(&self.equations, t_s)
+                .map_err(self.failed())?;
+            return Ok(true);
+        };
+        let law = model.contact_law.is_some();
+        while self.rk4.t() < t_s {
+            let watching = law || self.contact.is_none();
+            if !watching {
+                self.rk4
+                    .advance_to(&self.equations, t_s)
+                    .map_err(self.failed())?;
+                break;
+            }
+            let mode = self.equations.mode;
+            let event = |_t: f64, y: &[f64; 6]| Self::event_value(model, geometry, mode, y);
+            // Without a law, watching must not change the trajectory: go on
+            // through the contact on the usual steps.
+            let at_event = if law || self.stop_at_contact {
+                AtEvent::Stop
+            } else {
+                AtEvent::Continue
+            };
+            let hit = self
+                .rk4
+                .advance_watching(&self.equations, t_s, Some(event), at_event)
+                .map_err(self.failed())?;
+            let Some(hit) = hit else {
+                break;
+            };
+            if mode == Mode::Free && self.contact.is_none() {
+                let state = State::from_array(&hit.y);
+                self.contact = Some(ContactEvent::at(model, geometry, hit.t, &state));
+                if self.stop_at_contact {
+                    self.stopped = true;
+                    return Ok(false);
+                }
+            }
+            if law {
+                let next = self.next_mode(geometry, &hit.y);
+                match (mode, next) {
+                    (Mode::Free, _) => self.intervals.push((hit.t, None)),
+                    (_, Mode::Free) => {
+                        if let Some(last) = self.intervals.last_mut() {
+                            last.1 = Some(hit.t);
+                        }
+                    }
+                    _ => {}
+                }
+                self.equations.mode = next;
+            }
+        }
+        Ok(true)
+    }
 }
 
 impl Solver for AnalyticSolver<'_> {
@@ -74,43 +222,13 @@ impl Solver for AnalyticSolver<'_> {
         self.contact.as_ref()
     }
 
+    fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
+        self.intervals.clone()
+    }
+
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
-        if self.stopped {
+        if self.stopped || !self.integrate_to(t_s)? {
             return Ok(None);
-        }
-        let failed = |OdeFailure::NonFinite { t }| SolveError::NonFinite {
-            solver: SolverKind::Analytic,
-            t_s: t,
-            dt_s: self.dt_s,
-        };
-        let watched = self
-            .model
-            .contact
-            .as_ref()
-            .filter(|_| self.contact.is_none());
-        if let Some(geometry) = watched {
-            let model = self.model;
-            let gap =
-                |_t: f64, y: &[f64; 6]| head_gap(model, geometry, &State::from_array(y)).distance_m;
-            let at_event = if self.stop_at_contact {
-                AtEvent::Stop
-            } else {
-                AtEvent::Continue
-            };
-            let hit = self
-                .rk4
-                .advance_watching(&self.equations, t_s, Some(gap), at_event)
-                .map_err(failed)?;
-            if let Some(hit) = hit {
-                let state = State::from_array(&hit.y);
-                self.contact = Some(ContactEvent::at(model, geometry, hit.t, &state));
-                if self.stop_at_contact {
-                    self.stopped = true;
-                    return Ok(None);
-                }
-            }
-        } else {
-            self.rk4.advance_to(&self.equations, t_s).map_err(failed)?;
         }
         // y' = (q̇, q̈): the sample's accelerations are the equations' own,
         // and the next step reuses them as its first stage.

@@ -62,6 +62,12 @@ pub trait Solver {
 
     /// The head's first contact with a panel, once it has happened.
     fn contact(&self) -> Option<&ContactEvent>;
+
+    /// Under a `[contact]` law: (onset, release) of every contact so far,
+    /// release `None` while still touching.
+    fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
+        Vec::new()
+    }
 }
 
 /// Why a run stopped.

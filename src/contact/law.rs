@@ -1,0 +1,228 @@
+//! The compliant head-to-panel contact law, the same in both solvers:
+//!
+//! F_n = k·δ^e + c·δ̇ while loading (δ̇ > 0), F_n = u·k·δ^e while unloading,
+//! never tensile; friction F_t = −μ·F_n·tanh(v_t / v_reg) at the contact
+//! point (Coulomb, regularized). δ is the penetration (−gap), δ̇ its rate
+//! (−n·v of the head centre), v_t the slip of body 3's material point at the
+//! contact point along the tangent.
+//!
+//! The force acts on body 3 at the contact point and, through the panel, the
+//! opposite on body 1: as generalized forces Q = Jᵀ·F with J the contact
+//! point's Jacobian relative to body 1. The pair's x1 terms cancel (the
+//! penetration depends on θ2 and θ3 only), so Q acts on θ2 and θ3.
+
+use super::{ContactGeometry, Gap};
+use crate::model::{Model, State};
+
+/// Slip speed over which friction reaches 76 % (tanh 1) of μ·F_n [m/s]: a
+/// regularization far below the head's sliding speeds (metres per second).
+pub const FRICTION_SLIP_M_PER_S: f64 = 0.01;
+
+/// The law's parameters (`[contact]`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactLaw {
+    pub stiffness_n_per_m: f64,
+    pub exponent: f64,
+    pub damping_n_s_per_m: f64,
+    /// Unloading force = `unloading` × loading force, in (0, 1].
+    pub unloading: f64,
+    pub friction: f64,
+}
+
+/// Loading while the penetration grows, unloading while it shrinks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Branch {
+    Loading,
+    Unloading,
+}
+
+impl ContactLaw {
+    /// The normal force for a penetration and its rate on a branch.
+    pub fn normal_force_n(&self, delta_m: f64, delta_rate_m_per_s: f64, branch: Branch) -> f64 {
+        if delta_m <= 0.0 {
+            return 0.0;
+        }
+        let elastic = self.stiffness_n_per_m * delta_m.powf(self.exponent);
+        let f = match branch {
+            Branch::Loading => elastic + self.damping_n_s_per_m * delta_rate_m_per_s.max(0.0),
+            Branch::Unloading => self.unloading * elastic,
+        };
+        f.max(0.0)
+    }
+
+    /// The energy stored elastically at a penetration (loading curve):
+    /// k·δ^(e+1)/(e+1).
+    pub fn potential_j(&self, delta_m: f64) -> f64 {
+        if delta_m <= 0.0 {
+            0.0
+        } else {
+            self.stiffness_n_per_m * delta_m.powf(self.exponent + 1.0) / (self.exponent + 1.0)
+        }
+    }
+}
+
+/// The contact at one state: what both solvers need of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Response {
+    pub gap: Gap,
+    /// Penetration δ ≥ 0 [m] and its rate δ̇ [m/s].
+    pub delta_m: f64,
+    pub delta_rate_m_per_s: f64,
+    /// The force on the head [N], in body 1's axes (the world's).
+    pub force_n: [f64; 2],
+    /// Where it acts: the contact point on the head's surface, relative to
+    /// the hip [m].
+    pub point_m: [f64; 2],
+    /// Generalized forces on (x1, θ2, θ3).
+    pub generalized: [f64; 3],
+}
+
+/// The penetration and its rate (geometry only).
+pub fn penetration(model: &Model, geometry: &ContactGeometry, s: &State) -> (Gap, f64, f64) {
+    let gap = super::head_gap(model, geometry, s);
+    let rate = -gap.rate_m_per_s(model.head_center_velocity_rel_m_per_s(s));
+    ((gap), (-gap.distance_m).max(0.0), rate)
+}
+
+/// The contact force at a state on a branch (`None` when not touching).
+pub fn response(
+    model: &Model,
+    geometry: &ContactGeometry,
+    law: &ContactLaw,
+    s: &State,
+    branch: Branch,
+) -> Option<Response> {
+    let (gap, delta, rate) = penetration(model, geometry, s);
+    if delta <= 0.0 {
+        return None;
+    }
+    let fn_ = law.normal_force_n(delta, rate, branch);
+    let n = gap.normal;
+    let t = [-n[1], n[0]];
+    let center = model.head_center_rel_m(s);
+    let r = geometry.head.radius_m;
+    let point = [center[0] - r * n[0], center[1] - r * n[1]];
+    // velocity of body 3's material point there: the centre's plus ω3 × offset
+    // (θ clockwise positive: ∂p/∂θ3 = (r_y, −r_x) for r = p − neck)
+    let neck = model.neck_rel_m(s);
+    let arm = [point[0] - neck[0], point[1] - neck[1]];
+    let vc = model.head_center_velocity_rel_m_per_s(s);
+    let offset = [point[0] - center[0], point[1] - center[1]];
+    let w3 = s.omega3_rad_per_s;
+    let v_point = [vc[0] + w3 * offset[1], vc[1] - w3 * offset[0]];
+    let slip = v_point[0] * t[0] + v_point[1] * t[1];
+    let ft = -law.friction * fn_ * (slip / FRICTION_SLIP_M_PER_S).tanh();
+    let force = [fn_ * n[0] + ft * t[0], fn_ * n[1] + ft * t[1]];
+    // Jacobian of the contact point relative to body 1: columns for θ2, θ3
+    let (s2, c2) = s.theta2_rad.sin_cos();
+    let l2 = model.torso.length_m;
+    let j2 = [l2 * c2, -l2 * s2];
+    let j3 = [arm[1], -arm[0]];
+    Some(Response {
+        gap,
+        delta_m: delta,
+        delta_rate_m_per_s: rate,
+        force_n: force,
+        point_m: point,
+        generalized: [
+            0.0,
+            j2[0] * force[0] + j2[1] * force[1],
+            j3[0] * force[0] + j3[1] * force[1],
+        ],
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::ode::{AtEvent, OdeSystem, Rk4};
+
+    /// A point mass m at speed v hitting the law's surface at x = 0 (x > 0 is
+    /// penetration), integrated by our RK4 with the contact's events.
+    struct PointMass {
+        law: ContactLaw,
+        m: f64,
+        branch: Branch,
+    }
+
+    impl OdeSystem<2> for PointMass {
+        fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+            [
+                y[1],
+                -self.law.normal_force_n(y[0], y[1], self.branch) / self.m,
+            ]
+        }
+    }
+
+    fn law(k: f64, c: f64, u: f64) -> ContactLaw {
+        ContactLaw {
+            stiffness_n_per_m: k,
+            exponent: 1.0,
+            damping_n_s_per_m: c,
+            unloading: u,
+            friction: 0.0,
+        }
+    }
+
+    /// (contact time, peak force, rebound speed) of a mass hitting at v.
+    fn impact(law: ContactLaw, m: f64, v: f64) -> (f64, f64, f64) {
+        let mut sys = PointMass {
+            law,
+            m,
+            branch: Branch::Loading,
+        };
+        // start in contact at x = 0 moving in: loading until ẋ = 0, then
+        // unloading until x = 0
+        let mut rk = Rk4::new(0.0, [0.0, v], 1e-6);
+        let turn = rk
+            .advance_watching(&sys, 1.0, Some(|_t: f64, y: &[f64; 2]| y[1]), AtEvent::Stop)
+            .unwrap()
+            .expect("the mass stops");
+        let peak = sys.law.normal_force_n(turn.y[0], 0.0, Branch::Loading);
+        sys.branch = Branch::Unloading;
+        let out = rk
+            .advance_watching(&sys, 1.0, Some(|_t: f64, y: &[f64; 2]| y[0]), AtEvent::Stop)
+            .unwrap()
+            .expect("the mass leaves");
+        (out.t, peak, -out.y[1])
+    }
+
+    #[test]
+    fn val_linear_spring_contact_time_and_peak_force() {
+        let (k, m, v) = (2.0e5, 5.5, 7.0);
+        let (t, peak, rebound) = impact(law(k, 0.0, 1.0), m, v);
+        let t_exact = std::f64::consts::PI * (m / k).sqrt();
+        assert!(
+            (t / t_exact - 1.0).abs() < 1e-9,
+            "contact time {t} vs π√(m/k) = {t_exact}"
+        );
+        assert!(
+            (peak / (v * (k * m).sqrt()) - 1.0).abs() < 1e-9,
+            "peak force {peak}"
+        );
+        assert!(
+            (rebound / v - 1.0).abs() < 1e-9,
+            "elastic: rebound at the impact speed"
+        );
+    }
+
+    #[test]
+    fn val_hysteresis_and_damping_dissipate() {
+        let (k, m, v) = (2.0e5, 5.5, 7.0);
+        // unloading at u·k: the rebound speed is √u·v (energy u·½mv²)
+        let (_, _, rebound) = impact(law(k, 0.0, 0.5), m, v);
+        assert!(
+            (rebound / (v * 0.5f64.sqrt()) - 1.0).abs() < 1e-9,
+            "rebound {rebound}"
+        );
+        // damping while loading loses energy; the force is never tensile
+        let damped = law(k, 200.0, 1.0);
+        let (_, _, rebound) = impact(damped, m, v);
+        assert!(rebound < v, "damping dissipates: {rebound}");
+        assert_eq!(
+            damped.normal_force_n(0.01, -50.0, Branch::Unloading),
+            0.01 * k
+        );
+        assert_eq!(damped.normal_force_n(-0.01, 5.0, Branch::Loading), 0.0);
+    }
+}
