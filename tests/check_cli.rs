@@ -81,7 +81,7 @@ fn clean_check_exits_0_and_writes_every_report() {
     let summary: serde_json::Value = serde_json::from_str(&text(out.join("summary.json"))).unwrap();
     assert_eq!(summary["pass"], true);
     let channels = summary["cases"][0]["channels"].as_array().unwrap();
-    assert_eq!(channels.len(), 11);
+    assert_eq!(channels.len(), occupant::history::Channel::ALL.len());
     let iso = &channels[0]["iso18571"];
     for key in ["corridor", "phase", "magnitude", "slope", "overall"] {
         assert!(iso[key].is_number(), "iso18571.{key}");
@@ -91,8 +91,8 @@ fn clean_check_exits_0_and_writes_every_report() {
     let junit = text(out.join("junit.xml"));
     assert_eq!(
         junit.matches("<testcase ").count(),
-        12,
-        "11 channels and the contact"
+        occupant::history::Channel::ALL.len() + 1,
+        "every channel and the contact"
     );
     assert!(junit.contains("failures=\"0\""));
     let md = text(out.join("report.md"));

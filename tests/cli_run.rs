@@ -116,7 +116,9 @@ fn default_run_writes_the_paper_histories_and_summary() {
     assert_eq!(
         csv_header(&csv),
         "t_s,x1_m,v1_m_per_s,a1_m_per_s2,theta2_rad,theta3_rad,omega2_rad_per_s,\
-         omega3_rad_per_s,eps2_rad_per_s2,eps3_rad_per_s2,v_cg3_rel_m_per_s,energy_j"
+         omega3_rad_per_s,eps2_rad_per_s2,eps3_rad_per_s2,v_cg3_rel_m_per_s,energy_j,\
+         head_ax_m_per_s2,head_ay_m_per_s2,head_a_g,penetration_m,contact_force_n",
+        "the paper's channels first, in the issue's order, then the impact's"
     );
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
     assert_eq!(rows, 1001, "0 to 0.1 s every 1e-4 s");
@@ -165,7 +167,7 @@ fn default_run_writes_the_paper_histories_and_summary() {
         );
     }
     let channels = summary["comparison"]["channels"].as_array().unwrap();
-    assert_eq!(channels.len(), 11);
+    assert_eq!(channels.len(), occupant::history::Channel::ALL.len());
     assert_eq!(channels[0]["channel"], "x1_m");
     for key in [
         "max_abs_diff",
@@ -181,7 +183,7 @@ fn default_run_writes_the_paper_histories_and_summary() {
     let comparison = std::fs::read_to_string(out.join("paper/comparison.csv")).unwrap();
     assert_eq!(
         comparison.lines().count(),
-        12,
+        occupant::history::Channel::ALL.len() + 1,
         "header and one row per channel"
     );
     assert!(comparison.starts_with("channel,unit,max_abs_diff,"));
@@ -205,7 +207,7 @@ fn t0_rows_of_both_csvs_agree_channel_by_channel() {
         header.into_iter().zip(values).collect()
     };
     for ((name, a), (_, e)) in row("analytic.csv").into_iter().zip(row("engine.csv")) {
-        if name.starts_with("a1") || name.starts_with("eps") {
+        if name.starts_with("a1") || name.starts_with("eps") || name.starts_with("head_a") {
             // differences over the engine's first steps: first-order accurate
             assert!(
                 (a - e).abs() < 0.05,

@@ -148,7 +148,14 @@ fn both_solvers_start_from_the_same_state() {
     assert_eq!((a0.t_s, e0.t_s), (0.0, 0.0));
     for channel in Channel::ALL {
         let (x, y) = (a0.value(channel), e0.value(channel));
-        let accelerations = [Channel::A1, Channel::Eps2, Channel::Eps3];
+        let accelerations = [
+            Channel::A1,
+            Channel::Eps2,
+            Channel::Eps3,
+            Channel::HeadAx,
+            Channel::HeadAy,
+            Channel::HeadAG,
+        ];
         if accelerations.contains(&channel) {
             // The engine's accelerations are differences over its own first
             // steps (first-order accurate, ≈0.014 m/s² on a1 at dt = 1e-5),

@@ -184,6 +184,9 @@ mod tests {
             accelerations: Accelerations::default(),
             v_cg3_rel_m_per_s: 0.0,
             energy_j: 0.0,
+            head_accel_m_per_s2: [0.0; 2],
+            penetration_m: 0.0,
+            contact_force_n: 0.0,
         }
     }
 

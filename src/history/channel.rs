@@ -15,11 +15,16 @@ pub enum Channel {
     Eps3,
     VCg3Rel,
     Energy,
+    HeadAx,
+    HeadAy,
+    HeadAG,
+    Penetration,
+    ContactForce,
 }
 
 impl Channel {
     /// Every channel, in CSV column order (after `t_s`).
-    pub const ALL: [Channel; 11] = [
+    pub const ALL: [Channel; 16] = [
         Channel::X1,
         Channel::V1,
         Channel::A1,
@@ -31,6 +36,11 @@ impl Channel {
         Channel::Eps3,
         Channel::VCg3Rel,
         Channel::Energy,
+        Channel::HeadAx,
+        Channel::HeadAy,
+        Channel::HeadAG,
+        Channel::Penetration,
+        Channel::ContactForce,
     ];
 
     /// Column name, with its unit as a suffix.
@@ -47,15 +57,22 @@ impl Channel {
             Channel::Eps3 => "eps3_rad_per_s2",
             Channel::VCg3Rel => "v_cg3_rel_m_per_s",
             Channel::Energy => "energy_j",
+            Channel::HeadAx => "head_ax_m_per_s2",
+            Channel::HeadAy => "head_ay_m_per_s2",
+            Channel::HeadAG => "head_a_g",
+            Channel::Penetration => "penetration_m",
+            Channel::ContactForce => "contact_force_n",
         }
     }
 
     /// Unit, as printed in tables.
     pub const fn unit(self) -> &'static str {
         match self {
-            Channel::X1 => "m",
+            Channel::X1 | Channel::Penetration => "m",
             Channel::V1 | Channel::VCg3Rel => "m/s",
-            Channel::A1 => "m/s²",
+            Channel::A1 | Channel::HeadAx | Channel::HeadAy => "m/s²",
+            Channel::HeadAG => "g",
+            Channel::ContactForce => "N",
             Channel::Theta2 | Channel::Theta3 => "rad",
             Channel::Omega2 | Channel::Omega3 => "rad/s",
             Channel::Eps2 | Channel::Eps3 => "rad/s²",
@@ -76,7 +93,16 @@ impl Channel {
             Channel::Eps2 => "torso angular acceleration",
             Channel::Eps3 => "neck/head angular acceleration",
             Channel::VCg3Rel => "speed of CG3 relative to body 1 (eq. 25)",
-            Channel::Energy => "total energy T + V",
+            Channel::Energy => "total energy T + V (with the contact law's elastic energy)",
+            Channel::HeadAx => "absolute acceleration of the head centre along x",
+            Channel::HeadAy => "absolute acceleration of the head centre along y",
+            Channel::HeadAG => "resultant head-centre acceleration in g (9.80665 m/s²), unfiltered",
+            Channel::Penetration => {
+                "head's penetration into the nearest panel under the [contact] law (0 without one)"
+            }
+            Channel::ContactForce => {
+                "magnitude of the contact force on the head (0 without a [contact] law)"
+            }
         }
     }
 

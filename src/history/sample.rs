@@ -11,6 +11,10 @@ pub struct Sample {
     pub accelerations: Accelerations,
     pub v_cg3_rel_m_per_s: f64,
     pub energy_j: f64,
+    /// Absolute acceleration of the head centre.
+    pub head_accel_m_per_s2: [f64; 2],
+    pub penetration_m: f64,
+    pub contact_force_n: f64,
 }
 
 impl Sample {
@@ -24,6 +28,9 @@ impl Sample {
             accelerations,
             v_cg3_rel_m_per_s: derived.v_cg3_rel_m_per_s,
             energy_j: derived.energy_j,
+            head_accel_m_per_s2: model.head_center_acceleration_m_per_s2(&state, &accelerations),
+            penetration_m: derived.penetration_m,
+            contact_force_n: derived.contact_force_n,
         }
     }
 
@@ -41,6 +48,14 @@ impl Sample {
             Channel::Eps3 => a.eps3_rad_per_s2,
             Channel::VCg3Rel => self.v_cg3_rel_m_per_s,
             Channel::Energy => self.energy_j,
+            Channel::HeadAx => self.head_accel_m_per_s2[0],
+            Channel::HeadAy => self.head_accel_m_per_s2[1],
+            Channel::HeadAG => {
+                self.head_accel_m_per_s2[0].hypot(self.head_accel_m_per_s2[1])
+                    / crate::injury::hic::G
+            }
+            Channel::Penetration => self.penetration_m,
+            Channel::ContactForce => self.contact_force_n,
         }
     }
 

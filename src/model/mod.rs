@@ -13,7 +13,7 @@ mod state;
 pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
-use crate::contact::law::ContactLaw;
+use crate::contact::law::{Branch, ContactLaw, response};
 use crate::contact::{ContactGeometry, Head, Panel};
 use crate::scenario::Scenario;
 use equations::Trig;
@@ -206,10 +206,45 @@ impl Model {
             + 0.5 * self.hip_stiffness_n_m_per_rad * th2 * th2
             + 0.5 * self.neck_stiffness_n_m_per_rad * rel * rel
             + self.gravity_m_per_s2 * (c.b2 * trig.cos2 + c.b3 * trig.cos3);
+        // Under a contact law: the penetration, the force (on the branch the
+        // penetration rate gives) and the elastic energy. Without one the head
+        // passes through the panels unresisted, and a penetration would
+        // describe nothing physical: all three are 0.
+        let (penetration_m, contact_force_n, contact_energy_j) =
+            match (&self.contact, &self.contact_law) {
+                (Some(geometry), Some(law)) => {
+                    let (_, delta, rate) = crate::contact::law::penetration(self, geometry, s);
+                    let branch = if rate > 0.0 {
+                        Branch::Loading
+                    } else {
+                        Branch::Unloading
+                    };
+                    let force = response(self, geometry, law, s, branch)
+                        .map_or(0.0, |r| r.force_n[0].hypot(r.force_n[1]));
+                    (delta, force, law.potential_j(delta))
+                }
+                _ => (0.0, 0.0, 0.0),
+            };
         Derived {
             v_cg3_rel_m_per_s: v_sq.max(0.0).sqrt(),
-            energy_j: kinetic + potential,
+            energy_j: kinetic + potential + contact_energy_j,
+            penetration_m,
+            contact_force_n,
         }
+    }
+
+    /// The absolute acceleration of the head centre: body 1's plus the
+    /// centre's acceleration relative to body 1.
+    pub fn head_center_acceleration_m_per_s2(&self, s: &State, a: &Accelerations) -> [f64; 2] {
+        let (sin2, cos2) = s.theta2_rad.sin_cos();
+        let (sin3, cos3) = s.theta3_rad.sin_cos();
+        let (l2, d) = (self.torso.length_m, self.head_center_from_neck_m());
+        let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
+        let (e2, e3) = (a.eps2_rad_per_s2, a.eps3_rad_per_s2);
+        [
+            a.a1_m_per_s2 + l2 * (e2 * cos2 - w2 * w2 * sin2) + d * (e3 * cos3 - w3 * w3 * sin3),
+            -l2 * (e2 * sin2 + w2 * w2 * cos2) - d * (e3 * sin3 + w3 * w3 * cos3),
+        ]
     }
 }
 
@@ -218,6 +253,11 @@ impl Model {
 pub struct Derived {
     /// Eq. 25.
     pub v_cg3_rel_m_per_s: f64,
-    /// T + V.
+    /// T + V, with the contact law's elastic energy.
     pub energy_j: f64,
+    /// Under a contact law, the head's penetration into the nearest panel
+    /// (0 when clear, and without a law).
+    pub penetration_m: f64,
+    /// The contact law's force on the head (0 without a law).
+    pub contact_force_n: f64,
 }
