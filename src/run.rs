@@ -2,9 +2,12 @@
 //! output grid) → histories → comparison → summary. Every file lands in
 //! `<out>/<name>/` through a temporary name, after every solver succeeded.
 
-use crate::compare::{ChannelComparison, ComparisonAccumulator, ContactComparison};
+use crate::compare::{
+    ChannelComparison, ComparisonAccumulator, ContactComparison, InjuryComparison,
+};
 use crate::contact::ContactEvent;
 use crate::history::{CsvHistory, FigureAccumulator, KeyFigures, Sample};
+use crate::injury::{InjuryAccumulator, InjuryFigures};
 use crate::model::Model;
 use crate::output::OutputError;
 use crate::report::summary::{RunSummary, SolverSummary};
@@ -60,6 +63,8 @@ pub struct SolverResult {
     pub figures: KeyFigures,
     /// The head's first contact with a panel, if any.
     pub contact: Option<ContactEvent>,
+    /// Under a `[contact]` law: HIC and the impact's figures.
+    pub injury: Option<InjuryFigures>,
 }
 
 /// Analytic (reference) against engine (candidate), when both ran.
@@ -69,6 +74,8 @@ pub struct Comparison {
     pub channels: Vec<ChannelComparison>,
     /// When both solvers saw a contact.
     pub contact: Option<ContactComparison>,
+    /// Under a `[contact]` law.
+    pub injury: Option<InjuryComparison>,
 }
 
 /// What the solvers produced.
@@ -151,6 +158,10 @@ pub fn simulate(
     let mut comparison = (kinds.len() == 2).then(ComparisonAccumulator::new);
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
+    let mut injuries: Vec<Option<InjuryAccumulator>> = kinds
+        .iter()
+        .map(|_| model.contact_law.is_some().then(InjuryAccumulator::default))
+        .collect();
     for t in grid.times() {
         for (i, solver) in solvers.iter_mut().enumerate() {
             // A solver that stopped at a contact stays stopped.
@@ -160,6 +171,9 @@ pub fn simulate(
             samples[i] = solver.advance_to(t)?;
             if let Some(sample) = &samples[i] {
                 figures[i].push(sample);
+                if let Some(injury) = &mut injuries[i] {
+                    injury.push(sample);
+                }
                 if keep == Keep::Histories {
                     histories[i].push(*sample);
                 }
@@ -179,6 +193,9 @@ pub fn simulate(
         Some(SolverResult {
             figures: figures[i].figures()?,
             contact: solvers[i].contact().cloned(),
+            injury: injuries[i]
+                .as_ref()
+                .and_then(|acc| acc.figures(solvers[i].contact_intervals())),
         })
     };
     let analytic = result_of(SolverKind::Analytic);
@@ -191,6 +208,14 @@ pub fn simulate(
                 .as_ref()
                 .zip(e.contact.as_ref())
                 .map(|(a, e)| ContactComparison::new(a, e)),
+            _ => None,
+        },
+        injury: match (&analytic, &engine) {
+            (Some(a), Some(e)) => a
+                .injury
+                .as_ref()
+                .zip(e.injury.as_ref())
+                .map(|(a, e)| InjuryComparison::new(a, e)),
             _ => None,
         },
     });

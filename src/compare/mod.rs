@@ -7,6 +7,7 @@ pub mod verdict;
 
 use crate::contact::ContactEvent;
 use crate::history::{Channel, Sample};
+use crate::injury::InjuryFigures;
 use serde::Serialize;
 
 /// The figures of one channel's comparison.
@@ -165,6 +166,43 @@ impl ContactComparison {
             t_s_diff: candidate.t_s - reference.t_s,
             closing_speed_diff_m_per_s: dv,
             closing_speed_diff_rel: dv / reference.closing_speed_m_per_s.abs(),
+        }
+    }
+}
+
+/// How the two solvers' impact figures differ (candidate − reference;
+/// relative to the reference where it says so).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InjuryComparison {
+    pub hic15_diff_rel: f64,
+    pub hic36_diff_rel: f64,
+    pub peak_head_g_diff_rel: f64,
+    pub a3ms_g_diff_rel: f64,
+    pub peak_contact_force_diff_rel: f64,
+    pub contact_duration_diff_s: f64,
+}
+
+fn rel(candidate: f64, reference: f64) -> f64 {
+    if reference == 0.0 {
+        if candidate == 0.0 { 0.0 } else { f64::INFINITY }
+    } else {
+        (candidate - reference) / reference.abs()
+    }
+}
+
+impl InjuryComparison {
+    pub fn new(reference: &InjuryFigures, candidate: &InjuryFigures) -> InjuryComparison {
+        let (r, c) = (&reference.head, &candidate.head);
+        InjuryComparison {
+            hic15_diff_rel: rel(c.hic15, r.hic15),
+            hic36_diff_rel: rel(c.hic36, r.hic36),
+            peak_head_g_diff_rel: rel(c.peak_g, r.peak_g),
+            a3ms_g_diff_rel: rel(c.a3ms_g, r.a3ms_g),
+            peak_contact_force_diff_rel: rel(
+                candidate.peak_contact_force_n,
+                reference.peak_contact_force_n,
+            ),
+            contact_duration_diff_s: candidate.contact_duration_s - reference.contact_duration_s,
         }
     }
 }

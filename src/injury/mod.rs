@@ -3,3 +3,101 @@
 pub mod cfc;
 pub mod hic;
 pub mod tools;
+
+use crate::compare::iso18571::{grid_10khz, resample};
+use crate::history::Sample;
+use cfc::Cfc;
+use hic::{G, HeadFigures};
+use serde::Serialize;
+
+/// FMVSS 208 head limits.
+pub const HIC15_LIMIT: f64 = 700.0;
+pub const HIC36_LIMIT: f64 = 1000.0;
+
+/// The head-impact figures of one solver's run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InjuryFigures {
+    /// HIC15, HIC36 (exact over all sub-windows), the cumulative 3 ms
+    /// acceleration and the peak, on the resultant of the head-centre
+    /// acceleration's axes, each resampled to 10 kHz and CFC 1000-filtered
+    /// first.
+    #[serde(flatten)]
+    pub head: HeadFigures,
+    pub a3ms_definition: &'static str,
+    pub hic15_limit: f64,
+    pub hic36_limit: f64,
+    /// Both HICs within the FMVSS 208 limits.
+    pub within_fmvss208: bool,
+    pub peak_contact_force_n: f64,
+    pub max_penetration_m: f64,
+    /// Total time in contact under the law [s].
+    pub contact_duration_s: f64,
+    /// (onset, release) of every contact; release `null` if still touching.
+    pub contacts_s: Vec<(f64, Option<f64>)>,
+}
+
+/// Collects what the injury figures need while the samples stream by: the
+/// head acceleration's axes (two numbers a sample) and the contact peaks.
+#[derive(Clone, Debug, Default)]
+pub struct InjuryAccumulator {
+    times: Vec<f64>,
+    ax_g: Vec<f64>,
+    ay_g: Vec<f64>,
+    peak_force_n: f64,
+    max_penetration_m: f64,
+}
+
+impl InjuryAccumulator {
+    pub fn push(&mut self, s: &Sample) {
+        self.times.push(s.t_s);
+        self.ax_g.push(s.head_accel_m_per_s2[0] / G);
+        self.ay_g.push(s.head_accel_m_per_s2[1] / G);
+        self.peak_force_n = self.peak_force_n.max(s.contact_force_n);
+        self.max_penetration_m = self.max_penetration_m.max(s.penetration_m);
+    }
+
+    /// The figures, given the run's contact intervals; `None` for a run
+    /// shorter than 1 ms.
+    pub fn figures(&self, contacts: Vec<(f64, Option<f64>)>) -> Option<InjuryFigures> {
+        let (&t0, &t1) = (self.times.first()?, self.times.last()?);
+        let grid = grid_10khz(t0, t1);
+        if grid.len() < 10 {
+            return None;
+        }
+        let axis = |a: &[f64]| cfc::filter(Cfc::Cfc1000, 1e-4, &resample(&self.times, a, &grid));
+        let (ax, ay) = (axis(&self.ax_g), axis(&self.ay_g));
+        let resultant: Vec<f64> = ax.iter().zip(&ay).map(|(x, y)| x.hypot(*y)).collect();
+        let head = HeadFigures::of(grid[0], 1e-4, &resultant);
+        let contact_duration_s = contacts
+            .iter()
+            .map(|(on, off)| off.unwrap_or(t1) - on)
+            .sum();
+        Some(InjuryFigures {
+            within_fmvss208: head.hic15 <= HIC15_LIMIT && head.hic36 <= HIC36_LIMIT,
+            head,
+            a3ms_definition: "cumulative: the highest level exceeded for a total of 3 ms (FMVSS 208, Euro NCAP)",
+            hic15_limit: HIC15_LIMIT,
+            hic36_limit: HIC36_LIMIT,
+            peak_contact_force_n: self.peak_force_n,
+            max_penetration_m: self.max_penetration_m,
+            contact_duration_s,
+            contacts_s: contacts,
+        })
+    }
+
+    /// The filtered resultant on the 10 kHz grid, for plots: (t, a [g]).
+    pub fn filtered_resultant(&self) -> Vec<(f64, f64)> {
+        let (Some(&t0), Some(&t1)) = (self.times.first(), self.times.last()) else {
+            return Vec::new();
+        };
+        let grid = grid_10khz(t0, t1);
+        if grid.len() < 10 {
+            return Vec::new();
+        }
+        let axis = |a: &[f64]| cfc::filter(Cfc::Cfc1000, 1e-4, &resample(&self.times, a, &grid));
+        let (ax, ay) = (axis(&self.ax_g), axis(&self.ay_g));
+        grid.into_iter()
+            .zip(ax.iter().zip(&ay).map(|(x, y)| x.hypot(*y)))
+            .collect()
+    }
+}

@@ -1,8 +1,9 @@
 //! `summary.json`: one serde record per run, unit-suffixed keys.
 
-use crate::compare::{ChannelComparison, ContactComparison};
+use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
 use crate::contact::ContactEvent;
 use crate::history::KeyFigures;
+use crate::injury::InjuryFigures;
 use crate::run::{Comparison, SolverResult};
 use crate::scenario::Scenario;
 use serde::Serialize;
@@ -21,6 +22,10 @@ pub struct SolverSummary {
     /// The head's first contact with a panel; `null` when it never reaches
     /// one (or the scenario has none).
     pub contact: Option<ContactEvent>,
+    /// Under a `[contact]` law: HIC15, HIC36 with windows, 3 ms, peaks,
+    /// contact duration, against the FMVSS 208 limits.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub injury: Option<InjuryFigures>,
 }
 
 impl SolverSummary {
@@ -31,6 +36,7 @@ impl SolverSummary {
             richardson: None,
             figures: result.figures,
             contact: result.contact,
+            injury: result.injury,
         }
     }
 
@@ -41,6 +47,7 @@ impl SolverSummary {
             richardson: Some(scenario.engine.richardson),
             figures: result.figures,
             contact: result.contact,
+            injury: result.injury,
         }
     }
 }
@@ -58,6 +65,9 @@ pub struct SimulationSummary {
 
 /// What `after_contact` says when the runs go on through the panel.
 pub const RUNS_THROUGH: &str = "not modelled: no contact force; the histories run on as if the head passed through the panel, as the paper's curves do";
+/// What `after_contact` says under a `[contact]` law.
+pub const RESOLVED: &str =
+    "resolved by the [contact] law: the head is pushed back by the panel, in both solvers";
 /// What `after_contact` says when the runs stop at the contact.
 pub const STOPS_AT_CONTACT: &str =
     "each solver's histories end at its last output time before its first contact";
@@ -70,6 +80,9 @@ pub struct ComparisonSummary {
     pub channels: Vec<ChannelComparison>,
     /// The difference of the contacts, when both solvers saw one.
     pub contact: Option<ContactComparison>,
+    /// The difference of the impact figures, under a `[contact]` law.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub injury: Option<InjuryComparison>,
 }
 
 /// Everything `summary.json` holds.
@@ -108,6 +121,8 @@ impl RunSummary {
                 stop_at_contact: scenario.simulation.stop_at_contact,
                 after_contact: if scenario.simulation.stop_at_contact {
                     STOPS_AT_CONTACT
+                } else if scenario.contact.is_some() {
+                    RESOLVED
                 } else {
                     RUNS_THROUGH
                 },
@@ -119,6 +134,7 @@ impl RunSummary {
                 candidate: "engine",
                 channels: c.channels,
                 contact: c.contact,
+                injury: c.injury,
             }),
         }
     }

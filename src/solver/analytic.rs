@@ -122,8 +122,10 @@ impl<'m> AnalyticSolver<'m> {
             Mode::Free => head_gap(model, geometry, &s).distance_m,
             Mode::Touching(Branch::Loading) => penetration(model, geometry, &s).2,
             Mode::Touching(Branch::Unloading) => {
-                let (_, delta, rate) = penetration(model, geometry, &s);
-                delta.min(-rate * RATE_SCALE_S)
+                // the signed depth −gap, not the clamped δ: past the release
+                // it turns negative, so the root is a real crossing
+                let (gap, _, rate) = penetration(model, geometry, &s);
+                (-gap.distance_m).min(-rate * RATE_SCALE_S)
             }
         }
     }
@@ -134,8 +136,8 @@ impl<'m> AnalyticSolver<'m> {
             Mode::Free => Mode::Touching(Branch::Loading),
             Mode::Touching(Branch::Loading) => Mode::Touching(Branch::Unloading),
             Mode::Touching(Branch::Unloading) => {
-                let (_, delta, rate) = penetration(self.model, geometry, &State::from_array(y));
-                if delta <= -rate * RATE_SCALE_S {
+                let (gap, _, rate) = penetration(self.model, geometry, &State::from_array(y));
+                if -gap.distance_m <= -rate * RATE_SCALE_S {
                     Mode::Free // δ reached 0 first: released
                 } else {
                     Mode::Touching(Branch::Loading) // δ̇ turned: reloading

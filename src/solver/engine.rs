@@ -42,6 +42,7 @@
 //! every output time but t = 0, where the two steps after are used.
 
 use super::{SolveError, Solver, SolverKind};
+use crate::contact::law::{Branch, response};
 use crate::contact::{ContactEvent, Gap, head_gap};
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
@@ -75,7 +76,6 @@ struct RapierOccupant {
     /// Their offsets in the generalized coordinate and velocity vectors.
     dofs: [usize; 3],
     /// Bodies 1, 2 and 3.
-    #[cfg_attr(not(test), allow(dead_code))]
     bodies: [RigidBodyHandle; 3],
 }
 
@@ -171,6 +171,21 @@ impl RapierOccupant {
     fn step(&mut self, h: f64) {
         self.world.integration_parameters.dt = h;
         self.world.step();
+    }
+
+    /// Sets the contact force for the next step: `force` on body 3 at
+    /// `point` (world frame) and its reaction on body 1 through the panel;
+    /// `None` clears it. Rapier keeps user forces until they are reset.
+    fn set_contact_force(&mut self, contact: Option<([f64; 2], [f64; 2])>) {
+        let [b1, _, b3] = self.bodies;
+        for body in [b1, b3] {
+            self.world.bodies[body].reset_forces(false);
+        }
+        if let Some((f, p)) = contact {
+            let point = Vector::new(p[0], p[1]);
+            self.world.bodies[b3].add_force_at_point(Vector::new(f[0], f[1]), point, true);
+            self.world.bodies[b1].add_force_at_point(Vector::new(-f[0], -f[1]), point, true);
+        }
     }
 
     /// The model's state, from the multibody's generalized coordinates.
@@ -309,6 +324,8 @@ struct EngineRun<'m> {
     /// The head's gap at the latest step, while watching for contact.
     gap: Option<Gap>,
     contact: Option<ContactEvent>,
+    /// Under a law: (onset, release) of every contact.
+    intervals: Vec<(f64, Option<f64>)>,
     stop_at_contact: bool,
 }
 
@@ -332,6 +349,7 @@ impl<'m> EngineRun<'m> {
             window,
             dt_s,
             contact: None,
+            intervals: Vec::new(),
             stop_at_contact,
         }
     }
@@ -339,6 +357,8 @@ impl<'m> EngineRun<'m> {
     fn step(&mut self) -> Result<(), SolveError> {
         let (h, t) = self.schedule.next();
         let before = *self.window.back().expect("the window is never empty");
+        self.occupant
+            .set_contact_force(self.contact_force(&before.1));
         self.occupant.step(h);
         let state = self.occupant.state();
         if !state.is_finite() {
@@ -356,16 +376,37 @@ impl<'m> EngineRun<'m> {
         Ok(())
     }
 
-    /// Checks the head's gap after a step; on its first crossing, locates the
-    /// contact inside the step on the cubic through the gaps and their rates
-    /// ġ = n·v at both ends.
+    /// The contact law's force at the start of a step, from the engine's
+    /// state (explicit: held over the step), as (force, world point).
+    fn contact_force(&self, s: &State) -> Option<([f64; 2], [f64; 2])> {
+        let (geometry, law) = (
+            self.model.contact.as_ref()?,
+            self.model.contact_law.as_ref()?,
+        );
+        let (_, _, rate) = crate::contact::law::penetration(self.model, geometry, s);
+        let branch = if rate > 0.0 {
+            Branch::Loading
+        } else {
+            Branch::Unloading
+        };
+        let r = response(self.model, geometry, law, s, branch)?;
+        // body 1's frame is the world's, shifted by x1
+        Some((r.force_n, [s.x1_m + r.point_m[0], r.point_m[1]]))
+    }
+
+    /// Checks the head's gap after a step and locates its crossings inside
+    /// the step on the cubic through the gaps and their rates ġ = n·v at
+    /// both ends: the first contact, and under a law every onset and release.
     fn watch_contact(&mut self, before: (f64, State), after: (f64, State)) {
         let (Some(geometry), Some(g0)) = (&self.model.contact, self.gap) else {
             return;
         };
         let g1 = head_gap(self.model, geometry, &after.1);
         self.gap = Some(g1);
-        if g0.distance_m <= 0.0 || g1.distance_m > 0.0 {
+        let law = self.model.contact_law.is_some();
+        let entering = g0.distance_m > 0.0 && g1.distance_m <= 0.0;
+        let leaving = g0.distance_m <= 0.0 && g1.distance_m > 0.0;
+        if !entering && !(leaving && law) {
             return;
         }
         let rate =
@@ -379,9 +420,22 @@ impl<'m> EngineRun<'m> {
             d1: rate(&g1, &after.1),
         };
         let t_c = crossing.root(CONTACT_ROOT_TOL_S).unwrap_or(after.0);
-        let state = interpolate_state(before, after, t_c);
-        self.contact = Some(ContactEvent::at(self.model, geometry, t_c, &state));
-        self.gap = None; // the first contact only
+        if leaving {
+            if let Some(last) = self.intervals.last_mut() {
+                last.1 = Some(t_c);
+            }
+            return;
+        }
+        if law {
+            self.intervals.push((t_c, None));
+        }
+        if self.contact.is_none() {
+            let state = interpolate_state(before, after, t_c);
+            self.contact = Some(ContactEvent::at(self.model, geometry, t_c, &state));
+        }
+        if !law {
+            self.gap = None; // without a law, the first contact only
+        }
     }
 
     /// Whether the run has ended at a contact before `t`.
@@ -498,6 +552,12 @@ impl Solver for EngineSolver<'_> {
 
     fn contact(&self) -> Option<&ContactEvent> {
         self.contact.as_ref()
+    }
+
+    fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
+        // Richardson extrapolation does not apply across an impact: the
+        // finer run's intervals are reported.
+        self.half.as_ref().unwrap_or(&self.run).intervals.clone()
     }
 
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
