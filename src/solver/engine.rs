@@ -406,7 +406,7 @@ impl<'m> EngineRun<'m> {
         let law = self.model.contact_law.is_some();
         let entering = g0.distance_m > 0.0 && g1.distance_m <= 0.0;
         let leaving = g0.distance_m <= 0.0 && g1.distance_m > 0.0;
-        if !entering && !(leaving && law) {
+        if !(entering || (leaving && law)) {
             return;
         }
         let rate =
