@@ -125,13 +125,22 @@ pub fn check_scenario(
         let contact =
             (!scenario.panels.is_empty()).then(|| criteria.judge_contact(ca.as_ref(), ce.as_ref()));
         write_figures(folder, analytic, engine, ca.as_ref().map(|c| c.t_s))?;
+        let injury_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
+        let injury = match (injury_of(&results.analytic), injury_of(&results.engine)) {
+            (Some(a), Some(e)) => {
+                write_head_figure(folder, analytic, engine, &a, &e)?;
+                Some(criteria.judge_injury(&a, &e))
+            }
+            _ => None,
+        };
         Ok(CaseVerdict::new(
             &scenario.name,
             &source.display().to_string(),
             (SolverKind::Analytic.name(), SolverKind::Engine.name()),
             channels,
             contact,
-        ))
+        )
+        .with_injury(injury))
     })
 }
 
@@ -160,6 +169,26 @@ fn write_figures(
             .map_err(|e| figure_error(folder, &file, e))?;
         write_atomic(&folder.join(&file), svg.as_bytes())?;
     }
+    Ok(())
+}
+
+/// The CFC 1000 head acceleration of both solvers with the HIC windows and
+/// the FMVSS 208 limits.
+fn write_head_figure(
+    folder: &Path,
+    analytic: &[Sample],
+    engine: &[Sample],
+    a: &crate::injury::InjuryFigures,
+    e: &crate::injury::InjuryFigures,
+) -> Result<(), Error> {
+    let filtered = |h: &[Sample]| {
+        let mut acc = crate::injury::InjuryAccumulator::default();
+        h.iter().for_each(|s| acc.push(s));
+        acc.filtered_resultant()
+    };
+    let svg = plots::head_acceleration_figure(&filtered(analytic), &filtered(engine), a, e)
+        .map_err(|m| figure_error(folder, plots::HEAD_FIGURE, m))?;
+    write_atomic(&folder.join(plots::HEAD_FIGURE), svg.as_bytes())?;
     Ok(())
 }
 

@@ -637,3 +637,100 @@ fn contact_is_reported_in_the_summary_and_the_table() {
     let svg = std::fs::read_to_string(out.join("paper/poses.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("instrument_panel"));
 }
+
+/// The paper scenario with a `[contact]` table of `body` (TOML lines).
+fn with_contact(body: &str) -> String {
+    paper_text().replace(
+        "[environment]",
+        &format!("[contact]\n{body}\n\n[environment]"),
+    )
+}
+
+#[test]
+fn bad_contact_law() {
+    refuses(
+        &with_contact("stiffness_n_per_m = -2e5"),
+        &["`contact.stiffness_n_per_m` = -200000.0", "> 0"],
+    );
+    refuses(
+        &with_contact("stiffness_n_per_m = inf"),
+        &["`contact.stiffness_n_per_m` = inf", "finite"],
+    );
+    refuses(
+        &with_contact("stiffness_n_per_m = 2e5\nexponent = 0.5"),
+        &["`contact.exponent` = 0.5", "at least 1"],
+    );
+    refuses(
+        &with_contact("stiffness_n_per_m = 2e5\nunloading = 1.5"),
+        &["`contact.unloading` = 1.5", "(0, 1]"],
+    );
+    refuses(
+        &with_contact("stiffness_n_per_m = 2e5\nunloading = 0.0"),
+        &["`contact.unloading` = 0.0", "> 0"],
+    );
+    refuses(
+        &with_contact("stiffness_n_per_m = 2e5\ndamping_n_s_per_m = -1"),
+        &["`contact.damping_n_s_per_m` = -1", ">= 0"],
+    );
+    refuses(
+        &with_contact("stiffness_n_per_m = 2e5\nfriction = nan"),
+        &["`contact.friction` = nan", "finite"],
+    );
+    refuses(
+        &with_contact("exponent = 1.0"),
+        &["missing required key `contact.stiffness_n_per_m`"],
+    );
+}
+
+#[test]
+fn impact_figures_are_in_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml");
+    occupant()
+        .args([
+            "run",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .assert()
+        .success();
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(out.join("paper_impact/summary.json")).unwrap(),
+    )
+    .unwrap();
+    for solver in ["analytic", "engine"] {
+        let i = &summary[solver]["injury"];
+        for key in [
+            "hic15",
+            "hic15_t1_s",
+            "hic15_t2_s",
+            "hic36",
+            "hic36_t1_s",
+            "hic36_t2_s",
+            "a3ms_g",
+            "peak_g",
+            "peak_contact_force_n",
+            "max_penetration_m",
+            "contact_duration_s",
+        ] {
+            assert!(i[key].is_number(), "{solver}.injury.{key}");
+        }
+        assert_eq!(i["hic15_limit"], 700.0);
+        assert_eq!(i["hic36_limit"], 1000.0);
+        assert!(
+            i["a3ms_definition"]
+                .as_str()
+                .unwrap()
+                .starts_with("cumulative")
+        );
+    }
+    assert!(summary["comparison"]["injury"]["hic15_diff_rel"].is_number());
+    assert!(
+        summary["simulation"]["after_contact"]
+            .as_str()
+            .unwrap()
+            .starts_with("resolved")
+    );
+}

@@ -65,6 +65,9 @@ fn outcome() -> CheckOutcome {
         contact_time_s: 1e-5,
         closing_speed_rel: 2e-3,
         iso18571_min: 0.94,
+        hic_rel: 0.02,
+        peak_head_accel_rel: 0.02,
+        contact_duration_s: 1e-4,
     };
     let good = CaseVerdict::new(
         "good",

@@ -2,8 +2,9 @@
 //! ISO/TS 18571 rating) and for the contact (time, closing speed).
 
 use super::iso18571::Rating;
-use super::{ChannelComparison, ContactComparison};
+use super::{ChannelComparison, ContactComparison, InjuryComparison};
 use crate::contact::ContactEvent;
+use crate::injury::InjuryFigures;
 use crate::scenario::Tolerances;
 use serde::Serialize;
 
@@ -17,6 +18,9 @@ pub struct Criteria {
     pub contact_time_s: f64,
     pub closing_speed_rel: f64,
     pub iso18571_min: f64,
+    pub hic_rel: f64,
+    pub peak_head_accel_rel: f64,
+    pub contact_duration_s: f64,
 }
 
 impl From<&Tolerances> for Criteria {
@@ -31,6 +35,9 @@ impl From<&Tolerances> for Criteria {
             contact_time_s: t.contact_time_s,
             closing_speed_rel: t.closing_speed_rel,
             iso18571_min: t.iso18571_min,
+            hic_rel: t.hic_rel,
+            peak_head_accel_rel: t.peak_head_accel_rel,
+            contact_duration_s: t.contact_duration_s,
         }
     }
 }
@@ -189,6 +196,82 @@ impl Criteria {
     }
 }
 
+impl Criteria {
+    /// Judges the impact figures of the two solvers.
+    pub fn judge_injury(
+        &self,
+        reference: &InjuryFigures,
+        candidate: &InjuryFigures,
+    ) -> InjuryVerdict {
+        let d = InjuryComparison::new(reference, candidate);
+        let mut failures = Vec::new();
+        let mut check = |what: &str, diff: f64, tol: f64, r: f64, c: f64, unit: &str| {
+            if diff.abs() > tol || diff.is_nan() {
+                failures.push(format!(
+                    "{what}: difference {:.3e}{unit} > tolerance {tol:.1e}{unit} (reference {r}, candidate {c})",
+                    diff.abs()
+                ));
+            }
+        };
+        let (r, c) = (&reference.head, &candidate.head);
+        check(
+            "HIC15 (relative)",
+            d.hic15_diff_rel,
+            self.hic_rel,
+            r.hic15,
+            c.hic15,
+            "",
+        );
+        check(
+            "HIC36 (relative)",
+            d.hic36_diff_rel,
+            self.hic_rel,
+            r.hic36,
+            c.hic36,
+            "",
+        );
+        check(
+            "peak head acceleration (relative)",
+            d.peak_head_g_diff_rel,
+            self.peak_head_accel_rel,
+            r.peak_g,
+            c.peak_g,
+            "",
+        );
+        check(
+            "contact duration",
+            d.contact_duration_diff_s,
+            self.contact_duration_s,
+            reference.contact_duration_s,
+            candidate.contact_duration_s,
+            " s",
+        );
+        InjuryVerdict {
+            reference: reference.clone(),
+            candidate: candidate.clone(),
+            difference: d,
+            hic_tolerance_rel: self.hic_rel,
+            peak_head_accel_tolerance_rel: self.peak_head_accel_rel,
+            contact_duration_tolerance_s: self.contact_duration_s,
+            pass: failures.is_empty(),
+            failures,
+        }
+    }
+}
+
+/// The impact figures, judged.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct InjuryVerdict {
+    pub reference: InjuryFigures,
+    pub candidate: InjuryFigures,
+    pub difference: InjuryComparison,
+    pub hic_tolerance_rel: f64,
+    pub peak_head_accel_tolerance_rel: f64,
+    pub contact_duration_tolerance_s: f64,
+    pub pass: bool,
+    pub failures: Vec<String>,
+}
+
 /// The contacts, judged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ContactVerdict {
@@ -210,6 +293,8 @@ pub struct CaseVerdict {
     pub candidate: String,
     pub channels: Vec<ChannelVerdict>,
     pub contact: Option<ContactVerdict>,
+    /// Under a `[contact]` law.
+    pub injury: Option<InjuryVerdict>,
     pub pass: bool,
 }
 
@@ -229,8 +314,16 @@ impl CaseVerdict {
             candidate: candidate.to_owned(),
             channels,
             contact,
+            injury: None,
             pass,
         }
+    }
+
+    /// With the impact figures judged too.
+    pub fn with_injury(mut self, injury: Option<InjuryVerdict>) -> CaseVerdict {
+        self.pass &= injury.as_ref().is_none_or(|i| i.pass);
+        self.injury = injury;
+        self
     }
 
     /// The channel nearest to (or furthest past) its tolerance.
@@ -258,6 +351,7 @@ impl CaseVerdict {
             .iter()
             .flat_map(|c| c.failures.iter())
             .chain(self.contact.iter().flat_map(|c| c.failures.iter()))
+            .chain(self.injury.iter().flat_map(|c| c.failures.iter()))
             .map(String::as_str)
             .collect()
     }

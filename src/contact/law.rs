@@ -92,7 +92,26 @@ pub fn response(
     s: &State,
     branch: Branch,
 ) -> Option<Response> {
-    let (gap, delta, rate) = penetration(model, geometry, s);
+    response_at(
+        model,
+        geometry,
+        law,
+        s,
+        branch,
+        penetration(model, geometry, s),
+    )
+}
+
+/// [`response`] from an already computed [`penetration`] (one parry query
+/// fewer).
+pub fn response_at(
+    model: &Model,
+    geometry: &ContactGeometry,
+    law: &ContactLaw,
+    s: &State,
+    branch: Branch,
+    (gap, delta, rate): (Gap, f64, f64),
+) -> Option<Response> {
     if delta <= 0.0 {
         return None;
     }

@@ -40,6 +40,9 @@ pub struct Panel {
     /// Counter-clockwise.
     points: Vec<[f64; 2]>,
     shape: ConvexPolygon,
+    /// A circle holding the polygon (centroid of the points, largest
+    /// distance to one): a cheap lower bound of the gap far from the panel.
+    bound: ([f64; 2], f64),
 }
 
 impl PartialEq for Panel {
@@ -112,10 +115,20 @@ impl Panel {
             ccw.iter().map(|p| Vector::new(p[0], p[1])).collect(),
         )
         .ok_or_else(|| "the points do not form a convex polygon".to_owned())?;
+        let n = ccw.len() as f64;
+        let c = [
+            ccw.iter().map(|p| p[0]).sum::<f64>() / n,
+            ccw.iter().map(|p| p[1]).sum::<f64>() / n,
+        ];
+        let r = ccw
+            .iter()
+            .map(|p| (p[0] - c[0]).hypot(p[1] - c[1]))
+            .fold(0.0, f64::max);
         Ok(Panel {
             name: name.to_owned(),
             points: ccw,
             shape,
+            bound: (c, r),
         })
     }
 
@@ -176,6 +189,29 @@ pub fn gap(head: &Head, center: [f64; 2], panel: &Panel, index: usize) -> Gap {
 }
 
 impl ContactGeometry {
+    /// A lower bound of the smallest gap, from the panels' bounding circles:
+    /// where it is positive the head touches nothing, and no parry query is
+    /// needed.
+    pub fn gap_lower_bound_m(&self, center: [f64; 2]) -> f64 {
+        self.panels
+            .iter()
+            .map(|p| (center[0] - p.bound.0[0]).hypot(center[1] - p.bound.0[1]) - p.bound.1)
+            .fold(f64::INFINITY, f64::min)
+            - self.head.radius_m
+    }
+
+    /// The smallest gap where it may be small; where the bound shows the
+    /// head far from every panel, that positive bound instead. Its sign is
+    /// always the gap's, which is all an event function needs.
+    pub fn clearance_m(&self, center: [f64; 2]) -> f64 {
+        let bound = self.gap_lower_bound_m(center);
+        if bound > 0.0 {
+            bound
+        } else {
+            self.nearest(center).distance_m
+        }
+    }
+
     /// The smallest gap over all panels (the first panel on ties).
     pub fn nearest(&self, center: [f64; 2]) -> Gap {
         self.panels
@@ -344,6 +380,29 @@ mod tests {
             })
             .collect();
         assert!(e(&star).contains("convex"));
+    }
+
+    #[test]
+    fn the_bound_never_exceeds_the_gap() {
+        let geometry = ContactGeometry {
+            head: head(0.1),
+            panels: vec![square()],
+        };
+        for center in [
+            [-0.5, 0.5],
+            [1.3, 1.3],
+            [0.5, -2.0],
+            [3.0, 0.2],
+            [0.5, 1.05],
+        ] {
+            let exact = geometry.nearest(center).distance_m;
+            let bound = geometry.gap_lower_bound_m(center);
+            assert!(
+                bound <= exact + 1e-15,
+                "{center:?}: bound {bound} > gap {exact}"
+            );
+            assert_eq!(geometry.clearance_m(center).signum(), exact.signum());
+        }
     }
 
     #[test]

@@ -21,14 +21,14 @@ impl Sample {
     /// A sample from a state and its accelerations (which each solver obtains
     /// its own way); the derived channels use the one model's formulas.
     pub fn new(model: &Model, t_s: f64, state: State, accelerations: Accelerations) -> Sample {
-        let derived = model.derived(&state);
+        let (derived, head_accel) = model.derived_and_head_acceleration(&state, &accelerations);
         Sample {
             t_s,
             state,
             accelerations,
             v_cg3_rel_m_per_s: derived.v_cg3_rel_m_per_s,
             energy_j: derived.energy_j,
-            head_accel_m_per_s2: model.head_center_acceleration_m_per_s2(&state, &accelerations),
+            head_accel_m_per_s2: head_accel,
             penetration_m: derived.penetration_m,
             contact_force_n: derived.contact_force_n,
         }

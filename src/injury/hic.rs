@@ -21,6 +21,17 @@ pub struct Hic {
 /// method: O(n·w) for w samples per window). Windows whose mean is not
 /// positive count as 0 (a resultant never is; a signed channel may be).
 pub fn hic(t0_s: f64, dt_s: f64, a_g: &[f64], max_window_s: f64) -> Hic {
+    let [h] = hics(t0_s, dt_s, a_g, [max_window_s]);
+    h
+}
+
+/// [`hic`] for several maximum windows in one pass over the windows.
+pub fn hics<const M: usize>(
+    t0_s: f64,
+    dt_s: f64,
+    a_g: &[f64],
+    max_windows_s: [f64; M],
+) -> [Hic; M] {
     let n = a_g.len();
     let mut v = Vec::with_capacity(n);
     let mut acc = 0.0;
@@ -29,37 +40,40 @@ pub fn hic(t0_s: f64, dt_s: f64, a_g: &[f64], max_window_s: f64) -> Hic {
         acc += 0.5 * (a_g[k - 1] + a_g[k]) * dt_s;
         v.push(acc);
     }
-    let w = ((max_window_s / dt_s) * (1.0 + 1e-12)).floor() as usize;
+    let widths = max_windows_s.map(|w| ((w / dt_s) * (1.0 + 1e-12)).floor() as usize);
+    let w = widths.iter().copied().max().unwrap_or(0);
     // HIC² = (ΔV)⁵ / d³ grows with HIC: maximize it with products only
     // (1/d³ tabulated per window length), then take one root at the end.
     let inv_d3: Vec<f64> = (0..=w).map(|k| 1.0 / (k as f64 * dt_s).powi(3)).collect();
-    let (mut best_sq, mut best_i, mut best_j) = (0.0f64, 0usize, 0usize);
+    let mut best = [(0.0f64, 0usize, 0usize); M];
     for i in 0..n {
-        let end = n.min(i + w + 1);
         let base = v[i];
-        let (ends, inv) = (&v[i + 1..end], &inv_d3[1..end - i]);
         let value = |(vj, c): (&f64, &f64)| {
             let x = (vj - base).max(0.0);
             let x2 = x * x;
             x2 * x2 * x * c
         };
-        // a branch-free pass for the row's maximum (it vectorizes), then its
-        // position only when it beats the best so far
-        let row_max = ends.iter().zip(inv).map(value).fold(0.0f64, f64::max);
-        if row_max > best_sq {
-            let k = ends
-                .iter()
-                .zip(inv)
-                .position(|p| value(p) == row_max)
-                .expect("the maximum is attained");
-            (best_sq, best_i, best_j) = (row_max, i, i + 1 + k);
+        for (m, &width) in widths.iter().enumerate() {
+            let end = n.min(i + width + 1);
+            let (ends, inv) = (&v[i + 1..end], &inv_d3[1..end - i]);
+            // a branch-free pass for the row's maximum (it vectorizes), then
+            // its position only when it beats the best so far
+            let row_max = ends.iter().zip(inv).map(value).fold(0.0f64, f64::max);
+            if row_max > best[m].0 {
+                let k = ends
+                    .iter()
+                    .zip(inv)
+                    .position(|p| value(p) == row_max)
+                    .expect("the maximum is attained");
+                best[m] = (row_max, i, i + 1 + k);
+            }
         }
     }
-    Hic {
-        value: best_sq.sqrt(),
-        t1_s: t0_s + best_i as f64 * dt_s,
-        t2_s: t0_s + best_j as f64 * dt_s,
-    }
+    best.map(|(sq, i, j)| Hic {
+        value: sq.sqrt(),
+        t1_s: t0_s + i as f64 * dt_s,
+        t2_s: t0_s + j as f64 * dt_s,
+    })
 }
 
 /// The cumulative 3 ms acceleration (FMVSS 208, Euro NCAP): the highest
@@ -97,8 +111,7 @@ pub struct HeadFigures {
 
 impl HeadFigures {
     pub fn of(t0_s: f64, dt_s: f64, a_g: &[f64]) -> HeadFigures {
-        let h15 = hic(t0_s, dt_s, a_g, 0.015);
-        let h36 = hic(t0_s, dt_s, a_g, 0.036);
+        let [h15, h36] = hics(t0_s, dt_s, a_g, [0.015, 0.036]);
         HeadFigures {
             hic15: h15.value,
             hic15_t1_s: h15.t1_s,

@@ -13,7 +13,7 @@ mod state;
 pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
-use crate::contact::law::{Branch, ContactLaw, response};
+use crate::contact::law::{Branch, ContactLaw, response_at};
 use crate::contact::{ContactGeometry, Head, Panel};
 use crate::scenario::Scenario;
 use equations::Trig;
@@ -190,8 +190,25 @@ impl Model {
 
     /// Eq. 25 and T + V together, from one set of sines and cosines.
     pub fn derived(&self, s: &State) -> Derived {
-        let c = self.constants();
+        self.derived_with(s, &Trig::of(s))
+    }
+
+    /// [`derived`](Self::derived) and the head centre's acceleration, from
+    /// one set of sines and cosines.
+    pub fn derived_and_head_acceleration(
+        &self,
+        s: &State,
+        a: &Accelerations,
+    ) -> (Derived, [f64; 2]) {
         let trig = Trig::of(s);
+        (
+            self.derived_with(s, &trig),
+            self.head_center_acceleration_with(s, a, &trig),
+        )
+    }
+
+    fn derived_with(&self, s: &State, trig: &Trig) -> Derived {
+        let c = self.constants();
         let (l2, l3) = (self.torso.length_m, self.head.length_m);
         let (v1, w2, w3) = (s.v1_m_per_s, s.omega2_rad_per_s, s.omega3_rad_per_s);
         let cos23 = trig.cos23();
@@ -212,14 +229,20 @@ impl Model {
         // describe nothing physical: all three are 0.
         let (penetration_m, contact_force_n, contact_energy_j) =
             match (&self.contact, &self.contact_law) {
+                (Some(geometry), Some(_))
+                    if geometry.gap_lower_bound_m(self.head_center_rel_m(s)) > 0.0 =>
+                {
+                    (0.0, 0.0, 0.0)
+                }
                 (Some(geometry), Some(law)) => {
-                    let (_, delta, rate) = crate::contact::law::penetration(self, geometry, s);
+                    let p = crate::contact::law::penetration(self, geometry, s);
+                    let (delta, rate) = (p.1, p.2);
                     let branch = if rate > 0.0 {
                         Branch::Loading
                     } else {
                         Branch::Unloading
                     };
-                    let force = response(self, geometry, law, s, branch)
+                    let force = response_at(self, geometry, law, s, branch, p)
                         .map_or(0.0, |r| r.force_n[0].hypot(r.force_n[1]));
                     (delta, force, law.potential_j(delta))
                 }
@@ -236,8 +259,11 @@ impl Model {
     /// The absolute acceleration of the head centre: body 1's plus the
     /// centre's acceleration relative to body 1.
     pub fn head_center_acceleration_m_per_s2(&self, s: &State, a: &Accelerations) -> [f64; 2] {
-        let (sin2, cos2) = s.theta2_rad.sin_cos();
-        let (sin3, cos3) = s.theta3_rad.sin_cos();
+        self.head_center_acceleration_with(s, a, &Trig::of(s))
+    }
+
+    fn head_center_acceleration_with(&self, s: &State, a: &Accelerations, trig: &Trig) -> [f64; 2] {
+        let (sin2, cos2, sin3, cos3) = (trig.sin2, trig.cos2, trig.sin3, trig.cos3);
         let (l2, d) = (self.torso.length_m, self.head_center_from_neck_m());
         let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
         let (e2, e3) = (a.eps2_rad_per_s2, a.eps3_rad_per_s2);

@@ -137,6 +137,90 @@ pub fn figures_of(folder: &Path) -> Vec<String> {
     present
 }
 
+/// One case's impact figures, reference against candidate.
+pub fn injury_table(case: &CaseVerdict) -> String {
+    let Some(i) = &case.injury else {
+        return String::new();
+    };
+    let (r, c, d) = (&i.reference, &i.candidate, &i.difference);
+    let mut out = String::from(
+        "| impact | reference | candidate | difference | tolerance |\n|---|---|---|---|---|\n",
+    );
+    let mut row = |what: &str, a: String, b: String, diff: String, tol: String| {
+        let _ = writeln!(out, "| {what} | {a} | {b} | {diff} | {tol} |");
+    };
+    let hic_tol = format!("{:.1e} rel.", i.hic_tolerance_rel);
+    row(
+        "HIC15 (limit 700)",
+        format!(
+            "{:.1} ({:.4}–{:.4} s)",
+            r.head.hic15, r.head.hic15_t1_s, r.head.hic15_t2_s
+        ),
+        format!(
+            "{:.1} ({:.4}–{:.4} s)",
+            c.head.hic15, c.head.hic15_t1_s, c.head.hic15_t2_s
+        ),
+        format!("{:+.2e} rel.", d.hic15_diff_rel),
+        hic_tol.clone(),
+    );
+    row(
+        "HIC36 (limit 1000)",
+        format!(
+            "{:.1} ({:.4}–{:.4} s)",
+            r.head.hic36, r.head.hic36_t1_s, r.head.hic36_t2_s
+        ),
+        format!(
+            "{:.1} ({:.4}–{:.4} s)",
+            c.head.hic36, c.head.hic36_t1_s, c.head.hic36_t2_s
+        ),
+        format!("{:+.2e} rel.", d.hic36_diff_rel),
+        hic_tol,
+    );
+    row(
+        "peak head acceleration [g]",
+        format!("{:.2}", r.head.peak_g),
+        format!("{:.2}", c.head.peak_g),
+        format!("{:+.2e} rel.", d.peak_head_g_diff_rel),
+        format!("{:.1e} rel.", i.peak_head_accel_tolerance_rel),
+    );
+    row(
+        "3 ms, cumulative [g]",
+        format!("{:.2}", r.head.a3ms_g),
+        format!("{:.2}", c.head.a3ms_g),
+        format!("{:+.2e} rel.", d.a3ms_g_diff_rel),
+        "–".into(),
+    );
+    row(
+        "peak contact force [N]",
+        format!("{:.0}", r.peak_contact_force_n),
+        format!("{:.0}", c.peak_contact_force_n),
+        format!("{:+.2e} rel.", d.peak_contact_force_diff_rel),
+        "–".into(),
+    );
+    row(
+        "max penetration [m]",
+        format!("{:.5}", r.max_penetration_m),
+        format!("{:.5}", c.max_penetration_m),
+        "–".into(),
+        "–".into(),
+    );
+    row(
+        "contact duration [ms]",
+        format!("{:.4}", r.contact_duration_s * 1e3),
+        format!("{:.4}", c.contact_duration_s * 1e3),
+        format!("{:+.2e} s", d.contact_duration_diff_s),
+        format!("{:.1e} s", i.contact_duration_tolerance_s),
+    );
+    row(
+        "within FMVSS 208",
+        r.within_fmvss208.to_string(),
+        c.within_fmvss208.to_string(),
+        "–".into(),
+        "–".into(),
+    );
+    out
+}
+
 fn case_failures(case: &CaseVerdict) -> String {
     let failures = case.failures();
     if failures.is_empty() {
@@ -177,6 +261,11 @@ pub fn markdown(outcome: &CheckOutcome, out_dir: &Path) -> String {
         );
         out.push_str(&channel_table(case));
         out.push('\n');
+        let injury = injury_table(case);
+        if !injury.is_empty() {
+            out.push_str(&injury);
+            out.push('\n');
+        }
         out.push_str(&case_failures(case));
         for figure in figures_of(&out_dir.join(&case.name)) {
             let _ = writeln!(out, "![{figure}]({}/{figure})", case.name);
@@ -199,7 +288,9 @@ pub fn junit(outcome: &CheckOutcome) -> String {
     let total: usize = outcome
         .cases
         .iter()
-        .map(|c| c.channels.len() + usize::from(c.contact.is_some()))
+        .map(|c| {
+            c.channels.len() + usize::from(c.contact.is_some()) + usize::from(c.injury.is_some())
+        })
         .sum();
     let failed: usize = outcome
         .cases
@@ -215,9 +306,12 @@ pub fn junit(outcome: &CheckOutcome) -> String {
         "<testsuites name=\"occupant check\" tests=\"{total}\" failures=\"{failed}\">"
     );
     for case in &outcome.cases {
-        let tests = case.channels.len() + usize::from(case.contact.is_some());
+        let tests = case.channels.len()
+            + usize::from(case.contact.is_some())
+            + usize::from(case.injury.is_some());
         let failures = case.channels.iter().filter(|x| !x.pass).count()
-            + usize::from(case.contact.as_ref().is_some_and(|x| !x.pass));
+            + usize::from(case.contact.as_ref().is_some_and(|x| !x.pass))
+            + usize::from(case.injury.as_ref().is_some_and(|x| !x.pass));
         let _ = writeln!(
             out,
             "  <testsuite name=\"{}\" tests=\"{tests}\" failures=\"{failures}\">",
@@ -246,6 +340,9 @@ pub fn junit(outcome: &CheckOutcome) -> String {
         }
         if let Some(contact) = &case.contact {
             testcase("contact", &contact.failures);
+        }
+        if let Some(injury) = &case.injury {
+            testcase("injury", &injury.failures);
         }
         out.push_str("  </testsuite>\n");
     }
@@ -307,6 +404,10 @@ pub fn html(outcome: &CheckOutcome, out_dir: &Path) -> String {
             escape_xml(&case.source)
         );
         out.push_str(&html_table(&channel_table(case)));
+        let injury = injury_table(case);
+        if !injury.is_empty() {
+            out.push_str(&html_table(&injury));
+        }
         let failures = case.failures();
         if !failures.is_empty() {
             out.push_str("<ul class=\"failures\">\n");

@@ -270,3 +270,67 @@ pub fn pair_figure(
         None,
     )
 }
+
+/// The head-acceleration figure's file name.
+pub const HEAD_FIGURE: &str = "head_acceleration.svg";
+
+/// The CFC 1000 resultant head acceleration of both solvers, with each
+/// solver's HIC15 and HIC36 windows and the FMVSS 208 limits in the legend.
+pub fn head_acceleration_figure(
+    analytic: &[(f64, f64)],
+    engine: &[(f64, f64)],
+    a: &crate::injury::InjuryFigures,
+    e: &crate::injury::InjuryFigures,
+) -> Result<String, String> {
+    let ms = |v: &[(f64, f64)]| v.iter().map(|(t, y)| (t * 1e3, *y)).collect::<Vec<_>>();
+    let peak = analytic
+        .iter()
+        .chain(engine)
+        .map(|p| p.1)
+        .fold(0.0f64, f64::max);
+    let window = |t1: f64, t2: f64, label: String, color: RGBColor| Line {
+        label,
+        points: vec![
+            (t1 * 1e3, 0.0),
+            (t1 * 1e3, peak),
+            (t2 * 1e3, peak),
+            (t2 * 1e3, 0.0),
+        ],
+        color,
+        dashed: true,
+    };
+    let grey = RGBColor(120, 120, 120);
+    let lines = vec![
+        Line {
+            label: "analytic (CFC 1000)".into(),
+            points: ms(analytic),
+            color: COLORS[0],
+            dashed: false,
+        },
+        Line {
+            label: "engine (CFC 1000)".into(),
+            points: ms(engine),
+            color: ENGINE_SHADE[1],
+            dashed: true,
+        },
+        window(
+            a.head.hic15_t1_s,
+            a.head.hic15_t2_s,
+            format!(
+                "HIC15 window: {:.0} analytic, {:.0} engine (limit {:.0})",
+                a.head.hic15, e.head.hic15, a.hic15_limit
+            ),
+            grey,
+        ),
+        window(
+            a.head.hic36_t1_s,
+            a.head.hic36_t2_s,
+            format!(
+                "HIC36 window: {:.0} analytic, {:.0} engine (limit {:.0})",
+                a.head.hic36, e.head.hic36, a.hic36_limit
+            ),
+            RGBColor(60, 160, 60),
+        ),
+    ];
+    chart("Head-centre acceleration, resultant", "[g]", &lines, None)
+}

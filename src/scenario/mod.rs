@@ -75,6 +75,12 @@ pub struct Tolerances {
     pub closing_speed_rel: f64,
     /// Least ISO/TS 18571 overall rating of every rated channel.
     pub iso18571_min: f64,
+    /// Under a `[contact]` law: |HIC15 and HIC36 difference| / reference.
+    pub hic_rel: f64,
+    /// |peak head acceleration difference| / reference.
+    pub peak_head_accel_rel: f64,
+    /// |contact duration difference|.
+    pub contact_duration_s: f64,
 }
 
 /// Default `[tolerance] max_abs`: the bounds the engine meets on the paper
@@ -95,6 +101,12 @@ pub const DEFAULT_CONTACT_TIME_S: f64 = 1e-5;
 pub const DEFAULT_CLOSING_SPEED_REL: f64 = 2e-3;
 /// Default `[tolerance] iso18571_min`: the standard's "excellent" grade.
 pub const DEFAULT_ISO18571_MIN: f64 = 0.94;
+/// Default `[tolerance] hic_rel` and `peak_head_accel_rel`: 2 % (measured
+/// 2e-4 and 1e-4 on the impact scenarios at the default steps).
+pub const DEFAULT_HIC_REL: f64 = 0.02;
+pub const DEFAULT_PEAK_HEAD_ACCEL_REL: f64 = 0.02;
+/// Default `[tolerance] contact_duration_s`: 0.1 ms (measured 3e-6 s).
+pub const DEFAULT_CONTACT_DURATION_S: f64 = 1e-4;
 
 impl Default for Tolerances {
     fn default() -> Self {
@@ -104,6 +116,9 @@ impl Default for Tolerances {
             contact_time_s: DEFAULT_CONTACT_TIME_S,
             closing_speed_rel: DEFAULT_CLOSING_SPEED_REL,
             iso18571_min: DEFAULT_ISO18571_MIN,
+            hic_rel: DEFAULT_HIC_REL,
+            peak_head_accel_rel: DEFAULT_PEAK_HEAD_ACCEL_REL,
+            contact_duration_s: DEFAULT_CONTACT_DURATION_S,
         }
     }
 }
@@ -433,6 +448,9 @@ impl Scenario {
                 "contact_time_s",
                 "closing_speed_rel",
                 "iso18571_min",
+                "hic_rel",
+                "peak_head_accel_rel",
+                "contact_duration_s",
             ],
         )? {
             None => Tolerances::default(),
@@ -468,6 +486,17 @@ impl Scenario {
                         Rule::Positive,
                     )?,
                     iso18571_min: t.number_in("iso18571_min", DEFAULT_ISO18571_MIN, 0.0, 1.0)?,
+                    hic_rel: t.number_or("hic_rel", DEFAULT_HIC_REL, Rule::Positive)?,
+                    peak_head_accel_rel: t.number_or(
+                        "peak_head_accel_rel",
+                        DEFAULT_PEAK_HEAD_ACCEL_REL,
+                        Rule::Positive,
+                    )?,
+                    contact_duration_s: t.number_or(
+                        "contact_duration_s",
+                        DEFAULT_CONTACT_DURATION_S,
+                        Rule::Positive,
+                    )?,
                 }
             }
         };

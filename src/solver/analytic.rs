@@ -13,7 +13,7 @@
 use super::ode::{AtEvent, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
 use crate::contact::law::{Branch, ContactLaw, penetration, response};
-use crate::contact::{ContactEvent, ContactGeometry, head_gap};
+use crate::contact::{ContactEvent, ContactGeometry};
 use crate::history::Sample;
 use crate::model::{Accelerations, Dynamics, Model, State};
 
@@ -119,7 +119,7 @@ impl<'m> AnalyticSolver<'m> {
     fn event_value(model: &Model, geometry: &ContactGeometry, mode: Mode, y: &[f64; 6]) -> f64 {
         let s = State::from_array(y);
         match mode {
-            Mode::Free => head_gap(model, geometry, &s).distance_m,
+            Mode::Free => geometry.clearance_m(model.head_center_rel_m(&s)),
             Mode::Touching(Branch::Loading) => penetration(model, geometry, &s).2,
             Mode::Touching(Branch::Unloading) => {
                 // the signed depth −gap, not the clamped δ: past the release
