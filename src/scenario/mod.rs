@@ -543,6 +543,15 @@ impl Scenario {
             }
         };
 
+        if contact.is_some() && engine.richardson {
+            return Err(ScenarioError::Invalid {
+                file: file.to_owned(),
+                key: "engine.richardson".to_owned(),
+                value: "true".to_owned(),
+                rule: "Richardson extrapolation assumes a smooth solution and does not apply across an impact: not with a [contact] law".to_owned(),
+            });
+        }
+
         let scenario = Scenario {
             name: name.to_owned(),
             description,

@@ -555,9 +555,8 @@ impl Solver for EngineSolver<'_> {
     }
 
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
-        // Richardson extrapolation does not apply across an impact: the
-        // finer run's intervals are reported.
-        self.half.as_ref().unwrap_or(&self.run).intervals.clone()
+        // (a scenario with a contact law has no Richardson run: validated)
+        self.run.intervals.clone()
     }
 
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
