@@ -46,7 +46,18 @@ pub fn hics<const M: usize>(
     // (1/d³ tabulated per window length), then take one root at the end.
     let inv_d3: Vec<f64> = (0..=w).map(|k| 1.0 / (k as f64 * dt_s).powi(3)).collect();
     let mut best = [(0.0f64, 0usize, 0usize); M];
-    for i in 0..n {
+    // An exact pruning: a window's mean is at most the largest sample in
+    // it, so HIC² from row i is at most (Δ·A_i^2.5)² = Δ²·A_i⁵, with A_i the
+    // largest sample within Δ after i. Rows around the peak go first, so
+    // the best found is large early and most other rows are skipped.
+    let peak_at = (0..n)
+        .max_by(|&a, &b| a_g[a].total_cmp(&a_g[b]))
+        .unwrap_or(0);
+    let reach = sliding_max(a_g, w);
+    let first = peak_at.saturating_sub(w)..(peak_at + 1).min(n);
+    let rest = (0..first.start).chain(first.end..n);
+    for i in first.clone().chain(rest) {
+        let bound_a = reach[i].max(0.0);
         let base = v[i];
         let value = |(vj, c): (&f64, &f64)| {
             let x = (vj - base).max(0.0);
@@ -54,10 +65,15 @@ pub fn hics<const M: usize>(
             x2 * x2 * x * c
         };
         for (m, &width) in widths.iter().enumerate() {
+            let span = width as f64 * dt_s;
+            let a2 = bound_a * bound_a;
+            if span * span * a2 * a2 * bound_a <= best[m].0 {
+                continue;
+            }
             let end = n.min(i + width + 1);
             let (ends, inv) = (&v[i + 1..end], &inv_d3[1..end - i]);
-            // a branch-free pass for the row's maximum (it vectorizes), then
-            // its position only when it beats the best so far
+            // a branch-free pass for the row's maximum, then its position
+            // only when it beats the best so far
             let row_max = ends.iter().zip(inv).map(value).fold(0.0f64, f64::max);
             if row_max > best[m].0 {
                 let k = ends
@@ -74,6 +90,25 @@ pub fn hics<const M: usize>(
         t1_s: t0_s + i as f64 * dt_s,
         t2_s: t0_s + j as f64 * dt_s,
     })
+}
+
+/// For each i, the largest of a[i..=i + w] (a monotone deque, O(n)).
+fn sliding_max(a: &[f64], w: usize) -> Vec<f64> {
+    let n = a.len();
+    let mut out = vec![f64::NEG_INFINITY; n];
+    let mut deque: std::collections::VecDeque<usize> = std::collections::VecDeque::new();
+    // walk from the end: the window of i is [i, i + w]
+    for i in (0..n).rev() {
+        while deque.back().is_some_and(|&j| a[j] <= a[i]) {
+            deque.pop_back();
+        }
+        deque.push_back(i);
+        while deque.front().is_some_and(|&j| j > i + w) {
+            deque.pop_front();
+        }
+        out[i] = a[*deque.front().expect("holds i")];
+    }
+    out
 }
 
 /// The cumulative 3 ms acceleration (FMVSS 208, Euro NCAP): the highest
@@ -196,6 +231,39 @@ mod tests {
             hic(0.0, DT, &a, 0.005).value,
             amp.powf(2.5) * 0.005,
             "square, 5 ms window",
+        );
+    }
+
+    #[test]
+    fn pruning_finds_the_same_hic_as_the_full_search() {
+        // two pulses, the later one higher: the pruned search must not stop
+        // at the first
+        let mut a = half_sine(60.0, 0.012, 0.010);
+        a.extend(half_sine(90.0, 0.008, 0.010));
+        let pruned = hic(0.0, DT, &a, 0.036);
+        // the full search, written out plainly
+        let mut v = vec![0.0];
+        for k in 1..a.len() {
+            v.push(v[k - 1] + 0.5 * (a[k - 1] + a[k]) * DT);
+        }
+        let mut full: f64 = 0.0;
+        for i in 0..a.len() {
+            for j in i + 1..a.len().min(i + 361) {
+                let d = (j - i) as f64 * DT;
+                let mean = (v[j] - v[i]) / d;
+                if mean > 0.0 {
+                    full = full.max(d * mean.powf(2.5));
+                }
+            }
+        }
+        assert!(
+            (pruned.value / full - 1.0).abs() < 1e-12,
+            "{} vs {full}",
+            pruned.value
+        );
+        assert_eq!(
+            sliding_max(&[1.0, 3.0, 2.0, 0.0, 5.0], 1),
+            vec![3.0, 3.0, 2.0, 5.0, 5.0]
         );
     }
 
