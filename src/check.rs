@@ -5,7 +5,7 @@
 //! tolerances, 1 when any is not, 2 on an error.
 
 use crate::compare::iso18571;
-use crate::compare::verdict::{CaseVerdict, Criteria};
+use crate::compare::verdict::CaseVerdict;
 use crate::compare::{SeriesComparison, rate_histories};
 use crate::history::{Channel, CsvSeries, Sample};
 use crate::output::{OutputError, write_atomic};
@@ -112,7 +112,7 @@ pub fn check_scenario(
         let (_, results, histories) =
             run::write_run(scenario, source, folder, Selection::Both, Keep::Histories)?;
         let (analytic, engine) = (&histories[0], &histories[1]);
-        let criteria = Criteria::from(&scenario.tolerance);
+        let criteria = &scenario.tolerance;
         let comparison = results.comparison.expect("both solvers ran");
         let channels = comparison
             .channels
@@ -199,7 +199,7 @@ pub fn compare_files(
     reference: &Path,
     candidate: &Path,
     channels: &[String],
-    criteria: &Criteria,
+    criteria: &crate::scenario::Tolerances,
     out_dir: &Path,
 ) -> Result<CheckOutcome, Error> {
     let (r, c) = (

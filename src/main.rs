@@ -6,7 +6,6 @@ mod cli;
 
 use clap::Parser;
 use cli::{Cli, Command, SolverChoice, UnitChoice};
-use occupant::compare::verdict::Criteria;
 use occupant::injury::tools::AccelUnit;
 use occupant::report::table;
 use occupant::run::{self, Error, Selection};
@@ -71,11 +70,11 @@ fn execute(command: Command) -> Result<bool, Error> {
             max_rel_to_peak,
             iso18571_min,
         } => {
-            let criteria = Criteria {
+            let criteria = occupant::scenario::Tolerances {
                 max_abs,
                 max_rel_to_peak,
                 iso18571_min,
-                ..Criteria::from(&occupant::scenario::Tolerances::default())
+                ..Default::default()
             };
             let outcome =
                 occupant::check::compare_files(&reference, &candidate, &channels, &criteria, &out)?;

@@ -7,9 +7,10 @@
 use occupant::check::CheckOutcome;
 use occupant::compare::ChannelComparison;
 use occupant::compare::iso18571::{Grade, Rating};
-use occupant::compare::verdict::{CaseVerdict, Criteria};
+use occupant::compare::verdict::CaseVerdict;
 use occupant::contact::ContactEvent;
 use occupant::report::check::{channel_table, junit, summary_table};
+use occupant::scenario::Tolerances;
 use std::path::Path;
 
 fn comparison(channel: &str, unit: &str, max_abs_diff: f64, peak: f64) -> ChannelComparison {
@@ -59,7 +60,7 @@ fn contact(t_s: f64, closing: f64) -> ContactEvent {
 /// Two cases: one within every tolerance, one with a channel past its
 /// absolute tolerance and a contact too late.
 fn outcome() -> CheckOutcome {
-    let criteria = Criteria {
+    let criteria = Tolerances {
         max_abs: vec![("theta3_rad".into(), 5e-4)],
         max_rel_to_peak: 5e-4,
         contact_time_s: 1e-5,

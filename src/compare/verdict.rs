@@ -1,5 +1,6 @@
-//! Judging a comparison against tolerances: per channel (max difference,
-//! ISO/TS 18571 rating) and for the contact (time, closing speed).
+//! Judging a comparison against [`Tolerances`]: per channel (max
+//! difference, ISO/TS 18571 rating), for the contact (time, closing speed)
+//! and for the impact (HIC, peak head acceleration, contact duration).
 
 use super::iso18571::Rating;
 use super::{ChannelComparison, ContactComparison, InjuryComparison};
@@ -7,40 +8,6 @@ use crate::contact::ContactEvent;
 use crate::injury::InjuryFigures;
 use crate::scenario::Tolerances;
 use serde::Serialize;
-
-/// What a comparison must meet.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Criteria {
-    /// Channels judged by max |difference| in their own unit.
-    pub max_abs: Vec<(String, f64)>,
-    /// Every other channel: max |difference| / max |reference|.
-    pub max_rel_to_peak: f64,
-    pub contact_time_s: f64,
-    pub closing_speed_rel: f64,
-    pub iso18571_min: f64,
-    pub hic_rel: f64,
-    pub peak_head_accel_rel: f64,
-    pub contact_duration_s: f64,
-}
-
-impl From<&Tolerances> for Criteria {
-    fn from(t: &Tolerances) -> Criteria {
-        Criteria {
-            max_abs: t
-                .max_abs
-                .iter()
-                .map(|(c, v)| (c.name().to_owned(), *v))
-                .collect(),
-            max_rel_to_peak: t.max_rel_to_peak,
-            contact_time_s: t.contact_time_s,
-            closing_speed_rel: t.closing_speed_rel,
-            iso18571_min: t.iso18571_min,
-            hic_rel: t.hic_rel,
-            peak_head_accel_rel: t.peak_head_accel_rel,
-            contact_duration_s: t.contact_duration_s,
-        }
-    }
-}
 
 /// How a channel's difference is measured against its tolerance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -71,7 +38,7 @@ pub struct ChannelVerdict {
     pub failures: Vec<String>,
 }
 
-impl Criteria {
+impl Tolerances {
     fn limit(&self, channel: &str) -> (LimitKind, f64) {
         self.max_abs
             .iter()
@@ -196,7 +163,7 @@ impl Criteria {
     }
 }
 
-impl Criteria {
+impl Tolerances {
     /// Judges the impact figures of the two solvers.
     pub fn judge_injury(
         &self,

@@ -67,9 +67,11 @@ pub struct Scenario {
 /// the analytic solver.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tolerances {
-    /// Channels judged by their max |difference| in their own unit; every
-    /// other channel by max |difference| / max |reference|.
-    pub max_abs: Vec<(Channel, f64)>,
+    /// Channels (by column name) judged by their max |difference| in their
+    /// own unit; every other channel by max |difference| / max |reference|.
+    /// A scenario may name only the channels of [`Channel::ALL`]; `occupant
+    /// compare` any column.
+    pub max_abs: Vec<(String, f64)>,
     pub max_rel_to_peak: f64,
     pub contact_time_s: f64,
     pub closing_speed_rel: f64,
@@ -108,10 +110,17 @@ pub const DEFAULT_PEAK_HEAD_ACCEL_REL: f64 = 0.02;
 /// Default `[tolerance] contact_duration_s`: 0.1 ms (measured 3e-6 s).
 pub const DEFAULT_CONTACT_DURATION_S: f64 = 1e-4;
 
+fn default_max_abs() -> Vec<(String, f64)> {
+    DEFAULT_MAX_ABS
+        .iter()
+        .map(|(c, v)| (c.name().to_owned(), *v))
+        .collect()
+}
+
 impl Default for Tolerances {
     fn default() -> Self {
         Tolerances {
-            max_abs: DEFAULT_MAX_ABS.to_vec(),
+            max_abs: default_max_abs(),
             max_rel_to_peak: DEFAULT_MAX_REL_TO_PEAK,
             contact_time_s: DEFAULT_CONTACT_TIME_S,
             closing_speed_rel: DEFAULT_CLOSING_SPEED_REL,
@@ -457,12 +466,12 @@ impl Scenario {
             Some(t) => {
                 let names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
                 let max_abs = match t.table("max_abs", &names)? {
-                    None => DEFAULT_MAX_ABS.to_vec(),
+                    None => default_max_abs(),
                     Some(m) => {
                         let mut list = Vec::new();
                         for channel in Channel::ALL {
                             if let Some(v) = m.optional(channel.name(), Rule::Positive)? {
-                                list.push((channel, v));
+                                list.push((channel.name().to_owned(), v));
                             }
                         }
                         list
