@@ -1,10 +1,15 @@
 //! `occupant`: the planar three-body model of an unbelted car occupant in a
-//! frontal impact (the paper in `shared/seeds`), solved by RK4 on its
-//! Lagrange equations.
+//! frontal impact (the paper in `shared/seeds`), solved two independent ways
+//! (RK4 on its Lagrange equations, and the Rapier physics engine) and
+//! compared.
 //!
-//! The flow reads in module order: [`scenario`] (validated input) →
-//! [`model`] (the one model description) → [`solver`] → [`history`]
-//! (channels, samples, sinks) → [`report`]; [`run`] ties them together.
+//! The flow: [`scenario`] (validated input) → [`model`] (the one model
+//! description both solvers are built from) → [`solver`] (analytic and
+//! engine, with [`contact`] detected and resolved the same way in both) →
+//! [`history`] (typed channels, samples, streaming sinks) → [`compare`]
+//! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
+//! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
+//! together; [`check`] runs many and judges them.
 
 pub mod check;
 pub mod compare;
