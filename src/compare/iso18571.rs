@@ -5,7 +5,7 @@
 //!
 //! Both curves are sampled on one uniform grid (10 kHz in the standard: see
 //! [`resample`]) over the same interval. The rating combines four scores in
-//! [0, 1]: R = 0.4·Z + 0.2·E_P + 0.2·E_M + 0.2·E_S, where
+//! \[0, 1\]: R = 0.4·Z + 0.2·E_P + 0.2·E_M + 0.2·E_S, where
 //! - **Z, corridor**: per sample, 1 inside an inner corridor of ±5 % of
 //!   max|T|, 0 outside an outer one of ±50 %, a quadratic fall in between;
 //!   the mean over the samples.
@@ -132,7 +132,7 @@ pub fn corridor_score(t: &[f64], c: &[f64]) -> f64 {
 }
 
 /// The pair with C shifted by `shift` samples and both truncated to their
-/// overlap: a positive shift pairs T[i] with C[i + shift].
+/// overlap: a positive shift pairs T[i] with C\[i + shift\].
 fn shifted<'a>(t: &'a [f64], c: &'a [f64], shift: i64) -> (&'a [f64], &'a [f64]) {
     let n = t.len();
     let s = shift.unsigned_abs() as usize;
@@ -344,7 +344,7 @@ pub fn rate_sampled(times: &[f64], reference: &[f64], candidate: &[f64]) -> Opti
     ))
 }
 
-/// The standard's 10 kHz grid over [t0, t1], the last point at t1 or before.
+/// The standard's 10 kHz grid over \[t0, t1\], the last point at t1 or before.
 pub fn grid_10khz(t0: f64, t1: f64) -> Vec<f64> {
     let n = ((t1 - t0) * 1e4 + 1e-9).floor() as usize;
     (0..=n).map(|k| t0 + k as f64 / 1e4).collect()

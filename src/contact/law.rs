@@ -14,7 +14,7 @@
 use super::{ContactGeometry, Gap};
 use crate::model::{Model, State};
 
-/// Slip speed over which friction reaches 76 % (tanh 1) of μ·F_n [m/s]: a
+/// Slip speed over which friction reaches 76 % (tanh 1) of μ·F_n \[m/s\]: a
 /// regularization far below the head's sliding speeds (metres per second).
 pub const FRICTION_SLIP_M_PER_S: f64 = 0.01;
 
@@ -65,13 +65,13 @@ impl ContactLaw {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Response {
     pub gap: Gap,
-    /// Penetration δ ≥ 0 [m] and its rate δ̇ [m/s].
+    /// Penetration δ ≥ 0 \[m\] and its rate δ̇ \[m/s\].
     pub delta_m: f64,
     pub delta_rate_m_per_s: f64,
-    /// The force on the head [N], in body 1's axes (the world's).
+    /// The force on the head \[N\], in body 1's axes (the world's).
     pub force_n: [f64; 2],
     /// Where it acts: the contact point on the head's surface, relative to
-    /// the hip [m].
+    /// the hip \[m\].
     pub point_m: [f64; 2],
     /// Generalized forces on (x1, θ2, θ3).
     pub generalized: [f64; 3],

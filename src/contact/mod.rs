@@ -51,7 +51,7 @@ impl PartialEq for Panel {
     }
 }
 
-/// Coincident points closer than this are "repeated" [m].
+/// Coincident points closer than this are "repeated" \[m\].
 const SAME_POINT_M: f64 = 1e-12;
 
 impl Panel {
@@ -132,7 +132,7 @@ impl Panel {
         })
     }
 
-    /// The points, counter-clockwise, in body 1's frame [m].
+    /// The points, counter-clockwise, in body 1's frame \[m\].
     pub fn points(&self) -> &[[f64; 2]] {
         &self.points
     }
@@ -150,11 +150,11 @@ pub struct ContactGeometry {
 pub struct Gap {
     /// Index of the panel in [`ContactGeometry::panels`].
     pub panel: usize,
-    /// > 0 separated, < 0 penetrating [m].
+    /// > 0 separated, < 0 penetrating \[m\].
     pub distance_m: f64,
     /// Unit normal from the panel toward the head.
     pub normal: [f64; 2],
-    /// Closest point of the panel to the head's centre [m].
+    /// Closest point of the panel to the head's centre \[m\].
     pub point_m: [f64; 2],
 }
 
@@ -282,7 +282,7 @@ mod tests {
         }
     }
 
-    /// The square [0, 1] × [0, 1].
+    /// The square \[0, 1\] × \[0, 1\].
     fn square() -> Panel {
         Panel::new("sq", &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap()
     }

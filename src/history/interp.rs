@@ -41,7 +41,7 @@ impl Hermite {
             / h
     }
 
-    /// A root of the cubic in [t0, t1] when y0 and y1 bracket zero, to
+    /// A root of the cubic in \[t0, t1\] when y0 and y1 bracket zero, to
     /// `tol_s` in time (bisection: the bracket always holds).
     pub fn root(&self, tol_s: f64) -> Option<f64> {
         if self.y0 == 0.0 {
@@ -63,7 +63,7 @@ impl Hermite {
         Some(0.5 * (lo + hi))
     }
 
-    /// The largest value of the cubic on [t0, t1] and where it is.
+    /// The largest value of the cubic on \[t0, t1\] and where it is.
     pub fn max(&self) -> (f64, f64) {
         let mut best = if self.y1 > self.y0 {
             (self.t1, self.y1)

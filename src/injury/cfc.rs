@@ -35,7 +35,7 @@ impl Cfc {
     }
 }
 
-/// The recursion Y[n] = a0·X[n] + a1·X[n−1] + a2·X[n−2] + b1·Y[n−1] + b2·Y[n−2].
+/// The recursion Y\[n\] = a0·X\[n\] + a1·X\[n−1\] + a2·X\[n−2\] + b1·Y\[n−1\] + b2·Y\[n−2\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
     pub a0: f64,

@@ -16,7 +16,7 @@ pub struct Hic {
 }
 
 /// HIC = max over t1 < t2, t2 − t1 ≤ `max_window_s`, of
-/// (t2 − t1)·[(1/(t2 − t1))·∫ a dt]^2.5, with the integral by the trapezoid
+/// (t2 − t1)·\[(1/(t2 − t1))·∫ a dt\]^2.5, with the integral by the trapezoid
 /// rule over the samples and every window between two samples (the exact
 /// method: O(n·w) for w samples per window). Windows whose mean is not
 /// positive count as 0 (a resultant never is; a signed channel may be).
@@ -92,7 +92,7 @@ pub fn hics<const M: usize>(
     })
 }
 
-/// For each i, the largest of a[i..=i + w] (a monotone deque, O(n)).
+/// For each i, the largest of a\[i..=i + w\] (a monotone deque, O(n)).
 fn sliding_max(a: &[f64], w: usize) -> Vec<f64> {
     let n = a.len();
     let mut out = vec![f64::NEG_INFINITY; n];

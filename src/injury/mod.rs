@@ -30,7 +30,7 @@ pub struct InjuryFigures {
     pub within_fmvss208: bool,
     pub peak_contact_force_n: f64,
     pub max_penetration_m: f64,
-    /// Total time in contact under the law [s].
+    /// Total time in contact under the law \[s\].
     pub contact_duration_s: f64,
     /// (onset, release) of every contact; release `null` if still touching.
     pub contacts_s: Vec<(f64, Option<f64>)>,
@@ -85,7 +85,7 @@ impl InjuryAccumulator {
         })
     }
 
-    /// The filtered resultant on the 10 kHz grid, for plots: (t, a [g]).
+    /// The filtered resultant on the 10 kHz grid, for plots: (t, a \[g\]).
     pub fn filtered_resultant(&self) -> Vec<(f64, f64)> {
         let (Some(&t0), Some(&t1)) = (self.times.first(), self.times.last()) else {
             return Vec::new();

@@ -56,7 +56,7 @@ pub fn difference_file(channel: Channel) -> String {
     format!("diff_{}.svg", channel.name())
 }
 
-/// A line to draw: label, points (t [ms], value), colour, dashed or not.
+/// A line to draw: label, points (t \[ms\], value), colour, dashed or not.
 struct Line {
     label: String,
     points: Vec<(f64, f64)>,

@@ -195,7 +195,7 @@ impl<'a> Section<'a> {
             .transpose()
     }
 
-    /// An optional number in [lo, hi], else `default`.
+    /// An optional number in \[lo, hi\], else `default`.
     pub fn number_in(
         &self,
         key: &str,

@@ -18,7 +18,7 @@ use crate::history::Sample;
 use crate::model::{Accelerations, Dynamics, Model, State};
 
 /// Time scale that turns δ̇ into a length, so "δ reaches 0" and "δ̇
-/// reaches 0" can share one event function [s].
+/// reaches 0" can share one event function \[s\].
 const RATE_SCALE_S: f64 = 1e-3;
 
 /// Whether the head is free or on a branch of the contact law.

@@ -26,7 +26,7 @@
 //! **Sign convention, stated once.** Rapier's angles are counter-clockwise
 //! positive; the model's θ is clockwise (forward) positive. So the hip joint
 //! coordinate is −θ2 and the neck joint coordinate is −(θ3 − θ2), and
-//! [`to_model`] / [`to_joints`] are the only places that convert.
+//! `to_model` / `to_joints` are the only places that convert.
 //!
 //! **Pitfalls avoided** (see `shared/notes/rapier.md`): multibody angular
 //! DOFs carry a default damping of 0.1 (zeroed); the root has 3 free DOFs until
@@ -310,7 +310,7 @@ fn interpolate_state(a: (f64, State), b: (f64, State), t: f64) -> State {
     State::from_array(&y)
 }
 
-/// Time resolution of the contact crossing inside a step [s].
+/// Time resolution of the contact crossing inside a step \[s\].
 const CONTACT_ROOT_TOL_S: f64 = 1e-12;
 
 /// One engine run at one step length.
