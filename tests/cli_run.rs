@@ -310,17 +310,26 @@ fn csv_values_round_trip_at_full_precision() {
 #[test]
 fn the_repository_paper_file_equals_the_built_in_scenario() {
     let (dir, path) = scenario_file(&paper_text());
-    let out = dir.path().join("o");
+    let from_file = dir.path().join("file");
     occupant()
         .args([
             "run",
             path.to_str().unwrap(),
             "--out",
-            out.to_str().unwrap(),
+            from_file.to_str().unwrap(),
         ])
         .assert()
         .success();
-    assert!(out.join("paper/analytic.csv").exists());
+    let (_built_in_dir, built_in, result) = run_built_in();
+    assert!(result.status.success());
+    // the same histories to the last digit: the same scenario
+    for file in ["analytic.csv", "engine.csv", "comparison.csv"] {
+        assert_eq!(
+            std::fs::read(from_file.join("paper").join(file)).unwrap(),
+            std::fs::read(built_in.join("paper").join(file)).unwrap(),
+            "{file}"
+        );
+    }
 }
 
 #[test]

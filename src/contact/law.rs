@@ -79,9 +79,30 @@ pub struct Response {
 
 /// The penetration and its rate (geometry only).
 pub fn penetration(model: &Model, geometry: &ContactGeometry, s: &State) -> (Gap, f64, f64) {
-    let gap = super::head_gap(model, geometry, s);
+    penetration_from(model, super::head_gap(model, geometry, s), s)
+}
+
+/// [`penetration`] from the gap already queried at that state.
+pub fn penetration_from(model: &Model, gap: Gap, s: &State) -> (Gap, f64, f64) {
     let rate = -gap.rate_m_per_s(model.head_center_velocity_rel_m_per_s(s));
-    ((gap), (-gap.distance_m).max(0.0), rate)
+    (gap, (-gap.distance_m).max(0.0), rate)
+}
+
+/// The force on the branch the penetration rate gives (loading while δ̇ > 0):
+/// what a sample reports, and what the engine applies, having no events.
+pub fn response_by_rate(
+    model: &Model,
+    geometry: &ContactGeometry,
+    law: &ContactLaw,
+    s: &State,
+    p: (Gap, f64, f64),
+) -> Option<Response> {
+    let branch = if p.2 > 0.0 {
+        Branch::Loading
+    } else {
+        Branch::Unloading
+    };
+    response_at(model, geometry, law, s, branch, p)
 }
 
 /// The contact force at a state on a branch (`None` when not touching).

@@ -35,13 +35,24 @@ impl CsvHistory {
     }
 }
 
+/// Writes one CSV record of numbers at round-trip precision.
+pub fn write_row<W: std::io::Write>(
+    writer: &mut csv::Writer<W>,
+    values: impl IntoIterator<Item = f64>,
+) -> csv::Result<()> {
+    let mut buffer = ryu::Buffer::new();
+    for v in values {
+        writer.write_field(buffer.format(v))?;
+    }
+    writer.write_record(std::iter::empty::<&[u8]>())
+}
+
 impl HistorySink for CsvHistory {
     fn record(&mut self, sample: &Sample) -> Result<(), OutputError> {
-        let mut buffer = ryu::Buffer::new();
-        std::iter::once(sample.t_s)
-            .chain(sample.values())
-            .try_for_each(|v| self.writer.write_field(buffer.format(v)))
-            .and_then(|()| self.writer.write_record(std::iter::empty::<&[u8]>()))
-            .map_err(|e| OutputError::new(&self.path, e.into()))
+        write_row(
+            &mut self.writer,
+            std::iter::once(sample.t_s).chain(sample.values()),
+        )
+        .map_err(|e| OutputError::new(&self.path, e.into()))
     }
 }

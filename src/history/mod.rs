@@ -10,7 +10,7 @@ pub mod interp;
 mod sample;
 
 pub use channel::{Channel, TIME_COLUMN};
-pub use csv_file::CsvHistory;
+pub use csv_file::{CsvHistory, write_row};
 pub use csv_read::{CsvSeries, read_csv};
 pub use figures::{FigureAccumulator, KeyFigures};
 pub use grid::OutputGrid;

@@ -59,15 +59,11 @@ impl InjuryAccumulator {
     /// The figures, given the run's contact intervals; `None` for a run
     /// shorter than 1 ms.
     pub fn figures(&self, contacts: Vec<(f64, Option<f64>)>) -> Option<InjuryFigures> {
-        let (&t0, &t1) = (self.times.first()?, self.times.last()?);
-        let grid = grid_10khz(t0, t1);
-        if grid.len() < 10 {
-            return None;
-        }
-        let axis = |a: &[f64]| cfc::filter(Cfc::Cfc1000, 1e-4, &resample(&self.times, a, &grid));
-        let (ax, ay) = (axis(&self.ax_g), axis(&self.ay_g));
-        let resultant: Vec<f64> = ax.iter().zip(&ay).map(|(x, y)| x.hypot(*y)).collect();
-        let head = HeadFigures::of(grid[0], 1e-4, &resultant);
+        let t1 = *self.times.last()?;
+        let filtered = self.filtered_resultant();
+        let t0 = filtered.first()?.0;
+        let resultant: Vec<f64> = filtered.iter().map(|p| p.1).collect();
+        let head = HeadFigures::of(t0, 1e-4, &resultant);
         let contact_duration_s = contacts
             .iter()
             .map(|(on, off)| off.unwrap_or(t1) - on)
@@ -85,7 +81,8 @@ impl InjuryAccumulator {
         })
     }
 
-    /// The filtered resultant on the 10 kHz grid, for plots: (t, a \[g\]).
+    /// The resultant of the axes resampled to 10 kHz and CFC 1000-filtered,
+    /// as (t, a \[g\]); empty for a run shorter than 1 ms.
     pub fn filtered_resultant(&self) -> Vec<(f64, f64)> {
         let (Some(&t0), Some(&t1)) = (self.times.first(), self.times.last()) else {
             return Vec::new();

@@ -4,7 +4,7 @@
 use super::cfc::{Cfc, Coefficients};
 use super::hic::{G, HeadFigures};
 use crate::check::input_error;
-use crate::history::{CsvSeries, read_csv};
+use crate::history::{CsvSeries, read_csv, write_row};
 use crate::output::{OutputError, write_atomic};
 use crate::run::Error;
 use std::path::Path;
@@ -70,19 +70,15 @@ pub fn hic_of_csv(
 /// Writes `out`: the file with the named channels J211-filtered, every other
 /// column as it was.
 pub fn filter_csv(path: &Path, cfc: Cfc, channels: &[String], out: &Path) -> Result<(), Error> {
-    let CsvSeries { times, mut columns } = read_csv(path)?;
-    let series = CsvSeries {
-        times: times.clone(),
-        columns: columns.clone(),
-    };
-    let dt = series.uniform_period(path)?;
-    let filter = coefficients(path, cfc, dt)?;
+    let series = read_csv(path)?;
+    let filter = coefficients(path, cfc, series.uniform_period(path)?)?;
     for name in channels {
         series.column(path, name)?;
-        for (n, values) in columns.iter_mut() {
-            if n == name {
-                *values = filter.filter(values);
-            }
+    }
+    let CsvSeries { times, mut columns } = series;
+    for (name, values) in columns.iter_mut() {
+        if channels.contains(name) {
+            *values = filter.filter(values);
         }
     }
     let mut writer = csv::Writer::from_writer(Vec::new());
@@ -90,15 +86,12 @@ pub fn filter_csv(path: &Path, cfc: Cfc, channels: &[String], out: &Path) -> Res
     let header =
         std::iter::once(crate::history::TIME_COLUMN).chain(columns.iter().map(|(n, _)| n.as_str()));
     writer.write_record(header).map_err(io)?;
-    let mut buffer = ryu::Buffer::new();
     for (k, t) in times.iter().enumerate() {
-        writer.write_field(buffer.format(*t)).map_err(io)?;
-        for (_, values) in &columns {
-            writer.write_field(buffer.format(values[k])).map_err(io)?;
-        }
-        writer
-            .write_record(std::iter::empty::<&[u8]>())
-            .map_err(io)?;
+        write_row(
+            &mut writer,
+            std::iter::once(*t).chain(columns.iter().map(|(_, v)| v[k])),
+        )
+        .map_err(io)?;
     }
     let bytes = writer
         .into_inner()

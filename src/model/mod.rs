@@ -13,7 +13,7 @@ mod state;
 pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
-use crate::contact::law::{Branch, ContactLaw, response_at};
+use crate::contact::law::{ContactLaw, response_by_rate};
 use crate::contact::{ContactGeometry, Head, Panel};
 use crate::scenario::Scenario;
 use equations::Trig;
@@ -236,13 +236,8 @@ impl Model {
                 }
                 (Some(geometry), Some(law)) => {
                     let p = crate::contact::law::penetration(self, geometry, s);
-                    let (delta, rate) = (p.1, p.2);
-                    let branch = if rate > 0.0 {
-                        Branch::Loading
-                    } else {
-                        Branch::Unloading
-                    };
-                    let force = response_at(self, geometry, law, s, branch, p)
+                    let delta = p.1;
+                    let force = response_by_rate(self, geometry, law, s, p)
                         .map_or(0.0, |r| r.force_n[0].hypot(r.force_n[1]));
                     (delta, force, law.potential_j(delta))
                 }

@@ -42,7 +42,7 @@
 //! every output time but t = 0, where the two steps after are used.
 
 use super::{SolveError, Solver, SolverKind};
-use crate::contact::law::{Branch, response_at};
+use crate::contact::law::{penetration_from, response_by_rate};
 use crate::contact::{ContactEvent, Gap, head_gap};
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
@@ -383,13 +383,10 @@ impl<'m> EngineRun<'m> {
             self.model.contact.as_ref()?,
             self.model.contact_law.as_ref()?,
         );
-        let p = crate::contact::law::penetration(self.model, geometry, s);
-        let branch = if p.2 > 0.0 {
-            Branch::Loading
-        } else {
-            Branch::Unloading
-        };
-        let r = response_at(self.model, geometry, law, s, branch, p)?;
+        // the gap at this state was queried after the step that reached it
+        let gap = self.gap.expect("under a law the gap is always tracked");
+        let p = penetration_from(self.model, gap, s);
+        let r = response_by_rate(self.model, geometry, law, s, p)?;
         // body 1's frame is the world's, shifted by x1
         Some((r.force_n, [s.x1_m + r.point_m[0], r.point_m[1]]))
     }
