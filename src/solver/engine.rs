@@ -178,8 +178,12 @@ impl RapierOccupant {
     /// `None` clears it. Rapier keeps user forces until they are reset.
     fn set_contact_force(&mut self, contact: Option<([f64; 2], [f64; 2])>) {
         let [b1, _, b3] = self.bodies;
+        // `reset_forces` clears only the force: the moment that
+        // `add_force_at_point` adds about the CG is kept (and would pile up
+        // step after step) until `reset_torques` clears it too.
         for body in [b1, b3] {
             self.world.bodies[body].reset_forces(false);
+            self.world.bodies[body].reset_torques(false);
         }
         if let Some((f, p)) = contact {
             let point = Vector::new(p[0], p[1]);
