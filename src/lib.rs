@@ -13,7 +13,9 @@
 
 pub mod check;
 pub mod compare;
-pub mod contact;
+/// The head-to-panel contact is part of the model description; this path
+/// keeps `crate::contact` working.
+pub use model::contact;
 pub mod history;
 pub mod injury;
 pub mod model;

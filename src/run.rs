@@ -110,23 +110,32 @@ pub struct RunOutcome {
     pub summary: RunSummary,
 }
 
+/// A solver of the run, its samples judged by the energy and finiteness
+/// guard (`solver::guard`).
 fn make_solver<'m>(
     kind: SolverKind,
     model: &'m Model,
     scenario: &Scenario,
 ) -> Box<dyn Solver + 'm> {
-    match kind {
-        SolverKind::Analytic => Box::new(
-            AnalyticSolver::new(model, scenario.analytic.dt_s)
-                .stop_at_contact(scenario.simulation.stop_at_contact),
+    let (solver, dt_s): (Box<dyn Solver + 'm>, f64) = match kind {
+        SolverKind::Analytic => (
+            Box::new(
+                AnalyticSolver::new(model, scenario.analytic.dt_s)
+                    .stop_at_contact(scenario.simulation.stop_at_contact),
+            ),
+            scenario.analytic.dt_s,
         ),
-        SolverKind::Engine => Box::new(EngineSolver::new(
-            model,
-            &scenario.engine,
-            scenario.simulation.grid(),
-            scenario.simulation.stop_at_contact,
-        )),
-    }
+        SolverKind::Engine => (
+            Box::new(EngineSolver::new(
+                model,
+                &scenario.engine,
+                scenario.simulation.grid(),
+                scenario.simulation.stop_at_contact,
+            )),
+            scenario.engine.dt_s,
+        ),
+    };
+    Box::new(crate::solver::guard::Guarded::new(solver, model, dt_s))
 }
 
 /// Runs the selected solvers side by side over the output grid. With a
@@ -142,6 +151,7 @@ pub fn simulate(
     let model = Model::from_scenario(scenario);
     let grid = scenario.simulation.grid();
     let kinds = selection.kinds();
+    crate::solver::limits::check(scenario, &model, kinds)?;
     let mut solvers: Vec<Box<dyn Solver + '_>> = kinds
         .iter()
         .map(|k| make_solver(*k, &model, scenario))

@@ -6,7 +6,7 @@ mod common;
 
 use common::{analytic_samples, assert_close, engine_samples};
 use occupant::Model;
-use occupant::contact::ContactEvent;
+use occupant::model::contact::ContactEvent;
 use occupant::run::solve;
 use occupant::scenario::{PanelSpec, Scenario};
 use occupant::solver::{AnalyticSolver, Solver, SolverKind};
@@ -174,7 +174,7 @@ fn the_nearer_of_two_panels_is_hit() {
     let model = Model::from_scenario(&s);
     let geometry = model.contact.as_ref().unwrap();
     for (i, panel) in geometry.panels.iter().enumerate() {
-        let g = occupant::contact::gap(&geometry.head, a.head_center_rel_m, panel, i);
+        let g = occupant::model::contact::gap(&geometry.head, a.head_center_rel_m, panel, i);
         if panel.name == a.panel {
             assert!(
                 g.distance_m.abs() < 1e-9,

@@ -7,7 +7,7 @@ mod common;
 
 use common::{analytic_samples, assert_close};
 use occupant::Model;
-use occupant::contact::law::penetration;
+use occupant::model::contact::law::penetration;
 use occupant::run::solve;
 use occupant::scenario::Scenario;
 use occupant::solver::SolverKind;

@@ -7,14 +7,15 @@
 //! angles from the vertical, positive when the top of the segment moves
 //! forward (+x). The hip joint sits at body 1's CG; body 1 only translates.
 
+pub mod contact;
 mod equations;
 mod state;
 
 pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
-use crate::contact::law::{ContactLaw, response_by_rate};
-use crate::contact::{ContactGeometry, Head, Panel};
+use contact::law::{ContactLaw, response_by_rate};
+use contact::{ContactGeometry, Head, Panel};
 use crate::scenario::Scenario;
 use equations::Trig;
 
@@ -188,6 +189,21 @@ impl Model {
         self.derived(s).energy_j
     }
 
+    /// The size of the energy at a state: T plus the size of each potential
+    /// term (front structure, hip, neck, gravity), so that terms of opposite
+    /// sign cannot make it vanish. What energy errors are judged against.
+    pub fn energy_scale_j(&self, s: &State) -> f64 {
+        let c = self.constants();
+        let trig = Trig::of(s);
+        let (th2, rel) = (s.theta2_rad, s.theta3_rad - s.theta2_rad);
+        kinetic_j(&c, &trig, s).abs()
+            + self.base.potential_j(s.x1_m).abs()
+            + 0.5 * self.hip_stiffness_n_m_per_rad * th2 * th2
+            + 0.5 * self.neck_stiffness_n_m_per_rad * rel * rel
+            + (self.gravity_m_per_s2 * c.b2 * trig.cos2).abs()
+            + (self.gravity_m_per_s2 * c.b3 * trig.cos3).abs()
+    }
+
     /// Eq. 25 and T + V together, from one set of sines and cosines.
     pub fn derived(&self, s: &State) -> Derived {
         self.derived_with(s, &Trig::of(s))
@@ -210,14 +226,10 @@ impl Model {
     fn derived_with(&self, s: &State, trig: &Trig) -> Derived {
         let c = self.constants();
         let (l2, l3) = (self.torso.length_m, self.head.length_m);
-        let (v1, w2, w3) = (s.v1_m_per_s, s.omega2_rad_per_s, s.omega3_rad_per_s);
-        let cos23 = trig.cos23();
-        let v_sq = l2 * l2 * w2 * w2 + 0.25 * l3 * l3 * w3 * w3 + l2 * l3 * w2 * w3 * cos23;
-        // T = ½ q̇ᵀ A(q) q̇
-        let kinetic = 0.5 * (c.total_mass * v1 * v1 + c.i2 * w2 * w2 + c.i3 * w3 * w3)
-            + c.b2 * trig.cos2 * v1 * w2
-            + c.b3 * trig.cos3 * v1 * w3
-            + c.c * cos23 * w2 * w3;
+        let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
+        let v_sq =
+            l2 * l2 * w2 * w2 + 0.25 * l3 * l3 * w3 * w3 + l2 * l3 * w2 * w3 * trig.cos23();
+        let kinetic = kinetic_j(&c, trig, s);
         let (th2, rel) = (s.theta2_rad, s.theta3_rad - s.theta2_rad);
         let potential = self.base.potential_j(s.x1_m)
             + 0.5 * self.hip_stiffness_n_m_per_rad * th2 * th2
@@ -235,7 +247,7 @@ impl Model {
                     (0.0, 0.0, 0.0)
                 }
                 (Some(geometry), Some(law)) => {
-                    let p = crate::contact::law::penetration(self, geometry, s);
+                    let p = contact::law::penetration(self, geometry, s);
                     let delta = p.1;
                     let force = response_by_rate(self, geometry, law, s, p)
                         .map_or(0.0, |r| r.force_n[0].hypot(r.force_n[1]));
@@ -267,6 +279,15 @@ impl Model {
             -l2 * (e2 * sin2 + w2 * w2 * cos2) - d * (e3 * sin3 + w3 * w3 * cos3),
         ]
     }
+}
+
+/// T = ½ q̇ᵀ A(q) q̇.
+fn kinetic_j(c: &equations::Constants, trig: &Trig, s: &State) -> f64 {
+    let (v1, w2, w3) = (s.v1_m_per_s, s.omega2_rad_per_s, s.omega3_rad_per_s);
+    0.5 * (c.total_mass * v1 * v1 + c.i2 * w2 * w2 + c.i3 * w3 * w3)
+        + c.b2 * trig.cos2 * v1 * w2
+        + c.b3 * trig.cos3 * v1 * w3
+        + c.c * trig.cos23() * w2 * w3
 }
 
 /// Quantities derived from a state by the model's formulas.

@@ -39,3 +39,17 @@ pub enum ScenarioError {
         rule: String,
     },
 }
+
+/// The most characters of a value or rule an error message quotes: a
+/// 30 000-point panel must not echo a megabyte.
+pub const MAX_QUOTED_CHARS: usize = 200;
+
+/// `text`, cut to [`MAX_QUOTED_CHARS`] with the size of what was left out.
+pub fn quoted(text: &str) -> String {
+    let total = text.chars().count();
+    if total <= MAX_QUOTED_CHARS {
+        return text.to_owned();
+    }
+    let head: String = text.chars().take(MAX_QUOTED_CHARS).collect();
+    format!("{head}… ({} more characters)", total - MAX_QUOTED_CHARS)
+}

@@ -6,12 +6,14 @@
 //! reads them.
 
 mod error;
+pub mod limits;
 mod reader;
 
 pub use error::ScenarioError;
 
 use crate::history::Channel;
 use reader::{Rule, Section};
+use std::io::Read;
 use std::path::Path;
 
 /// The paper's case, compiled into the binary from `scenarios/paper.toml`.
@@ -44,6 +46,8 @@ pub const DEFAULT_GRAVITY_M_PER_S2: f64 = 9.81;
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
+    /// Where the scenario came from, as messages name it.
+    pub file: std::path::PathBuf,
     /// Output folder name: letters, digits, '-' and '_' only.
     pub name: String,
     pub description: Option<String>,
@@ -60,7 +64,7 @@ pub struct Scenario {
     pub panels: Vec<PanelSpec>,
     pub tolerance: Tolerances,
     /// The compliant contact law; `None`: no contact force.
-    pub contact: Option<crate::contact::law::ContactLaw>,
+    pub contact: Option<crate::model::contact::law::ContactLaw>,
 }
 
 /// `[tolerance]`: what `occupant check` accepts between the engine and
@@ -206,9 +210,26 @@ pub struct EngineSettings {
 impl Scenario {
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+        let read_error = |source| ScenarioError::Read {
             file: path.to_owned(),
             source,
+        };
+        // Read at most one byte past the cap, so `/dev/zero` or a huge file
+        // cannot grow memory without bound.
+        let mut bytes = Vec::new();
+        std::fs::File::open(path)
+            .map_err(read_error)?
+            .take(limits::MAX_SCENARIO_BYTES + 1)
+            .read_to_end(&mut bytes)
+            .map_err(read_error)?;
+        if bytes.len() as u64 > limits::MAX_SCENARIO_BYTES {
+            return Err(read_error(std::io::Error::other(format!(
+                "the file is larger than {} bytes, the most a scenario may be",
+                limits::MAX_SCENARIO_BYTES
+            ))));
+        }
+        let text = String::from_utf8(bytes).map_err(|_| {
+            read_error(std::io::Error::other("the file is not UTF-8 text"))
         })?;
         Scenario::parse(&text, path)
     }
@@ -257,13 +278,17 @@ impl Scenario {
         )?;
         let name = root.require_string("name", "the output folder name")?;
         if name.is_empty()
+            || name.len() > limits::MAX_NAME_CHARS
             || !name
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
         {
             return Err(root.invalid(
                 "name",
-                "must be non-empty and use only letters, digits, '-' and '_'",
+                format!(
+                    "must be 1 to {} characters, only letters, digits, '-' and '_' (it names the output folder)",
+                    limits::MAX_NAME_CHARS
+                ),
             ));
         }
         let description = root.string("description")?.map(str::to_owned);
@@ -273,9 +298,10 @@ impl Scenario {
             &["mass_kg", "front_stiffness_n_per_m", "speed_m_per_s"],
         )?;
         let vehicle = Vehicle {
-            mass_kg: v.require("mass_kg", Rule::Positive)?,
-            front_stiffness_n_per_m: v.require("front_stiffness_n_per_m", Rule::Positive)?,
-            speed_m_per_s: v.require("speed_m_per_s", Rule::Finite)?,
+            mass_kg: v.require("mass_kg", Rule::Range(limits::MASS_KG))?,
+            front_stiffness_n_per_m: v
+                .require("front_stiffness_n_per_m", Rule::Range(limits::STIFFNESS))?,
+            speed_m_per_s: v.require("speed_m_per_s", Rule::Range(limits::SPEED_M_PER_S))?,
         };
 
         let o = root.required_table(
@@ -290,12 +316,14 @@ impl Scenario {
             ],
         )?;
         let occupant = Occupant {
-            torso_mass_kg: o.require("torso_mass_kg", Rule::Positive)?,
-            torso_length_m: o.require("torso_length_m", Rule::Positive)?,
-            head_mass_kg: o.require("head_mass_kg", Rule::Positive)?,
-            head_length_m: o.require("head_length_m", Rule::Positive)?,
-            hip_stiffness_n_m_per_rad: o.require("hip_stiffness_n_m_per_rad", Rule::Positive)?,
-            neck_stiffness_n_m_per_rad: o.require("neck_stiffness_n_m_per_rad", Rule::Positive)?,
+            torso_mass_kg: o.require("torso_mass_kg", Rule::Range(limits::MASS_KG))?,
+            torso_length_m: o.require("torso_length_m", Rule::Range(limits::LENGTH_M))?,
+            head_mass_kg: o.require("head_mass_kg", Rule::Range(limits::MASS_KG))?,
+            head_length_m: o.require("head_length_m", Rule::Range(limits::LENGTH_M))?,
+            hip_stiffness_n_m_per_rad: o
+                .require("hip_stiffness_n_m_per_rad", Rule::Range(limits::STIFFNESS))?,
+            neck_stiffness_n_m_per_rad: o
+                .require("neck_stiffness_n_m_per_rad", Rule::Range(limits::STIFFNESS))?,
         };
 
         let initial = match root.table(
@@ -310,11 +338,19 @@ impl Scenario {
         )? {
             None => Initial::default(),
             Some(i) => Initial {
-                x1_m: i.number_or("x1_m", 0.0, Rule::Finite)?,
-                theta2_rad: i.number_or("theta2_rad", 0.0, Rule::Finite)?,
-                theta3_rad: i.number_or("theta3_rad", 0.0, Rule::Finite)?,
-                omega2_rad_per_s: i.number_or("omega2_rad_per_s", 0.0, Rule::Finite)?,
-                omega3_rad_per_s: i.number_or("omega3_rad_per_s", 0.0, Rule::Finite)?,
+                x1_m: i.number_or("x1_m", 0.0, Rule::Range(limits::X1_M))?,
+                theta2_rad: i.number_or("theta2_rad", 0.0, Rule::Range(limits::ANGLE_RAD))?,
+                theta3_rad: i.number_or("theta3_rad", 0.0, Rule::Range(limits::ANGLE_RAD))?,
+                omega2_rad_per_s: i.number_or(
+                    "omega2_rad_per_s",
+                    0.0,
+                    Rule::Range(limits::RATE_RAD_PER_S),
+                )?,
+                omega3_rad_per_s: i.number_or(
+                    "omega3_rad_per_s",
+                    0.0,
+                    Rule::Range(limits::RATE_RAD_PER_S),
+                )?,
             },
         };
 
@@ -323,7 +359,7 @@ impl Scenario {
             Some(e) => e.number_or(
                 "gravity_m_per_s2",
                 DEFAULT_GRAVITY_M_PER_S2,
-                Rule::NonNegative,
+                Rule::Range(limits::GRAVITY_M_PER_S2),
             )?,
         };
 
@@ -331,11 +367,11 @@ impl Scenario {
             "simulation",
             &["t_end_s", "output_interval_s", "stop_at_contact"],
         )?;
-        let t_end_s = s.require("t_end_s", Rule::Positive)?;
+        let t_end_s = s.require("t_end_s", Rule::Range(limits::T_END_S))?;
         let output_interval_s = s.number_or(
             "output_interval_s",
             DEFAULT_OUTPUT_INTERVAL_S,
-            Rule::Positive,
+            Rule::Range(limits::STEP_S),
         )?;
         if output_interval_s > t_end_s {
             return Err(s.invalid(
@@ -343,28 +379,33 @@ impl Scenario {
                 format!("must not exceed simulation.t_end_s = {t_end_s}"),
             ));
         }
+        // Counted in floating point before any grid is built: an integer
+        // count could overflow (2e9 s at 1e-10 s is 2e19 rows).
+        let rows = (t_end_s / output_interval_s).ceil() + 1.0;
+        if rows > MAX_ROWS as f64 {
+            return Err(s.invalid(
+                "output_interval_s",
+                format!(
+                    "gives {rows:e} output rows over t_end_s = {t_end_s}; at most {MAX_ROWS} are allowed"
+                ),
+            ));
+        }
         let simulation = Simulation {
             t_end_s,
             output_interval_s,
             stop_at_contact: s.bool_or("stop_at_contact", false)?,
         };
-        let rows = simulation.grid().len() as u64;
-        if rows > MAX_ROWS {
-            return Err(s.invalid(
-                "output_interval_s",
-                format!(
-                    "gives {rows} output rows over t_end_s = {t_end_s}; at most {MAX_ROWS} are allowed"
-                ),
-            ));
-        }
 
         let analytic = match root.table("analytic", &["dt_s"])? {
             None => AnalyticSettings {
                 dt_s: DEFAULT_ANALYTIC_DT_S.min(t_end_s),
             },
             Some(a) => {
-                let dt_s =
-                    a.number_or("dt_s", DEFAULT_ANALYTIC_DT_S.min(t_end_s), Rule::Positive)?;
+                let dt_s = a.number_or(
+                    "dt_s",
+                    DEFAULT_ANALYTIC_DT_S.min(t_end_s),
+                    Rule::Range(limits::STEP_S),
+                )?;
                 if dt_s > t_end_s {
                     return Err(a.invalid(
                         "dt_s",
@@ -383,7 +424,7 @@ impl Scenario {
                 richardson: false,
             },
             Some(e) => {
-                let dt_s = e.number_or("dt_s", default_engine_dt, Rule::Positive)?;
+                let dt_s = e.number_or("dt_s", default_engine_dt, Rule::Range(limits::STEP_S))?;
                 if dt_s > t_end_s {
                     return Err(e.invalid(
                         "dt_s",
@@ -417,22 +458,63 @@ impl Scenario {
                     ));
                 }
                 Some(HeadSpec {
-                    radius_m: h.require("radius_m", Rule::Positive)?,
+                    radius_m: h.require("radius_m", Rule::Range(limits::HEAD_RADIUS_M))?,
                     center_from_neck_m: center,
                 })
             }
         };
         let mut panels: Vec<PanelSpec> = Vec::new();
-        for p in root.tables("panel", &["name", "points_m"])? {
+        let panel_tables = root.tables("panel", &["name", "points_m"])?;
+        if panel_tables.len() > limits::MAX_PANELS {
+            return Err(root.invalid(
+                "panel",
+                format!(
+                    "{} panels: at most {} are allowed",
+                    panel_tables.len(),
+                    limits::MAX_PANELS
+                ),
+            ));
+        }
+        for p in panel_tables {
             let name = p.require_string("name", "the panel's name, unique in the scenario")?;
-            if name.is_empty() {
-                return Err(p.invalid("name", "must not be empty"));
+            if name.trim().is_empty() || name.chars().count() > limits::MAX_NAME_CHARS {
+                return Err(p.invalid(
+                    "name",
+                    format!(
+                        "must be 1 to {} characters, not all blank",
+                        limits::MAX_NAME_CHARS
+                    ),
+                ));
             }
             if panels.iter().any(|q| q.name == name) {
                 return Err(p.invalid("name", "another panel has this name: names must be unique"));
             }
             let points_m = p.points("points_m")?;
-            if let Err(rule) = crate::contact::Panel::new(name, &points_m) {
+            if points_m.len() > limits::MAX_PANEL_POINTS {
+                return Err(p.invalid(
+                    "points_m",
+                    format!(
+                        "panel {name:?} has {} points: at most {} are allowed",
+                        points_m.len(),
+                        limits::MAX_PANEL_POINTS
+                    ),
+                ));
+            }
+            let reach = limits::PANEL_COORDINATE_M;
+            if let Some((i, q)) = points_m
+                .iter()
+                .enumerate()
+                .find(|(_, q)| q[0].abs() > reach || q[1].abs() > reach)
+            {
+                return Err(p.invalid(
+                    "points_m",
+                    format!(
+                        "panel {name:?}: point {i} [{}, {}] is more than {reach} m from the hip in x or y: panels sit in the car",
+                        q[0], q[1]
+                    ),
+                ));
+            }
+            if let Err(rule) = crate::model::contact::Panel::new(name, &points_m) {
                 return Err(p.invalid("points_m", format!("panel {name:?}: {rule}")));
             }
             panels.push(PanelSpec {
@@ -528,13 +610,8 @@ impl Scenario {
                         "a [contact] law needs at least one [[panel]] to act on",
                     ));
                 }
-                let exponent = c.number_or("exponent", 1.0, Rule::Positive)?;
-                if exponent < 1.0 {
-                    return Err(c.invalid(
-                        "exponent",
-                        "must be at least 1 (a force that grows no slower than the penetration)",
-                    ));
-                }
+                let exponent =
+                    c.number_or("exponent", 1.0, Rule::Range(limits::CONTACT_EXPONENT))?;
                 let unloading = c.number_or("unloading", 1.0, Rule::Positive)?;
                 if unloading > 1.0 {
                     return Err(c.invalid(
@@ -542,12 +619,17 @@ impl Scenario {
                         "must lie in (0, 1]: unloading never pushes harder than loading",
                     ));
                 }
-                Some(crate::contact::law::ContactLaw {
-                    stiffness_n_per_m: c.require("stiffness_n_per_m", Rule::Positive)?,
+                Some(crate::model::contact::law::ContactLaw {
+                    stiffness_n_per_m: c
+                        .require("stiffness_n_per_m", Rule::Range(limits::CONTACT_STIFFNESS))?,
                     exponent,
-                    damping_n_s_per_m: c.number_or("damping_n_s_per_m", 0.0, Rule::NonNegative)?,
+                    damping_n_s_per_m: c.number_or(
+                        "damping_n_s_per_m",
+                        0.0,
+                        Rule::Range(limits::CONTACT_DAMPING),
+                    )?,
                     unloading,
-                    friction: c.number_or("friction", 0.0, Rule::NonNegative)?,
+                    friction: c.number_or("friction", 0.0, Rule::Range(limits::FRICTION))?,
                 })
             }
         };
@@ -562,6 +644,7 @@ impl Scenario {
         }
 
         let scenario = Scenario {
+            file: file.to_owned(),
             name: name.to_owned(),
             description,
             vehicle,
@@ -576,25 +659,6 @@ impl Scenario {
             tolerance,
             contact,
         };
-        // The head must start clear of every panel.
-        let model = crate::model::Model::from_scenario(&scenario);
-        if let Some(geometry) = &model.contact {
-            let center = model.head_center_rel_m(&model.initial);
-            for (i, panel) in geometry.panels.iter().enumerate() {
-                let g = crate::contact::gap(&geometry.head, center, panel, i);
-                if g.distance_m <= 0.0 {
-                    return Err(ScenarioError::Invalid {
-                        file: file.to_owned(),
-                        key: format!("panel[{i}]"),
-                        value: format!("{:?}", panel.name),
-                        rule: format!(
-                            "the head already touches or overlaps this panel at t = 0 (gap {:.6} m, head centre at [{:.6}, {:.6}] m): the head must start clear of every panel",
-                            g.distance_m, center[0], center[1]
-                        ),
-                    });
-                }
-            }
-        }
         Ok(scenario)
     }
 }

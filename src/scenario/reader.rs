@@ -15,13 +15,20 @@ pub(crate) struct Section<'a> {
     table: &'a Table,
 }
 
-/// How a value is shown in a message: TOML-like, strings quoted.
+/// How a value is shown in a message: TOML-like, strings quoted, cut to
+/// [`MAX_QUOTED_CHARS`](super::error::MAX_QUOTED_CHARS).
 fn show(value: &Value) -> String {
+    super::error::quoted(&show_whole(value))
+}
+
+fn show_whole(value: &Value) -> String {
     match value {
         Value::String(s) => format!("{s:?}"),
         Value::Table(_) => "a table".to_owned(),
+        // Rust prints 1e-300 as 300 zeros: use exponents beyond ordinary sizes.
+        Value::Float(x) if *x != 0.0 && !(1e-4..1e9).contains(&x.abs()) => format!("{x:e}"),
         Value::Array(items) => {
-            let inner: Vec<String> = items.iter().map(show).collect();
+            let inner: Vec<String> = items.iter().map(show_whole).collect();
             format!("[{}]", inner.join(", "))
         }
         other => other.to_string(),
@@ -74,10 +81,11 @@ impl<'a> Section<'a> {
     }
 
     fn missing(&self, key: &str, rule: &str) -> ScenarioError {
+        let rule = super::error::quoted(rule);
         ScenarioError::Missing {
             file: self.file.to_owned(),
             key: self.key(key),
-            rule: rule.to_owned(),
+            rule,
         }
     }
 
@@ -184,7 +192,7 @@ impl<'a> Section<'a> {
     pub fn require(&self, key: &str, rule: Rule) -> Result<f64, ScenarioError> {
         let x = self
             .number(key)?
-            .ok_or_else(|| self.missing(key, rule.describe()))?;
+            .ok_or_else(|| self.missing(key, &rule.describe()))?;
         self.checked(key, x, rule)
     }
 
@@ -206,7 +214,7 @@ impl<'a> Section<'a> {
         match self.number(key)? {
             None => Ok(default),
             Some(x) if x.is_finite() && (lo..=hi).contains(&x) => Ok(x),
-            Some(_) => Err(self.invalid(key, format!("must be a number from {lo} to {hi}"))),
+            Some(_) => Err(self.invalid(key, format!("must be a number from {lo:e} to {hi:e}"))),
         }
     }
 
@@ -264,8 +272,17 @@ pub(crate) enum Rule {
     Positive,
     /// finite and >= 0
     NonNegative,
-    /// any finite number
-    Finite,
+    /// in \[lo, hi\] (`lo` excluded when `open_lo`), for the reason given
+    Range(Range),
+}
+
+/// The range a value must lie in to be represented (see [`super::limits`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Range {
+    pub lo: f64,
+    pub open_lo: bool,
+    pub hi: f64,
+    pub why: &'static str,
 }
 
 impl Rule {
@@ -274,15 +291,21 @@ impl Rule {
             && match self {
                 Rule::Positive => x > 0.0,
                 Rule::NonNegative => x >= 0.0,
-                Rule::Finite => true,
+                Rule::Range(r) => (if r.open_lo { x > r.lo } else { x >= r.lo }) && x <= r.hi,
             }
     }
 
-    fn describe(self) -> &'static str {
+    fn describe(self) -> String {
         match self {
-            Rule::Positive => "must be a finite number > 0",
-            Rule::NonNegative => "must be a finite number >= 0",
-            Rule::Finite => "must be a finite number",
+            Rule::Positive => "must be a finite number > 0".to_owned(),
+            Rule::NonNegative => "must be a finite number >= 0".to_owned(),
+            Rule::Range(r) => format!(
+                "must be a number {} {:e} and at most {:e}: {}",
+                if r.open_lo { ">" } else { ">=" },
+                r.lo,
+                r.hi,
+                r.why
+            ),
         }
     }
 }

@@ -12,8 +12,8 @@
 
 use super::ode::{AtEvent, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
-use crate::contact::law::{Branch, ContactLaw, penetration, response};
-use crate::contact::{ContactEvent, ContactGeometry};
+use crate::model::contact::law::{Branch, ContactLaw, penetration, response};
+use crate::model::contact::{ContactEvent, ContactGeometry};
 use crate::history::Sample;
 use crate::model::{Accelerations, Dynamics, Model, State};
 

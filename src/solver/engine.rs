@@ -42,8 +42,8 @@
 //! every output time but t = 0, where the two steps after are used.
 
 use super::{SolveError, Solver, SolverKind};
-use crate::contact::law::{penetration_from, response_by_rate};
-use crate::contact::{ContactEvent, Gap, head_gap};
+use crate::model::contact::law::{penetration_from, response_by_rate};
+use crate::model::contact::{ContactEvent, Gap, head_gap};
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
 use crate::model::{Accelerations, BaseMotion, Model, State};

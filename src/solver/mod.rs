@@ -3,12 +3,14 @@
 
 pub mod analytic;
 pub mod engine;
+pub mod guard;
+pub mod limits;
 pub mod ode;
 
 pub use analytic::AnalyticSolver;
 pub use engine::EngineSolver;
 
-use crate::contact::ContactEvent;
+use crate::model::contact::ContactEvent;
 use crate::history::{HistorySink, OutputGrid, Sample};
 use crate::output::OutputError;
 
@@ -48,6 +50,48 @@ pub enum SolveError {
         t_s: f64,
         dt_s: f64,
     },
+    #[error(
+        "{} solver: channel `{channel}` became non-finite at t = {t_s} s; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
+        .solver.name(), .solver.step_key()
+    )]
+    NonFiniteChannel {
+        solver: SolverKind,
+        t_s: f64,
+        channel: &'static str,
+        dt_s: f64,
+    },
+    /// A passive system gained energy beyond the solver's error bound
+    /// (see [`guard`]).
+    #[error(
+        "{} solver: the energy rose by {rise_j:.4e} J from t = {since_s} s to t = {t_s} s, more than the {bound_j:.3e} J its integration error may add ({} of the energy scale {scale_j:.6e} J): a passive occupant cannot gain energy, so the result is wrong; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
+        .solver.name(),
+        guard::bound_text(*.solver),
+        .solver.step_key()
+    )]
+    EnergyRise {
+        solver: SolverKind,
+        since_s: f64,
+        t_s: f64,
+        rise_j: f64,
+        bound_j: f64,
+        scale_j: f64,
+        dt_s: f64,
+    },
+    /// The contact law stiffened past the engine's explicit stability limit
+    /// at this step (see [`limits`]).
+    #[error(
+        "engine solver: at t = {t_s} s the contact's stiffness ({stiffness_n_per_m:.4e} N/m at a penetration of {penetration_m:.4e} m{}) on the head's least effective mass gives ω·dt = {omega_dt:.3}, beyond the {bound:.3} the explicit contact force is accepted at: lower `engine.dt_s` to {dt_needed_s:.3e} s or less, or soften `[contact]`",
+        if *.friction { ", friction's slip damping included" } else { "" }
+    )]
+    ContactTooStiff {
+        t_s: f64,
+        stiffness_n_per_m: f64,
+        penetration_m: f64,
+        friction: bool,
+        omega_dt: f64,
+        bound: f64,
+        dt_needed_s: f64,
+    },
 }
 
 /// A time-stepping solver of the occupant model.
@@ -73,6 +117,9 @@ pub trait Solver {
 /// Why a run stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
+    /// The scenario asks for more than the solvers can do (see [`limits`]).
+    #[error(transparent)]
+    Limits(#[from] crate::scenario::ScenarioError),
     #[error(transparent)]
     Solve(#[from] SolveError),
     #[error(transparent)]

@@ -1,0 +1,161 @@
+//! The physics a run must not break, judged on every sample of every
+//! solver: no channel may be non-finite, and the occupant, a passive system
+//! (springs, a contact law that only ever stores or dissipates, gravity),
+//! may not gain energy. T + V can only fall, by the contact damper's, the
+//! unloading branch's and friction's work, or stay within the integrator's
+//! error; a solver whose energy rises above its lowest value so far by more
+//! than the bound below has failed, and the run stops with an error that
+//! names the solver, when the rise started and the step to change.
+//!
+//! The guard tells a broken result (energy created: an instability, a force
+//! applied wrongly) from an inaccurate one, which the comparison's
+//! tolerances judge. Its bound is the solver's own error scale, relative to
+//! the energy scale S = T + |V| at t = 0 (each potential term counted by its
+//! size, so a zero total does not make it vanish):
+//! - analytic (RK4, fourth order, contact events located): 1e-6·S. The
+//!   largest rise measured on the repository's scenarios is 1e-10·S
+//!   (through the stiff panel's impact).
+//! - engine (first order in its step dt): dt·(10 s⁻¹·S + ω_c·E_c), where
+//!   E_c is the largest elastic energy the contact law has held so far and
+//!   ω_c = √(k_c/m) its frequency on the head's least effective mass at
+//!   that penetration (k_c the law's local stiffness). The first term covers
+//!   the springs (the paper run loses 22 J at 1e-5 s, never gains); the
+//!   second the explicit contact force, whose energy error over an impact is
+//!   of the order of ω_c·dt times the energy it exchanges. Measured on the
+//!   repository's scenarios at the default step: largest rise 2.1 J (stiff
+//!   panel) against a bound of 12 J plus the contact's term.
+//!
+//! Both bounds are first order or better in the step, so a result that
+//! breaks one at a step breaks it at any step: it is not a matter of
+//! accuracy. An explicit contact step beyond its stability limit is refused
+//! before the run (`limits`).
+
+use super::{SolveError, Solver, SolverKind};
+use crate::history::Sample;
+use crate::model::contact::ContactEvent;
+use crate::model::Model;
+
+/// The analytic solver's energy bound, relative to S.
+pub const ANALYTIC_ENERGY_RISE_REL: f64 = 1e-6;
+/// The engine's energy bound per second of step, relative to S \[1/s\].
+pub const ENGINE_ENERGY_RISE_REL_PER_S: f64 = 10.0;
+
+/// A solver whose samples are checked as they come.
+pub struct Guarded<'m> {
+    inner: Box<dyn Solver + 'm>,
+    model: &'m Model,
+    dt_s: f64,
+    /// The bound without the contact's term \[J\].
+    base_bound_j: f64,
+    /// Engine only: the head's least effective mass on a panel \[kg\], and
+    /// the contact's term of the bound so far \[J\].
+    contact_mass_kg: Option<f64>,
+    contact_bound_j: f64,
+    /// The lowest energy so far, and when.
+    lowest: Option<(f64, f64)>,
+    scale_j: f64,
+}
+
+impl<'m> Guarded<'m> {
+    pub fn new(inner: Box<dyn Solver + 'm>, model: &'m Model, dt_s: f64) -> Guarded<'m> {
+        let scale_j = model.energy_scale_j(&model.initial);
+        let (rel, contact_mass_kg) = match inner.kind() {
+            SolverKind::Analytic => (ANALYTIC_ENERGY_RISE_REL, None),
+            SolverKind::Engine => (
+                ENGINE_ENERGY_RISE_REL_PER_S * dt_s,
+                model
+                    .contact_law
+                    .and(super::limits::least_contact_mass_kg(model)),
+            ),
+        };
+        Guarded {
+            inner,
+            model,
+            dt_s,
+            // an absolute floor for a system at rest at zero potential
+            base_bound_j: rel * scale_j + 1e-12,
+            contact_mass_kg,
+            contact_bound_j: 0.0,
+            lowest: None,
+            scale_j,
+        }
+    }
+
+    /// The engine's contact term, dt·ω_c·E_c, at a sample's penetration.
+    fn contact_term_j(&self, penetration_m: f64) -> f64 {
+        let (Some(m), Some(law)) = (self.contact_mass_kg, &self.model.contact_law) else {
+            return 0.0;
+        };
+        if penetration_m <= 0.0 {
+            return 0.0;
+        }
+        let k_local = law.local_stiffness_n_per_m(penetration_m);
+        self.dt_s * (k_local / m).sqrt() * law.potential_j(penetration_m)
+    }
+
+    fn judge(&mut self, sample: &Sample) -> Result<(), SolveError> {
+        let solver = self.inner.kind();
+        if let Some(channel) = crate::history::Channel::ALL
+            .iter()
+            .find(|c| !sample.value(**c).is_finite())
+        {
+            return Err(SolveError::NonFiniteChannel {
+                solver,
+                t_s: sample.t_s,
+                channel: channel.name(),
+                dt_s: self.dt_s,
+            });
+        }
+        self.contact_bound_j = self
+            .contact_bound_j
+            .max(self.contact_term_j(sample.penetration_m));
+        let bound_j = self.base_bound_j + self.contact_bound_j;
+        let e = sample.energy_j;
+        match self.lowest {
+            Some((low, since)) if e - low > bound_j => Err(SolveError::EnergyRise {
+                solver,
+                since_s: since,
+                t_s: sample.t_s,
+                rise_j: e - low,
+                bound_j,
+                scale_j: self.scale_j,
+                dt_s: self.dt_s,
+            }),
+            Some((low, _)) if e >= low => Ok(()),
+            _ => {
+                self.lowest = Some((e, sample.t_s));
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Solver for Guarded<'_> {
+    fn kind(&self) -> SolverKind {
+        self.inner.kind()
+    }
+
+    fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
+        let sample = self.inner.advance_to(t_s)?;
+        if let Some(s) = &sample {
+            self.judge(s)?;
+        }
+        Ok(sample)
+    }
+
+    fn contact(&self) -> Option<&ContactEvent> {
+        self.inner.contact()
+    }
+
+    fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
+        self.inner.contact_intervals()
+    }
+}
+
+/// The bound in words, for messages.
+pub fn bound_text(kind: SolverKind) -> &'static str {
+    match kind {
+        SolverKind::Analytic => "1e-6",
+        SolverKind::Engine => "dt × (10 s⁻¹ + the contact's ω_c·E_c/S)",
+    }
+}

@@ -1,0 +1,332 @@
+//! What a run may ask of the solvers, checked from the model before anything
+//! runs: the head starts clear of the panels, each solver's step is inside
+//! its stability limit, the engine can represent every spring at its step,
+//! and the work is bounded. A scenario beyond a limit is refused with the
+//! limit and the keys to change named (exit 2); no solver substeps on its
+//! own, so the step a user sets is the step that runs.
+//!
+//! The numbers, and how they were chosen, are in `scenarios/README.md`
+//! ("Limits checked before a run").
+
+use super::SolverKind;
+use crate::model::contact::gap;
+use crate::model::{Model, State};
+use crate::scenario::{Scenario, ScenarioError};
+use nalgebra::{Matrix3, SymmetricEigen};
+
+/// RK4's stability bound on an undamped oscillator is ω·h = 2√2; a step is
+/// accepted up to half of it.
+pub const RK4_MAX_OMEGA_DT: f64 = std::f64::consts::SQRT_2;
+/// The engine applies the contact force explicitly (held over each step,
+/// symplectic Euler): stable for ω·h < 2 (less with damping); a step is
+/// accepted up to half of that.
+pub const EXPLICIT_MAX_OMEGA_DT: f64 = 1.0;
+/// Rapier drops a joint motor's compliance (it turns the spring rigid)
+/// when stiffness·h² falls to 1e-20, h the substep; a spring is accepted
+/// from 100 times that.
+pub const ENGINE_MIN_SPRING_K_H2: f64 = 1e-18;
+/// The most RK4 steps a run may take (about 30 s on one core).
+pub const MAX_ANALYTIC_STEPS: f64 = 1e8;
+/// The most Rapier substeps a run may take, the Richardson run included
+/// (about 30 s on one core at 1.6 µs each).
+pub const MAX_ENGINE_SUBSTEPS: f64 = 2e7;
+
+/// Every check of this module, for the solvers a run uses.
+pub fn check(scenario: &Scenario, model: &Model, kinds: &[SolverKind]) -> Result<(), ScenarioError> {
+    initial_gap(scenario, model)?;
+    for kind in kinds {
+        match kind {
+            SolverKind::Analytic => {
+                work(scenario, *kind)?;
+                rk4_stability(scenario, model)?;
+            }
+            SolverKind::Engine => {
+                work(scenario, *kind)?;
+                engine_springs(scenario, model)?;
+            }
+        }
+        contact_stability(scenario, model, *kind)?;
+    }
+    Ok(())
+}
+
+fn invalid(scenario: &Scenario, key: &str, value: String, rule: String) -> ScenarioError {
+    ScenarioError::Invalid {
+        file: scenario.file.clone(),
+        key: key.to_owned(),
+        value,
+        rule,
+    }
+}
+
+/// The head must start clear of every panel.
+fn initial_gap(scenario: &Scenario, model: &Model) -> Result<(), ScenarioError> {
+    let Some(geometry) = &model.contact else {
+        return Ok(());
+    };
+    let center = model.head_center_rel_m(&model.initial);
+    for (i, panel) in geometry.panels.iter().enumerate() {
+        let g = gap(&geometry.head, center, panel, i);
+        if g.distance_m <= 0.0 {
+            return Err(invalid(
+                scenario,
+                &format!("panel[{i}]"),
+                format!("{:?}", panel.name),
+                format!(
+                    "the head already touches or overlaps this panel at t = 0 (gap {:.6} m, head centre at [{:.6}, {:.6}] m): the head must start clear of every panel",
+                    g.distance_m, center[0], center[1]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The steps a solver takes over the run (as a float: it must not overflow
+/// before it is judged).
+pub fn steps(scenario: &Scenario, kind: SolverKind) -> f64 {
+    let sim = &scenario.simulation;
+    let intervals = (sim.t_end_s / sim.output_interval_s).ceil().max(1.0);
+    let dt = match kind {
+        SolverKind::Analytic => scenario.analytic.dt_s,
+        SolverKind::Engine => scenario.engine.dt_s,
+    };
+    // each output interval is split into whole steps no longer than dt
+    let per_interval = (sim.output_interval_s / dt).ceil().max(1.0);
+    intervals * per_interval
+}
+
+fn work(scenario: &Scenario, kind: SolverKind) -> Result<(), ScenarioError> {
+    let steps = steps(scenario, kind);
+    let (cost, most, unit) = match kind {
+        SolverKind::Analytic => (steps, MAX_ANALYTIC_STEPS, "RK4 steps"),
+        SolverKind::Engine => {
+            let e = &scenario.engine;
+            // the Richardson run at dt/2 takes twice the steps
+            let runs = if e.richardson { 3.0 } else { 1.0 };
+            (
+                steps * f64::from(e.substeps) * runs,
+                MAX_ENGINE_SUBSTEPS,
+                "Rapier substeps",
+            )
+        }
+    };
+    if cost > most {
+        return Err(invalid(
+            scenario,
+            kind.step_key(),
+            format!("{}", step_of(scenario, kind)),
+            format!(
+                "the run would take {cost:.3e} {unit}, more than the {most:.0e} allowed (about half a minute on one core): raise `{}` or shorten `simulation.t_end_s`",
+                kind.step_key()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn step_of(scenario: &Scenario, kind: SolverKind) -> f64 {
+    match kind {
+        SolverKind::Analytic => scenario.analytic.dt_s,
+        SolverKind::Engine => scenario.engine.dt_s,
+    }
+}
+
+/// The highest natural frequency of the springs \[rad/s\]: the largest
+/// ω² of K·v = ω²·A(q)·v, over poses covering every pair of angles (A
+/// depends on θ2 and θ3), with gravity's stiffness counted at its largest,
+/// g·B. Which spring dominates is returned too, for the message.
+pub fn highest_spring_frequency(model: &Model) -> (f64, &'static str) {
+    let c = model.constants();
+    let (k01, k12, k23) = (
+        match model.base {
+            crate::model::BaseMotion::Spring { stiffness_n_per_m } => stiffness_n_per_m,
+        },
+        model.hip_stiffness_n_m_per_rad,
+        model.neck_stiffness_n_m_per_rad,
+    );
+    let g = model.gravity_m_per_s2;
+    #[rustfmt::skip]
+    let k = Matrix3::new(
+        k01, 0.0,                  0.0,
+        0.0, k12 + k23 + g * c.b2, -k23,
+        0.0, -k23,                 k23 + g * c.b3,
+    );
+    let dynamics = model.dynamics();
+    let mut best = (0.0_f64, Mode::Car);
+    const N: usize = 12;
+    for i in 0..N {
+        for j in 0..N {
+            let angle = |n: usize| -std::f64::consts::PI + n as f64 * std::f64::consts::TAU / N as f64;
+            let s = State {
+                theta2_rad: angle(i),
+                theta3_rad: angle(j),
+                ..State::default()
+            };
+            let (a, _) = dynamics.mass_matrix_and_forces(&s);
+            let Some(chol) = a.cholesky() else { continue };
+            let l_inv = chol
+                .l()
+                .try_inverse()
+                .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
+            let m = l_inv * k * l_inv.transpose();
+            let eigen = SymmetricEigen::new(0.5 * (m + m.transpose()));
+            let (idx, w2) = eigen
+                .eigenvalues
+                .iter()
+                .copied()
+                .enumerate()
+                .fold((0, f64::NEG_INFINITY), |b, (i, v)| if v > b.1 { (i, v) } else { b });
+            if w2 > best.0 {
+                // which coordinate the mode moves most, in A's metric
+                let v = l_inv.transpose() * eigen.eigenvectors.column(idx);
+                let parts = [v[0].abs() * c.total_mass.sqrt(), v[1].abs() * c.i2.sqrt(), v[2].abs() * c.i3.sqrt()];
+                let dominant = if parts[0] >= parts[1] && parts[0] >= parts[2] {
+                    Mode::Car
+                } else if parts[1] >= parts[2] {
+                    Mode::Torso
+                } else {
+                    Mode::Head
+                };
+                best = (w2, dominant);
+            }
+        }
+    }
+    let keys = match best.1 {
+        Mode::Car => "vehicle.front_stiffness_n_per_m over vehicle.mass_kg",
+        Mode::Torso => {
+            "occupant.hip_stiffness_n_m_per_rad over the torso's inertia (occupant.torso_mass_kg, occupant.torso_length_m)"
+        }
+        Mode::Head => {
+            "occupant.neck_stiffness_n_m_per_rad over the head's inertia (occupant.head_mass_kg, occupant.head_length_m)"
+        }
+    };
+    (best.0.max(0.0).sqrt(), keys)
+}
+
+#[derive(Clone, Copy)]
+enum Mode {
+    Car,
+    Torso,
+    Head,
+}
+
+fn rk4_stability(scenario: &Scenario, model: &Model) -> Result<(), ScenarioError> {
+    let (omega, keys) = highest_spring_frequency(model);
+    let dt = scenario.analytic.dt_s;
+    if !(omega * dt <= RK4_MAX_OMEGA_DT) {
+        return Err(invalid(
+            scenario,
+            "analytic.dt_s",
+            format!("{dt}"),
+            format!(
+                "the stiffest spring mode ({keys}) has ω = {omega:.4e} rad/s, so RK4 needs a step of at most {:.3e} s (ω·dt ≤ {RK4_MAX_OMEGA_DT:.3}, half its stability bound): lower `analytic.dt_s`, or check those values",
+                RK4_MAX_OMEGA_DT / omega
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Rapier's substep for a run: the step over the substeps (and halved for
+/// the Richardson run).
+fn engine_substep(scenario: &Scenario) -> f64 {
+    let e = &scenario.engine;
+    let h = e.dt_s / f64::from(e.substeps);
+    if e.richardson { 0.5 * h } else { h }
+}
+
+fn engine_springs(scenario: &Scenario, model: &Model) -> Result<(), ScenarioError> {
+    let h = engine_substep(scenario);
+    let springs = [
+        (
+            "vehicle.front_stiffness_n_per_m",
+            match model.base {
+                crate::model::BaseMotion::Spring { stiffness_n_per_m } => stiffness_n_per_m,
+            },
+        ),
+        (
+            "occupant.hip_stiffness_n_m_per_rad",
+            model.hip_stiffness_n_m_per_rad,
+        ),
+        (
+            "occupant.neck_stiffness_n_m_per_rad",
+            model.neck_stiffness_n_m_per_rad,
+        ),
+    ];
+    for (key, k) in springs {
+        if k * h * h < ENGINE_MIN_SPRING_K_H2 {
+            return Err(invalid(
+                scenario,
+                key,
+                format!("{k}"),
+                format!(
+                    "the engine cannot represent a spring this soft at its substep of {h:.3e} s (engine.dt_s / engine.substeps): Rapier turns a joint spring rigid when stiffness·substep² reaches 1e-20, and this one is {:.3e}; it needs a stiffness of at least {:.3e} (or a larger `engine.dt_s`)",
+                    k * h * h,
+                    ENGINE_MIN_SPRING_K_H2 / (h * h)
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The least effective mass the head can present to a panel \[kg\]: joints
+/// only ever add mass to a point's response (Gauss), so a free body 3 and a
+/// free body 1 bound it from below: 1/m ≤ 1/m3 + r²/J3 + 1/m1, with r the
+/// farthest a contact point can lie from CG3.
+pub fn least_contact_mass_kg(model: &Model) -> Option<f64> {
+    let geometry = model.contact.as_ref()?;
+    let r = (geometry.head.center_from_neck_m - model.head.cg_from_joint_m()).abs()
+        + geometry.head.radius_m;
+    let mobility = 1.0 / model.head.mass_kg
+        + r * r / model.head.inertia_cg_kg_m2()
+        + 1.0 / model.body1_mass_kg;
+    Some(1.0 / mobility)
+}
+
+/// The largest stable step of a spring ω with damping ratio ζ under an
+/// explicit force, as a multiple of 1/ω: 2(√(1 + ζ²) − ζ).
+pub fn explicit_stability_omega_dt(zeta: f64) -> f64 {
+    2.0 * ((1.0 + zeta * zeta).sqrt() - zeta)
+}
+
+/// The linear contact law (exponent 1) is checked before the run, for both
+/// solvers; a law that stiffens with the penetration is checked by the
+/// engine at each step (and the energy guard covers RK4).
+fn contact_stability(
+    scenario: &Scenario,
+    model: &Model,
+    kind: SolverKind,
+) -> Result<(), ScenarioError> {
+    let (Some(law), Some(m)) = (&model.contact_law, least_contact_mass_kg(model)) else {
+        return Ok(());
+    };
+    if law.exponent != 1.0 {
+        return Ok(());
+    }
+    let k = law.stiffness_n_per_m;
+    let omega = (k / m).sqrt();
+    let zeta = law.damping_n_s_per_m / (2.0 * (k * m).sqrt());
+    let (dt, bound, method) = match kind {
+        SolverKind::Analytic => (scenario.analytic.dt_s, RK4_MAX_OMEGA_DT, "RK4"),
+        SolverKind::Engine => (
+            scenario.engine.dt_s,
+            EXPLICIT_MAX_OMEGA_DT * explicit_stability_omega_dt(zeta) / 2.0,
+            "the engine's explicit contact force",
+        ),
+    };
+    if !(omega * dt <= bound) {
+        return Err(invalid(
+            scenario,
+            kind.step_key(),
+            format!("{dt}"),
+            format!(
+                "the [contact] law (stiffness_n_per_m = {k}, damping ζ = {zeta:.3}) on the head's least effective mass {m:.3} kg has ω = {omega:.4e} rad/s, so {method} needs a step of at most {:.3e} s (half its stability bound): lower `{}` or soften `contact.stiffness_n_per_m`",
+                bound / omega,
+                kind.step_key()
+            ),
+        ));
+    }
+    Ok(())
+}
