@@ -314,6 +314,52 @@ fn interpolate_state(a: (f64, State), b: (f64, State), t: f64) -> State {
     State::from_array(&y)
 }
 
+/// The explicit contact force's step limit at the current penetration:
+/// the law's local stiffness e·k·δ^(e−1) and damping on the head's least
+/// effective mass (`limits::least_contact_mass_kg`) must keep ω·h within
+/// [`limits::EXPLICIT_MAX_OMEGA_DT`] of the damped bound, and friction's
+/// slip damping μ·F_n/v_reg within h·c/m ≤ 1 (half its explicit bound 2).
+/// The error holds what was exceeded and the step that would do.
+fn check_explicit_step(
+    law: &crate::model::contact::law::ContactLaw,
+    mass: f64,
+    delta: f64,
+    force: [f64; 2],
+    h: f64,
+) -> Result<(), (String, f64)> {
+    use super::limits::{EXPLICIT_MAX_OMEGA_DT, explicit_stability_omega_dt};
+    let k_local = if law.exponent == 1.0 {
+        law.stiffness_n_per_m
+    } else {
+        law.exponent * law.stiffness_n_per_m * delta.powf(law.exponent - 1.0)
+    };
+    let omega = (k_local / mass).sqrt();
+    let zeta = law.damping_n_s_per_m / (2.0 * (k_local * mass).sqrt());
+    let bound = EXPLICIT_MAX_OMEGA_DT * explicit_stability_omega_dt(zeta) / 2.0;
+    let slip_damping =
+        law.friction * force[0].hypot(force[1]) / crate::model::contact::law::FRICTION_SLIP_M_PER_S;
+    let mut needed = f64::INFINITY;
+    let mut causes = Vec::new();
+    if omega * h > bound {
+        needed = bound / omega;
+        causes.push(format!(
+            "its stiffness {k_local:.4e} N/m (at a penetration of {delta:.4e} m) on the head's least effective mass {mass:.4} kg gives ω·dt = {:.3}, beyond {bound:.3}",
+            omega * h
+        ));
+    }
+    if h * slip_damping / mass > EXPLICIT_MAX_OMEGA_DT {
+        needed = needed.min(EXPLICIT_MAX_OMEGA_DT * mass / slip_damping);
+        causes.push(format!(
+            "friction's slip damping μ·F_n/v_reg = {slip_damping:.4e} N·s/m on the head's least effective mass {mass:.4} kg gives dt·c/m = {:.3}, beyond {EXPLICIT_MAX_OMEGA_DT}",
+            h * slip_damping / mass
+        ));
+    }
+    if !causes.is_empty() {
+        return Err((causes.join("; "), needed));
+    }
+    Ok(())
+}
+
 /// Time resolution of the contact crossing inside a step \[s\].
 const CONTACT_ROOT_TOL_S: f64 = 1e-12;
 
@@ -331,6 +377,9 @@ struct EngineRun<'m> {
     /// Under a law: (onset, release) of every contact.
     intervals: Vec<(f64, Option<f64>)>,
     stop_at_contact: bool,
+    /// Under a law: the head's least effective mass on a panel, for the
+    /// explicit force's step limit.
+    contact_mass_kg: Option<f64>,
 }
 
 impl<'m> EngineRun<'m> {
@@ -355,14 +404,15 @@ impl<'m> EngineRun<'m> {
             contact: None,
             intervals: Vec::new(),
             stop_at_contact,
+            contact_mass_kg: super::limits::least_contact_mass_kg(model),
         }
     }
 
     fn step(&mut self) -> Result<(), SolveError> {
         let (h, t) = self.schedule.next();
         let before = *self.window.back().expect("the window is never empty");
-        self.occupant
-            .set_contact_force(self.contact_force(&before.1));
+        let force = self.contact_force(before.0, &before.1, h)?;
+        self.occupant.set_contact_force(force);
         self.occupant.step(h);
         let state = self.occupant.state();
         if !state.is_finite() {
@@ -381,18 +431,37 @@ impl<'m> EngineRun<'m> {
     }
 
     /// The contact law's force at the start of a step, from the engine's
-    /// state (explicit: held over the step), as (force, world point).
-    fn contact_force(&self, s: &State) -> Option<([f64; 2], [f64; 2])> {
-        let (geometry, law) = (
-            self.model.contact.as_ref()?,
-            self.model.contact_law.as_ref()?,
-        );
+    /// state (explicit: held over the step), as (force, world point); an
+    /// error when the law has stiffened past the explicit step's stability
+    /// limit (a law with an exponent above 1, or friction's slip damping).
+    fn contact_force(
+        &self,
+        t: f64,
+        s: &State,
+        h: f64,
+    ) -> Result<Option<([f64; 2], [f64; 2])>, SolveError> {
+        let (Some(geometry), Some(law), Some(mass)) = (
+            self.model.contact.as_ref(),
+            self.model.contact_law.as_ref(),
+            self.contact_mass_kg,
+        ) else {
+            return Ok(None);
+        };
         // the gap at this state was queried after the step that reached it
         let gap = self.gap.expect("under a law the gap is always tracked");
         let p = penetration_from(self.model, gap, s);
-        let r = response_by_rate(self.model, geometry, law, s, p)?;
+        let Some(r) = response_by_rate(self.model, geometry, law, s, p) else {
+            return Ok(None);
+        };
+        check_explicit_step(law, mass, r.delta_m, r.force_n, h)
+            .map_err(|cause| SolveError::ContactTooStiff {
+                t_s: t,
+                dt_s: self.dt_s,
+                cause: cause.0,
+                dt_needed_s: cause.1,
+            })?;
         // body 1's frame is the world's, shifted by x1
-        Some((r.force_n, [s.x1_m + r.point_m[0], r.point_m[1]]))
+        Ok(Some((r.force_n, [s.x1_m + r.point_m[0], r.point_m[1]])))
     }
 
     /// Checks the head's gap after a step and locates its crossings inside
@@ -421,6 +490,11 @@ impl<'m> EngineRun<'m> {
             d1: rate(&g1, &after.1),
         };
         let t_c = crossing.root(CONTACT_ROOT_TOL_S).unwrap_or(after.0);
+        // The steps past t_end only serve the differences at t_end: nothing
+        // they meet happened in the run.
+        if t_c > self.schedule.grid.t_end_s() {
+            return;
+        }
         if leaving {
             if let Some(last) = self.intervals.last_mut() {
                 last.1 = Some(t_c);

@@ -15,20 +15,19 @@
 //! - analytic (RK4, fourth order, contact events located): 1e-6·S. The
 //!   largest rise measured on the repository's scenarios is 1e-10·S
 //!   (through the stiff panel's impact).
-//! - engine (first order in its step dt): dt·(10 s⁻¹·S + ω_c·E_c), where
-//!   E_c is the largest elastic energy the contact law has held so far and
-//!   ω_c = √(k_c/m) its frequency on the head's least effective mass at
-//!   that penetration (k_c the law's local stiffness). The first term covers
-//!   the springs (the paper run loses 22 J at 1e-5 s, never gains); the
-//!   second the explicit contact force, whose energy error over an impact is
-//!   of the order of ω_c·dt times the energy it exchanges. Measured on the
-//!   repository's scenarios at the default step: largest rise 2.1 J (stiff
-//!   panel) against a bound of 12 J plus the contact's term.
+//! - engine (first order in its step dt): 10 s⁻¹·dt·S + 1 % of E_c, where
+//!   E_c is the largest elastic energy the contact law has held so far. The
+//!   first term covers the springs (the paper run loses 22 J at 1e-5 s and
+//!   never gains); the second the explicit contact force, whose energy
+//!   error over an impact is of the order of ω_c·dt·E_c (ω_c the contact's
+//!   frequency): a result that created more than 1 % of the energy the
+//!   impact exchanged is not an impact result. Measured at the default step
+//!   on the repository's scenarios: largest rise 2.1 J (stiff panel)
+//!   against a bound of 12 J; a 1e9 N/m panel creates 136 J at 1e-5 s
+//!   (refused), 29 J at 2.5e-6 s, and shrinks with the step.
 //!
-//! Both bounds are first order or better in the step, so a result that
-//! breaks one at a step breaks it at any step: it is not a matter of
-//! accuracy. An explicit contact step beyond its stability limit is refused
-//! before the run (`limits`).
+//! An explicit contact step beyond its stability limit is refused before the
+//! run (`limits`).
 
 use super::{SolveError, Solver, SolverKind};
 use crate::history::Sample;
@@ -39,6 +38,9 @@ use crate::model::Model;
 pub const ANALYTIC_ENERGY_RISE_REL: f64 = 1e-6;
 /// The engine's energy bound per second of step, relative to S \[1/s\].
 pub const ENGINE_ENERGY_RISE_REL_PER_S: f64 = 10.0;
+/// The share of the contact's largest elastic energy the engine's explicit
+/// contact force may add.
+pub const ENGINE_CONTACT_ENERGY_SHARE: f64 = 0.01;
 
 /// A solver whose samples are checked as they come.
 pub struct Guarded<'m> {
@@ -47,9 +49,7 @@ pub struct Guarded<'m> {
     dt_s: f64,
     /// The bound without the contact's term \[J\].
     base_bound_j: f64,
-    /// Engine only: the head's least effective mass on a panel \[kg\], and
-    /// the contact's term of the bound so far \[J\].
-    contact_mass_kg: Option<f64>,
+    /// The contact's term of the bound so far \[J\] (engine only).
     contact_bound_j: f64,
     /// The lowest energy so far, and when.
     lowest: Option<(f64, f64)>,
@@ -59,14 +59,9 @@ pub struct Guarded<'m> {
 impl<'m> Guarded<'m> {
     pub fn new(inner: Box<dyn Solver + 'm>, model: &'m Model, dt_s: f64) -> Guarded<'m> {
         let scale_j = model.energy_scale_j(&model.initial);
-        let (rel, contact_mass_kg) = match inner.kind() {
-            SolverKind::Analytic => (ANALYTIC_ENERGY_RISE_REL, None),
-            SolverKind::Engine => (
-                ENGINE_ENERGY_RISE_REL_PER_S * dt_s,
-                model
-                    .contact_law
-                    .and(super::limits::least_contact_mass_kg(model)),
-            ),
+        let rel = match inner.kind() {
+            SolverKind::Analytic => ANALYTIC_ENERGY_RISE_REL,
+            SolverKind::Engine => ENGINE_ENERGY_RISE_REL_PER_S * dt_s,
         };
         Guarded {
             inner,
@@ -74,23 +69,20 @@ impl<'m> Guarded<'m> {
             dt_s,
             // an absolute floor for a system at rest at zero potential
             base_bound_j: rel * scale_j + 1e-12,
-            contact_mass_kg,
             contact_bound_j: 0.0,
             lowest: None,
             scale_j,
         }
     }
 
-    /// The engine's contact term, dt·ω_c·E_c, at a sample's penetration.
+    /// The engine's contact term of the bound at a sample's penetration.
     fn contact_term_j(&self, penetration_m: f64) -> f64 {
-        let (Some(m), Some(law)) = (self.contact_mass_kg, &self.model.contact_law) else {
-            return 0.0;
-        };
-        if penetration_m <= 0.0 {
-            return 0.0;
+        match (&self.model.contact_law, self.inner.kind()) {
+            (Some(law), SolverKind::Engine) => {
+                ENGINE_CONTACT_ENERGY_SHARE * law.potential_j(penetration_m)
+            }
+            _ => 0.0,
         }
-        let k_local = law.local_stiffness_n_per_m(penetration_m);
-        self.dt_s * (k_local / m).sqrt() * law.potential_j(penetration_m)
     }
 
     fn judge(&mut self, sample: &Sample) -> Result<(), SolveError> {
@@ -155,7 +147,9 @@ impl Solver for Guarded<'_> {
 /// The bound in words, for messages.
 pub fn bound_text(kind: SolverKind) -> &'static str {
     match kind {
-        SolverKind::Analytic => "1e-6",
-        SolverKind::Engine => "dt × (10 s⁻¹ + the contact's ω_c·E_c/S)",
+        SolverKind::Analytic => "1e-6 × S",
+        SolverKind::Engine => {
+            "10 s⁻¹ × dt × S, plus 1 % of the contact's largest elastic energy"
+        }
     }
 }

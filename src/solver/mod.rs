@@ -63,7 +63,7 @@ pub enum SolveError {
     /// A passive system gained energy beyond the solver's error bound
     /// (see [`guard`]).
     #[error(
-        "{} solver: the energy rose by {rise_j:.4e} J from t = {since_s} s to t = {t_s} s, more than the {bound_j:.3e} J its integration error may add ({} of the energy scale {scale_j:.6e} J): a passive occupant cannot gain energy, so the result is wrong; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
+        "{} solver: the energy rose by {rise_j:.4e} J from t = {since_s} s to t = {t_s} s, more than the {bound_j:.3e} J its integration error may add ({}, S = {scale_j:.6e} J the energy scale at t = 0): a passive occupant cannot gain energy, so the result is wrong; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
         .solver.name(),
         guard::bound_text(*.solver),
         .solver.step_key()
@@ -80,16 +80,12 @@ pub enum SolveError {
     /// The contact law stiffened past the engine's explicit stability limit
     /// at this step (see [`limits`]).
     #[error(
-        "engine solver: at t = {t_s} s the contact's stiffness ({stiffness_n_per_m:.4e} N/m at a penetration of {penetration_m:.4e} m{}) on the head's least effective mass gives ω·dt = {omega_dt:.3}, beyond the {bound:.3} the explicit contact force is accepted at: lower `engine.dt_s` to {dt_needed_s:.3e} s or less, or soften `[contact]`",
-        if *.friction { ", friction's slip damping included" } else { "" }
+        "engine solver: at t = {t_s} s the contact law outgrew the step engine.dt_s = {dt_s} s: {cause}; the explicit contact force is only stable below that: lower `engine.dt_s` to {dt_needed_s:.3e} s or less, or soften `[contact]`"
     )]
     ContactTooStiff {
         t_s: f64,
-        stiffness_n_per_m: f64,
-        penetration_m: f64,
-        friction: bool,
-        omega_dt: f64,
-        bound: f64,
+        dt_s: f64,
+        cause: String,
         dt_needed_s: f64,
     },
 }

@@ -50,16 +50,6 @@ impl ContactLaw {
         f.max(0.0)
     }
 
-    /// The loading curve's slope at a penetration, d(k·δ^e)/dδ = e·k·δ^(e−1)
-    /// \[N/m\] (k itself for the linear law).
-    pub fn local_stiffness_n_per_m(&self, delta_m: f64) -> f64 {
-        if self.exponent == 1.0 {
-            self.stiffness_n_per_m
-        } else {
-            self.exponent * self.stiffness_n_per_m * delta_m.max(0.0).powf(self.exponent - 1.0)
-        }
-    }
-
     /// The energy stored elastically at a penetration (loading curve):
     /// k·δ^(e+1)/(e+1).
     pub fn potential_j(&self, delta_m: f64) -> f64 {
