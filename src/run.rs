@@ -6,7 +6,7 @@ use crate::compare::{
     ChannelComparison, ComparisonAccumulator, ContactComparison, InjuryComparison,
 };
 use crate::contact::ContactEvent;
-use crate::history::{CsvHistory, FigureAccumulator, KeyFigures, Sample};
+use crate::history::{CsvHistory, FigureAccumulator, KeyFigures, OutputGrid, Sample};
 use crate::injury::{InjuryAccumulator, InjuryFigures};
 use crate::model::Model;
 use crate::output::OutputError;
@@ -116,6 +116,7 @@ fn make_solver<'m>(
     kind: SolverKind,
     model: &'m Model,
     scenario: &Scenario,
+    grid: OutputGrid,
 ) -> Box<dyn Solver + 'm> {
     let (solver, dt_s): (Box<dyn Solver + 'm>, f64) = match kind {
         SolverKind::Analytic => (
@@ -129,7 +130,7 @@ fn make_solver<'m>(
             Box::new(EngineSolver::new(
                 model,
                 &scenario.engine,
-                scenario.simulation.grid(),
+                grid,
                 scenario.simulation.stop_at_contact,
             )),
             scenario.engine.dt_s,
@@ -149,12 +150,19 @@ pub fn simulate(
     keep: Keep,
 ) -> Result<Simulated, RunError> {
     let model = Model::from_scenario(scenario);
-    let grid = scenario.simulation.grid();
     let kinds = selection.kinds();
     crate::solver::limits::check(scenario, &model, kinds)?;
+    // Under a contact law the solvers sample at 10 kHz or finer whatever
+    // the output interval, so the injury figures do not depend on it; only
+    // every `parts`-th sample (and t_end) is written and compared.
+    let parts = scenario
+        .simulation
+        .samples_per_output(model.contact_law.is_some()) as usize;
+    let grid = scenario.simulation.grid().refined(parts as u64);
+    let last = grid.len() - 1;
     let mut solvers: Vec<Box<dyn Solver + '_>> = kinds
         .iter()
-        .map(|k| make_solver(*k, &model, scenario))
+        .map(|k| make_solver(*k, &model, scenario, grid))
         .collect();
     let mut figures: Vec<FigureAccumulator> =
         kinds.iter().map(|_| FigureAccumulator::new()).collect();
@@ -172,7 +180,8 @@ pub fn simulate(
         .iter()
         .map(|_| model.contact_law.is_some().then(InjuryAccumulator::default))
         .collect();
-    for t in grid.times() {
+    for (k, t) in grid.times().enumerate() {
+        let written = k % parts == 0 || k == last;
         for (i, solver) in solvers.iter_mut().enumerate() {
             // A solver that stopped at a contact stays stopped.
             if t > 0.0 && samples[i].is_none() {
@@ -184,6 +193,9 @@ pub fn simulate(
                 if let Some(injury) = &mut injuries[i] {
                     injury.push(sample);
                 }
+                if !written {
+                    continue;
+                }
                 if keep == Keep::Histories {
                     histories[i].push(*sample);
                 }
@@ -193,9 +205,18 @@ pub fn simulate(
             }
         }
         match (&mut comparison, samples.as_slice()) {
-            (Some(c), [Some(a), Some(e)]) => c.push(a, e),
+            (Some(c), [Some(a), Some(e)]) if written => c.push(a, e),
             _ if samples.iter().all(Option::is_none) => break,
             _ => {}
+        }
+    }
+    if model.contact_law.is_some() {
+        for (kind, solver) in kinds.iter().zip(&solvers) {
+            crate::solver::check_contacts_resolved(
+                *kind,
+                &solver.contact_intervals(),
+                crate::scenario::INJURY_SAMPLE_INTERVAL_S,
+            )?;
         }
     }
     let result_of = |kind: SolverKind| {

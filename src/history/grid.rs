@@ -41,6 +41,20 @@ impl OutputGrid {
         }
     }
 
+    /// This grid with every interval split into `parts`: its times include
+    /// every time of this grid (index k here is index k·parts there, and
+    /// t_end is the last of both).
+    pub fn refined(&self, parts: u64) -> OutputGrid {
+        if parts <= 1 {
+            return *self;
+        }
+        OutputGrid::new(self.t_end_s, self.interval_s / parts as f64)
+    }
+
+    pub fn interval_s(&self) -> f64 {
+        self.interval_s
+    }
+
     /// Number of output times, t = 0 included.
     pub fn len(&self) -> usize {
         (self.whole + 1 + u64::from(self.partial_end)) as usize
@@ -101,6 +115,24 @@ mod tests {
         assert_eq!(t[10], 0.1);
         assert_eq!(t[3], 0.03);
         assert_eq!(t[11], 0.105);
+    }
+
+    #[test]
+    fn a_refined_grid_holds_every_time_of_the_grid() {
+        for (t_end, dt, parts) in [(0.1, 1e-2, 100), (0.105, 0.01, 7), (0.06117, 1e-3, 10)] {
+            let g = OutputGrid::new(t_end, dt);
+            let f = g.refined(parts);
+            let last = f.len() - 1;
+            let kept: Vec<f64> = (0..f.len())
+                .filter(|i| i % parts as usize == 0 || *i == last)
+                .map(|i| f.time(i))
+                .collect();
+            let coarse: Vec<f64> = g.times().collect();
+            assert_eq!(kept.len(), coarse.len(), "{t_end} {dt} {parts}");
+            for (a, b) in kept.iter().zip(&coarse) {
+                assert!((a - b).abs() <= 1e-15 * t_end, "{a} vs {b}");
+            }
+        }
     }
 
     #[test]

@@ -663,10 +663,33 @@ impl Scenario {
     }
 }
 
+/// The longest interval the solvers sample at when the head's impact is
+/// resolved (a `[contact]` law): injury figures are computed at 10 kHz
+/// (SAE J211 for CFC 1000), whatever the output interval.
+pub const INJURY_SAMPLE_INTERVAL_S: f64 = 1e-4;
+
 impl Simulation {
     /// The output times of this simulation.
     pub fn grid(&self) -> crate::history::OutputGrid {
         crate::history::OutputGrid::new(self.t_end_s, self.output_interval_s)
+    }
+
+    /// How many solver samples each output interval holds: 1, or under a
+    /// contact law enough that the solvers sample at
+    /// [`INJURY_SAMPLE_INTERVAL_S`] or finer (the HIC must not depend on
+    /// how often the histories are written).
+    pub fn samples_per_output(&self, contact_law: bool) -> u64 {
+        if contact_law && self.output_interval_s > INJURY_SAMPLE_INTERVAL_S * (1.0 + 1e-9) {
+            (self.output_interval_s / INJURY_SAMPLE_INTERVAL_S - 1e-9).ceil() as u64
+        } else {
+            1
+        }
+    }
+
+    /// The times the solvers sample at: the output grid, refined by
+    /// [`samples_per_output`](Self::samples_per_output).
+    pub fn sampling_grid(&self, contact_law: bool) -> crate::history::OutputGrid {
+        self.grid().refined(self.samples_per_output(contact_law))
     }
 }
 

@@ -86,13 +86,11 @@ fn initial_gap(scenario: &Scenario, model: &Model) -> Result<(), ScenarioError> 
 /// before it is judged).
 pub fn steps(scenario: &Scenario, kind: SolverKind) -> f64 {
     let sim = &scenario.simulation;
-    let intervals = (sim.t_end_s / sim.output_interval_s).ceil().max(1.0);
-    let dt = match kind {
-        SolverKind::Analytic => scenario.analytic.dt_s,
-        SolverKind::Engine => scenario.engine.dt_s,
-    };
-    // each output interval is split into whole steps no longer than dt
-    let per_interval = (sim.output_interval_s / dt).ceil().max(1.0);
+    let parts = sim.samples_per_output(scenario.contact.is_some()) as f64;
+    let sample_interval = sim.output_interval_s / parts;
+    let intervals = (sim.t_end_s / sample_interval).ceil().max(1.0);
+    // each sampling interval is split into whole steps no longer than dt
+    let per_interval = (sample_interval / step_of(scenario, kind)).ceil().max(1.0);
     intervals * per_interval
 }
 

@@ -110,6 +110,32 @@ pub trait Solver {
     }
 }
 
+/// The fewest 10 kHz samples a contact must span for its HIC to count.
+pub const MIN_CONTACT_SAMPLES: f64 = 5.0;
+
+/// Under a contact law: every finished contact must span
+/// [`MIN_CONTACT_SAMPLES`] samples at `sample_interval_s`.
+pub fn check_contacts_resolved(
+    solver: SolverKind,
+    contacts: &[(f64, Option<f64>)],
+    sample_interval_s: f64,
+) -> Result<(), RunError> {
+    for (onset, release) in contacts {
+        if let Some(release) = release {
+            let samples = (release - onset) / sample_interval_s;
+            if samples < MIN_CONTACT_SAMPLES {
+                return Err(RunError::ShortContact {
+                    solver,
+                    onset_s: *onset,
+                    duration_s: release - onset,
+                    samples,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Why a run stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -118,6 +144,17 @@ pub enum RunError {
     Limits(#[from] crate::scenario::ScenarioError),
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// An impact too short for the 10 kHz the HIC is computed at.
+    #[error(
+        "{} solver: the head's contact from t = {onset_s} s lasted {:.4} ms, {samples:.1} samples at the 10 kHz the HIC is computed at; an impact shorter than {MIN_CONTACT_SAMPLES} samples is not resolved, and its HIC would be wrong: soften `contact.stiffness_n_per_m`, or remove [contact] to study the kinematics alone",
+        .solver.name(), .duration_s * 1e3
+    )]
+    ShortContact {
+        solver: SolverKind,
+        onset_s: f64,
+        duration_s: f64,
+        samples: f64,
+    },
     #[error(transparent)]
     Output(#[from] OutputError),
 }
