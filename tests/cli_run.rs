@@ -265,7 +265,10 @@ fn bad_engine_settings() {
     // the [engine] table's dt_s line (the [analytic] table has one too)
     let with_engine =
         |line: &str| paper_text().replace("[engine]\ndt_s = 1e-5", &format!("[engine]\n{line}"));
-    refuses(&with_engine("dt_s = 0.0"), &["`engine.dt_s` = 0.0", "> 0"]);
+    refuses(
+        &with_engine("dt_s = 0.0"),
+        &["`engine.dt_s` = 0.0", "from 1e-9 to 10000"],
+    );
     refuses(
         &with_engine("dt_s = 0.5"),
         &["`engine.dt_s` = 0.5", "must not exceed simulation.t_end_s"],
@@ -433,14 +436,11 @@ fn bad_non_positive_or_non_finite_numbers() {
             "`simulation.output_interval_s` = 0",
         ),
     ] {
-        refuses(
-            &paper_with(key, line),
-            &[shown, "must be a finite number > 0"],
-        );
+        refuses(&paper_with(key, line), &[shown, "must be a finite number "]);
     }
     refuses(
         &analytic_dt(&paper_text(), "0.0"),
-        &["`analytic.dt_s` = 0.0", "> 0"],
+        &["`analytic.dt_s` = 0.0", "from 1e-9 to 10000"],
     );
 }
 
@@ -482,11 +482,20 @@ fn bad_name() {
 }
 
 #[test]
-fn bad_non_finite_state_names_the_time_and_suggests_a_smaller_step() {
+fn bad_step_beyond_rk4_stability_is_refused_before_running_naming_the_spring() {
+    // Before: RK4 ran into a non-finite state at 3 ms. Now the stiffest
+    // spring mode's frequency is known from the model before the run.
     let text = paper_with("front_stiffness_n_per_m", "front_stiffness_n_per_m = 1e12")
         .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3");
     let text = analytic_dt(&text, "1e-3");
-    refuses(&text, &["non-finite at t = ", "smaller `analytic.dt_s`"]);
+    refuses(
+        &text,
+        &[
+            "`analytic.dt_s` = 0.001",
+            "vehicle.front_stiffness_n_per_m over vehicle.mass_kg",
+            "RK4 needs a step of at most 4.55",
+        ],
+    );
 }
 
 #[test]
@@ -575,7 +584,7 @@ fn bad_panels() {
 fn bad_head() {
     refuses(
         &paper_with("radius_m", "radius_m = -0.1"),
-        &["`head.radius_m` = -0.1", "> 0"],
+        &["`head.radius_m` = -0.1", "from 0.001 to 10"],
     );
     refuses(
         &paper_with("center_from_neck_m", "center_from_neck_m = 0.3"),
@@ -659,7 +668,10 @@ fn with_contact(body: &str) -> String {
 fn bad_contact_law() {
     refuses(
         &with_contact("stiffness_n_per_m = -2e5"),
-        &["`contact.stiffness_n_per_m` = -200000.0", "> 0"],
+        &[
+            "`contact.stiffness_n_per_m` = -200000.0",
+            "> 0 and at most 1e15",
+        ],
     );
     refuses(
         &with_contact("stiffness_n_per_m = inf"),
@@ -667,7 +679,7 @@ fn bad_contact_law() {
     );
     refuses(
         &with_contact("stiffness_n_per_m = 2e5\nexponent = 0.5"),
-        &["`contact.exponent` = 0.5", "at least 1"],
+        &["`contact.exponent` = 0.5", "from 1 to 10"],
     );
     refuses(
         &with_contact("stiffness_n_per_m = 2e5\nunloading = 1.5"),
@@ -679,7 +691,7 @@ fn bad_contact_law() {
     );
     refuses(
         &with_contact("stiffness_n_per_m = 2e5\ndamping_n_s_per_m = -1"),
-        &["`contact.damping_n_s_per_m` = -1", ">= 0"],
+        &["`contact.damping_n_s_per_m` = -1", "from 0 to 1e12"],
     );
     refuses(
         &with_contact("stiffness_n_per_m = 2e5\nfriction = nan"),

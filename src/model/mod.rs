@@ -14,9 +14,9 @@ mod state;
 pub use equations::Dynamics;
 pub use state::{Accelerations, State};
 
+use crate::scenario::Scenario;
 use contact::law::{ContactLaw, response_by_rate};
 use contact::{ContactGeometry, Head, Panel};
-use crate::scenario::Scenario;
 use equations::Trig;
 
 /// How body 1 (car + legs + pelvis) moves: the seam where a prescribed crash
@@ -227,8 +227,7 @@ impl Model {
         let c = self.constants();
         let (l2, l3) = (self.torso.length_m, self.head.length_m);
         let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
-        let v_sq =
-            l2 * l2 * w2 * w2 + 0.25 * l3 * l3 * w3 * w3 + l2 * l3 * w2 * w3 * trig.cos23();
+        let v_sq = l2 * l2 * w2 * w2 + 0.25 * l3 * l3 * w3 * w3 + l2 * l3 * w2 * w3 * trig.cos23();
         let kinetic = kinetic_j(&c, trig, s);
         let (th2, rel) = (s.theta2_rad, s.theta3_rad - s.theta2_rad);
         let potential = self.base.potential_j(s.x1_m)

@@ -53,3 +53,13 @@ pub fn quoted(text: &str) -> String {
     let head: String = text.chars().take(MAX_QUOTED_CHARS).collect();
     format!("{head}… ({} more characters)", total - MAX_QUOTED_CHARS)
 }
+
+/// A number as a message shows it: plainly at ordinary sizes, with an
+/// exponent beyond them (Rust would print 1e-300 with 300 zeros).
+pub fn number(x: f64) -> String {
+    if x == 0.0 || (1e-4..1e9).contains(&x.abs()) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}

@@ -9,7 +9,7 @@ mod error;
 pub mod limits;
 mod reader;
 
-pub use error::ScenarioError;
+pub use error::{ScenarioError, number};
 
 use crate::history::Channel;
 use reader::{Rule, Section};
@@ -228,9 +228,8 @@ impl Scenario {
                 limits::MAX_SCENARIO_BYTES
             ))));
         }
-        let text = String::from_utf8(bytes).map_err(|_| {
-            read_error(std::io::Error::other("the file is not UTF-8 text"))
-        })?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| read_error(std::io::Error::other("the file is not UTF-8 text")))?;
         Scenario::parse(&text, path)
     }
 
@@ -386,7 +385,7 @@ impl Scenario {
             return Err(s.invalid(
                 "output_interval_s",
                 format!(
-                    "gives {rows:e} output rows over t_end_s = {t_end_s}; at most {MAX_ROWS} are allowed"
+                    "gives {rows:.0} output rows over t_end_s = {t_end_s}; at most {MAX_ROWS} are allowed"
                 ),
             ));
         }

@@ -26,7 +26,9 @@ fn show_whole(value: &Value) -> String {
         Value::String(s) => format!("{s:?}"),
         Value::Table(_) => "a table".to_owned(),
         // Rust prints 1e-300 as 300 zeros: use exponents beyond ordinary sizes.
-        Value::Float(x) if *x != 0.0 && !(1e-4..1e9).contains(&x.abs()) => format!("{x:e}"),
+        Value::Float(x) if x.is_finite() && *x != 0.0 && !(1e-4..1e9).contains(&x.abs()) => {
+            super::error::number(*x)
+        }
         Value::Array(items) => {
             let inner: Vec<String> = items.iter().map(show_whole).collect();
             format!("[{}]", inner.join(", "))
@@ -299,11 +301,16 @@ impl Rule {
         match self {
             Rule::Positive => "must be a finite number > 0".to_owned(),
             Rule::NonNegative => "must be a finite number >= 0".to_owned(),
+            Rule::Range(r) if r.open_lo => format!(
+                "must be a finite number > {} and at most {}: {}",
+                super::error::number(r.lo),
+                super::error::number(r.hi),
+                r.why
+            ),
             Rule::Range(r) => format!(
-                "must be a number {} {:e} and at most {:e}: {}",
-                if r.open_lo { ">" } else { ">=" },
-                r.lo,
-                r.hi,
+                "must be a finite number from {} to {}: {}",
+                super::error::number(r.lo),
+                super::error::number(r.hi),
                 r.why
             ),
         }

@@ -12,9 +12,9 @@
 
 use super::ode::{AtEvent, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
+use crate::history::Sample;
 use crate::model::contact::law::{Branch, ContactLaw, penetration, response};
 use crate::model::contact::{ContactEvent, ContactGeometry};
-use crate::history::Sample;
 use crate::model::{Accelerations, Dynamics, Model, State};
 
 /// Time scale that turns δ̇ into a length, so "δ reaches 0" and "δ̇

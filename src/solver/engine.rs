@@ -42,10 +42,10 @@
 //! every output time but t = 0, where the two steps after are used.
 
 use super::{SolveError, Solver, SolverKind};
-use crate::model::contact::law::{penetration_from, response_by_rate};
-use crate::model::contact::{ContactEvent, Gap, head_gap};
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
+use crate::model::contact::law::{penetration_from, response_by_rate};
+use crate::model::contact::{ContactEvent, Gap, head_gap};
 use crate::model::{Accelerations, BaseMotion, Model, State};
 use crate::scenario::EngineSettings;
 use rapier2d_f64::prelude::*;
@@ -453,13 +453,14 @@ impl<'m> EngineRun<'m> {
         let Some(r) = response_by_rate(self.model, geometry, law, s, p) else {
             return Ok(None);
         };
-        check_explicit_step(law, mass, r.delta_m, r.force_n, h)
-            .map_err(|cause| SolveError::ContactTooStiff {
+        check_explicit_step(law, mass, r.delta_m, r.force_n, h).map_err(|cause| {
+            SolveError::ContactTooStiff {
                 t_s: t,
                 dt_s: self.dt_s,
                 cause: cause.0,
                 dt_needed_s: cause.1,
-            })?;
+            }
+        })?;
         // body 1's frame is the world's, shifted by x1
         Ok(Some((r.force_n, [s.x1_m + r.point_m[0], r.point_m[1]])))
     }

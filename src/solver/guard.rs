@@ -31,8 +31,8 @@
 
 use super::{SolveError, Solver, SolverKind};
 use crate::history::Sample;
-use crate::model::contact::ContactEvent;
 use crate::model::Model;
+use crate::model::contact::ContactEvent;
 
 /// The analytic solver's energy bound, relative to S.
 pub const ANALYTIC_ENERGY_RISE_REL: f64 = 1e-6;
@@ -148,8 +148,6 @@ impl Solver for Guarded<'_> {
 pub fn bound_text(kind: SolverKind) -> &'static str {
     match kind {
         SolverKind::Analytic => "1e-6 × S",
-        SolverKind::Engine => {
-            "10 s⁻¹ × dt × S, plus 1 % of the contact's largest elastic energy"
-        }
+        SolverKind::Engine => "10 s⁻¹ × dt × S, plus 1 % of the contact's largest elastic energy",
     }
 }

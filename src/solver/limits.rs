@@ -11,7 +11,7 @@
 use super::SolverKind;
 use crate::model::contact::gap;
 use crate::model::{Model, State};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{Scenario, ScenarioError, number};
 use nalgebra::{Matrix3, SymmetricEigen};
 
 /// RK4's stability bound on an undamped oscillator is ω·h = 2√2; a step is
@@ -32,7 +32,11 @@ pub const MAX_ANALYTIC_STEPS: f64 = 1e8;
 pub const MAX_ENGINE_SUBSTEPS: f64 = 2e7;
 
 /// Every check of this module, for the solvers a run uses.
-pub fn check(scenario: &Scenario, model: &Model, kinds: &[SolverKind]) -> Result<(), ScenarioError> {
+pub fn check(
+    scenario: &Scenario,
+    model: &Model,
+    kinds: &[SolverKind],
+) -> Result<(), ScenarioError> {
     initial_gap(scenario, model)?;
     for kind in kinds {
         match kind {
@@ -113,7 +117,7 @@ fn work(scenario: &Scenario, kind: SolverKind) -> Result<(), ScenarioError> {
         return Err(invalid(
             scenario,
             kind.step_key(),
-            format!("{}", step_of(scenario, kind)),
+            number(step_of(scenario, kind)),
             format!(
                 "the run would take {cost:.3e} {unit}, more than the {most:.0e} allowed (about half a minute on one core): raise `{}` or shorten `simulation.t_end_s`",
                 kind.step_key()
@@ -155,7 +159,8 @@ pub fn highest_spring_frequency(model: &Model) -> (f64, &'static str) {
     const N: usize = 12;
     for i in 0..N {
         for j in 0..N {
-            let angle = |n: usize| -std::f64::consts::PI + n as f64 * std::f64::consts::TAU / N as f64;
+            let angle =
+                |n: usize| -std::f64::consts::PI + n as f64 * std::f64::consts::TAU / N as f64;
             let s = State {
                 theta2_rad: angle(i),
                 theta3_rad: angle(j),
@@ -169,16 +174,18 @@ pub fn highest_spring_frequency(model: &Model) -> (f64, &'static str) {
                 .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
             let m = l_inv * k * l_inv.transpose();
             let eigen = SymmetricEigen::new(0.5 * (m + m.transpose()));
-            let (idx, w2) = eigen
-                .eigenvalues
-                .iter()
-                .copied()
-                .enumerate()
-                .fold((0, f64::NEG_INFINITY), |b, (i, v)| if v > b.1 { (i, v) } else { b });
+            let (idx, w2) = eigen.eigenvalues.iter().copied().enumerate().fold(
+                (0, f64::NEG_INFINITY),
+                |b, (i, v)| if v > b.1 { (i, v) } else { b },
+            );
             if w2 > best.0 {
                 // which coordinate the mode moves most, in A's metric
                 let v = l_inv.transpose() * eigen.eigenvectors.column(idx);
-                let parts = [v[0].abs() * c.total_mass.sqrt(), v[1].abs() * c.i2.sqrt(), v[2].abs() * c.i3.sqrt()];
+                let parts = [
+                    v[0].abs() * c.total_mass.sqrt(),
+                    v[1].abs() * c.i2.sqrt(),
+                    v[2].abs() * c.i3.sqrt(),
+                ];
                 let dominant = if parts[0] >= parts[1] && parts[0] >= parts[2] {
                     Mode::Car
                 } else if parts[1] >= parts[2] {
@@ -216,7 +223,7 @@ fn rk4_stability(scenario: &Scenario, model: &Model) -> Result<(), ScenarioError
         return Err(invalid(
             scenario,
             "analytic.dt_s",
-            format!("{dt}"),
+            number(dt),
             format!(
                 "the stiffest spring mode ({keys}) has ω = {omega:.4e} rad/s, so RK4 needs a step of at most {:.3e} s (ω·dt ≤ {RK4_MAX_OMEGA_DT:.3}, half its stability bound): lower `analytic.dt_s`, or check those values",
                 RK4_MAX_OMEGA_DT / omega
@@ -257,7 +264,7 @@ fn engine_springs(scenario: &Scenario, model: &Model) -> Result<(), ScenarioErro
             return Err(invalid(
                 scenario,
                 key,
-                format!("{k}"),
+                number(k),
                 format!(
                     "the engine cannot represent a spring this soft at its substep of {h:.3e} s (engine.dt_s / engine.substeps): Rapier turns a joint spring rigid when stiffness·substep² reaches 1e-20, and this one is {:.3e}; it needs a stiffness of at least {:.3e} (or a larger `engine.dt_s`)",
                     k * h * h,
@@ -318,7 +325,7 @@ fn contact_stability(
         return Err(invalid(
             scenario,
             kind.step_key(),
-            format!("{dt}"),
+            number(dt),
             format!(
                 "the [contact] law (stiffness_n_per_m = {k}, damping ζ = {zeta:.3}) on the head's least effective mass {m:.3} kg has ω = {omega:.4e} rad/s, so {method} needs a step of at most {:.3e} s (half its stability bound): lower `{}` or soften `contact.stiffness_n_per_m`",
                 bound / omega,

@@ -10,8 +10,8 @@ pub mod ode;
 pub use analytic::AnalyticSolver;
 pub use engine::EngineSolver;
 
-use crate::model::contact::ContactEvent;
 use crate::history::{HistorySink, OutputGrid, Sample};
+use crate::model::contact::ContactEvent;
 use crate::output::OutputError;
 
 /// Which solver, as named on the command line and in outputs.
