@@ -176,7 +176,7 @@ impl RapierOccupant {
     /// Sets the contact force for the next step: `force` on body 3 at
     /// `point` (world frame) and its reaction on body 1 through the panel;
     /// `None` clears it. Rapier keeps user forces until they are reset.
-    fn set_contact_force(&mut self, contact: Option<([f64; 2], [f64; 2])>) {
+    fn set_contact_force(&mut self, contact: Option<PointForce>) {
         let [b1, _, b3] = self.bodies;
         // `reset_forces` clears only the force: the moment that
         // `add_force_at_point` adds about the CG is kept (and would pile up
@@ -314,6 +314,9 @@ fn interpolate_state(a: (f64, State), b: (f64, State), t: f64) -> State {
     State::from_array(&y)
 }
 
+/// A force and the world point it acts at.
+type PointForce = ([f64; 2], [f64; 2]);
+
 /// The explicit contact force's step limit at the current penetration:
 /// the law's local stiffness e·k·δ^(e−1) and damping on the head's least
 /// effective mass (`limits::least_contact_mass_kg`) must keep ω·h within
@@ -434,12 +437,7 @@ impl<'m> EngineRun<'m> {
     /// state (explicit: held over the step), as (force, world point); an
     /// error when the law has stiffened past the explicit step's stability
     /// limit (a law with an exponent above 1, or friction's slip damping).
-    fn contact_force(
-        &self,
-        t: f64,
-        s: &State,
-        h: f64,
-    ) -> Result<Option<([f64; 2], [f64; 2])>, SolveError> {
+    fn contact_force(&self, t: f64, s: &State, h: f64) -> Result<Option<PointForce>, SolveError> {
         let (Some(geometry), Some(law), Some(mass)) = (
             self.model.contact.as_ref(),
             self.model.contact_law.as_ref(),

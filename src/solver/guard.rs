@@ -151,3 +151,120 @@ pub fn bound_text(kind: SolverKind) -> &'static str {
         SolverKind::Engine => "10 s⁻¹ × dt × S, plus 1 % of the contact's largest elastic energy",
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Accelerations;
+
+    /// A solver that replays given energies (and a NaN acceleration where
+    /// asked), to drive the guard.
+    struct Replay {
+        model: Model,
+        energies: Vec<f64>,
+        nan_at: Option<usize>,
+        k: usize,
+    }
+
+    impl Solver for Replay {
+        fn kind(&self) -> SolverKind {
+            SolverKind::Analytic
+        }
+        fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
+            let mut s = Sample::new(
+                &self.model,
+                t_s,
+                self.model.initial,
+                Accelerations::default(),
+            );
+            s.energy_j = self.energies[self.k];
+            if self.nan_at == Some(self.k) {
+                s.accelerations.eps3_rad_per_s2 = f64::NAN;
+            }
+            self.k += 1;
+            Ok(Some(s))
+        }
+        fn contact(&self) -> Option<&ContactEvent> {
+            None
+        }
+    }
+
+    fn guarded(model: &Model, energies: Vec<f64>, nan_at: Option<usize>) -> Guarded<'_> {
+        let replay = Replay {
+            model: model.clone(),
+            energies,
+            nan_at,
+            k: 0,
+        };
+        Guarded::new(Box::new(replay), model, 1e-4)
+    }
+
+    fn run(g: &mut Guarded<'_>, n: usize) -> Result<(), SolveError> {
+        (0..n).try_for_each(|k| g.advance_to(k as f64 * 1e-3).map(|_| ()))
+    }
+
+    #[test]
+    fn energy_that_falls_or_wiggles_within_the_bound_passes() {
+        let model = Model::from_scenario(&crate::Scenario::built_in());
+        let s = model.energy_scale_j(&model.initial);
+        let e0 = model.energy_j(&model.initial);
+        let tiny = 0.5 * ANALYTIC_ENERGY_RISE_REL * s;
+        let mut g = guarded(
+            &model,
+            vec![e0, e0 - 10.0, e0 - 10.0 + tiny, e0 - 20.0],
+            None,
+        );
+        assert!(run(&mut g, 4).is_ok());
+    }
+
+    #[test]
+    fn a_rise_above_the_lowest_energy_names_the_solver_and_when_it_started() {
+        let model = Model::from_scenario(&crate::Scenario::built_in());
+        let e0 = model.energy_j(&model.initial);
+        // falls by 100 J (a damper), then gains 1 J: below E0, still a rise
+        let mut g = guarded(&model, vec![e0, e0 - 100.0, e0 - 99.0], None);
+        let err = run(&mut g, 3).unwrap_err();
+        match &err {
+            SolveError::EnergyRise {
+                solver,
+                since_s,
+                t_s,
+                rise_j,
+                ..
+            } => {
+                assert_eq!(*solver, SolverKind::Analytic);
+                assert_eq!((*since_s, *t_s), (1e-3, 2e-3));
+                assert!((rise_j - 1.0).abs() < 1e-9);
+            }
+            other => panic!("{other:?}"),
+        }
+        let text = err.to_string();
+        assert!(text.contains("analytic solver: the energy rose by 1.0000e0 J from t = 0.001 s"));
+        assert!(text.contains("try a smaller `analytic.dt_s`"), "{text}");
+    }
+
+    #[test]
+    fn a_non_finite_channel_is_an_error_naming_it() {
+        let model = Model::from_scenario(&crate::Scenario::built_in());
+        let e0 = model.energy_j(&model.initial);
+        let mut g = guarded(&model, vec![e0; 3], Some(1));
+        let text = run(&mut g, 3).unwrap_err().to_string();
+        assert!(
+            text.contains("channel `eps3_rad_per_s2` became non-finite at t = 0.001 s"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn the_energy_scale_counts_each_term_by_its_size() {
+        // at rest, upright, no gravity: only the springs' deflection counts
+        let mut scenario = crate::Scenario::built_in();
+        scenario.vehicle.speed_m_per_s = 0.0;
+        scenario.gravity_m_per_s2 = 0.0;
+        scenario.initial.theta2_rad = 0.1;
+        let model = Model::from_scenario(&scenario);
+        let s = model.energy_scale_j(&model.initial);
+        let expected = 0.5 * 380.0 * 0.01 + 0.5 * 200.0 * 0.01;
+        assert!((s - expected).abs() < 1e-12, "{s} vs {expected}");
+    }
+}

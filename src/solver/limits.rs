@@ -219,7 +219,8 @@ enum Mode {
 fn rk4_stability(scenario: &Scenario, model: &Model) -> Result<(), ScenarioError> {
     let (omega, keys) = highest_spring_frequency(model);
     let dt = scenario.analytic.dt_s;
-    if !(omega * dt <= RK4_MAX_OMEGA_DT) {
+    // (a NaN frequency is refused too)
+    if omega.is_nan() || omega * dt > RK4_MAX_OMEGA_DT {
         return Err(invalid(
             scenario,
             "analytic.dt_s",
@@ -321,7 +322,7 @@ fn contact_stability(
             "the engine's explicit contact force",
         ),
     };
-    if !(omega * dt <= bound) {
+    if omega.is_nan() || omega * dt > bound {
         return Err(invalid(
             scenario,
             kind.step_key(),
