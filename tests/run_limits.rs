@@ -557,3 +557,17 @@ fn bad_unbounded_scenario_input_is_refused() {
     assert_eq!(result.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("larger than 1048576 bytes"), "{stderr}");
 }
+
+/// Pins: `stop_at_contact = true` with a `[contact]` law was accepted; the
+/// law never acted, yet an HIC of 1443.7 was reported with a contact
+/// duration of −0.0. Now the combination is refused with the reason.
+#[test]
+fn bad_stop_at_contact_with_a_contact_law_is_refused() {
+    refused(
+        &with("paper_impact", &[("simulation.stop_at_contact", "true")]),
+        &[
+            "`simulation.stop_at_contact` = true",
+            "never lets the [contact] law act",
+        ],
+    );
+}

@@ -633,6 +633,14 @@ impl Scenario {
             }
         };
 
+        if contact.is_some() && simulation.stop_at_contact {
+            return Err(ScenarioError::Invalid {
+                file: file.to_owned(),
+                key: "simulation.stop_at_contact".to_owned(),
+                value: "true".to_owned(),
+                rule: "a run that stops at the head's first contact never lets the [contact] law act, so it would report no impact: remove `stop_at_contact` to run through the impact, or the [contact] table to stop at the contact".to_owned(),
+            });
+        }
         if contact.is_some() && engine.richardson {
             return Err(ScenarioError::Invalid {
                 file: file.to_owned(),

@@ -87,6 +87,9 @@ impl RapierOccupant {
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::new(0.0, -model.gravity_m_per_s2);
         world.integration_parameters.num_solver_iterations = substeps as usize;
+        // Rapier caps a body's speed at 400 m/s by default; the model has no
+        // such cap, so the engine must not have one either.
+        world.integration_parameters.normalized_max_linear_velocity = f64::MAX;
         // The stabilization pass corrects position drift of impulse joints and
         // contacts; a reduced-coordinate multibody without contacts has none.
         // Measured: identical results, 10 % less time.
