@@ -101,7 +101,7 @@ fn val_rigid_occupant_limit_is_a_harmonic_car() {
 /// included), from the scenario's raw values: the generalized eigenproblem
 /// K·φ = ω²·M·φ, solved as L⁻¹·K·L⁻ᵀ with M = L·Lᵀ.
 fn linearized_modes(s: &Scenario) -> Vec<(f64, [f64; 3])> {
-    let (m1, k01) = (s.vehicle.mass_kg, s.vehicle.front_stiffness_n_per_m);
+    let (m1, k01) = s.vehicle.front_structure().expect("body 1 on its spring");
     let o = &s.occupant;
     let (m2, l2, m3, l3) = (
         o.torso_mass_kg,
@@ -180,7 +180,11 @@ fn measured_frequency(samples: &[Sample], angle: impl Fn(&Sample) -> (f64, f64))
 #[test]
 fn val_small_oscillations_match_the_linearized_frequencies() {
     let mut s = paper();
-    s.vehicle.front_stiffness_n_per_m = 1e8; // a very stiff car, at rest
+    // a very stiff car, at rest
+    s.vehicle.motion = occupant::scenario::VehicleMotion::FrontStructure {
+        mass_kg: 1026.68,
+        front_stiffness_n_per_m: 1e8,
+    };
     s.vehicle.speed_m_per_s = 0.0;
     s.analytic.dt_s = 1e-4;
     s.simulation.output_interval_s = 1e-3;

@@ -225,6 +225,7 @@ mod tests {
             head_accel_m_per_s2: [0.0; 2],
             penetration_m: 0.0,
             contact_force_n: 0.0,
+            pulse_work_j: 0.0,
         }
     }
 

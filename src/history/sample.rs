@@ -15,6 +15,10 @@ pub struct Sample {
     pub head_accel_m_per_s2: [f64; 2],
     pub penetration_m: f64,
     pub contact_force_n: f64,
+    /// Under a pulse: the work the prescribed motion has done on the
+    /// occupant since t = 0 \[J\], what its energy balance is judged by (0
+    /// otherwise). Not a channel of the histories.
+    pub pulse_work_j: f64,
 }
 
 impl Sample {
@@ -31,7 +35,14 @@ impl Sample {
             head_accel_m_per_s2: head_accel,
             penetration_m: derived.penetration_m,
             contact_force_n: derived.contact_force_n,
+            pulse_work_j: 0.0,
         }
+    }
+
+    /// The sample with the prescribed motion's work so far.
+    pub fn with_pulse_work(mut self, work_j: f64) -> Sample {
+        self.pulse_work_j = work_j;
+        self
     }
 
     pub fn value(&self, channel: Channel) -> f64 {

@@ -137,6 +137,52 @@ impl Dynamics {
     }
 
     /// q̈ with extra generalized forces `q_extra` on (x1, θ2, θ3) (contact).
+    /// q̈ at time `t` with extra generalized forces: under a pulse, a1 is
+    /// the pulse's and θ̈ solve rows 2 and 3 of A(q)·q̈ = F + Q with ẍ1
+    /// given; otherwise the whole 3×3 system, as [`accelerations_with`].
+    ///
+    /// [`accelerations_with`]: Self::accelerations_with
+    #[inline]
+    pub fn accelerations_at(&self, t: f64, s: &State, q_extra: [f64; 3]) -> Accelerations {
+        let Some(pulse) = self.base.pulse() else {
+            return self.accelerations_with(s, q_extra);
+        };
+        let a1 = pulse.a1_m_per_s2(t);
+        let (a, f) = self.mass_matrix_and_forces(s);
+        let r2 = f[1] + q_extra[1] - a[(1, 0)] * a1;
+        let r3 = f[2] + q_extra[2] - a[(2, 0)] * a1;
+        // the lower 2×2 block of an SPD matrix is SPD: its determinant is > 0
+        let det = a[(1, 1)] * a[(2, 2)] - a[(1, 2)] * a[(2, 1)];
+        Accelerations {
+            a1_m_per_s2: a1,
+            eps2_rad_per_s2: (a[(2, 2)] * r2 - a[(1, 2)] * r3) / det,
+            eps3_rad_per_s2: (a[(1, 1)] * r3 - a[(2, 1)] * r2) / det,
+        }
+    }
+
+    /// The x-force the prescribed motion exerts on the occupant through body
+    /// 1 (hip and panel together): the rate of the occupant's momentum along
+    /// x, λ = M·a1 + d²/dt²(B2·sin θ2 + B3·sin θ3). Its power λ·v1 is what
+    /// the pulse feeds into the occupant's energy.
+    pub fn prescribed_force_n(&self, s: &State, a: &Accelerations) -> f64 {
+        let c = &self.c;
+        let (sin2, cos2) = s.theta2_rad.sin_cos();
+        let (sin3, cos3) = s.theta3_rad.sin_cos();
+        let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
+        c.total_mass * a.a1_m_per_s2
+            + c.b2 * (cos2 * a.eps2_rad_per_s2 - sin2 * w2 * w2)
+            + c.b3 * (cos3 * a.eps3_rad_per_s2 - sin3 * w3 * w3)
+    }
+
+    /// The occupant's momentum along x, M·v1 + B2·cos θ2·ω2 + B3·cos θ3·ω3
+    /// (with M the occupant's mass under a pulse).
+    pub fn momentum_x(&self, s: &State) -> f64 {
+        let c = &self.c;
+        c.total_mass * s.v1_m_per_s
+            + c.b2 * s.theta2_rad.cos() * s.omega2_rad_per_s
+            + c.b3 * s.theta3_rad.cos() * s.omega3_rad_per_s
+    }
+
     #[inline]
     pub fn accelerations_with(&self, s: &State, q_extra: [f64; 3]) -> Accelerations {
         let (a, mut f) = self.mass_matrix_and_forces(s);

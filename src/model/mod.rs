@@ -9,37 +9,63 @@
 
 pub mod contact;
 mod equations;
+pub mod pulse;
 mod state;
 
 pub use equations::Dynamics;
+pub use pulse::Pulse;
 pub use state::{Accelerations, State};
 
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, VehicleMotion};
 use contact::law::{ContactLaw, response_by_rate};
 use contact::{ContactGeometry, Head, Panel};
 use equations::Trig;
 
-/// How body 1 (car + legs + pelvis) moves: the seam where a prescribed crash
-/// pulse will go. Today the paper's elastic front structure only.
+/// How body 1 (car + legs + pelvis) moves: the paper's elastic front
+/// structure, or a prescribed crash pulse.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BaseMotion {
     /// Body 1 is a free mass on a linear spring to the barrier:
     /// force −k01·x1, potential k01·x1²/2.
     Spring { stiffness_n_per_m: f64 },
+    /// Body 1's motion is prescribed: x1, v1 and a1 are the pulse's, and
+    /// the model is the two angle equations driven by a1(t). Body 1's mass
+    /// plays no part (the model's `body1_mass_kg` is 0), so T + V is the
+    /// occupant's (bodies 2 and 3) in the ground frame, and it changes by
+    /// the work the prescribed motion does on the occupant.
+    Pulse(Pulse),
 }
 
 impl BaseMotion {
-    /// Force of the front structure on body 1 along x.
+    /// Force of the front structure on body 1 along x (none under a pulse).
     pub fn force_n(&self, x1_m: f64) -> f64 {
-        match *self {
+        match self {
             BaseMotion::Spring { stiffness_n_per_m } => -stiffness_n_per_m * x1_m,
+            BaseMotion::Pulse(_) => 0.0,
         }
     }
 
     /// Potential energy stored in the front structure.
     pub fn potential_j(&self, x1_m: f64) -> f64 {
-        match *self {
+        match self {
             BaseMotion::Spring { stiffness_n_per_m } => 0.5 * stiffness_n_per_m * x1_m * x1_m,
+            BaseMotion::Pulse(_) => 0.0,
+        }
+    }
+
+    /// The front structure's stiffness, when body 1 is free.
+    pub fn spring_stiffness_n_per_m(&self) -> Option<f64> {
+        match self {
+            BaseMotion::Spring { stiffness_n_per_m } => Some(*stiffness_n_per_m),
+            BaseMotion::Pulse(_) => None,
+        }
+    }
+
+    /// The pulse, when body 1's motion is prescribed.
+    pub fn pulse(&self) -> Option<&Pulse> {
+        match self {
+            BaseMotion::Spring { .. } => None,
+            BaseMotion::Pulse(p) => Some(p),
         }
     }
 }
@@ -93,11 +119,24 @@ pub struct Model {
 impl Model {
     /// The model a scenario describes.
     pub fn from_scenario(s: &Scenario) -> Model {
+        let (body1_mass_kg, base) = match &s.vehicle.motion {
+            VehicleMotion::FrontStructure {
+                mass_kg,
+                front_stiffness_n_per_m,
+            } => (
+                *mass_kg,
+                BaseMotion::Spring {
+                    stiffness_n_per_m: *front_stiffness_n_per_m,
+                },
+            ),
+            VehicleMotion::Pulse(shape) => (
+                0.0,
+                BaseMotion::Pulse(Pulse::new(shape.clone(), s.vehicle.speed_m_per_s)),
+            ),
+        };
         Model {
-            body1_mass_kg: s.vehicle.mass_kg,
-            base: BaseMotion::Spring {
-                stiffness_n_per_m: s.vehicle.front_stiffness_n_per_m,
-            },
+            body1_mass_kg,
+            base,
             torso: Segment {
                 mass_kg: s.occupant.torso_mass_kg,
                 length_m: s.occupant.torso_length_m,

@@ -145,3 +145,29 @@ pub(crate) const FRICTION: Range = Range {
     hi: 10.0,
     why: "a friction coefficient beyond 10 is no surface pair",
 };
+
+/// `[pulse]` peaks \[g, m/s²\] and durations \[s\].
+pub(crate) const PULSE_PEAK_G: Range = Range {
+    lo: 0.0,
+    open_lo: true,
+    hi: 1000.0,
+    why: "a crash pulse peaks at tens of g, never a thousand",
+};
+pub(crate) const PULSE_PEAK_M_PER_S2: Range = Range {
+    lo: 0.0,
+    open_lo: true,
+    hi: 1e4,
+    why: "a crash pulse peaks at hundreds of m/s², never 1e4",
+};
+pub(crate) const PULSE_DURATION_S: Range = Range {
+    lo: 0.0,
+    open_lo: true,
+    hi: 10.0,
+    why: "a crash pulse lasts tens of milliseconds",
+};
+pub(crate) const PULSE_PART_S: Range = Range {
+    lo: 0.0,
+    open_lo: false,
+    hi: 10.0,
+    why: "a crash pulse lasts tens of milliseconds",
+};

@@ -7,9 +7,11 @@
 
 mod error;
 pub mod limits;
+mod pulse;
 mod reader;
 
 pub use error::{ScenarioError, number};
+pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
 
 use crate::history::Channel;
 use reader::{Rule, Section};
@@ -154,9 +156,34 @@ pub struct PanelSpec {
 /// Body 1: car, legs and pelvis.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Vehicle {
-    pub mass_kg: f64,
-    pub front_stiffness_n_per_m: f64,
+    /// The speed at t = 0, when car and occupant move together.
     pub speed_m_per_s: f64,
+    pub motion: VehicleMotion,
+}
+
+/// How body 1 moves.
+#[derive(Clone, Debug, PartialEq)]
+pub enum VehicleMotion {
+    /// The paper's: a free mass on the front structure's linear spring.
+    FrontStructure {
+        mass_kg: f64,
+        front_stiffness_n_per_m: f64,
+    },
+    /// Prescribed by a crash pulse (`[pulse]`).
+    Pulse(PulseShape),
+}
+
+impl Vehicle {
+    /// The front structure's (mass, stiffness), when body 1 is free.
+    pub fn front_structure(&self) -> Option<(f64, f64)> {
+        match self.motion {
+            VehicleMotion::FrontStructure {
+                mass_kg,
+                front_stiffness_n_per_m,
+            } => Some((mass_kg, front_stiffness_n_per_m)),
+            VehicleMotion::Pulse(_) => None,
+        }
+    }
 }
 
 /// Bodies 2 (torso) and 3 (neck and head) and their joints.
@@ -273,6 +300,7 @@ impl Scenario {
                 "panel",
                 "tolerance",
                 "contact",
+                "pulse",
             ],
         )?;
         let name = root.require_string("name", "the output folder name")?;
@@ -296,11 +324,29 @@ impl Scenario {
             "vehicle",
             &["mass_kg", "front_stiffness_n_per_m", "speed_m_per_s"],
         )?;
+        let speed_m_per_s = v.require("speed_m_per_s", Rule::Range(limits::SPEED_M_PER_S))?;
+        let motion = match pulse::parse(&root)? {
+            Some(shape) => {
+                if let Some(key) = ["mass_kg", "front_stiffness_n_per_m"]
+                    .into_iter()
+                    .find(|k| v.has(k))
+                {
+                    return Err(v.invalid(
+                        key,
+                        "does not apply with a [pulse]: the pulse prescribes body 1's motion, so its mass and front structure play no part; with [pulse], [vehicle] holds only speed_m_per_s",
+                    ));
+                }
+                VehicleMotion::Pulse(shape)
+            }
+            None => VehicleMotion::FrontStructure {
+                mass_kg: v.require("mass_kg", Rule::Range(limits::MASS_KG))?,
+                front_stiffness_n_per_m: v
+                    .require("front_stiffness_n_per_m", Rule::Range(limits::STIFFNESS))?,
+            },
+        };
         let vehicle = Vehicle {
-            mass_kg: v.require("mass_kg", Rule::Range(limits::MASS_KG))?,
-            front_stiffness_n_per_m: v
-                .require("front_stiffness_n_per_m", Rule::Range(limits::STIFFNESS))?,
-            speed_m_per_s: v.require("speed_m_per_s", Rule::Range(limits::SPEED_M_PER_S))?,
+            speed_m_per_s,
+            motion,
         };
 
         let o = root.required_table(
@@ -716,8 +762,7 @@ mod tests {
     fn built_in_scenario_is_the_papers_case() {
         let s = Scenario::built_in();
         assert_eq!(s.name, "paper");
-        assert_eq!(s.vehicle.mass_kg, 1026.68);
-        assert_eq!(s.vehicle.front_stiffness_n_per_m, 800000.0);
+        assert_eq!(s.vehicle.front_structure(), Some((1026.68, 800000.0)));
         assert_eq!(s.vehicle.speed_m_per_s, 15.0);
         assert_eq!(s.occupant.torso_mass_kg, 46.06);
         assert_eq!(s.occupant.torso_length_m, 0.427);
@@ -748,7 +793,7 @@ mod tests {
             "front_stiffness_n_per_m = 800000",
         );
         let s = Scenario::parse(&text, Path::new("t.toml")).unwrap();
-        assert_eq!(s.vehicle.front_stiffness_n_per_m, 800000.0);
+        assert_eq!(s.vehicle.front_structure(), Some((1026.68, 800000.0)));
     }
 
     #[test]

@@ -82,6 +82,26 @@ impl<'a> Section<'a> {
         }
     }
 
+    /// The scenario file these values come from.
+    pub fn file(&self) -> &'a Path {
+        self.file
+    }
+
+    /// Whether `key` is given.
+    pub fn has(&self, key: &str) -> bool {
+        self.table.contains_key(key)
+    }
+
+    /// An error for a required key that is absent.
+    pub fn missing_key(&self, key: &str, rule: &str) -> ScenarioError {
+        self.missing(key, rule)
+    }
+
+    /// The raw value at `key`, if any.
+    pub fn value(&self, key: &str) -> Option<&'a Value> {
+        self.table.get(key)
+    }
+
     fn missing(&self, key: &str, rule: &str) -> ScenarioError {
         let rule = super::error::quoted(rule);
         ScenarioError::Missing {

@@ -35,25 +35,40 @@ struct Equations<'m> {
     model: &'m Model,
     contact: Option<(&'m ContactGeometry, &'m ContactLaw)>,
     mode: Mode,
+    /// Body 1's motion is prescribed.
+    pulse: bool,
 }
 
 impl Equations<'_> {
-    fn accelerations(&self, s: &State) -> Accelerations {
-        match (self.mode, self.contact) {
+    fn accelerations(&self, t: f64, s: &State) -> Accelerations {
+        let q = match (self.mode, self.contact) {
             (Mode::Touching(branch), Some((geometry, law))) => {
-                let q = response(self.model, geometry, law, s, branch)
-                    .map_or([0.0; 3], |r| r.generalized);
-                self.dynamics.accelerations_with(s, q)
+                response(self.model, geometry, law, s, branch).map_or([0.0; 3], |r| r.generalized)
             }
-            _ => self.dynamics.accelerations(s),
-        }
+            _ => [0.0; 3],
+        };
+        self.dynamics.accelerations_at(t, s, q)
     }
 }
 
-impl OdeSystem<6> for Equations<'_> {
+/// The integrated state: (q, q̇) and, under a pulse, the work W the
+/// prescribed motion has done on the occupant (Ẇ = λ·v1; 0 otherwise).
+const N: usize = 7;
+
+fn state_of(y: &[f64; N]) -> State {
+    State::from_array(&[y[0], y[1], y[2], y[3], y[4], y[5]])
+}
+
+impl OdeSystem<N> for Equations<'_> {
     #[inline]
-    fn derivative(&self, _t: f64, y: &[f64; 6]) -> [f64; 6] {
-        let a = self.accelerations(&State::from_array(y));
+    fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N] {
+        let s = state_of(y);
+        let a = self.accelerations(t, &s);
+        let work_rate = if self.pulse {
+            self.dynamics.prescribed_force_n(&s, &a) * s.v1_m_per_s
+        } else {
+            0.0
+        };
         [
             y[3],
             y[4],
@@ -61,6 +76,7 @@ impl OdeSystem<6> for Equations<'_> {
             a.a1_m_per_s2,
             a.eps2_rad_per_s2,
             a.eps3_rad_per_s2,
+            work_rate,
         ]
     }
 }
@@ -71,7 +87,9 @@ pub struct AnalyticSolver<'m> {
     model: &'m Model,
     equations: Equations<'m>,
     dt_s: f64,
-    rk4: Rk4<6>,
+    rk4: Rk4<N>,
+    /// The pulse's kinks still ahead: the steps land on them.
+    kinks: Vec<f64>,
     stop_at_contact: bool,
     contact: Option<ContactEvent>,
     /// (onset, release) of every contact under the law; release `None`
@@ -89,9 +107,18 @@ impl<'m> AnalyticSolver<'m> {
                 model,
                 contact: model.contact.as_ref().zip(model.contact_law.as_ref()),
                 mode: Mode::Free,
+                pulse: model.base.pulse().is_some(),
             },
             dt_s,
-            rk4: Rk4::new(0.0, model.initial.to_array(), dt_s),
+            rk4: {
+                let y = model.initial.to_array();
+                Rk4::new(0.0, [y[0], y[1], y[2], y[3], y[4], y[5], 0.0], dt_s)
+            },
+            kinks: model
+                .base
+                .pulse()
+                .map(|p| p.kinks().into_iter().rev().collect())
+                .unwrap_or_default(),
             stop_at_contact: false,
             contact: None,
             intervals: Vec::new(),
@@ -106,7 +133,7 @@ impl<'m> AnalyticSolver<'m> {
     }
 
     pub fn state(&self) -> State {
-        State::from_array(self.rk4.y())
+        state_of(self.rk4.y())
     }
 
     /// The contact law's current mode.
@@ -116,8 +143,8 @@ impl<'m> AnalyticSolver<'m> {
 
     /// The event function of the current mode: its crossing into ≤ 0 ends
     /// the mode.
-    fn event_value(model: &Model, geometry: &ContactGeometry, mode: Mode, y: &[f64; 6]) -> f64 {
-        let s = State::from_array(y);
+    fn event_value(model: &Model, geometry: &ContactGeometry, mode: Mode, y: &[f64; N]) -> f64 {
+        let s = state_of(y);
         match mode {
             Mode::Free => geometry.clearance_m(model.head_center_rel_m(&s)),
             Mode::Touching(Branch::Loading) => penetration(model, geometry, &s).2,
@@ -131,12 +158,12 @@ impl<'m> AnalyticSolver<'m> {
     }
 
     /// What follows an event of the current mode at state `y`.
-    fn next_mode(&self, geometry: &ContactGeometry, y: &[f64; 6]) -> Mode {
+    fn next_mode(&self, geometry: &ContactGeometry, y: &[f64; N]) -> Mode {
         match self.equations.mode {
             Mode::Free => Mode::Touching(Branch::Loading),
             Mode::Touching(Branch::Loading) => Mode::Touching(Branch::Unloading),
             Mode::Touching(Branch::Unloading) => {
-                let (gap, _, rate) = penetration(self.model, geometry, &State::from_array(y));
+                let (gap, _, rate) = penetration(self.model, geometry, &state_of(y));
                 if -gap.distance_m <= -rate * RATE_SCALE_S {
                     Mode::Free // δ reached 0 first: released
                 } else {
@@ -154,9 +181,25 @@ impl<'m> AnalyticSolver<'m> {
         }
     }
 
-    /// Advances to `t_s` through every event on the way; `false` when the
+    /// Advances to `t_s`, landing on every kink of the pulse on the way
+    /// (so no step straddles one and RK4 keeps its order); `false` when the
     /// run stopped at the first contact.
     fn integrate_to(&mut self, t_s: f64) -> Result<bool, SolveError> {
+        while let Some(&kink) = self.kinks.last() {
+            if kink > t_s {
+                break;
+            }
+            self.kinks.pop();
+            if kink > self.rk4.t() && !self.integrate_smoothly_to(kink)? {
+                return Ok(false);
+            }
+        }
+        self.integrate_smoothly_to(t_s)
+    }
+
+    /// Advances to `t_s` through every contact event on the way; `false`
+    /// when the run stopped at the first contact.
+    fn integrate_smoothly_to(&mut self, t_s: f64) -> Result<bool, SolveError> {
         let model = self.model;
         let Some(geometry) = model.contact.as_ref() else {
             self.rk4
@@ -174,7 +217,7 @@ impl<'m> AnalyticSolver<'m> {
                 break;
             }
             let mode = self.equations.mode;
-            let event = |_t: f64, y: &[f64; 6]| Self::event_value(model, geometry, mode, y);
+            let event = |_t: f64, y: &[f64; N]| Self::event_value(model, geometry, mode, y);
             // Without a law, watching must not change the trajectory: go on
             // through the contact on the usual steps.
             let at_event = if law || self.stop_at_contact {
@@ -190,7 +233,7 @@ impl<'m> AnalyticSolver<'m> {
                 break;
             };
             if mode == Mode::Free && self.contact.is_none() {
-                let state = State::from_array(&hit.y);
+                let state = state_of(&hit.y);
                 self.contact = Some(ContactEvent::at(model, geometry, hit.t, &state));
                 if self.stop_at_contact {
                     self.stopped = true;
@@ -240,11 +283,16 @@ impl Solver for AnalyticSolver<'_> {
             eps2_rad_per_s2: dydt[4],
             eps3_rad_per_s2: dydt[5],
         };
-        Ok(Some(Sample::new(
-            self.model,
-            self.rk4.t(),
-            self.state(),
-            accelerations,
-        )))
+        let t = self.rk4.t();
+        let mut state = self.state();
+        if let Some(pulse) = self.model.base.pulse() {
+            // the prescribed motion itself, exactly (RK4 integrates it to
+            // fourth order alongside the angles)
+            state.x1_m = pulse.x1_m(t);
+            state.v1_m_per_s = pulse.v1_m_per_s(t);
+        }
+        Ok(Some(
+            Sample::new(self.model, t, state, accelerations).with_pulse_work(self.rk4.y()[6]),
+        ))
     }
 }

@@ -46,7 +46,7 @@ use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
 use crate::model::contact::law::{penetration_from, response_by_rate};
 use crate::model::contact::{ContactEvent, Gap, head_gap};
-use crate::model::{Accelerations, BaseMotion, Model, State};
+use crate::model::{Accelerations, Dynamics, Model, State};
 use crate::scenario::EngineSettings;
 use rapier2d_f64::prelude::*;
 use std::collections::VecDeque;
@@ -67,16 +67,29 @@ fn to_model(q: [f64; 3]) -> [f64; 3] {
 }
 
 /// The occupant inserted into a Rapier world.
+///
+/// **Under a pulse** body 1's motion is prescribed, and the world is the
+/// car's frame: the hip is hinged to the fixed ground, and the pulse acts as
+/// the uniform field −a1 it is in that frame (Rapier's gravity along x, set
+/// each step to the pulse's mean deceleration over the step, so the field's
+/// impulse is exactly the car's change of speed). Chosen over a kinematic
+/// root or a velocity-driven slide: it needs no body 1 at all, and it is the
+/// frame the paper's equations are written in (rows 2 and 3 with ẍ1 given).
 struct RapierOccupant {
     world: PhysicsWorld,
     /// Any joint handle of the multibody (they all reach the same one).
     handle: MultibodyJointHandle,
-    /// Link ids of the slide, hip and neck joints.
-    links: [usize; 3],
+    /// Link ids of the hip and neck joints.
+    links: [usize; 2],
     /// Their offsets in the generalized coordinate and velocity vectors.
-    dofs: [usize; 3],
-    /// Bodies 1, 2 and 3.
-    bodies: [RigidBodyHandle; 3],
+    dofs: [usize; 2],
+    /// Body 1's slide (link id, offset), when body 1 is free.
+    slide: Option<(usize, usize)>,
+    /// Bodies 1 (when free), 2 and 3.
+    bodies: (Option<RigidBodyHandle>, [RigidBodyHandle; 2]),
+    /// The prescribed motion, under a pulse.
+    pulse: Option<crate::model::Pulse>,
+    gravity_m_per_s2: f64,
 }
 
 impl RapierOccupant {
@@ -103,19 +116,10 @@ impl RapierOccupant {
                 .additional_mass_properties(MassProperties::new(Vector::ZERO, mass, inertia))
         };
         let ground = world.insert_body(RigidBodyBuilder::fixed());
-        // Body 1 never rotates (the prismatic joint locks it); its inertia is
-        // irrelevant but must be finite.
-        let b1 = world.insert_body(body(model.body1_mass_kg, 1.0));
         let b2 = world.insert_body(body(model.torso.mass_kg, model.torso.inertia_cg_kg_m2()));
         let b3 = world.insert_body(body(model.head.mass_kg, model.head.inertia_cg_kg_m2()));
-
-        let BaseMotion::Spring { stiffness_n_per_m } = model.base;
-        let slide = PrismaticJointBuilder::new(Vector::X)
-            .contacts_enabled(false)
-            .motor_model(MotorModel::ForceBased)
-            .motor_position(0.0, stiffness_n_per_m, 0.0);
         let hip = RevoluteJointBuilder::new()
-            .local_anchor1(Vector::ZERO) // body 1's CG
+            .local_anchor1(Vector::ZERO) // body 1's CG (the ground's origin under a pulse)
             .local_anchor2(Vector::new(0.0, -d2)) // lower end of body 2
             .contacts_enabled(false)
             .motor_model(MotorModel::ForceBased)
@@ -126,13 +130,36 @@ impl RapierOccupant {
             .contacts_enabled(false)
             .motor_model(MotorModel::ForceBased)
             .motor_position(0.0, model.neck_stiffness_n_m_per_rad, 0.0);
+        let inserted = |h: Option<MultibodyJointHandle>| {
+            h.expect("a chain of new dynamic bodies forms a valid multibody")
+        };
+        // Body 1 free: ground ─prismatic─ body 1 ─hip─ body 2; under a pulse
+        // the hip is on the ground of the car's frame.
+        let (b1, slide, hip_parent) = match model.base.spring_stiffness_n_per_m() {
+            Some(stiffness_n_per_m) => {
+                // Body 1 never rotates (the prismatic joint locks it); its
+                // inertia is irrelevant but must be finite.
+                let b1 = world.insert_body(body(model.body1_mass_kg, 1.0));
+                let slide = PrismaticJointBuilder::new(Vector::X)
+                    .contacts_enabled(false)
+                    .motor_model(MotorModel::ForceBased)
+                    .motor_position(0.0, stiffness_n_per_m, 0.0);
+                (
+                    Some(b1),
+                    Some(inserted(world.insert_multibody_joint(ground, b1, slide))),
+                    b1,
+                )
+            }
+            None => (None, None, ground),
+        };
         let handles = [
-            world.insert_multibody_joint(ground, b1, slide),
-            world.insert_multibody_joint(b1, b2, hip),
-            world.insert_multibody_joint(b2, b3, neck),
-        ]
-        .map(|h| h.expect("a chain of new dynamic bodies forms a valid multibody"));
-        let links = handles.map(|h| world.multibody_joints.get(h).expect("just inserted").1);
+            inserted(world.insert_multibody_joint(hip_parent, b2, hip)),
+            inserted(world.insert_multibody_joint(b2, b3, neck)),
+        ];
+        let link_of =
+            |world: &PhysicsWorld, h| world.multibody_joints.get(h).expect("just inserted").1;
+        let links = handles.map(|h| link_of(&world, h));
+        let slide_link = slide.map(|h| link_of(&world, h));
 
         let init = &model.initial;
         let (mb, _) = world
@@ -142,36 +169,52 @@ impl RapierOccupant {
         // Forward kinematics first: it makes the fixed ground the multibody's
         // fixed root, so the assembly ids below are final.
         mb.forward_kinematics(&world.bodies, true);
-        let dofs = links.map(|l| mb.link(l).expect("link exists").assembly_id());
-        debug_assert_eq!(mb.ndofs(), 3);
+        let dof = |l: usize| mb.link(l).expect("link exists").assembly_id();
+        let dofs = links.map(dof);
+        let slide = slide_link.map(|l| (l, dof(l)));
+        debug_assert_eq!(mb.ndofs(), 2 + usize::from(slide.is_some()));
         mb.damping_mut().fill(0.0);
-        let q0 = to_joints(init.x1_m, init.theta2_rad, init.theta3_rad);
-        let mut displacement = [0.0; 3];
-        for (dof, q) in dofs.iter().zip(q0) {
-            displacement[*dof] = q;
-        }
-        mb.apply_displacements(&displacement);
-        mb.forward_kinematics(&world.bodies, false);
-        mb.update_rigid_bodies(&mut world.bodies, true);
-        let v0 = to_joints(
+        let [_, q_hip, q_neck] = to_joints(init.x1_m, init.theta2_rad, init.theta3_rad);
+        let [v_slide, w_hip, w_neck] = to_joints(
             init.v1_m_per_s,
             init.omega2_rad_per_s,
             init.omega3_rad_per_s,
         );
+        let mut displacement = vec![0.0; mb.ndofs()];
+        displacement[dofs[0]] = q_hip;
+        displacement[dofs[1]] = q_neck;
+        if let Some((_, d)) = slide {
+            displacement[d] = init.x1_m;
+        }
+        mb.apply_displacements(&displacement);
+        mb.forward_kinematics(&world.bodies, false);
+        mb.update_rigid_bodies(&mut world.bodies, true);
         let mut velocity = mb.generalized_velocity_mut();
-        for (dof, v) in dofs.iter().zip(v0) {
-            velocity[*dof] = v;
+        velocity[dofs[0]] = w_hip;
+        velocity[dofs[1]] = w_neck;
+        if let Some((_, d)) = slide {
+            velocity[d] = v_slide;
         }
         RapierOccupant {
             world,
             handle: handles[0],
             links,
             dofs,
-            bodies: [b1, b2, b3],
+            slide,
+            bodies: (b1, [b2, b3]),
+            pulse: model.base.pulse().cloned(),
+            gravity_m_per_s2: model.gravity_m_per_s2,
         }
     }
 
-    fn step(&mut self, h: f64) {
+    /// One Rapier step of length `h` from time `t0`.
+    fn step(&mut self, t0: f64, h: f64) {
+        if let Some(pulse) = &self.pulse {
+            // the car frame's field: minus the car's mean acceleration over
+            // the step, so its impulse is exactly the car's change of speed
+            let a1 = (pulse.v1_m_per_s(t0 + h) - pulse.v1_m_per_s(t0)) / h;
+            self.world.gravity = Vector::new(-a1, -self.gravity_m_per_s2);
+        }
         self.world.integration_parameters.dt = h;
         self.world.step();
     }
@@ -180,38 +223,52 @@ impl RapierOccupant {
     /// `point` (world frame) and its reaction on body 1 through the panel;
     /// `None` clears it. Rapier keeps user forces until they are reset.
     fn set_contact_force(&mut self, contact: Option<PointForce>) {
-        let [b1, _, b3] = self.bodies;
+        let (b1, [_, b3]) = self.bodies;
         // `reset_forces` clears only the force: the moment that
         // `add_force_at_point` adds about the CG is kept (and would pile up
         // step after step) until `reset_torques` clears it too.
-        for body in [b1, b3] {
+        for body in b1.into_iter().chain([b3]) {
             self.world.bodies[body].reset_forces(false);
             self.world.bodies[body].reset_torques(false);
         }
         if let Some((f, p)) = contact {
             let point = Vector::new(p[0], p[1]);
             self.world.bodies[b3].add_force_at_point(Vector::new(f[0], f[1]), point, true);
-            self.world.bodies[b1].add_force_at_point(Vector::new(-f[0], -f[1]), point, true);
+            // the reaction through the panel; a prescribed body 1 takes it
+            if let Some(b1) = b1 {
+                self.world.bodies[b1].add_force_at_point(Vector::new(-f[0], -f[1]), point, true);
+            }
         }
     }
 
-    /// The model's state, from the multibody's generalized coordinates.
-    fn state(&self) -> State {
+    /// Where body 1's frame sits in the world along x: at x1 when body 1
+    /// is free, at the origin in the car's frame under a pulse.
+    fn body1_offset_m(&self, s: &State) -> f64 {
+        if self.pulse.is_some() { 0.0 } else { s.x1_m }
+    }
+
+    /// The model's state at time `t`, from the multibody's generalized
+    /// coordinates (and the pulse's x1, v1 under a pulse).
+    fn state(&self, t: f64) -> State {
         let (mb, _) = self
             .world
             .multibody_joints
             .get(self.handle)
             .expect("the multibody lives as long as the world");
-        let axes = [AXIS_X, AXIS_ANGLE, AXIS_ANGLE];
-        let coord = |i: usize| {
-            mb.link(self.links[i])
-                .expect("link exists")
-                .joint()
-                .coords()[axes[i]]
-        };
+        let coord =
+            |link: usize, axis: usize| mb.link(link).expect("link exists").joint().coords()[axis];
         let v = mb.generalized_velocity();
-        let [x1, theta2, theta3] = to_model([coord(0), coord(1), coord(2)]);
-        let [v1, omega2, omega3] = to_model(self.dofs.map(|d| v[d]));
+        let (x1, v1) = match (&self.pulse, self.slide) {
+            (Some(p), _) => (p.x1_m(t), p.v1_m_per_s(t)),
+            (None, Some((link, dof))) => (coord(link, AXIS_X), v[dof]),
+            (None, None) => unreachable!("body 1 is either free or prescribed"),
+        };
+        let [_, theta2, theta3] = to_model([
+            0.0,
+            coord(self.links[0], AXIS_ANGLE),
+            coord(self.links[1], AXIS_ANGLE),
+        ]);
+        let [_, omega2, omega3] = to_model([0.0, v[self.dofs[0]], v[self.dofs[1]]]);
         State {
             x1_m: x1,
             theta2_rad: theta2,
@@ -376,6 +433,9 @@ struct EngineRun<'m> {
     schedule: Schedule,
     /// The latest step states, oldest first: at most three are kept.
     window: VecDeque<(f64, State)>,
+    /// Under a pulse: the prescribed motion's work at each window state.
+    works: VecDeque<f64>,
+    dynamics: Dynamics,
     dt_s: f64,
     /// The head's gap at the latest step, while watching for contact.
     gap: Option<Gap>,
@@ -397,11 +457,13 @@ impl<'m> EngineRun<'m> {
         stop_at_contact: bool,
     ) -> EngineRun<'m> {
         let occupant = RapierOccupant::new(model, settings.substeps);
-        let state = occupant.state();
+        let state = occupant.state(0.0);
         let mut window = VecDeque::with_capacity(4);
         window.push_back((0.0, state));
         EngineRun {
             model,
+            works: VecDeque::from([0.0]),
+            dynamics: model.dynamics(),
             gap: model.contact.as_ref().map(|g| head_gap(model, g, &state)),
             occupant,
             schedule: Schedule::new(grid, dt_s),
@@ -419,8 +481,8 @@ impl<'m> EngineRun<'m> {
         let before = *self.window.back().expect("the window is never empty");
         let force = self.contact_force(before.0, &before.1, h)?;
         self.occupant.set_contact_force(force);
-        self.occupant.step(h);
-        let state = self.occupant.state();
+        self.occupant.step(before.0, h);
+        let state = self.occupant.state(t);
         if !state.is_finite() {
             return Err(SolveError::NonFinite {
                 solver: SolverKind::Engine,
@@ -428,10 +490,21 @@ impl<'m> EngineRun<'m> {
                 dt_s: self.dt_s,
             });
         }
+        // Under a pulse, the work the prescribed motion did over the step:
+        // the mean speed times the occupant's change of momentum along x.
+        let work = *self.works.back().expect("one per window state")
+            + if self.occupant.pulse.is_some() {
+                0.5 * (before.1.v1_m_per_s + state.v1_m_per_s)
+                    * (self.dynamics.momentum_x(&state) - self.dynamics.momentum_x(&before.1))
+            } else {
+                0.0
+            };
         if self.window.len() == 3 {
             self.window.pop_front();
+            self.works.pop_front();
         }
         self.window.push_back((t, state));
+        self.works.push_back(work);
         self.watch_contact(before, (t, state));
         Ok(())
     }
@@ -462,8 +535,10 @@ impl<'m> EngineRun<'m> {
                 dt_needed_s: cause.1,
             }
         })?;
-        // body 1's frame is the world's, shifted by x1
-        Ok(Some((r.force_n, [s.x1_m + r.point_m[0], r.point_m[1]])))
+        // body 1's frame is the world's, shifted by x1 (the car's frame
+        // itself under a pulse)
+        let x = self.occupant.body1_offset_m(s);
+        Ok(Some((r.force_n, [x + r.point_m[0], r.point_m[1]])))
     }
 
     /// Checks the head's gap after a step and locates its crossings inside
@@ -522,7 +597,10 @@ impl<'m> EngineRun<'m> {
 
     /// State and accelerations at output time `t`; `None` when the run
     /// stopped at a contact before it.
-    fn sample_at(&mut self, t: f64) -> Result<Option<(State, Accelerations)>, SolveError> {
+    /// State, accelerations and (under a pulse) the prescribed motion's
+    /// work at output time `t`; `None` when the run stopped at a contact
+    /// before it.
+    fn sample_at(&mut self, t: f64) -> Result<Option<(State, Accelerations, f64)>, SolveError> {
         // Step until `t` is in the window with the neighbours its difference
         // needs: one step after it, or two after at the very start.
         loop {
@@ -550,11 +628,15 @@ impl<'m> EngineRun<'m> {
             parabola_slope([0, 1, 2].map(|j| (points[j].0, v(&points[j].1))), t)
         };
         let accelerations = Accelerations {
-            a1_m_per_s2: slope(|s| s.v1_m_per_s),
+            // a prescribed a1 is known exactly
+            a1_m_per_s2: match &self.occupant.pulse {
+                Some(p) => p.a1_m_per_s2(t),
+                None => slope(|s| s.v1_m_per_s),
+            },
             eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
             eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
         };
-        Ok(Some((self.window[i].1, accelerations)))
+        Ok(Some((self.window[i].1, accelerations, self.works[i])))
     }
 }
 
@@ -640,14 +722,16 @@ impl Solver for EngineSolver<'_> {
         let coarse = self.run.sample_at(t_s)?;
         let Some(half) = &mut self.half else {
             self.contact = self.run.contact.clone();
-            return Ok(coarse.map(|(state, acc)| Sample::new(self.model, t_s, state, acc)));
+            return Ok(coarse.map(|(state, acc, work)| {
+                Sample::new(self.model, t_s, state, acc).with_pulse_work(work)
+            }));
         };
         let fine = half.sample_at(t_s)?;
         self.contact = match (&self.run.contact, &half.contact) {
             (Some(c), Some(f)) if c.panel == f.panel => Some(extrapolate_contact(c, f)),
             (c, f) => f.clone().or_else(|| c.clone()),
         };
-        let (Some((s1, a1)), Some((s2, a2))) = (coarse, fine) else {
+        let (Some((s1, a1, w1)), Some((s2, a2, w2))) = (coarse, fine) else {
             return Ok(None);
         };
         let (y1, y2) = (s1.to_array(), s2.to_array());
@@ -657,7 +741,9 @@ impl Solver for EngineSolver<'_> {
             eps2_rad_per_s2: extrapolate(a1.eps2_rad_per_s2, a2.eps2_rad_per_s2),
             eps3_rad_per_s2: extrapolate(a1.eps3_rad_per_s2, a2.eps3_rad_per_s2),
         };
-        Ok(Some(Sample::new(self.model, t_s, state, acc)))
+        Ok(Some(
+            Sample::new(self.model, t_s, state, acc).with_pulse_work(extrapolate(w1, w2)),
+        ))
     }
 }
 
@@ -685,11 +771,13 @@ mod tests {
         scenario.initial.omega3_rad_per_s = 5.0;
         let model = Model::from_scenario(&scenario);
         let mut occupant = RapierOccupant::new(&model, 4);
-        for _ in 0..2000 {
-            occupant.step(1e-5);
+        for k in 0..2000 {
+            occupant.step(k as f64 * 1e-5, 1e-5);
         }
-        let s = occupant.state();
-        let body = |i: usize| occupant.world.bodies[occupant.bodies[i]].translation();
+        let s = occupant.state(0.02);
+        let (b1, [b2, b3]) = occupant.bodies;
+        let handles = [b1.expect("body 1 is free"), b2, b3];
+        let body = |i: usize| occupant.world.bodies[handles[i]].translation();
         let [b1, b2, b3] = [body(0), body(1), body(2)];
         let neck = model.head_point_rel_m(&s, 0.0);
         let d2 = model.torso.cg_from_joint_m();
@@ -706,7 +794,7 @@ mod tests {
             (neck[0] - model.torso.length_m * sin2).abs() < tol,
             "neck at l2 along body 2"
         );
-        let angle3 = occupant.world.bodies[occupant.bodies[2]].rotation().angle();
+        let angle3 = occupant.world.bodies[handles[2]].rotation().angle();
         assert!((angle3 + s.theta3_rad).abs() < tol, "engine angle = −θ3");
     }
 

@@ -7,6 +7,12 @@
 //! than the bound below has failed, and the run stops with an error that
 //! names the solver, when the rise started and the step to change.
 //!
+//! Under a crash pulse body 1's motion is prescribed and does work on the
+//! occupant (through the hip and the panel): the same rule then applies to
+//! the balance T + V − W, W the work of the prescribed motion so far, which
+//! each solver integrates along its own trajectory (RK4 as a seventh state,
+//! the engine step by step).
+//!
 //! The guard tells a broken result (energy created: an instability, a force
 //! applied wrongly) from an inaccurate one, which the comparison's
 //! tolerances judge. Its bound is the solver's own error scale, relative to
@@ -102,7 +108,9 @@ impl<'m> Guarded<'m> {
             .contact_bound_j
             .max(self.contact_term_j(sample.penetration_m));
         let bound_j = self.base_bound_j + self.contact_bound_j;
-        let e = sample.energy_j;
+        // Under a pulse the prescribed motion feeds the occupant: what may
+        // not rise is the balance, the energy less that work.
+        let e = sample.energy_j - sample.pulse_work_j;
         match self.lowest {
             Some((low, since)) if e - low > bound_j => Err(SolveError::EnergyRise {
                 solver,

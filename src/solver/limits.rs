@@ -140,10 +140,9 @@ fn step_of(scenario: &Scenario, kind: SolverKind) -> f64 {
 /// g·B. Which spring dominates is returned too, for the message.
 pub fn highest_spring_frequency(model: &Model) -> (f64, &'static str) {
     let c = model.constants();
+    // under a pulse body 1 is prescribed: its row has no spring
     let (k01, k12, k23) = (
-        match model.base {
-            crate::model::BaseMotion::Spring { stiffness_n_per_m } => stiffness_n_per_m,
-        },
+        model.base.spring_stiffness_n_per_m().unwrap_or(0.0),
         model.hip_stiffness_n_m_per_rad,
         model.neck_stiffness_n_m_per_rad,
     );
@@ -247,9 +246,11 @@ fn engine_springs(scenario: &Scenario, model: &Model) -> Result<(), ScenarioErro
     let springs = [
         (
             "vehicle.front_stiffness_n_per_m",
-            match model.base {
-                crate::model::BaseMotion::Spring { stiffness_n_per_m } => stiffness_n_per_m,
-            },
+            // a pulse has no front spring: nothing to represent
+            model
+                .base
+                .spring_stiffness_n_per_m()
+                .unwrap_or(f64::INFINITY),
         ),
         (
             "occupant.hip_stiffness_n_m_per_rad",
@@ -280,14 +281,18 @@ fn engine_springs(scenario: &Scenario, model: &Model) -> Result<(), ScenarioErro
 /// The least effective mass the head can present to a panel \[kg\]: joints
 /// only ever add mass to a point's response (Gauss), so a free body 3 and a
 /// free body 1 bound it from below: 1/m ≤ 1/m3 + r²/J3 + 1/m1, with r the
-/// farthest a contact point can lie from CG3.
+/// farthest a contact point can lie from CG3 (under a pulse body 1 does not
+/// yield: no 1/m1).
 pub fn least_contact_mass_kg(model: &Model) -> Option<f64> {
     let geometry = model.contact.as_ref()?;
     let r = (geometry.head.center_from_neck_m - model.head.cg_from_joint_m()).abs()
         + geometry.head.radius_m;
     let mobility = 1.0 / model.head.mass_kg
         + r * r / model.head.inertia_cg_kg_m2()
-        + 1.0 / model.body1_mass_kg;
+        + model
+            .base
+            .spring_stiffness_n_per_m()
+            .map_or(0.0, |_| 1.0 / model.body1_mass_kg);
     Some(1.0 / mobility)
 }
 

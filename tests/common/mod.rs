@@ -109,7 +109,8 @@ pub fn vanishing_occupant(tiny: f64) -> Scenario {
 /// x1 = (v0/ω)·sin ωt, ω = √(k01/m1), at every sample, to `tol_m`.
 #[track_caller]
 pub fn assert_harmonic_car(samples: &[Sample], s: &Scenario, tol_m: f64, solver: &str) {
-    let omega = (s.vehicle.front_stiffness_n_per_m / s.vehicle.mass_kg).sqrt();
+    let (m1, k01) = s.vehicle.front_structure().expect("body 1 on its spring");
+    let omega = (k01 / m1).sqrt();
     let v0 = s.vehicle.speed_m_per_s;
     for sample in samples {
         let t = sample.t_s;

@@ -1,0 +1,208 @@
+//! `[pulse]`: body 1's motion prescribed by the car's deceleration, a
+//! standard shape or a measured table (read by [`read_table`]).
+
+use super::ScenarioError;
+use super::limits;
+use super::reader::{Rule, Section};
+
+/// The pulse's shape, as the scenario gives it (decelerations as positive
+/// peaks; the table as the car's acceleration along +x).
+#[derive(Clone, Debug, PartialEq)]
+pub enum PulseShape {
+    /// a1 = −A·sin(πt/T) on [0, T].
+    HalfSine { peak_m_per_s2: f64, duration_s: f64 },
+    /// a1 = −A·(1 − cos 2πt/T)/2 on [0, T].
+    Haversine { peak_m_per_s2: f64, duration_s: f64 },
+    /// a linear rise to −A, a plateau, a linear fall to 0 (a zero rise or
+    /// fall is a step).
+    Trapezoid {
+        peak_m_per_s2: f64,
+        rise_s: f64,
+        plateau_s: f64,
+        fall_s: f64,
+    },
+    /// Samples (t, a1) with t strictly increasing and t₀ ≤ 0, linear
+    /// between them; only t ≥ 0 is used.
+    Table { samples: Vec<(f64, f64)> },
+}
+
+impl PulseShape {
+    pub fn name(&self) -> &'static str {
+        match self {
+            PulseShape::HalfSine { .. } => "half_sine",
+            PulseShape::Haversine { .. } => "haversine",
+            PulseShape::Trapezoid { .. } => "trapezoid",
+            PulseShape::Table { .. } => "table",
+        }
+    }
+}
+
+/// The keys `[pulse]` may hold; which apply depends on `shape`.
+const KEYS: [&str; 11] = [
+    "shape",
+    "peak_deceleration_g",
+    "peak_deceleration_m_per_s2",
+    "duration_s",
+    "rise_s",
+    "plateau_s",
+    "fall_s",
+    "file",
+    "column",
+    "unit",
+    "cfc",
+];
+
+/// Standard gravity, for `peak_deceleration_g` and tables in g.
+pub const G: f64 = 9.80665;
+
+/// Reads `[pulse]` if present.
+pub(super) fn parse(root: &Section<'_>) -> Result<Option<PulseShape>, ScenarioError> {
+    let Some(p) = root.table("pulse", &KEYS)? else {
+        return Ok(None);
+    };
+    let shape = p.require_string(
+        "shape",
+        "one of \"half_sine\", \"haversine\", \"trapezoid\", \"table\"",
+    )?;
+    let own: &[&str] = match shape {
+        "half_sine" | "haversine" => &[
+            "peak_deceleration_g",
+            "peak_deceleration_m_per_s2",
+            "duration_s",
+        ],
+        "trapezoid" => &[
+            "peak_deceleration_g",
+            "peak_deceleration_m_per_s2",
+            "rise_s",
+            "plateau_s",
+            "fall_s",
+        ],
+        "table" => &["file", "column", "unit", "cfc"],
+        _ => {
+            return Err(p.invalid(
+                "shape",
+                "must be one of \"half_sine\", \"haversine\", \"trapezoid\", \"table\"",
+            ));
+        }
+    };
+    if let Some(key) = KEYS[1..].iter().find(|k| p.has(k) && !own.contains(k)) {
+        return Err(p.invalid(
+            key,
+            format!(
+                "does not apply to shape = \"{shape}\" (its keys: {})",
+                own.join(", ")
+            ),
+        ));
+    }
+    let peak = || -> Result<f64, ScenarioError> {
+        match (p.has("peak_deceleration_g"), p.has("peak_deceleration_m_per_s2")) {
+            (true, false) => Ok(p.require("peak_deceleration_g", Rule::Range(limits::PULSE_PEAK_G))? * G),
+            (false, true) => p.require(
+                "peak_deceleration_m_per_s2",
+                Rule::Range(limits::PULSE_PEAK_M_PER_S2),
+            ),
+            (true, true) => Err(p.invalid(
+                "peak_deceleration_m_per_s2",
+                "give exactly one of peak_deceleration_g and peak_deceleration_m_per_s2",
+            )),
+            (false, false) => Err(p.missing_key(
+                "peak_deceleration_g",
+                "the peak deceleration: exactly one of peak_deceleration_g and peak_deceleration_m_per_s2, > 0",
+            )),
+        }
+    };
+    Ok(Some(match shape {
+        "half_sine" => PulseShape::HalfSine {
+            peak_m_per_s2: peak()?,
+            duration_s: p.require("duration_s", Rule::Range(limits::PULSE_DURATION_S))?,
+        },
+        "haversine" => PulseShape::Haversine {
+            peak_m_per_s2: peak()?,
+            duration_s: p.require("duration_s", Rule::Range(limits::PULSE_DURATION_S))?,
+        },
+        "trapezoid" => {
+            let part = |k: &str| p.require(k, Rule::Range(limits::PULSE_PART_S));
+            let (rise_s, plateau_s, fall_s) =
+                (part("rise_s")?, part("plateau_s")?, part("fall_s")?);
+            if rise_s + plateau_s + fall_s <= 0.0 {
+                return Err(p.invalid(
+                    "plateau_s",
+                    "rise_s + plateau_s + fall_s must be > 0: the pulse must last",
+                ));
+            }
+            PulseShape::Trapezoid {
+                peak_m_per_s2: peak()?,
+                rise_s,
+                plateau_s,
+                fall_s,
+            }
+        }
+        _ => read_table(&p)?,
+    }))
+}
+
+/// A `table` pulse: the CSV named by `file` (relative to the scenario
+/// file), its `column` (default `a1_m_per_s2`) in `unit`, filtered by `cfc`
+/// first if asked.
+fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
+    let name = p.require_string(
+        "file",
+        "the table's CSV file, relative to the scenario file",
+    )?;
+    let column = p.string("column")?.unwrap_or("a1_m_per_s2");
+    let scale = match p.string("unit")?.unwrap_or("m_per_s2") {
+        "m_per_s2" => 1.0,
+        "g" => G,
+        _ => return Err(p.invalid("unit", "must be \"m_per_s2\" or \"g\" (9.80665 m/s²)")),
+    };
+    const CFC_RULE: &str = "must be \"none\" or a channel class: 60, 180, 600 or 1000";
+    let cfc = match p.value("cfc") {
+        None => None,
+        Some(toml::Value::String(s)) if s == "none" => None,
+        Some(toml::Value::String(s)) => {
+            Some(crate::injury::cfc::Cfc::from_class(s).ok_or_else(|| p.invalid("cfc", CFC_RULE))?)
+        }
+        Some(toml::Value::Integer(i)) => Some(
+            crate::injury::cfc::Cfc::from_class(&i.to_string())
+                .ok_or_else(|| p.invalid("cfc", CFC_RULE))?,
+        ),
+        Some(_) => return Err(p.invalid("cfc", CFC_RULE)),
+    };
+    let path = p
+        .file()
+        .parent()
+        .unwrap_or(std::path::Path::new("."))
+        .join(name);
+    let table_error = |message: String| p.invalid("file", format!("{}: {message}", path.display()));
+    let series = crate::history::read_csv(&path).map_err(|e| table_error(e.to_string()))?;
+    let values = series
+        .column(&path, column)
+        .map_err(|e| p.invalid("column", e.to_string()))?;
+    let t0 = series.times[0];
+    if t0 > 0.0 {
+        return Err(table_error(format!(
+            "row 2: the table starts at t_s = {t0} s, after 0: it must start at or before the impact"
+        )));
+    }
+    let mut values: Vec<f64> = values.iter().map(|a| a * scale).collect();
+    if let Some(cfc) = cfc {
+        let period = series
+            .uniform_period(&path)
+            .map_err(|e| p.invalid("cfc", format!("filtering needs uniform sampling: {e}")))?;
+        values = crate::injury::cfc::filter(cfc, period, &values);
+    }
+    let bound = limits::PULSE_PEAK_M_PER_S2.hi;
+    if let Some((row, a)) = values.iter().enumerate().find(|(_, a)| a.abs() > bound) {
+        return Err(p.invalid(
+            "column",
+            format!(
+                "{}: row {}: {column} = {a} m/s² is beyond ±{bound:e} m/s² (a thousand g)",
+                path.display(),
+                row + 2
+            ),
+        ));
+    }
+    Ok(PulseShape::Table {
+        samples: series.times.iter().copied().zip(values).collect(),
+    })
+}
