@@ -10,23 +10,12 @@ use crate::compare::{SeriesComparison, rate_histories};
 use crate::history::{Channel, CsvSeries, Sample};
 use crate::output::{OutputError, write_atomic};
 use crate::report::plots;
+pub use crate::results::CheckOutcome;
 use crate::run::{self, Error, Keep, Selection};
 use crate::scenario::Scenario;
 use crate::solver::SolverKind;
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
-
-/// The outcome of a check or a comparison.
-#[derive(Clone, Debug)]
-pub struct CheckOutcome {
-    pub cases: Vec<CaseVerdict>,
-}
-
-impl CheckOutcome {
-    pub fn pass(&self) -> bool {
-        self.cases.iter().all(|c| c.pass)
-    }
-}
 
 pub(crate) fn input_error(path: &Path, message: impl Into<String>) -> Error {
     Error::Input {

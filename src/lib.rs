@@ -9,7 +9,9 @@
 //! [`history`] (typed channels, samples, streaming sinks) → [`compare`]
 //! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
 //! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
-//! together; [`check`] runs many and judges them.
+//! together; [`check`] runs many and judges them; [`results`] holds what
+//! both produce and the reports read; [`output`] writes it whole (files,
+//! sets of files, folders swapped into place, locks).
 
 pub mod check;
 pub mod compare;
@@ -19,6 +21,7 @@ pub mod injury;
 pub mod model;
 pub mod output;
 pub mod report;
+pub mod results;
 pub mod run;
 pub mod scenario;
 pub mod solver;

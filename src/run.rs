@@ -2,15 +2,13 @@
 //! output grid) → histories → comparison → summary. Every file lands in
 //! `<out>/<name>/` through a temporary name, after every solver succeeded.
 
-use crate::compare::{
-    ChannelComparison, ComparisonAccumulator, ContactComparison, InjuryComparison,
-};
-use crate::contact::ContactEvent;
-use crate::history::{CsvHistory, FigureAccumulator, KeyFigures, Sample};
-use crate::injury::{InjuryAccumulator, InjuryFigures};
+use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
+use crate::history::{CsvHistory, FigureAccumulator, Sample};
+use crate::injury::InjuryAccumulator;
 use crate::model::Model;
 use crate::output::OutputError;
 use crate::report::summary::{RunSummary, SolverSummary};
+pub use crate::results::{Comparison, Results, SolverResult};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::solver::{AnalyticSolver, EngineSolver, RunError, Solver, SolverKind};
 use std::path::{Path, PathBuf};
@@ -55,35 +53,6 @@ pub const POSES_FILE: &str = "poses.svg";
 /// The history file of a solver.
 pub fn history_file(kind: SolverKind) -> String {
     format!("{}.csv", kind.name())
-}
-
-/// What one solver produced.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SolverResult {
-    pub figures: KeyFigures,
-    /// The head's first contact with a panel, if any.
-    pub contact: Option<ContactEvent>,
-    /// Under a `[contact]` law: HIC and the impact's figures.
-    pub injury: Option<InjuryFigures>,
-}
-
-/// Analytic (reference) against engine (candidate), when both ran.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Comparison {
-    /// Per channel, over the output times both histories have.
-    pub channels: Vec<ChannelComparison>,
-    /// When both solvers saw a contact.
-    pub contact: Option<ContactComparison>,
-    /// Under a `[contact]` law.
-    pub injury: Option<InjuryComparison>,
-}
-
-/// What the solvers produced.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Results {
-    pub analytic: Option<SolverResult>,
-    pub engine: Option<SolverResult>,
-    pub comparison: Option<Comparison>,
 }
 
 /// Whether [`simulate`] keeps every sample in memory (for ratings and

@@ -3,10 +3,10 @@
 //! figures inline), `junit.xml` and `summary.json`. They only read verdicts
 //! and the figures already written.
 
-use crate::check::CheckOutcome;
 use crate::compare::verdict::{CaseVerdict, ChannelVerdict, LimitKind};
 use crate::output::{OutputError, write_atomic};
 use crate::report::plots::PAPER_FIGURES;
+use crate::results::CheckOutcome;
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;

@@ -4,7 +4,7 @@ use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
 use crate::contact::ContactEvent;
 use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
-use crate::run::{Comparison, SolverResult};
+use crate::results::{Comparison, SolverResult};
 use crate::scenario::Scenario;
 use serde::Serialize;
 use std::path::Path;

@@ -149,7 +149,7 @@ pub fn comparison(summary: &RunSummary) -> String {
 }
 
 /// The verdict of a check or comparison: a line per case, then every failure.
-pub fn check(outcome: &crate::check::CheckOutcome) -> String {
+pub fn check(outcome: &crate::results::CheckOutcome) -> String {
     let mut out = String::new();
     for case in &outcome.cases {
         let worst = case.worst_channel().map_or_else(String::new, |w| {
