@@ -10,7 +10,8 @@ use std::path::PathBuf;
 ///
 /// Exit status: 0 success (for `check` and `compare`: every case within its
 /// tolerances), 1 some case out of tolerance (`check`, `compare`), 2 error
-/// (bad input, failed run, unwritable output).
+/// (bad input, failed run, unwritable output, a folder another process is
+/// writing).
 #[derive(Debug, Parser)]
 #[command(name = "occupant", version, about, long_about)]
 pub struct Cli {
@@ -27,9 +28,11 @@ pub enum Command {
     /// time: t_s and every channel, SI units in the column names, the same
     /// times in both), comparison.csv (one row per channel: max, relative and
     /// RMS difference, peaks in each solver) and summary.json; prints the key
-    /// figures side by side and the comparison. Files are renamed into place
-    /// only when the whole run succeeded; outputs of a solver not run this time
-    /// are removed.
+    /// figures side by side and the comparison. The folder is built whole
+    /// under a temporary name and swapped into place when the run succeeded,
+    /// so it holds this run's files and nothing else, and a failed run leaves
+    /// the old one as it was. A second process writing the same folder is
+    /// refused (lock DIR/.<name>.lock).
     Run {
         /// Scenario file (TOML; keys in scenarios/README.md). Without it, the
         /// built-in paper scenario (scenarios/paper.toml) runs.

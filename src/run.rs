@@ -1,12 +1,13 @@
 //! One run of a scenario, end to end: model → solvers (in lockstep on the
-//! output grid) → histories → comparison → summary. Every file lands in
-//! `<out>/<name>/` through a temporary name, after every solver succeeded.
+//! output grid) → histories → comparison → summary. The folder
+//! `<out>/<name>/` is built whole under a temporary name and swapped into
+//! place only after everything succeeded ([`crate::output::replace_folder`]).
 
 use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
 use crate::history::{CsvHistory, FigureAccumulator, Sample};
 use crate::injury::InjuryAccumulator;
 use crate::model::Model;
-use crate::output::OutputError;
+use crate::output::{OnError, OutputError};
 use crate::report::summary::{RunSummary, SolverSummary};
 pub use crate::results::{Comparison, Results, SolverResult};
 use crate::scenario::{Scenario, ScenarioError};
@@ -215,9 +216,13 @@ pub fn solve(scenario: &Scenario, kind: SolverKind) -> Result<SolverResult, RunE
 }
 
 /// Runs a scenario and writes into `<out_dir>/<name>/`: a history per solver,
-/// `comparison.csv` when both ran, and `summary.json`. Outputs of a solver
-/// not selected this time are removed, so the folder never mixes runs.
-/// `source` names where the scenario came from.
+/// `comparison.csv` when both ran, `poses.svg` and `summary.json`. The
+/// folder is replaced as a whole, so it holds this run's files and nothing
+/// else (no output of another solver selection, contact setting or command
+/// survives); a failed run leaves the old folder as it was. Refused while
+/// another process writes the same folder. Stale temporaries of dead
+/// processes in `out_dir` are removed first. `source` names where the
+/// scenario came from.
 pub fn run_scenario(
     scenario: &Scenario,
     source: &Path,
@@ -225,6 +230,7 @@ pub fn run_scenario(
     selection: Selection,
 ) -> Result<RunOutcome, Error> {
     let folder = out_dir.join(&scenario.name);
+    crate::output::remove_stale_temporaries(out_dir, None);
     in_folder(&folder, |folder| {
         write_run(scenario, source, folder, selection, Keep::Figures)
     })
@@ -232,7 +238,8 @@ pub fn run_scenario(
 }
 
 /// Runs and writes everything `occupant run` writes into `folder` (which
-/// exists); returns the summary and what [`simulate`] produced.
+/// exists, and is empty: the temporary folder of [`in_folder`]); returns the
+/// summary and what [`simulate`] produced.
 pub fn write_run(
     scenario: &Scenario,
     source: &Path,
@@ -270,15 +277,8 @@ pub fn write_run(
     for csv in csvs {
         csv.finish()?;
     }
-    let comparison_path = folder.join(COMPARISON_FILE);
-    match comparison_csv {
-        Some(text) => crate::output::write_atomic(&comparison_path, text.as_bytes())?,
-        None => remove_stale(&comparison_path)?,
-    }
-    for kind in [SolverKind::Analytic, SolverKind::Engine] {
-        if !selection.kinds().contains(&kind) {
-            remove_stale(&folder.join(history_file(kind)))?;
-        }
+    if let Some(text) = comparison_csv {
+        crate::output::write_atomic(&folder.join(COMPARISON_FILE), text.as_bytes())?;
     }
     crate::output::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
     crate::output::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
@@ -334,25 +334,13 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
     })
 }
 
-/// Runs `work` with `folder` created; a failure leaves no trace of a folder
-/// it created (every file is renamed into place only once all succeeded, so
-/// the folder is then empty).
+/// Replaces `folder` as a whole by what `work` writes into the (empty,
+/// temporary) folder it is given; a failure leaves the old folder as it was
+/// and no trace of the new one. Refused while another process writes the
+/// same folder. See [`crate::output::replace_folder`].
 pub fn in_folder<T>(
     folder: &Path,
     work: impl FnOnce(&Path) -> Result<T, Error>,
 ) -> Result<T, Error> {
-    let created = !folder.exists();
-    std::fs::create_dir_all(folder).map_err(|e| OutputError::new(folder, e))?;
-    let result = work(folder);
-    if result.is_err() && created {
-        let _ = std::fs::remove_dir(folder);
-    }
-    result
-}
-
-fn remove_stale(path: &Path) -> Result<(), OutputError> {
-    match std::fs::remove_file(path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::new(path, e)),
-        _ => Ok(()),
-    }
+    crate::output::replace_folder(folder, OnError::KeepOld, work)
 }

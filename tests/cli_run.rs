@@ -743,3 +743,82 @@ fn impact_figures_are_in_the_summary() {
             .starts_with("resolved")
     );
 }
+
+/// Every file under `dir`, recursively, with its bytes.
+fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
+    let mut out: Vec<(String, Vec<u8>)> = file_names(dir)
+        .into_iter()
+        .map(|n| {
+            let bytes = std::fs::read(dir.join(&n)).unwrap();
+            (n, bytes)
+        })
+        .collect();
+    out.sort();
+    out
+}
+
+/// Regression: `run` into a folder that `check` wrote left its 24 figures
+/// (and any other file of an earlier run) beside the new CSVs.
+#[test]
+fn regress_run_into_a_check_folder_leaves_only_its_own_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+    occupant()
+        .args([
+            "check",
+            scenario.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .assert()
+        .code(0);
+    assert!(
+        file_names(&out.join("paper")).len() > 20,
+        "check wrote its figures"
+    );
+    occupant()
+        .args(["run", "--out", out.to_str().unwrap()])
+        .assert()
+        .success();
+    assert_eq!(file_names(&out.join("paper")), ALL_OUTPUTS);
+}
+
+/// Regression: files were renamed into place one at a time, so a full disk
+/// at `summary.json` left the new CSVs beside no summary (or an old one).
+#[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "the fault hook exists in debug builds only"
+)]
+fn regress_a_full_disk_at_the_summary_keeps_the_old_folder_whole() {
+    let (_dir, out, result) = run_built_in();
+    assert!(result.status.success(), "{result:?}");
+    let before = contents(&out.join("paper"));
+    for fault in ["write:summary.json", "write:analytic.csv", "swap:paper"] {
+        let result = occupant()
+            .args([
+                "run",
+                "--out",
+                out.to_str().unwrap(),
+                "--solver",
+                "analytic",
+            ])
+            .env(occupant::output::FAULT_ENV, fault)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert_eq!(result.status.code(), Some(2), "{fault}: {stderr}");
+        assert!(stderr.contains("no space left"), "{fault}: {stderr}");
+        assert!(
+            contents(&out.join("paper")) == before,
+            "{fault}: the old folder changed"
+        );
+        assert_eq!(
+            file_names(&out),
+            [".paper.lock", "paper"],
+            "{fault}: no temporary left"
+        );
+    }
+}
