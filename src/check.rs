@@ -2,20 +2,30 @@
 //! judged against their tolerances, and reported for CI.
 //!
 //! Exit-code contract (see `main.rs`): 0 when every case is within its
-//! tolerances, 1 when any is not, 2 on an error.
+//! tolerances, 1 when any is not, 2 when any case errored or the check could
+//! not run at all. A case whose run fails (a solver diverging, an output
+//! that cannot be written) is reported as errored beside the others; only
+//! invalid input (a scenario file, the paths) stops a check before it runs.
 
 use crate::compare::iso18571;
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{SeriesComparison, rate_histories};
 use crate::history::{Channel, CsvSeries, Sample};
-use crate::output::{OutputError, write_atomic};
+use crate::output::{Lock, OnError, OutputError, write_atomic};
 use crate::report::plots;
 pub use crate::results::CheckOutcome;
+use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase};
 use crate::run::{self, Error, Keep, Selection};
 use crate::scenario::Scenario;
 use crate::solver::SolverKind;
 use rayon::prelude::*;
+use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
+
+/// The lock a check holds on its output folder while it writes, so that two
+/// checks never write one set of reports. (Scenario names cannot hold a
+/// dot, so this never names a case's lock.)
+pub const CHECK_LOCK: &str = ".check.reports.lock";
 
 pub(crate) fn input_error(path: &Path, message: impl Into<String>) -> Error {
     Error::Input {
@@ -49,17 +59,30 @@ pub fn scenario_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     Ok(files)
 }
 
-/// Runs every scenario with both solvers (in parallel), judges each against
-/// its `[tolerance]`, and writes the per-scenario outputs and figures under
-/// `out_dir/<name>/` and the reports in `out_dir`. `progress` is called once
-/// per finished scenario.
+/// The number of worker threads `check` uses by default: one per core.
+pub fn default_jobs() -> NonZeroUsize {
+    std::thread::available_parallelism().unwrap_or(NonZeroUsize::MIN)
+}
+
+/// Runs every scenario with both solvers, `jobs` at a time, judges each
+/// against its `[tolerance]`, and writes each case's outputs and figures
+/// under `out_dir/<name>/` and the reports in `out_dir`. `progress` is
+/// called once per finished scenario (from the worker threads).
+///
+/// Every file is read and validated before anything runs; an invalid one is
+/// an error and nothing is written. After that, a case that fails to run is
+/// an errored case in the reports, not an error of the check. The reports
+/// of an earlier check are removed before the cases run and the new ones
+/// written as a set at the end, so no report in `out_dir` ever speaks for
+/// a check that did not make it. The outputs are the same bytes for any
+/// `jobs`: cases are reported in the order given, never by completion.
 pub fn check(
     paths: &[PathBuf],
     out_dir: &Path,
+    jobs: NonZeroUsize,
     progress: &(dyn Fn(&str) + Sync),
-) -> Result<CheckOutcome, Error> {
+) -> Result<CheckReport, Error> {
     let files = scenario_files(paths)?;
-    // Every file is read and validated before anything runs.
     let scenarios: Vec<(Scenario, PathBuf)> = files
         .into_iter()
         .map(|f| Scenario::load(&f).map(|s| (s, f)))
@@ -77,27 +100,81 @@ pub fn check(
         }
     }
     std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
-    let cases = scenarios
-        .par_iter()
-        .map(|(scenario, file)| {
-            let verdict = check_scenario(scenario, file, out_dir);
-            progress(&scenario.name);
-            verdict
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    let outcome = CheckOutcome { cases };
-    crate::report::check::write_reports(&outcome, out_dir)?;
-    Ok(outcome)
+    let _lock = Lock::acquire(&out_dir.join(CHECK_LOCK), out_dir)?;
+    crate::output::remove_stale_temporaries(out_dir, None);
+    crate::report::check::remove_reports(out_dir)?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.get())
+        .thread_name(|i| format!("check-{i}"))
+        .build()
+        .map_err(|e| Error::Threads {
+            jobs: jobs.get(),
+            message: e.to_string(),
+        })?;
+    let cases = pool.install(|| {
+        scenarios
+            .par_iter()
+            .map(|(scenario, file)| {
+                let case = check_case(scenario, file, out_dir);
+                progress(&scenario.name);
+                case
+            })
+            .collect::<Vec<_>>()
+    });
+    let report = CheckReport { cases };
+    crate::report::check::write_check_reports(&report, out_dir)?;
+    Ok(report)
 }
 
-/// One scenario: run, write, rate, judge, plot.
+/// One case, never an error: a run that fails is an errored case (its old
+/// folder removed, so nothing of an earlier check stands beside this
+/// check's report). A panic is caught and reported the same way.
+fn check_case(scenario: &Scenario, source: &Path, out_dir: &Path) -> CaseOutcome {
+    let errored = |e: &dyn std::error::Error| {
+        CaseOutcome::Errored(CaseError::new(
+            &scenario.name,
+            &source.display().to_string(),
+            e,
+        ))
+    };
+    let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        judge_scenario(scenario, source, out_dir, OnError::RemoveOld)
+    }));
+    match run {
+        Ok(Ok(judged)) => CaseOutcome::Judged(judged),
+        Ok(Err(e)) => errored(&e),
+        Err(panic) => {
+            let what = panic
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown cause".to_owned());
+            errored(&*Box::<dyn std::error::Error>::from(format!(
+                "panicked: {what}"
+            )))
+        }
+    }
+}
+
+/// One scenario: run, write, rate, judge, plot, into `out_dir/<name>/`
+/// (replaced as a whole; a failure leaves the old folder as it was). Returns
+/// the verdict and the figures written.
 pub fn check_scenario(
     scenario: &Scenario,
     source: &Path,
     out_dir: &Path,
-) -> Result<CaseVerdict, Error> {
+) -> Result<JudgedCase, Error> {
+    judge_scenario(scenario, source, out_dir, OnError::KeepOld)
+}
+
+fn judge_scenario(
+    scenario: &Scenario,
+    source: &Path,
+    out_dir: &Path,
+    on_error: OnError,
+) -> Result<JudgedCase, Error> {
     let folder = out_dir.join(&scenario.name);
-    run::in_folder(&folder, |folder| {
+    crate::output::replace_folder(&folder, on_error, |folder| {
         let (_, results, histories) =
             run::write_run(scenario, source, folder, Selection::Both, Keep::Histories)?;
         let (analytic, engine) = (&histories[0], &histories[1]);
@@ -113,23 +190,29 @@ pub fn check_scenario(
         let (ca, ce) = (contact_of(&results.analytic), contact_of(&results.engine));
         let contact =
             (!scenario.panels.is_empty()).then(|| criteria.judge_contact(ca.as_ref(), ce.as_ref()));
-        write_figures(folder, analytic, engine, ca.as_ref().map(|c| c.t_s))?;
+        // The figures in reading order: the paper's, the poses (written by
+        // `write_run`), the differences, the head's acceleration.
+        let mut figures =
+            write_paper_figures(folder, analytic, engine, ca.as_ref().map(|c| c.t_s))?;
+        figures.insert(plots::PAPER_FIGURES.len(), run::POSES_FILE.to_owned());
         let injury_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
         let injury = match (injury_of(&results.analytic), injury_of(&results.engine)) {
             (Some(a), Some(e)) => {
                 write_head_figure(folder, analytic, engine, &a, &e)?;
+                figures.push(plots::HEAD_FIGURE.to_owned());
                 Some(criteria.judge_injury(&a, &e))
             }
             _ => None,
         };
-        Ok(CaseVerdict::new(
+        let verdict = CaseVerdict::new(
             &scenario.name,
             &source.display().to_string(),
             (SolverKind::Analytic.name(), SolverKind::Engine.name()),
             channels,
             contact,
         )
-        .with_injury(injury))
+        .with_injury(injury);
+        Ok(JudgedCase { verdict, figures })
     })
 }
 
@@ -140,25 +223,29 @@ fn figure_error(folder: &Path, file: &str, message: String) -> Error {
     ))
 }
 
-/// The paper's figures and one difference plot per channel.
-fn write_figures(
+/// The paper's figures and one difference plot per channel; returns the
+/// files written, in that order.
+fn write_paper_figures(
     folder: &Path,
     analytic: &[Sample],
     engine: &[Sample],
     contact_s: Option<f64>,
-) -> Result<(), Error> {
+) -> Result<Vec<String>, Error> {
+    let mut written = Vec::new();
     for figure in &plots::PAPER_FIGURES {
         let svg = plots::paper_figure(figure, analytic, engine, contact_s)
             .map_err(|e| figure_error(folder, figure.file, e))?;
         write_atomic(&folder.join(figure.file), svg.as_bytes())?;
+        written.push(figure.file.to_owned());
     }
     for channel in Channel::ALL {
         let file = plots::difference_file(channel);
         let svg = plots::difference_figure(channel, analytic, engine, contact_s)
             .map_err(|e| figure_error(folder, &file, e))?;
         write_atomic(&folder.join(&file), svg.as_bytes())?;
+        written.push(file);
     }
-    Ok(())
+    Ok(written)
 }
 
 /// The CFC 1000 head acceleration of both solvers with the HIC windows and

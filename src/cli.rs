@@ -2,6 +2,7 @@
 //! scenario itself happens in the library.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use std::num::NonZeroUsize;
 use std::path::PathBuf;
 
 /// Unbelted car occupant in a frontal impact: the planar three-body model of
@@ -11,7 +12,7 @@ use std::path::PathBuf;
 /// Exit status: 0 success (for `check` and `compare`: every case within its
 /// tolerances), 1 some case out of tolerance (`check`, `compare`), 2 error
 /// (bad input, failed run, unwritable output, a folder another process is
-/// writing).
+/// writing; for `check`: any case that errored).
 #[derive(Debug, Parser)]
 #[command(name = "occupant", version, about, long_about)]
 pub struct Cli {
@@ -53,8 +54,10 @@ pub enum Command {
     /// and per scenario DIR/<name>/: what `run` writes, the paper's figures
     /// (fig4_x1.svg, fig4_v1.svg, fig4_a1.svg, fig5_theta.svg, fig5_omega.svg,
     /// fig5_eps.svg, fig6_v_cg3_rel.svg) and a diff_<channel>.svg per channel.
-    /// Scenarios run in parallel. Exit 0 when all pass, 1 when any fails, 2 on
-    /// an error.
+    /// Scenarios run in parallel. A scenario whose run fails is reported as
+    /// errored beside the others. Exit 0 when all pass, 1 when any fails (and
+    /// none errored), 2 when any errored or the check could not run (an
+    /// invalid scenario file stops it before anything runs).
     Check {
         /// Scenario files, or folders of *.toml files.
         #[arg(value_name = "PATHS", default_value = "scenarios")]
@@ -62,6 +65,10 @@ pub enum Command {
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
+        /// Scenarios run at a time; default: one per core. The outputs are
+        /// the same bytes for any N.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
+        jobs: Option<NonZeroUsize>,
     },
     /// Compare two time-history CSVs that have a t_s column (a test against
     /// the model, two codes, two versions): per channel the differences and
@@ -156,6 +163,11 @@ fn parse_cfc(s: &str) -> Result<CfcOrNone, String> {
             .map(|c| CfcOrNone(Some(c)))
             .map_err(|e| format!("{e}, or none"))
     }
+}
+
+fn parse_jobs(s: &str) -> Result<NonZeroUsize, String> {
+    s.parse()
+        .map_err(|_| format!("{s:?} must be a whole number of at least 1"))
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {

@@ -1,6 +1,7 @@
 //! Thin `main`: parse the command line, call the library, map the outcome to
-//! an exit status (0 ok, 1 out of tolerance, 2 error). Errors are printed
-//! once, to stderr.
+//! an exit status (0 ok, 1 out of tolerance, 2 error: an error of the
+//! command, or for `check` any case that errored). Errors are printed once,
+//! to stderr.
 
 mod cli;
 
@@ -8,6 +9,7 @@ use clap::Parser;
 use cli::{Cli, Command, SolverChoice, UnitChoice};
 use occupant::injury::tools::AccelUnit;
 use occupant::report::table;
+use occupant::results::{CaseOutcome, Status};
 use occupant::run::{self, Error, Selection};
 use occupant::scenario::{BUILT_IN_NAME, Scenario};
 use std::path::{Path, PathBuf};
@@ -16,8 +18,9 @@ use std::process::ExitCode;
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match execute(cli.command) {
-        Ok(true) => ExitCode::SUCCESS,
-        Ok(false) => ExitCode::from(1),
+        Ok(Status::Pass) => ExitCode::SUCCESS,
+        Ok(Status::Fail) => ExitCode::from(1),
+        Ok(Status::Error) => ExitCode::from(2),
         Err(e) => {
             eprintln!("error: {}", chain(&e));
             ExitCode::from(2)
@@ -25,9 +28,10 @@ fn main() -> ExitCode {
     }
 }
 
-/// Runs a command; `Ok(false)` when a check or comparison is out of
-/// tolerance.
-fn execute(command: Command) -> Result<bool, Error> {
+/// Runs a command; `Ok(Status::Fail)` when a check or comparison is out of
+/// tolerance, `Ok(Status::Error)` when a case of a check errored (the check
+/// itself ran and reported it).
+fn execute(command: Command) -> Result<Status, Error> {
     match command {
         Command::Run {
             scenario,
@@ -44,22 +48,39 @@ fn execute(command: Command) -> Result<bool, Error> {
             print!("{}", table::key_figures(&outcome.summary));
             print!("{}", table::comparison(&outcome.summary));
             println!("wrote {}", outcome.folder.display());
-            Ok(true)
+            Ok(Status::Pass)
         }
-        Command::Check { paths, out } => {
+        Command::Check { paths, out, jobs } => {
             let files = occupant::check::scenario_files(&paths)?;
             let bar = progress_bar(files.len() as u64);
-            let outcome = occupant::check::check(&paths, &out, &|name| {
+            let jobs = jobs.unwrap_or_else(occupant::check::default_jobs);
+            let report = occupant::check::check(&paths, &out, jobs, &|name| {
                 bar.set_message(name.to_owned());
                 bar.inc(1);
             })?;
             bar.finish_and_clear();
-            print!("{}", table::check(&outcome));
+            for case in &report.cases {
+                if let CaseOutcome::Errored(e) = case {
+                    eprintln!("error: {} ({}): {}", e.name, e.source, e.message);
+                }
+            }
+            // The step summary is a courtesy to GitHub: failing to write it
+            // must not hide the verdict.
+            if let Some(path) = occupant::report::check::step_summary_path()
+                && let Err(e) = occupant::report::check::append_step_summary(&path, &report)
+            {
+                eprintln!(
+                    "warning: $GITHUB_STEP_SUMMARY: {}; the reports and the verdict stand",
+                    chain(&e)
+                );
+            }
             println!(
                 "wrote {}",
                 out.join(occupant::report::check::MARKDOWN_FILE).display()
             );
-            Ok(outcome.pass())
+            // the closing line counts the cases
+            print!("{}", table::check_report(&report));
+            Ok(report.status())
         }
         Command::Compare {
             reference,
@@ -83,7 +104,7 @@ fn execute(command: Command) -> Result<bool, Error> {
                 "wrote {}",
                 out.join(occupant::report::check::MARKDOWN_FILE).display()
             );
-            Ok(outcome.pass())
+            Ok(Status::from_pass(outcome.pass()))
         }
         Command::Hic {
             file,
@@ -105,7 +126,7 @@ fn execute(command: Command) -> Result<bool, Error> {
             } else {
                 print!("{}", table::head_figures(&figures));
             }
-            Ok(true)
+            Ok(Status::Pass)
         }
         Command::Filter {
             file,
@@ -115,7 +136,7 @@ fn execute(command: Command) -> Result<bool, Error> {
         } => {
             occupant::injury::tools::filter_csv(&file, cfc, &channels, &output)?;
             println!("wrote {}", output.display());
-            Ok(true)
+            Ok(Status::Pass)
         }
     }
 }

@@ -26,6 +26,9 @@ pub enum Error {
     /// Any other input that cannot be used: a path, a CSV file.
     #[error("{path}: {message}")]
     Input { path: PathBuf, message: String },
+    /// The worker threads of a check could not be started.
+    #[error("cannot start {jobs} worker threads: {message}")]
+    Threads { jobs: usize, message: String },
 }
 
 /// Which solvers a run uses.

@@ -58,7 +58,11 @@ fn clean_check_exits_0_and_writes_every_report() {
         "{stdout}{}",
         String::from_utf8_lossy(&result.stderr)
     );
-    assert!(stdout.contains("1 of 1 cases within tolerance"), "{stdout}");
+    assert_eq!(
+        stdout.lines().last(),
+        Some("1 passed, 0 failed, 0 errored"),
+        "the closing line counts the cases: {stdout}"
+    );
     let out = dir.path().join("out");
     for f in ["report.md", "report.html", "junit.xml", "summary.json"] {
         assert!(out.join(f).exists(), "{f}");
@@ -179,7 +183,9 @@ fn the_report_is_appended_to_the_github_step_summary() {
     assert_eq!(result.status.code(), Some(0));
     let text = text(summary);
     assert!(
-        text.starts_with("earlier step\n# occupant check: pass"),
+        text.starts_with(
+            "earlier step\n## occupant check: pass (1 case: 1 passed, 0 failed, 0 errored)"
+        ),
         "{text}"
     );
 }
@@ -313,4 +319,339 @@ fn compare_refuses_bad_files_with_exit_2() {
         Some(2),
         "a malformed flag is a usage error"
     );
+}
+
+/// The paper scenario under another name that diverges at run time: a huge
+/// front stiffness on a coarse analytic step goes non-finite (the solver's
+/// `SolveError::NonFinite`), after validation has passed.
+fn diverging_named(name: &str) -> String {
+    let old_dt = "[analytic]\ndt_s = 1e-4";
+    let text = paper_named(name, "1e-5");
+    assert!(
+        text.contains(old_dt),
+        "paper.toml has an [analytic] dt_s line"
+    );
+    text.replace(old_dt, "[analytic]\ndt_s = 1e-3")
+        .replace(
+            "front_stiffness_n_per_m = 800000.0",
+            "front_stiffness_n_per_m = 1e12",
+        )
+        .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3")
+}
+
+fn json(path: PathBuf) -> serde_json::Value {
+    serde_json::from_str(&text(path)).unwrap()
+}
+
+/// The names of every file under `dir`, recursively, relative to it, sorted.
+fn tree(dir: &Path) -> Vec<String> {
+    fn walk(base: &Path, dir: &Path, out: &mut Vec<String>) {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                walk(base, &path, out);
+            } else {
+                out.push(path.strip_prefix(base).unwrap().display().to_string());
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk(dir, dir, &mut out);
+    out.sort();
+    out
+}
+
+/// Regression: a scenario whose solver failed at run time stopped the whole
+/// check with exit 2, naming neither scenario nor file, with no report for
+/// the cases that ran.
+#[test]
+fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
+    let dir = scenarios(&[
+        ("a.toml", paper_named("good", "1e-5")),
+        ("b.toml", diverging_named("diverging")),
+        ("c.toml", paper_named("coarse", "1e-3")),
+    ]);
+    let result = check(dir.path(), &[dir.path().join("in").to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(
+        result.status.code(),
+        Some(2),
+        "an errored case outranks a failed one: {stdout}{stderr}"
+    );
+    assert!(stdout.contains("pass  good"), "{stdout}");
+    assert!(stdout.contains("FAIL  coarse"), "{stdout}");
+    assert!(
+        stdout.contains("ERROR diverging") && stdout.contains("b.toml"),
+        "names the scenario and its file: {stdout}"
+    );
+    assert!(stdout.contains("non-finite at t = "), "{stdout}");
+    assert_eq!(
+        stdout.lines().last(),
+        Some("1 passed, 1 failed, 1 errored"),
+        "{stdout}"
+    );
+    assert!(
+        stderr.contains("error: diverging (") && stderr.contains("non-finite"),
+        "{stderr}"
+    );
+    let out = dir.path().join("out");
+    let md = text(out.join("report.md"));
+    assert!(
+        md.starts_with("# occupant check: ERROR (3 cases: 1 passed, 1 failed, 1 errored)"),
+        "{md}"
+    );
+    assert!(
+        md.contains("| diverging | – |") && md.contains("| ERROR |"),
+        "{md}"
+    );
+    assert!(
+        md.contains("## diverging: ERROR") && md.contains("b.toml"),
+        "{md}"
+    );
+    assert!(
+        md.contains("## good: pass") && md.contains("## coarse: FAIL"),
+        "{md}"
+    );
+    let html = text(out.join("report.html"));
+    assert!(html.contains("diverging: ERROR") && html.contains("non-finite"));
+    let junit = text(out.join("junit.xml"));
+    assert!(junit.contains("errors=\"1\">"), "{junit}");
+    assert_eq!(junit.matches("<error ").count(), 1, "{junit}");
+    assert!(
+        junit.contains("name=\"run\">\n      <error message=\"")
+            && junit.contains("source: ")
+            && junit.contains("b.toml</error>"),
+        "{junit}"
+    );
+    assert!(
+        junit.contains("<failure "),
+        "the failed case is a failure: {junit}"
+    );
+    let summary = json(out.join("summary.json"));
+    assert_eq!(summary["status"], "error");
+    assert_eq!(summary["pass"], false);
+    assert_eq!(
+        (&summary["passed"], &summary["failed"], &summary["errored"]),
+        (&1.into(), &1.into(), &1.into())
+    );
+    let cases = summary["cases"].as_array().unwrap();
+    assert_eq!(cases[0]["status"], "pass");
+    assert_eq!(cases[2]["status"], "fail");
+    let errored = &cases[1];
+    assert_eq!(errored["status"], "error");
+    assert_eq!(errored["name"], "diverging");
+    assert!(errored["source"].as_str().unwrap().ends_with("b.toml"));
+    assert!(errored["error"].as_str().unwrap().contains("non-finite"));
+    assert!(out.join("good/summary.json").exists() && out.join("coarse/engine.csv").exists());
+    assert!(
+        !out.join("diverging").exists(),
+        "no folder for the errored case"
+    );
+}
+
+/// Regression: a report embedded every `*.svg` of a case folder: an old
+/// `head_acceleration.svg` of an earlier run with a contact law, the plots
+/// of an earlier `compare`, a stray `zz_my_notes.svg`.
+#[test]
+fn regress_reports_show_only_the_figures_this_check_wrote() {
+    let dir = scenarios(&[("paper.toml", paper_text())]);
+    let folder = dir.path().join("out/paper");
+    std::fs::create_dir_all(&folder).unwrap();
+    for stray in ["head_acceleration.svg", "theta2_rad.svg", "zz_my_notes.svg"] {
+        std::fs::write(folder.join(stray), "<svg><circle r=\"1\"/></svg>").unwrap();
+    }
+    let result = check(dir.path(), &[dir.path().join("in").to_str().unwrap()]);
+    assert_eq!(result.status.code(), Some(0), "{result:?}");
+    let out = dir.path().join("out");
+    let md = text(out.join("report.md"));
+    let html = text(out.join("report.html"));
+    for stray in ["head_acceleration.svg", "theta2_rad.svg", "zz_my_notes.svg"] {
+        assert!(
+            !md.contains(&format!("(paper/{stray})")),
+            "report.md shows {stray}"
+        );
+        assert!(
+            !html.contains(&format!("data-file=\"paper/{stray}\"")),
+            "report.html shows {stray}"
+        );
+        assert!(!folder.join(stray).exists(), "{stray} left in the folder");
+    }
+    let expected = 7 + 1 + occupant::history::Channel::ALL.len();
+    assert_eq!(md.matches("![").count(), expected, "{md}");
+    assert_eq!(html.matches("<figure ").count(), expected);
+    let summary = json(out.join("summary.json"));
+    let figures = summary["cases"][0]["figures"].as_array().unwrap();
+    assert_eq!(figures.len(), expected);
+    assert_eq!(figures[0], "fig4_x1.svg");
+    assert_eq!(figures[7], "poses.svg");
+}
+
+/// Regression: a failing check kept the previous run's figures and a
+/// top-level `report.md` that still said "pass".
+#[test]
+#[cfg_attr(
+    not(debug_assertions),
+    ignore = "the fault hook exists in debug builds only"
+)]
+fn regress_a_failing_check_leaves_no_report_or_figure_claiming_a_pass() {
+    let dir = scenarios(&[("paper.toml", paper_text())]);
+    let input = dir.path().join("in");
+    let out = dir.path().join("out");
+    assert_eq!(
+        check(dir.path(), &[input.to_str().unwrap()]).status.code(),
+        Some(0)
+    );
+    assert!(text(out.join("report.md")).starts_with("# occupant check: pass"));
+
+    // the disk fills while the reports are written: none of the set is left
+    let result = occupant()
+        .args([
+            "check",
+            input.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .env(occupant::output::FAULT_ENV, "write:junit.xml")
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("junit.xml") && stderr.contains("no space left"),
+        "{stderr}"
+    );
+    for report in ["report.md", "report.html", "junit.xml", "summary.json"] {
+        assert!(!out.join(report).exists(), "a stale {report} survived");
+    }
+    let names: Vec<String> = tree(&out);
+    assert!(
+        names.iter().all(|n| !n.ends_with(".tmp")),
+        "no temporary left: {names:?}"
+    );
+
+    // the same scenario now diverges: its old folder and figures go
+    std::fs::write(input.join("paper.toml"), diverging_named("paper")).unwrap();
+    let result = check(dir.path(), &[input.to_str().unwrap()]);
+    assert_eq!(result.status.code(), Some(2));
+    assert!(
+        !out.join("paper").exists(),
+        "the previous figures were kept"
+    );
+    let md = text(out.join("report.md"));
+    assert!(md.starts_with("# occupant check: ERROR"), "{md}");
+    assert!(!md.contains(".svg"), "{md}");
+}
+
+/// Regression: outputs differed with the number of threads (the order of
+/// completion leaked in). Relative paths, as given, so that nothing in the
+/// outputs names the folder of one run.
+#[test]
+fn regress_jobs_1_and_jobs_2_write_the_same_bytes() {
+    let dir = scenarios(&[
+        ("a.toml", paper_named("a", "1e-5")),
+        ("b.toml", paper_named("b", "2e-4")),
+        ("c.toml", diverging_named("c")),
+    ]);
+    let run = |jobs: &str, out: &str| {
+        let result = occupant()
+            .current_dir(dir.path())
+            .args(["check", "in", "--out", out, "--jobs", jobs])
+            .env_remove("GITHUB_STEP_SUMMARY")
+            .output()
+            .unwrap();
+        assert_eq!(result.status.code(), Some(2), "c errors: {result:?}");
+        result.stdout
+    };
+    let (stdout1, stdout2) = (run("1", "out1"), run("2", "out2"));
+    assert_eq!(
+        String::from_utf8_lossy(&stdout1).replace("out1", "OUT"),
+        String::from_utf8_lossy(&stdout2).replace("out2", "OUT")
+    );
+    let (one, two) = (dir.path().join("out1"), dir.path().join("out2"));
+    let files = tree(&one);
+    assert_eq!(files, tree(&two), "the same files");
+    assert!(
+        files.len() > 40,
+        "both cases' folders and the reports: {files:?}"
+    );
+    for f in &files {
+        assert!(
+            std::fs::read(one.join(f)).unwrap() == std::fs::read(two.join(f)).unwrap(),
+            "{f} differs between --jobs 1 and --jobs 2"
+        );
+    }
+    let summary = text(one.join("summary.json"));
+    assert!(
+        summary.contains("\"in/a.toml\""),
+        "paths as given: {summary}"
+    );
+
+    let zero = occupant().args(["check", "--jobs", "0"]).output().unwrap();
+    assert_eq!(zero.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&zero.stderr).contains("at least 1"));
+}
+
+/// Regression: an unwritable `$GITHUB_STEP_SUMMARY` gave exit 2 after every
+/// report was written, hiding the verdict.
+#[test]
+fn regress_an_unwritable_step_summary_warns_and_keeps_the_verdict() {
+    let dir = scenarios(&[("coarse.toml", paper_named("coarse", "1e-3"))]);
+    let unwritable = dir.path().join("no/such/folder/summary.md");
+    let result = occupant()
+        .args(["check", dir.path().join("in").to_str().unwrap()])
+        .args(["--out", dir.path().join("out").to_str().unwrap()])
+        .env("GITHUB_STEP_SUMMARY", &unwritable)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(1), "the verdict: {stderr}");
+    assert!(
+        stderr.contains("warning: $GITHUB_STEP_SUMMARY")
+            && stderr.contains("no/such/folder/summary.md"),
+        "{stderr}"
+    );
+    for report in ["report.md", "report.html", "junit.xml", "summary.json"] {
+        assert!(dir.path().join("out").join(report).exists(), "{report}");
+    }
+}
+
+/// Regression: the step summary linked figures by relative paths, which
+/// GitHub cannot show.
+#[test]
+fn regress_the_step_summary_has_tables_and_failing_channels_not_images() {
+    let dir = scenarios(&[
+        ("a.toml", paper_named("good", "1e-5")),
+        ("c.toml", paper_named("coarse", "1e-3")),
+    ]);
+    let summary = dir.path().join("step_summary.md");
+    let result = occupant()
+        .args(["check", dir.path().join("in").to_str().unwrap()])
+        .args(["--out", dir.path().join("out").to_str().unwrap()])
+        .env("GITHUB_STEP_SUMMARY", &summary)
+        .output()
+        .unwrap();
+    assert_eq!(result.status.code(), Some(1));
+    let text = text(summary);
+    assert!(
+        text.starts_with("## occupant check: FAIL (2 cases: 1 passed, 1 failed, 0 errored)"),
+        "{text}"
+    );
+    assert!(!text.contains("!["), "no image links: {text}");
+    assert!(!text.contains(".svg"), "no figures: {text}");
+    assert!(
+        text.contains("| good |") && text.contains("| coarse |"),
+        "{text}"
+    );
+    assert!(text.contains("### coarse: FAIL"), "{text}");
+    assert!(
+        !text.contains("### good"),
+        "only the cases that did not pass: {text}"
+    );
+    assert!(
+        text.contains("| failing channel |") && text.contains("| theta3_rad | rad |"),
+        "{text}"
+    );
+    assert!(text.contains("- theta3_rad: max |difference|"), "{text}");
 }

@@ -1,15 +1,16 @@
-//! Snapshot tests of the text reports for one fixed, hand-made comparison:
-//! the Markdown tables and the JUnit XML. The expected files are in
+//! Snapshot tests of the text reports for one fixed, hand-made comparison
+//! (a case that passes, one that fails, one that errored): the Markdown
+//! tables and the JUnit XML. The expected files are in
 //! `tests/snapshots/`; after an intended change of format, regenerate them
 //! with `UPDATE_SNAPSHOTS=1 cargo test --test report_snapshots` and review
 //! the diff before committing.
 
-use occupant::check::CheckOutcome;
 use occupant::compare::ChannelComparison;
 use occupant::compare::iso18571::{Grade, Rating};
 use occupant::compare::verdict::CaseVerdict;
 use occupant::contact::ContactEvent;
 use occupant::report::check::{channel_table, junit, summary_table};
+use occupant::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use occupant::scenario::Tolerances;
 use std::path::Path;
 
@@ -57,9 +58,9 @@ fn contact(t_s: f64, closing: f64) -> ContactEvent {
     }
 }
 
-/// Two cases: one within every tolerance, one with a channel past its
-/// absolute tolerance and a contact too late.
-fn outcome() -> CheckOutcome {
+/// Three cases: one within every tolerance, one with a channel past its
+/// absolute tolerance and a contact too late, one whose run failed.
+fn outcome() -> CheckReport {
     let criteria = Tolerances {
         max_abs: vec![("theta3_rad".into(), 5e-4)],
         max_rel_to_peak: 5e-4,
@@ -105,8 +106,19 @@ fn outcome() -> CheckOutcome {
             Some(&contact(0.0613, 15.2)),
         )),
     );
-    CheckOutcome {
-        cases: vec![good, bad],
+    let judged = |verdict| {
+        CaseOutcome::Judged(JudgedCase {
+            verdict,
+            figures: vec!["fig4_x1.svg".into()],
+        })
+    };
+    let errored = CaseOutcome::Errored(CaseError {
+        name: "diverging".into(),
+        source: "scenarios/diverging.toml".into(),
+        message: "analytic solver: the state is non-finite at t = 0.003 s <&>".into(),
+    });
+    CheckReport {
+        cases: vec![judged(good), judged(bad), errored],
     }
 }
 
@@ -126,7 +138,7 @@ fn snapshot(name: &str, actual: &str) {
 fn regress_markdown_tables() {
     let outcome = outcome();
     let mut text = summary_table(&outcome.cases);
-    for case in &outcome.cases {
+    for case in outcome.cases.iter().filter_map(CaseOutcome::verdict) {
         text.push('\n');
         text.push_str(&channel_table(case));
     }
@@ -141,8 +153,15 @@ fn regress_junit_xml() {
 #[test]
 fn verdicts_of_the_fixed_comparison() {
     let o = outcome();
-    assert!(o.cases[0].pass && !o.cases[1].pass && !o.pass());
-    let failures = o.cases[1].failures();
+    let statuses: Vec<Status> = o.cases.iter().map(CaseOutcome::status).collect();
+    assert_eq!(statuses, [Status::Pass, Status::Fail, Status::Error]);
+    assert_eq!(
+        o.status(),
+        Status::Error,
+        "an errored case outranks a failed one"
+    );
+    assert_eq!(o.counts(), "1 passed, 1 failed, 1 errored");
+    let failures = o.cases[1].verdict().unwrap().failures();
     assert_eq!(failures.len(), 4, "{failures:#?}");
     assert!(
         failures[0].starts_with("theta3_rad: max |difference| 1.600e-2 rad > tolerance 5.0e-4")

@@ -1,12 +1,12 @@
-//! The reports of `occupant check` and `occupant compare`: `report.md`
-//! (also appended to `$GITHUB_STEP_SUMMARY`), `report.html` (self-contained,
-//! figures inline), `junit.xml` and `summary.json`. They only read verdicts
-//! and the figures already written.
+//! The reports of `occupant check` and `occupant compare`: `report.md`,
+//! `report.html` (self-contained, figures inline), `junit.xml` and
+//! `summary.json`, written as one set; and the step summary for GitHub
+//! (`$GITHUB_STEP_SUMMARY`). They only read the outcomes, and show exactly
+//! the figures each case says it wrote, never what a folder happens to hold.
 
 use crate::compare::verdict::{CaseVerdict, ChannelVerdict, LimitKind};
-use crate::output::{OutputError, write_atomic};
-use crate::report::plots::PAPER_FIGURES;
-use crate::results::CheckOutcome;
+use crate::output::{OutputError, remove_files, write_set};
+use crate::results::{CaseError, CaseOutcome, CheckOutcome, CheckReport, JudgedCase, Status};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -16,8 +16,20 @@ pub const HTML_FILE: &str = "report.html";
 pub const JUNIT_FILE: &str = "junit.xml";
 pub const SUMMARY_FILE: &str = "summary.json";
 
+/// The four reports, one set.
+pub const REPORT_FILES: [&str; 4] = [MARKDOWN_FILE, HTML_FILE, JUNIT_FILE, SUMMARY_FILE];
+
 fn verdict_word(pass: bool) -> &'static str {
     if pass { "pass" } else { "FAIL" }
+}
+
+/// As the tables and headings show a status.
+pub fn status_word(status: Status) -> &'static str {
+    match status {
+        Status::Pass => "pass",
+        Status::Fail => "FAIL",
+        Status::Error => "ERROR",
+    }
 }
 
 fn ms(t: Option<f64>) -> String {
@@ -28,12 +40,30 @@ fn num(x: Option<f64>, digits: usize) -> String {
     x.map_or_else(|| "–".to_owned(), |x| format!("{x:.digits$}"))
 }
 
-/// The one-row-per-case table.
-pub fn summary_table(cases: &[CaseVerdict]) -> String {
+/// Text for a Markdown table cell: no pipes, no line breaks.
+fn cell(s: &str) -> String {
+    s.replace('|', "\\|").replace(['\n', '\r'], " ")
+}
+
+/// The one-row-per-case table; an errored case has a row with its verdict
+/// and no figures.
+pub fn summary_table(cases: &[CaseOutcome]) -> String {
     let mut out = String::new();
     out.push_str("| case | contact t ref. [ms] | contact t cand. [ms] | Δt [s] | closing speed ref. [m/s] | closing speed cand. [m/s] | worst channel: error / tolerance | lowest ISO 18571 | verdict |\n");
     out.push_str("|---|---|---|---|---|---|---|---|---|\n");
-    for case in cases {
+    for outcome in cases {
+        let case = match outcome {
+            CaseOutcome::Judged(j) => &j.verdict,
+            CaseOutcome::Errored(e) => {
+                let _ = writeln!(
+                    out,
+                    "| {} | – | – | – | – | – | – | – | {} |",
+                    cell(&e.name),
+                    status_word(Status::Error)
+                );
+                continue;
+            }
+        };
         let contact = case.contact.as_ref();
         let reference = contact.and_then(|c| c.reference.as_ref());
         let candidate = contact.and_then(|c| c.candidate.as_ref());
@@ -107,34 +137,6 @@ pub fn channel_table(case: &CaseVerdict) -> String {
         );
     }
     out
-}
-
-/// The figures of a case folder, in reading order: the paper's, the poses,
-/// the differences, then any other.
-pub fn figures_of(folder: &Path) -> Vec<String> {
-    let mut present: Vec<String> = std::fs::read_dir(folder)
-        .map(|entries| {
-            entries
-                .filter_map(|e| e.ok())
-                .map(|e| e.file_name().to_string_lossy().into_owned())
-                .filter(|n| n.ends_with(".svg") && !n.starts_with('.'))
-                .collect()
-        })
-        .unwrap_or_default();
-    let rank = |n: &str| {
-        PAPER_FIGURES
-            .iter()
-            .position(|f| f.file == n)
-            .unwrap_or(if n == "poses.svg" {
-                7
-            } else if n.starts_with("diff_") {
-                8
-            } else {
-                9
-            })
-    };
-    present.sort_by(|a, b| rank(a).cmp(&rank(b)).then(a.cmp(b)));
-    present
 }
 
 /// One case's impact figures, reference against candidate.
@@ -234,22 +236,47 @@ fn case_failures(case: &CaseVerdict) -> String {
     out
 }
 
-fn heading(outcome: &CheckOutcome) -> String {
-    let failed = outcome.cases.iter().filter(|c| !c.pass).count();
+/// "pass (3 cases: 3 passed, 0 failed, 0 errored)".
+fn verdict_line(report: &CheckReport) -> String {
     format!(
-        "# occupant check: {} ({} case{}, {} failed)\n\n",
-        verdict_word(outcome.pass()),
-        outcome.cases.len(),
-        if outcome.cases.len() == 1 { "" } else { "s" },
-        failed
+        "{} ({} case{}: {})",
+        status_word(report.status()),
+        report.cases.len(),
+        if report.cases.len() == 1 { "" } else { "s" },
+        report.counts()
     )
 }
 
+fn heading(report: &CheckReport) -> String {
+    format!("# occupant check: {}\n\n", verdict_line(report))
+}
+
+/// An errored case's paragraph: where it came from and what stopped it.
+fn error_paragraph(e: &CaseError) -> String {
+    format!("Error (source: {}): {}\n", e.source, e.message)
+}
+
 /// `report.md`; figures linked relative to the report.
-pub fn markdown(outcome: &CheckOutcome, out_dir: &Path) -> String {
-    let mut out = heading(outcome);
-    out.push_str(&summary_table(&outcome.cases));
-    for case in &outcome.cases {
+pub fn markdown(report: &CheckReport) -> String {
+    let mut out = heading(report);
+    out.push_str(&summary_table(&report.cases));
+    for outcome in &report.cases {
+        let JudgedCase {
+            verdict: case,
+            figures,
+        } = match outcome {
+            CaseOutcome::Judged(j) => j,
+            CaseOutcome::Errored(e) => {
+                let _ = write!(
+                    out,
+                    "\n## {}: {}\n\n{}",
+                    e.name,
+                    status_word(Status::Error),
+                    error_paragraph(e)
+                );
+                continue;
+            }
+        };
         let _ = write!(
             out,
             "\n## {}: {}\n\n{} against {}; source: {}\n\n",
@@ -267,10 +294,73 @@ pub fn markdown(outcome: &CheckOutcome, out_dir: &Path) -> String {
             out.push('\n');
         }
         out.push_str(&case_failures(case));
-        for figure in figures_of(&out_dir.join(&case.name)) {
+        for figure in figures {
             let _ = writeln!(out, "![{figure}]({}/{figure})", case.name);
         }
     }
+    out
+}
+
+/// The step summary for GitHub (`$GITHUB_STEP_SUMMARY`): the verdict, the
+/// case table, and for every case that did not pass its failing channels or
+/// its error. No figures: GitHub cannot show images linked by relative
+/// paths, and they are in `report.html`.
+pub fn step_summary(report: &CheckReport) -> String {
+    let mut out = format!("## occupant check: {}\n\n", verdict_line(report));
+    out.push_str(&summary_table(&report.cases));
+    for outcome in &report.cases {
+        match outcome {
+            CaseOutcome::Judged(JudgedCase { verdict: case, .. }) if !case.pass => {
+                let _ = writeln!(
+                    out,
+                    "\n### {}: {}\n\n{} against {}; source: {}\n",
+                    case.name,
+                    verdict_word(case.pass),
+                    case.candidate,
+                    case.reference,
+                    case.source
+                );
+                let failing: Vec<&ChannelVerdict> =
+                    case.channels.iter().filter(|c| !c.pass).collect();
+                if !failing.is_empty() {
+                    out.push_str("| failing channel | unit | max \\|diff\\| | at t [ms] | tolerance | error / tol. | ISO 18571 R | grade |\n|---|---|---|---|---|---|---|---|\n");
+                    for c in failing {
+                        let k = &c.comparison;
+                        let _ = writeln!(
+                            out,
+                            "| {} | {} | {:.3e} | {:.2} | {} | {:.2} | {} | {} |",
+                            k.channel,
+                            k.unit,
+                            k.max_abs_diff,
+                            k.t_max_abs_diff_s * 1e3,
+                            tolerance_text(c),
+                            c.error_to_tolerance,
+                            num(c.iso18571.as_ref().map(|r| r.overall), 4),
+                            c.iso18571.as_ref().map_or("–", |r| r.grade.name()),
+                        );
+                    }
+                    out.push('\n');
+                }
+                for f in case.failures() {
+                    let _ = writeln!(out, "- {f}");
+                }
+            }
+            CaseOutcome::Errored(e) => {
+                let _ = write!(
+                    out,
+                    "\n### {}: {}\n\n{}",
+                    e.name,
+                    status_word(Status::Error),
+                    error_paragraph(e)
+                );
+            }
+            CaseOutcome::Judged(_) => {}
+        }
+    }
+    let _ = writeln!(
+        out,
+        "\nEvery channel table and figure is in `{HTML_FILE}` beside `{MARKDOWN_FILE}` in the check's output folder."
+    );
     out
 }
 
@@ -283,39 +373,55 @@ fn escape_xml(s: &str) -> String {
 }
 
 /// `junit.xml`: a test suite per case, a test case per channel (and one for
-/// the contact), failures with their figures.
-pub fn junit(outcome: &CheckOutcome) -> String {
-    let total: usize = outcome
+/// the contact and one for the impact), failures with their figures; an
+/// errored case is a suite with one test case `run` holding an `<error>`.
+pub fn junit(report: &CheckReport) -> String {
+    let tests_of = |c: &CaseVerdict| {
+        c.channels.len() + usize::from(c.contact.is_some()) + usize::from(c.injury.is_some())
+    };
+    let failures_of = |c: &CaseVerdict| {
+        c.channels.iter().filter(|x| !x.pass).count()
+            + usize::from(c.contact.as_ref().is_some_and(|x| !x.pass))
+            + usize::from(c.injury.as_ref().is_some_and(|x| !x.pass))
+    };
+    let total: usize = report
         .cases
         .iter()
-        .map(|c| {
-            c.channels.len() + usize::from(c.contact.is_some()) + usize::from(c.injury.is_some())
-        })
+        .map(|c| c.verdict().map_or(1, tests_of))
         .sum();
-    let failed: usize = outcome
+    let failed: usize = report
         .cases
         .iter()
-        .map(|c| {
-            c.channels.iter().filter(|x| !x.pass).count()
-                + usize::from(c.contact.as_ref().is_some_and(|x| !x.pass))
-        })
+        .filter_map(CaseOutcome::verdict)
+        .map(failures_of)
         .sum();
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         out,
-        "<testsuites name=\"occupant check\" tests=\"{total}\" failures=\"{failed}\">"
+        "<testsuites name=\"occupant check\" tests=\"{total}\" failures=\"{failed}\" errors=\"{}\">",
+        report.errored()
     );
-    for case in &outcome.cases {
-        let tests = case.channels.len()
-            + usize::from(case.contact.is_some())
-            + usize::from(case.injury.is_some());
-        let failures = case.channels.iter().filter(|x| !x.pass).count()
-            + usize::from(case.contact.as_ref().is_some_and(|x| !x.pass))
-            + usize::from(case.injury.as_ref().is_some_and(|x| !x.pass));
+    for outcome in &report.cases {
+        let case = match outcome {
+            CaseOutcome::Judged(j) => &j.verdict,
+            CaseOutcome::Errored(e) => {
+                let name = escape_xml(&e.name);
+                let _ = writeln!(
+                    out,
+                    "  <testsuite name=\"{name}\" tests=\"1\" failures=\"0\" errors=\"1\">\n    <testcase classname=\"occupant.{name}\" name=\"run\">\n      <error message=\"{}\" type=\"error\">{}\nsource: {}</error>\n    </testcase>\n  </testsuite>",
+                    escape_xml(&e.message),
+                    escape_xml(&e.message),
+                    escape_xml(&e.source)
+                );
+                continue;
+            }
+        };
         let _ = writeln!(
             out,
-            "  <testsuite name=\"{}\" tests=\"{tests}\" failures=\"{failures}\">",
-            escape_xml(&case.name)
+            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\">",
+            escape_xml(&case.name),
+            tests_of(case),
+            failures_of(case)
         );
         let mut testcase = |name: &str, failures: &[String]| {
             let _ = write!(
@@ -371,6 +477,7 @@ fn html_table(markdown: &str) -> String {
             let class = match c.as_str() {
                 "FAIL" => " class=\"fail\"",
                 "pass" => " class=\"pass\"",
+                "ERROR" => " class=\"error\"",
                 _ => "",
             };
             let _ = write!(out, "<{tag}{class}>{c}</{tag}>");
@@ -381,19 +488,37 @@ fn html_table(markdown: &str) -> String {
     out
 }
 
-/// `report.html`: self-contained, every figure inline.
-pub fn html(outcome: &CheckOutcome, out_dir: &Path) -> String {
+/// `report.html`: self-contained, every figure inline, read from
+/// `out_dir/<case>/<figure>` for exactly the figures each case wrote (a
+/// figure that cannot be read is an error, not a silent gap).
+pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError> {
     let mut out = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>occupant check</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\n</style>\n</head>\n<body>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>occupant check</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail, td.error { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\np.error { color: #b00; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\n</style>\n</head>\n<body>\n",
     );
-    let title = heading(outcome);
+    let title = heading(report);
     let _ = writeln!(
         out,
         "<h1>{}</h1>",
         escape_xml(title.trim_start_matches("# ").trim())
     );
-    out.push_str(&html_table(&summary_table(&outcome.cases)));
-    for case in &outcome.cases {
+    out.push_str(&html_table(&summary_table(&report.cases)));
+    for outcome in &report.cases {
+        let JudgedCase {
+            verdict: case,
+            figures,
+        } = match outcome {
+            CaseOutcome::Judged(j) => j,
+            CaseOutcome::Errored(e) => {
+                let _ = writeln!(
+                    out,
+                    "<h2 id=\"{0}\">{0}: {1}</h2>\n<p class=\"error\">{2}</p>",
+                    escape_xml(&e.name),
+                    status_word(Status::Error),
+                    escape_xml(error_paragraph(e).trim())
+                );
+                continue;
+            }
+        };
         let _ = writeln!(
             out,
             "<h2 id=\"{0}\">{0}: {1}</h2>\n<p>{2} against {3}; source: {4}</p>",
@@ -417,61 +542,158 @@ pub fn html(outcome: &CheckOutcome, out_dir: &Path) -> String {
             out.push_str("</ul>\n");
         }
         let folder = out_dir.join(&case.name);
-        for figure in figures_of(&folder) {
-            if let Ok(svg) = std::fs::read_to_string(folder.join(&figure)) {
-                let _ = writeln!(
-                    out,
-                    "<figure data-file=\"{}/{}\">{}<figcaption>{}</figcaption></figure>",
-                    escape_xml(&case.name),
-                    escape_xml(&figure),
-                    svg,
-                    escape_xml(&figure)
-                );
-            }
+        for figure in figures {
+            let path = folder.join(figure);
+            let svg = std::fs::read_to_string(&path).map_err(|e| OutputError::new(&path, e))?;
+            let _ = writeln!(
+                out,
+                "<figure data-file=\"{}/{}\">{}<figcaption>{}</figcaption></figure>",
+                escape_xml(&case.name),
+                escape_xml(figure),
+                svg,
+                escape_xml(figure)
+            );
         }
     }
     // On load, count the figures the browser laid out with a non-empty box
     // and record it on <body>: what a headless browser test reads back.
     out.push_str(RENDER_CHECK);
     out.push_str("</body>\n</html>\n");
-    out
+    Ok(out)
 }
 
 /// Marks `<body data-figures="N" data-figures-rendered="M">` once the page
 /// has loaded; no network, no external script.
 const RENDER_CHECK: &str = "<script>\nwindow.addEventListener('load', function () {\n  var figures = document.querySelectorAll('figure svg');\n  var rendered = 0;\n  figures.forEach(function (svg) {\n    var box = svg.getBoundingClientRect();\n    var drawn = svg.querySelectorAll('polyline, path, line, polygon, circle, rect').length;\n    if (box.width > 0 && box.height > 0 && drawn > 0) { rendered += 1; }\n  });\n  document.body.setAttribute('data-figures', String(figures.length));\n  document.body.setAttribute('data-figures-rendered', String(rendered));\n});\n</script>\n";
 
+/// One case in `summary.json`: `"status"` first, then the verdict and the
+/// figures, or the error.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum CaseSummary<'a> {
+    Judged {
+        status: &'static str,
+        #[serde(flatten)]
+        verdict: &'a CaseVerdict,
+        figures: &'a [String],
+    },
+    Errored {
+        status: &'static str,
+        name: &'a str,
+        source: &'a str,
+        error: &'a str,
+    },
+}
+
 #[derive(Serialize)]
 struct CheckSummary<'a> {
     tool: String,
+    status: &'static str,
     pass: bool,
-    cases: &'a [CaseVerdict],
+    passed: usize,
+    failed: usize,
+    errored: usize,
+    cases: Vec<CaseSummary<'a>>,
 }
 
-/// Writes the four reports, and appends `report.md` to the file named by
-/// `$GITHUB_STEP_SUMMARY` when that is set.
-pub fn write_reports(outcome: &CheckOutcome, out_dir: &Path) -> Result<(), OutputError> {
-    let md = markdown(outcome, out_dir);
-    let json = serde_json::to_string_pretty(&CheckSummary {
+/// `summary.json`: every figure, verdict and error.
+pub fn summary_json(report: &CheckReport) -> String {
+    let cases = report
+        .cases
+        .iter()
+        .map(|c| match c {
+            CaseOutcome::Judged(j) => CaseSummary::Judged {
+                status: c.status().name(),
+                verdict: &j.verdict,
+                figures: &j.figures,
+            },
+            CaseOutcome::Errored(e) => CaseSummary::Errored {
+                status: c.status().name(),
+                name: &e.name,
+                source: &e.source,
+                error: &e.message,
+            },
+        })
+        .collect();
+    serde_json::to_string_pretty(&CheckSummary {
         tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
-        pass: outcome.pass(),
-        cases: &outcome.cases,
+        status: report.status().name(),
+        pass: report.pass(),
+        passed: report.passed(),
+        failed: report.failed(),
+        errored: report.errored(),
+        cases,
     })
     .expect("verdicts serialize")
-        + "\n";
-    write_atomic(&out_dir.join(MARKDOWN_FILE), md.as_bytes())?;
-    write_atomic(&out_dir.join(HTML_FILE), html(outcome, out_dir).as_bytes())?;
-    write_atomic(&out_dir.join(JUNIT_FILE), junit(outcome).as_bytes())?;
-    write_atomic(&out_dir.join(SUMMARY_FILE), json.as_bytes())?;
-    if let Some(path) = std::env::var_os("GITHUB_STEP_SUMMARY").filter(|p| !p.is_empty()) {
-        use std::io::Write as _;
-        let path = std::path::PathBuf::from(path);
-        std::fs::OpenOptions::new()
-            .create(true)
-            .append(true)
-            .open(&path)
-            .and_then(|mut f| f.write_all(md.as_bytes()))
-            .map_err(|e| OutputError::new(&path, e))?;
+        + "\n"
+}
+
+/// Removes the reports of an earlier check or comparison from `out_dir`.
+pub fn remove_reports(out_dir: &Path) -> Result<(), OutputError> {
+    remove_files(out_dir, &REPORT_FILES)
+}
+
+/// Writes the four reports into `out_dir` as one set: the old set is
+/// removed first, and the new one is there whole or not at all.
+pub fn write_check_reports(report: &CheckReport, out_dir: &Path) -> Result<(), OutputError> {
+    let md = markdown(report);
+    let html = html(report, out_dir)?;
+    let junit = junit(report);
+    let json = summary_json(report);
+    remove_reports(out_dir)?;
+    write_set(
+        out_dir,
+        &[
+            (MARKDOWN_FILE, md.as_bytes()),
+            (HTML_FILE, html.as_bytes()),
+            (JUNIT_FILE, junit.as_bytes()),
+            (SUMMARY_FILE, json.as_bytes()),
+        ],
+    )
+}
+
+/// Appends the [`step_summary`] to `path` (what `$GITHUB_STEP_SUMMARY`
+/// names).
+pub fn append_step_summary(path: &Path, report: &CheckReport) -> Result<(), OutputError> {
+    use std::io::Write as _;
+    std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+        .and_then(|mut f| f.write_all(step_summary(report).as_bytes()))
+        .map_err(|e| OutputError::new(path, e))
+}
+
+/// The step summary file GitHub names in `$GITHUB_STEP_SUMMARY`, if set.
+pub fn step_summary_path() -> Option<std::path::PathBuf> {
+    std::env::var_os("GITHUB_STEP_SUMMARY")
+        .filter(|p| !p.is_empty())
+        .map(std::path::PathBuf::from)
+}
+
+/// The reports of cases that all ran, as `occupant compare` has them: each
+/// case's figures are `<case>/<channel>.svg` for its channels, the files
+/// compare writes. Also appends the step summary when `$GITHUB_STEP_SUMMARY`
+/// is set; if that fails, it warns on stderr and the reports stand.
+///
+/// Kept for `compare_files` until it builds a [`CheckReport`] with the
+/// figures it wrote and calls [`write_check_reports`] (and leaves the step
+/// summary to `main`, as `check` does).
+pub fn write_reports(outcome: &CheckOutcome, out_dir: &Path) -> Result<(), OutputError> {
+    let report = CheckReport::from_verdicts(outcome.clone(), |case| {
+        case.channels
+            .iter()
+            .map(|c| format!("{}.svg", c.comparison.channel))
+            .collect()
+    });
+    write_check_reports(&report, out_dir)?;
+    if let Some(path) = step_summary_path()
+        && let Err(e) = append_step_summary(&path, &report)
+    {
+        eprintln!(
+            "warning: $GITHUB_STEP_SUMMARY: {}",
+            crate::results::error_chain(&e)
+        );
     }
     Ok(())
 }

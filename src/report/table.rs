@@ -1,9 +1,11 @@
-//! The text tables `occupant run` prints: key figures per solver side by
-//! side, then the channel-by-channel comparison.
+//! The text tables the CLI prints: for `occupant run` the key figures per
+//! solver side by side, then the channel-by-channel comparison; for
+//! `occupant check` and `compare` the verdicts.
 
 use super::summary::{RunSummary, SolverSummary};
 use crate::contact::ContactEvent;
 use crate::history::KeyFigures;
+use crate::results::{CaseOutcome, CheckOutcome, CheckReport};
 use std::fmt::Write;
 
 fn never_or(x: Option<f64>, scale: f64, digits: usize) -> String {
@@ -148,10 +150,20 @@ pub fn comparison(summary: &RunSummary) -> String {
     out
 }
 
-/// The verdict of a check or comparison: a line per case, then every failure.
-pub fn check(outcome: &crate::results::CheckOutcome) -> String {
+/// The verdict of a check: a line per case (pass, FAIL or ERROR, in the
+/// order given), every failure and error, and a closing line counting
+/// them: `3 passed, 1 failed, 1 errored`.
+pub fn check_report(report: &CheckReport) -> String {
     let mut out = String::new();
-    for case in &outcome.cases {
+    for outcome in &report.cases {
+        let case = match outcome {
+            CaseOutcome::Judged(j) => &j.verdict,
+            CaseOutcome::Errored(e) => {
+                let _ = writeln!(out, "{:<5} {:<24} ({})", "ERROR", e.name, e.source);
+                let _ = writeln!(out, "      {}", e.message);
+                continue;
+            }
+        };
         let worst = case.worst_channel().map_or_else(String::new, |w| {
             format!(
                 "worst {} at {:.2} of its tolerance",
@@ -171,14 +183,14 @@ pub fn check(outcome: &crate::results::CheckOutcome) -> String {
             let _ = writeln!(out, "      {failure}");
         }
     }
-    let failed = outcome.cases.iter().filter(|c| !c.pass).count();
-    let _ = writeln!(
-        out,
-        "{} of {} cases within tolerance",
-        outcome.cases.len() - failed,
-        outcome.cases.len()
-    );
+    let _ = writeln!(out, "{}", report.counts());
     out
+}
+
+/// The verdict of a comparison (cases that all ran), as [`check_report`]
+/// shows it.
+pub fn check(outcome: &CheckOutcome) -> String {
+    check_report(&CheckReport::from_verdicts(outcome.clone(), |_| Vec::new()))
 }
 
 /// `occupant hic`'s table.

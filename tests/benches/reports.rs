@@ -3,9 +3,10 @@
 //! channel pair, one scenario's whole check, and the reports of a check.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use occupant::check::{CheckOutcome, check_scenario};
+use occupant::check::check_scenario;
 use occupant::compare::iso18571::rate;
-use occupant::report::check::write_reports;
+use occupant::report::check::write_check_reports;
+use occupant::results::{CaseOutcome, CheckReport};
 use occupant::scenario::Scenario;
 use std::hint::black_box;
 use std::path::Path;
@@ -26,9 +27,11 @@ fn reports(c: &mut Criterion) {
         b.iter(|| check_scenario(&scenario, Path::new("paper.toml"), dir.path()).unwrap())
     });
     let case = check_scenario(&scenario, Path::new("paper.toml"), dir.path()).unwrap();
-    let outcome = CheckOutcome { cases: vec![case] };
+    let report = CheckReport {
+        cases: vec![CaseOutcome::Judged(case)],
+    };
     group.bench_function("check_paper_reports", |b| {
-        b.iter(|| write_reports(black_box(&outcome), dir.path()).unwrap())
+        b.iter(|| write_check_reports(black_box(&report), dir.path()).unwrap())
     });
     group.finish();
 }
