@@ -19,7 +19,8 @@
 //!   `<out>/.<name>.lock` (an advisory `flock`, taken without waiting). A
 //!   second writer of the same folder is refused with a message naming the
 //!   lock. The kernel releases the lock when its holder exits, however it
-//!   exits, so a dead process never blocks a later run. Lock files are empty
+//!   exits, so a dead process never blocks a later run. On a file system
+//!   without locks the writer goes on unlocked. Lock files are empty
 //!   and stay in place (removing them would race with a process about to
 //!   lock them).
 //! - **Stale temporaries**: a process killed while writing leaves its
@@ -304,10 +305,12 @@ fn try_lock(file: &File) -> std::io::Result<bool> {
         return Ok(true);
     }
     let e = std::io::Error::last_os_error();
-    if e.kind() == std::io::ErrorKind::WouldBlock {
-        Ok(false)
-    } else {
-        Err(e)
+    match e.raw_os_error() {
+        _ if e.kind() == std::io::ErrorKind::WouldBlock => Ok(false),
+        // A file system without locks (some network mounts): go on unlocked,
+        // as without flock; each folder is still replaced whole.
+        Some(code) if [libc::ENOLCK, libc::ENOSYS, libc::EOPNOTSUPP].contains(&code) => Ok(true),
+        _ => Err(e),
     }
 }
 
