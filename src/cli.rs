@@ -2,6 +2,7 @@
 //! scenario itself happens in the library.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use std::num::NonZeroUsize;
 use std::path::PathBuf;
 
 /// Unbelted car occupant in a frontal impact: the planar three-body model of
@@ -10,7 +11,8 @@ use std::path::PathBuf;
 ///
 /// Exit status: 0 success (for `check` and `compare`: every case within its
 /// tolerances), 1 some case out of tolerance (`check`, `compare`), 2 error
-/// (bad input, failed run, unwritable output).
+/// (bad input, failed run, unwritable output, a folder another process is
+/// writing; for `check`: any case that errored).
 #[derive(Debug, Parser)]
 #[command(name = "occupant", version, about, long_about)]
 pub struct Cli {
@@ -27,9 +29,11 @@ pub enum Command {
     /// time: t_s and every channel, SI units in the column names, the same
     /// times in both), comparison.csv (one row per channel: max, relative and
     /// RMS difference, peaks in each solver) and summary.json; prints the key
-    /// figures side by side and the comparison. Files are renamed into place
-    /// only when the whole run succeeded; outputs of a solver not run this time
-    /// are removed.
+    /// figures side by side and the comparison. The folder is built whole
+    /// under a temporary name and swapped into place when the run succeeded,
+    /// so it holds this run's files and nothing else, and a failed run leaves
+    /// the old one as it was. A second process writing the same folder is
+    /// refused (lock DIR/.<name>.lock).
     Run {
         /// Scenario file (TOML; keys in scenarios/README.md). Without it, the
         /// built-in paper scenario (scenarios/paper.toml) runs.
@@ -50,8 +54,10 @@ pub enum Command {
     /// and per scenario DIR/<name>/: what `run` writes, the paper's figures
     /// (fig4_x1.svg, fig4_v1.svg, fig4_a1.svg, fig5_theta.svg, fig5_omega.svg,
     /// fig5_eps.svg, fig6_v_cg3_rel.svg) and a diff_<channel>.svg per channel.
-    /// Scenarios run in parallel. Exit 0 when all pass, 1 when any fails, 2 on
-    /// an error.
+    /// Scenarios run in parallel. A scenario whose run fails is reported as
+    /// errored beside the others. Exit 0 when all pass, 1 when any fails (and
+    /// none errored), 2 when any errored or the check could not run (an
+    /// invalid scenario file stops it before anything runs).
     Check {
         /// Scenario files, or folders of *.toml files.
         #[arg(value_name = "PATHS", default_value = "scenarios")]
@@ -59,6 +65,10 @@ pub enum Command {
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
+        /// Scenarios run at a time; default: one per core. The outputs are
+        /// the same bytes for any N.
+        #[arg(long, value_name = "N", value_parser = parse_jobs)]
+        jobs: Option<NonZeroUsize>,
     },
     /// Compare two time-history CSVs that have a t_s column (a test against
     /// the model, two codes, two versions): per channel the differences and
@@ -153,6 +163,11 @@ fn parse_cfc(s: &str) -> Result<CfcOrNone, String> {
             .map(|c| CfcOrNone(Some(c)))
             .map_err(|e| format!("{e}, or none"))
     }
+}
+
+fn parse_jobs(s: &str) -> Result<NonZeroUsize, String> {
+    s.parse()
+        .map_err(|_| format!("{s:?} must be a whole number of at least 1"))
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {

@@ -1,16 +1,15 @@
 //! One run of a scenario, end to end: model → solvers (in lockstep on the
-//! output grid) → histories → comparison → summary. Every file lands in
-//! `<out>/<name>/` through a temporary name, after every solver succeeded.
+//! output grid) → histories → comparison → summary. The folder
+//! `<out>/<name>/` is built whole under a temporary name and swapped into
+//! place only after everything succeeded ([`crate::output::replace_folder`]).
 
-use crate::compare::{
-    ChannelComparison, ComparisonAccumulator, ContactComparison, InjuryComparison,
-};
-use crate::contact::ContactEvent;
-use crate::history::{CsvHistory, FigureAccumulator, KeyFigures, OutputGrid, Sample};
-use crate::injury::{InjuryAccumulator, InjuryFigures};
+use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
+use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, Sample};
+use crate::injury::InjuryAccumulator;
 use crate::model::Model;
-use crate::output::OutputError;
+use crate::output::{OnError, OutputError};
 use crate::report::summary::{RunSummary, SolverSummary};
+pub use crate::results::{Comparison, Results, SolverResult};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::solver::{AnalyticSolver, EngineSolver, RunError, Solver, SolverKind};
 use std::path::{Path, PathBuf};
@@ -27,6 +26,9 @@ pub enum Error {
     /// Any other input that cannot be used: a path, a CSV file.
     #[error("{path}: {message}")]
     Input { path: PathBuf, message: String },
+    /// The worker threads of a check could not be started.
+    #[error("cannot start {jobs} worker threads: {message}")]
+    Threads { jobs: usize, message: String },
 }
 
 /// Which solvers a run uses.
@@ -55,35 +57,6 @@ pub const POSES_FILE: &str = "poses.svg";
 /// The history file of a solver.
 pub fn history_file(kind: SolverKind) -> String {
     format!("{}.csv", kind.name())
-}
-
-/// What one solver produced.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SolverResult {
-    pub figures: KeyFigures,
-    /// The head's first contact with a panel, if any.
-    pub contact: Option<ContactEvent>,
-    /// Under a `[contact]` law: HIC and the impact's figures.
-    pub injury: Option<InjuryFigures>,
-}
-
-/// Analytic (reference) against engine (candidate), when both ran.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Comparison {
-    /// Per channel, over the output times both histories have.
-    pub channels: Vec<ChannelComparison>,
-    /// When both solvers saw a contact.
-    pub contact: Option<ContactComparison>,
-    /// Under a `[contact]` law.
-    pub injury: Option<InjuryComparison>,
-}
-
-/// What the solvers produced.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Results {
-    pub analytic: Option<SolverResult>,
-    pub engine: Option<SolverResult>,
-    pub comparison: Option<Comparison>,
 }
 
 /// Whether [`simulate`] keeps every sample in memory (for ratings and
@@ -277,9 +250,13 @@ pub fn solve(scenario: &Scenario, kind: SolverKind) -> Result<SolverResult, RunE
 }
 
 /// Runs a scenario and writes into `<out_dir>/<name>/`: a history per solver,
-/// `comparison.csv` when both ran, and `summary.json`. Outputs of a solver
-/// not selected this time are removed, so the folder never mixes runs.
-/// `source` names where the scenario came from.
+/// `comparison.csv` when both ran, `poses.svg` and `summary.json`. The
+/// folder is replaced as a whole, so it holds this run's files and nothing
+/// else (no output of another solver selection, contact setting or command
+/// survives); a failed run leaves the old folder as it was. Refused while
+/// another process writes the same folder. Stale temporaries of dead
+/// processes in `out_dir` are removed first. `source` names where the
+/// scenario came from.
 pub fn run_scenario(
     scenario: &Scenario,
     source: &Path,
@@ -287,6 +264,7 @@ pub fn run_scenario(
     selection: Selection,
 ) -> Result<RunOutcome, Error> {
     let folder = out_dir.join(&scenario.name);
+    crate::output::remove_stale_temporaries(out_dir, None);
     in_folder(&folder, |folder| {
         write_run(scenario, source, folder, selection, Keep::Figures)
     })
@@ -294,7 +272,8 @@ pub fn run_scenario(
 }
 
 /// Runs and writes everything `occupant run` writes into `folder` (which
-/// exists); returns the summary and what [`simulate`] produced.
+/// exists, and is empty: the temporary folder of [`in_folder`]); returns the
+/// summary and what [`simulate`] produced.
 pub fn write_run(
     scenario: &Scenario,
     source: &Path,
@@ -332,15 +311,8 @@ pub fn write_run(
     for csv in csvs {
         csv.finish()?;
     }
-    let comparison_path = folder.join(COMPARISON_FILE);
-    match comparison_csv {
-        Some(text) => crate::output::write_atomic(&comparison_path, text.as_bytes())?,
-        None => remove_stale(&comparison_path)?,
-    }
-    for kind in [SolverKind::Analytic, SolverKind::Engine] {
-        if !selection.kinds().contains(&kind) {
-            remove_stale(&folder.join(history_file(kind)))?;
-        }
+    if let Some(text) = comparison_csv {
+        crate::output::write_atomic(&folder.join(COMPARISON_FILE), text.as_bytes())?;
     }
     crate::output::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
     crate::output::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
@@ -396,25 +368,13 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
     })
 }
 
-/// Runs `work` with `folder` created; a failure leaves no trace of a folder
-/// it created (every file is renamed into place only once all succeeded, so
-/// the folder is then empty).
+/// Replaces `folder` as a whole by what `work` writes into the (empty,
+/// temporary) folder it is given; a failure leaves the old folder as it was
+/// and no trace of the new one. Refused while another process writes the
+/// same folder. See [`crate::output::replace_folder`].
 pub fn in_folder<T>(
     folder: &Path,
     work: impl FnOnce(&Path) -> Result<T, Error>,
 ) -> Result<T, Error> {
-    let created = !folder.exists();
-    std::fs::create_dir_all(folder).map_err(|e| OutputError::new(folder, e))?;
-    let result = work(folder);
-    if result.is_err() && created {
-        let _ = std::fs::remove_dir(folder);
-    }
-    result
-}
-
-fn remove_stale(path: &Path) -> Result<(), OutputError> {
-    match std::fs::remove_file(path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(OutputError::new(path, e)),
-        _ => Ok(()),
-    }
+    crate::output::replace_folder(folder, OnError::KeepOld, work)
 }
