@@ -83,9 +83,16 @@ pub fn check(
     progress: &(dyn Fn(&str) + Sync),
 ) -> Result<CheckReport, Error> {
     let files = scenario_files(paths)?;
+    // Every file is read, validated and held against the solvers' limits
+    // before anything runs.
     let scenarios: Vec<(Scenario, PathBuf)> = files
         .into_iter()
-        .map(|f| Scenario::load(&f).map(|s| (s, f)))
+        .map(|f| {
+            let s = Scenario::load(&f)?;
+            let model = crate::model::Model::from_scenario(&s);
+            crate::solver::limits::check(&s, &model, Selection::Both.kinds())?;
+            Ok::<_, crate::scenario::ScenarioError>((s, f))
+        })
         .collect::<Result<_, _>>()?;
     for (i, (s, f)) in scenarios.iter().enumerate() {
         if let Some((_, other)) = scenarios[..i].iter().find(|(o, _)| o.name == s.name) {

@@ -264,6 +264,10 @@ pub fn run_scenario(
     selection: Selection,
 ) -> Result<RunOutcome, Error> {
     let folder = out_dir.join(&scenario.name);
+    // A scenario beyond the solvers' limits is refused before anything is
+    // created (simulate checks again, for every other caller).
+    let model = Model::from_scenario(scenario);
+    crate::solver::limits::check(scenario, &model, selection.kinds())?;
     crate::output::remove_stale_temporaries(out_dir, None);
     in_folder(&folder, |folder| {
         write_run(scenario, source, folder, selection, Keep::Figures)
@@ -327,39 +331,51 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
         .into_iter()
         .flatten()
         .find_map(|r| r.contact.as_ref());
-    let (t_last, title) = match contact {
-        Some(c) => (
-            c.t_s,
-            format!(
-                "{}: poses up to contact with {} at {:.2} ms (analytic solver)",
-                scenario.name,
-                c.panel,
-                c.t_s * 1e3
-            ),
+    // drawn by the analytic solver when it ran, else by the engine: a run
+    // of one solver never depends on the other
+    let kind = if results.analytic.is_some() {
+        SolverKind::Analytic
+    } else {
+        SolverKind::Engine
+    };
+    let t_last = match contact {
+        Some(c) => c.t_s,
+        None => [&results.analytic, &results.engine]
+            .into_iter()
+            .flatten()
+            .map(|r| r.figures.t_end_s)
+            .fold(0.0, f64::max),
+    };
+    let title = match contact {
+        Some(c) => format!(
+            "{}: poses up to contact with {} at {:.2} ms ({} solver)",
+            scenario.name,
+            c.panel,
+            c.t_s * 1e3,
+            kind.name()
         ),
-        None => {
-            let t_end = [&results.analytic, &results.engine]
-                .into_iter()
-                .flatten()
-                .map(|r| r.figures.t_end_s)
-                .fold(0.0, f64::max);
-            let what = if scenario.panels.is_empty() {
+        None => format!(
+            "{}: poses up to {:.1} ms, {} ({} solver)",
+            scenario.name,
+            t_last * 1e3,
+            if scenario.panels.is_empty() {
                 "no panels"
             } else {
                 "no contact"
-            };
-            (
-                t_end,
-                format!(
-                    "{}: poses up to {:.1} ms, {what} (analytic solver)",
-                    scenario.name,
-                    t_end * 1e3
-                ),
-            )
-        }
+            },
+            kind.name()
+        ),
     };
-    let poses = crate::report::poses::poses(&model, scenario.analytic.dt_s, t_last)
-        .map_err(RunError::from)?;
+    let mut solver: Box<dyn Solver + '_> = match kind {
+        SolverKind::Analytic => Box::new(AnalyticSolver::new(&model, scenario.analytic.dt_s)),
+        SolverKind::Engine => Box::new(EngineSolver::new(
+            &model,
+            &scenario.engine,
+            crate::report::poses::grid(t_last),
+            false,
+        )),
+    };
+    let poses = crate::report::poses::poses(solver.as_mut(), t_last).map_err(RunError::from)?;
     crate::report::poses::svg(&model, &poses, &title).map_err(|e| {
         Error::Output(OutputError::new(
             &std::path::PathBuf::from(POSES_FILE),

@@ -321,22 +321,16 @@ fn compare_refuses_bad_files_with_exit_2() {
     );
 }
 
-/// The paper scenario under another name that diverges at run time: a huge
-/// front stiffness on a coarse analytic step goes non-finite (the solver's
-/// `SolveError::NonFinite`), after validation has passed.
+/// The impact scenario under another name that fails at run time, after
+/// every check before the run has passed: friction's slip damping outgrows
+/// the engine's explicit step at the head's impact (61 ms). (A step beyond
+/// RK4's stability, which used to diverge, is now refused before the run.)
 fn diverging_named(name: &str) -> String {
-    let old_dt = "[analytic]\ndt_s = 1e-4";
-    let text = paper_named(name, "1e-5");
-    assert!(
-        text.contains(old_dt),
-        "paper.toml has an [analytic] dt_s line"
-    );
-    text.replace(old_dt, "[analytic]\ndt_s = 1e-3")
-        .replace(
-            "front_stiffness_n_per_m = 800000.0",
-            "front_stiffness_n_per_m = 1e12",
-        )
-        .replace("output_interval_s = 1e-4", "output_interval_s = 1e-3")
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml");
+    let text = std::fs::read_to_string(path).unwrap();
+    assert!(text.contains("friction = 0.0") && text.contains("name = \"paper_impact\""));
+    text.replace("name = \"paper_impact\"", &format!("name = \"{name}\""))
+        .replace("friction = 0.0", "friction = 1.0")
 }
 
 fn json(path: PathBuf) -> serde_json::Value {
@@ -385,14 +379,14 @@ fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
         stdout.contains("ERROR diverging") && stdout.contains("b.toml"),
         "names the scenario and its file: {stdout}"
     );
-    assert!(stdout.contains("non-finite at t = "), "{stdout}");
+    assert!(stdout.contains("outgrew the step"), "{stdout}");
     assert_eq!(
         stdout.lines().last(),
         Some("1 passed, 1 failed, 1 errored"),
         "{stdout}"
     );
     assert!(
-        stderr.contains("error: diverging (") && stderr.contains("non-finite"),
+        stderr.contains("error: diverging (") && stderr.contains("outgrew the step"),
         "{stderr}"
     );
     let out = dir.path().join("out");
@@ -414,7 +408,7 @@ fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
         "{md}"
     );
     let html = text(out.join("report.html"));
-    assert!(html.contains("diverging: ERROR") && html.contains("non-finite"));
+    assert!(html.contains("diverging: ERROR") && html.contains("outgrew the step"));
     let junit = text(out.join("junit.xml"));
     assert!(junit.contains("errors=\"1\">"), "{junit}");
     assert_eq!(junit.matches("<error ").count(), 1, "{junit}");
@@ -442,7 +436,12 @@ fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
     assert_eq!(errored["status"], "error");
     assert_eq!(errored["name"], "diverging");
     assert!(errored["source"].as_str().unwrap().ends_with("b.toml"));
-    assert!(errored["error"].as_str().unwrap().contains("non-finite"));
+    assert!(
+        errored["error"]
+            .as_str()
+            .unwrap()
+            .contains("outgrew the step")
+    );
     assert!(out.join("good/summary.json").exists() && out.join("coarse/engine.csv").exists());
     assert!(
         !out.join("diverging").exists(),

@@ -107,11 +107,18 @@ fn refused(text: &str, needles: &[&str]) {
     for needle in needles {
         assert!(stderr.contains(needle), "stderr names {needle:?}: {stderr}");
     }
+    // nothing but, after a run-time failure, the empty lock file a run
+    // takes (documented: kept, as removing it would race a later run)
     let out = dir.path().join("out");
     let written: Vec<_> = std::fs::read_dir(&out)
         .map(|d| d.flatten().map(|e| e.path()).collect())
         .unwrap_or_default();
-    assert!(written.is_empty(), "nothing written: {written:?}");
+    let is_lock = |p: &PathBuf| {
+        p.file_name().is_some_and(|n| {
+            n.to_string_lossy().starts_with('.') && n.to_string_lossy().ends_with(".lock")
+        }) && std::fs::metadata(p).is_ok_and(|m| m.len() == 0)
+    };
+    assert!(written.iter().all(is_lock), "nothing written: {written:?}");
 }
 
 fn scenario(text: &str) -> Scenario {

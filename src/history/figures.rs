@@ -23,7 +23,8 @@ pub struct KeyFigures {
     pub energy_end_j: f64,
     /// E(t_end) − E(0).
     pub energy_change_j: f64,
-    /// max over the run of |E(t) − E(0)| / |E(0)|.
+    /// max over the run of |E(t) − W(t) − E(0)| / |E(0)|, W the work of a
+    /// prescribed pulse (0 without one).
     pub energy_drift_rel: f64,
     pub t_end_s: f64,
     pub rows: u64,
@@ -113,7 +114,9 @@ impl FigureAccumulator {
             .offer(previous.as_ref(), s, |s| s.v_cg3_rel_m_per_s);
         self.max_energy_dev_j = self
             .max_energy_dev_j
-            .max((s.energy_j - first.energy_j).abs());
+            // under a pulse, the departure from the balance with the work
+            // the prescribed motion did (0 otherwise)
+            .max((s.energy_j - s.pulse_work_j - first.energy_j).abs());
         self.last = Some(*s);
         self.rows += 1;
     }

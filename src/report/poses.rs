@@ -2,11 +2,13 @@
 //! at six equal intervals up to the contact (or the end of the run), with the
 //! panels, in body 1's frame (origin at the hip joint, x forward, y up).
 //!
-//! The poses come from the analytic solver, re-run to each pose time (it
-//! costs a fraction of a millisecond), so no history is held in memory.
+//! The poses come from a solver re-run to each pose time (the analytic
+//! solver when it ran: a fraction of a millisecond; else the engine), so no
+//! history is held in memory.
 
+use crate::history::OutputGrid;
 use crate::model::{Model, State};
-use crate::solver::{AnalyticSolver, SolveError, Solver};
+use crate::solver::{SolveError, Solver};
 use plotters::prelude::*;
 
 /// Number of equal intervals drawn: 7 poses, from t = 0 to the last time.
@@ -19,16 +21,18 @@ pub struct Pose {
     pub state: State,
 }
 
-/// The poses at i·t_last/6, i = 0…6, from the analytic solver at `dt_s`.
-pub fn poses(model: &Model, dt_s: f64, t_last_s: f64) -> Result<Vec<Pose>, SolveError> {
-    let mut solver = AnalyticSolver::new(model, dt_s);
-    (0..=INTERVALS)
-        .map(|i| {
-            let t = if i == INTERVALS {
-                t_last_s
-            } else {
-                t_last_s * i as f64 / INTERVALS as f64
-            };
+/// The pose times: i·t_last/6, i = 0…6, as an output grid (a solver that
+/// lands its steps on a grid, the engine, is built on it).
+pub fn grid(t_last_s: f64) -> OutputGrid {
+    OutputGrid::new(t_last_s, t_last_s / INTERVALS as f64)
+}
+
+/// The poses at the times of [`grid`], from `solver` (new, not stopping at
+/// contact).
+pub fn poses(solver: &mut dyn Solver, t_last_s: f64) -> Result<Vec<Pose>, SolveError> {
+    grid(t_last_s)
+        .times()
+        .map(|t| {
             let sample = solver
                 .advance_to(t)?
                 .expect("a solver that does not stop at contact always samples");

@@ -65,9 +65,14 @@ pub struct SimulationSummary {
 
 /// What `after_contact` says when the runs go on through the panel.
 pub const RUNS_THROUGH: &str = "not modelled: no contact force; the histories run on as if the head passed through the panel, as the paper's curves do";
-/// What `after_contact` says under a `[contact]` law.
+/// What `after_contact` says under a `[contact]` law, by the solvers that
+/// ran.
 pub const RESOLVED: &str =
     "resolved by the [contact] law: the head is pushed back by the panel, in both solvers";
+pub const RESOLVED_ANALYTIC: &str =
+    "resolved by the [contact] law: the head is pushed back by the panel (analytic solver)";
+pub const RESOLVED_ENGINE: &str =
+    "resolved by the [contact] law: the head is pushed back by the panel (engine)";
 /// What `after_contact` says when the runs stop at the contact.
 pub const STOPS_AT_CONTACT: &str =
     "each solver's histories end at its last output time before its first contact";
@@ -85,6 +90,30 @@ pub struct ComparisonSummary {
     pub injury: Option<InjuryComparison>,
 }
 
+/// A crash pulse driving body 1 (`[pulse]`).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PulseSummary {
+    pub shape: &'static str,
+    /// The largest deceleration over t ≥ 0.
+    pub peak_deceleration_m_per_s2: f64,
+    /// From t = 0 to the pulse's end (a table's last sample).
+    pub duration_s: f64,
+    /// The speed the pulse takes off the car, v1(0) − v1(end): positive for
+    /// a deceleration.
+    pub delta_v_m_per_s: f64,
+}
+
+impl PulseSummary {
+    pub fn of(pulse: &crate::model::Pulse) -> PulseSummary {
+        PulseSummary {
+            shape: pulse.shape.name(),
+            peak_deceleration_m_per_s2: pulse.peak_deceleration_m_per_s2(),
+            duration_s: pulse.end_s(),
+            delta_v_m_per_s: pulse.delta_v_m_per_s(),
+        }
+    }
+}
+
 /// Everything `summary.json` holds.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RunSummary {
@@ -93,6 +122,9 @@ pub struct RunSummary {
     pub source: String,
     pub tool: String,
     pub simulation: SimulationSummary,
+    /// Under a `[pulse]`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub pulse: Option<PulseSummary>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analytic: Option<SolverSummary>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -122,11 +154,19 @@ impl RunSummary {
                 after_contact: if scenario.simulation.stop_at_contact {
                     STOPS_AT_CONTACT
                 } else if scenario.contact.is_some() {
-                    RESOLVED
+                    match (&analytic, &engine) {
+                        (Some(_), None) => RESOLVED_ANALYTIC,
+                        (None, Some(_)) => RESOLVED_ENGINE,
+                        _ => RESOLVED,
+                    }
                 } else {
                     RUNS_THROUGH
                 },
             },
+            pulse: crate::model::Model::from_scenario(scenario)
+                .base
+                .pulse()
+                .map(PulseSummary::of),
             analytic,
             engine,
             comparison: comparison.map(|c| ComparisonSummary {

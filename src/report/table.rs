@@ -72,6 +72,17 @@ pub fn key_figures(summary: &RunSummary) -> String {
             summary.scenario, first.t_end_s, first.rows
         );
     }
+    if let Some(p) = &summary.pulse {
+        let _ = writeln!(
+            out,
+            "pulse {}: peak {:.2} m/s² ({:.2} g), {:.1} ms, ΔV {:.3} m/s",
+            p.shape,
+            p.peak_deceleration_m_per_s2,
+            p.peak_deceleration_m_per_s2 / crate::injury::hic::G,
+            p.duration_s * 1e3,
+            p.delta_v_m_per_s
+        );
+    }
     let _ = write!(out, "{:<24}", "");
     for (name, _) in &columns {
         let _ = write!(out, " {name:>14}");
@@ -110,8 +121,46 @@ pub fn key_figures(summary: &RunSummary) -> String {
         }
         let _ = writeln!(out, "after contact: {}", summary.simulation.after_contact);
     }
+    if columns.iter().any(|(_, s)| s.injury.is_some()) {
+        for (label, show) in INJURY_FIGURES {
+            let _ = write!(out, "{label:<24}");
+            for (_, s) in &columns {
+                let text = s.injury.as_ref().map_or_else(|| "-".to_owned(), show);
+                let _ = write!(out, " {text:>14}");
+            }
+            out.push('\n');
+        }
+    }
     out
 }
+
+type InjuryFigure = (&'static str, fn(&crate::injury::InjuryFigures) -> String);
+
+/// The head's injury figures `run` prints under a `[contact]` law (CFC 1000
+/// resultant; windows in ms).
+const INJURY_FIGURES: [InjuryFigure; 7] = [
+    ("HIC15", |i| format!("{:.1}", i.head.hic15)),
+    ("  window [ms]", |i| {
+        format!(
+            "{:.1}-{:.1}",
+            i.head.hic15_t1_s * 1e3,
+            i.head.hic15_t2_s * 1e3
+        )
+    }),
+    ("HIC36", |i| format!("{:.1}", i.head.hic36)),
+    ("  window [ms]", |i| {
+        format!(
+            "{:.1}-{:.1}",
+            i.head.hic36_t1_s * 1e3,
+            i.head.hic36_t2_s * 1e3
+        )
+    }),
+    ("a3ms (cumulative) [g]", |i| format!("{:.2}", i.head.a3ms_g)),
+    ("peak head [g]", |i| format!("{:.2}", i.head.peak_g)),
+    ("contact duration [ms]", |i| {
+        format!("{:.3}", i.contact_duration_s * 1e3)
+    }),
+];
 
 /// The comparison, one channel per line.
 pub fn comparison(summary: &RunSummary) -> String {
