@@ -182,8 +182,14 @@ fn judge_scenario(
 ) -> Result<JudgedCase, Error> {
     let folder = out_dir.join(&scenario.name);
     crate::output::replace_folder(&folder, on_error, |folder| {
-        let (_, results, histories) =
-            run::write_run(scenario, source, folder, Selection::Both, Keep::Histories)?;
+        let (_, results, histories) = run::write_run(
+            scenario,
+            source,
+            folder,
+            Selection::Both,
+            Keep::Histories,
+            &|_| {},
+        )?;
         let (analytic, engine) = (&histories[0], &histories[1]);
         let criteria = &scenario.tolerance;
         let comparison = results.comparison.expect("both solvers ran");

@@ -44,7 +44,11 @@ fn execute(command: Command) -> Result<Status, Error> {
                 SolverChoice::Engine => Selection::Engine,
                 SolverChoice::Both => Selection::Both,
             };
-            let outcome = run::run_scenario(&scenario, &source, &out, selection)?;
+            let bar = run_progress_bar();
+            let outcome = run::run_scenario(&scenario, &source, &out, selection, &|done| {
+                bar.update(done)
+            })?;
+            bar.finish();
             print!("{}", table::key_figures(&outcome.summary));
             print!("{}", table::comparison(&outcome.summary));
             println!("wrote {}", outcome.folder.display());
@@ -138,6 +142,47 @@ fn execute(command: Command) -> Result<Status, Error> {
             println!("wrote {}", output.display());
             Ok(Status::Pass)
         }
+    }
+}
+
+/// The progress of one `run` on stderr: shown only when stderr is a
+/// terminal, `CI` is unset, and the run has taken more than a second.
+struct RunProgress {
+    bar: indicatif::ProgressBar,
+    start: std::time::Instant,
+    shown: std::cell::Cell<bool>,
+    allowed: bool,
+}
+
+fn run_progress_bar() -> RunProgress {
+    use std::io::IsTerminal;
+    let bar = indicatif::ProgressBar::hidden();
+    bar.set_length(1000);
+    if let Ok(style) = indicatif::ProgressStyle::with_template(
+        "{bar:30} {percent:>3}% of the run, {elapsed} elapsed, about {eta} left",
+    ) {
+        bar.set_style(style);
+    }
+    RunProgress {
+        bar,
+        start: std::time::Instant::now(),
+        shown: std::cell::Cell::new(false),
+        allowed: std::io::stderr().is_terminal() && std::env::var_os("CI").is_none(),
+    }
+}
+
+impl RunProgress {
+    fn update(&self, done: f64) {
+        if self.allowed && !self.shown.get() && self.start.elapsed().as_secs_f64() > 1.0 {
+            self.bar
+                .set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            self.shown.set(true);
+        }
+        self.bar.set_position((done * 1000.0) as u64);
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
     }
 }
 

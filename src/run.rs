@@ -122,6 +122,21 @@ pub fn simulate(
     folder: Option<&Path>,
     keep: Keep,
 ) -> Result<Simulated, RunError> {
+    simulate_reporting(scenario, selection, folder, keep, &|_| {})
+}
+
+/// How often [`simulate_reporting`] reports its progress, in samples.
+const PROGRESS_EVERY: usize = 512;
+
+/// [`simulate`], calling `progress` with the share of the run done (0 to
+/// 1) every few hundred samples: what a long run shows its user.
+pub fn simulate_reporting(
+    scenario: &Scenario,
+    selection: Selection,
+    folder: Option<&Path>,
+    keep: Keep,
+    progress: &dyn Fn(f64),
+) -> Result<Simulated, RunError> {
     let model = Model::from_scenario(scenario);
     let kinds = selection.kinds();
     crate::solver::limits::check(scenario, &model, kinds)?;
@@ -154,6 +169,9 @@ pub fn simulate(
         .map(|_| model.contact_law.is_some().then(InjuryAccumulator::default))
         .collect();
     for (k, t) in grid.times().enumerate() {
+        if k % PROGRESS_EVERY == 0 {
+            progress(k as f64 / grid.len() as f64);
+        }
         let written = k % parts == 0 || k == last;
         for (i, solver) in solvers.iter_mut().enumerate() {
             // A solver that stopped at a contact stays stopped.
@@ -262,6 +280,7 @@ pub fn run_scenario(
     source: &Path,
     out_dir: &Path,
     selection: Selection,
+    progress: &dyn Fn(f64),
 ) -> Result<RunOutcome, Error> {
     let folder = out_dir.join(&scenario.name);
     // A scenario beyond the solvers' limits is refused before anything is
@@ -270,7 +289,7 @@ pub fn run_scenario(
     crate::solver::limits::check(scenario, &model, selection.kinds())?;
     crate::output::remove_stale_temporaries(out_dir, None);
     in_folder(&folder, |folder| {
-        write_run(scenario, source, folder, selection, Keep::Figures)
+        write_run(scenario, source, folder, selection, Keep::Figures, progress)
     })
     .map(|(summary, _, _)| RunOutcome { folder, summary })
 }
@@ -284,12 +303,13 @@ pub fn write_run(
     folder: &Path,
     selection: Selection,
     keep: Keep,
+    progress: &dyn Fn(f64),
 ) -> Result<(RunSummary, Results, Vec<Vec<Sample>>), Error> {
     let Simulated {
         results,
         csvs,
         histories,
-    } = simulate(scenario, selection, Some(folder), keep)?;
+    } = simulate_reporting(scenario, selection, Some(folder), keep, progress)?;
     let summary = RunSummary::new(
         scenario,
         source,
