@@ -1,75 +1,364 @@
-//! Reading time-history CSVs from elsewhere (tests, other codes, our own
-//! outputs) for `compare`, `hic` and `filter`: validated, with errors that
-//! name the file and the row.
+//! The one reader of time-history CSVs from elsewhere (tests, other codes,
+//! our own outputs), for `compare`, `hic`, `filter` and anything else that
+//! reads a history: validated, bounded in size, with errors that name the
+//! file, the row and the column.
+//!
+//! What a history must be:
+//! - at most [`MAX_CSV_BYTES`] bytes, text (no NUL byte);
+//! - a header of unique, non-empty column names without control
+//!   characters, one of them [`TIME_COLUMN`];
+//! - every row as many fields as the header;
+//! - every field a finite number (no `nan`, no `inf`, nothing beyond
+//!   ±1.8e308 such as `1e400`), the times strictly increasing;
+//! - at least two rows of data.
+//!
+//! The error is [`CsvError`]: the file and a [`CsvErrorKind`] that says
+//! which rule broke, where.
 
-use crate::check::input_error;
-use crate::run::Error;
-use std::path::Path;
+use super::TIME_COLUMN;
+use std::io::Read;
+use std::path::{Path, PathBuf};
 
-/// A time-history CSV as read from a file: any columns, one named `t_s`.
+/// The largest history read, in bytes: 64 MiB. A history at 10 kHz with
+/// the 17 columns of our own outputs takes about 3.7 MB per simulated
+/// second, so this holds about 17 s, far more than a crash event; beyond it
+/// the input is almost certainly not a history (`/dev/zero`, a FIFO that
+/// never ends), and reading on would only grow memory. Checked on the
+/// file's metadata before reading and again while reading, so the values
+/// held stay below 16 bytes per byte read (0.5 GiB at most, for rows as
+/// short as `0,1`).
+pub const MAX_CSV_BYTES: u64 = 64 * 1024 * 1024;
+
+/// A history file that cannot be used: the file, and the rule it breaks.
+#[derive(Debug, thiserror::Error)]
+#[error("{}: {kind}", file.display())]
+pub struct CsvError {
+    pub file: PathBuf,
+    pub kind: CsvErrorKind,
+}
+
+/// Which rule a history breaks, and where. Rows count from 1 at the header,
+/// so row 2 is the first row of data.
+#[derive(Debug, thiserror::Error)]
+pub enum CsvErrorKind {
+    #[error("cannot read: {0}")]
+    Io(#[source] std::io::Error),
+    #[error(
+        "larger than the {limit} bytes a history may have (the file is {size} bytes): not a time history?"
+    )]
+    TooLarge { size: u64, limit: u64 },
+    #[error(
+        "more than the {limit} bytes a history may have were read, and it goes on: not a time history?"
+    )]
+    TooLargeWhileReading { limit: u64 },
+    #[error("byte {offset} is NUL: a CSV history is text")]
+    Binary { offset: u64 },
+    #[error("row {row}: {message}")]
+    Syntax { row: u64, message: String },
+    #[error("row {row}, column {column}: not UTF-8 text")]
+    NotUtf8 { row: u64, column: usize },
+    #[error("no `{TIME_COLUMN}` column in the header")]
+    NoTimeColumn,
+    #[error("header, column {column}: the column name is empty: every column needs a name")]
+    EmptyName { column: usize },
+    #[error(
+        "header, column {column}: the name {name:?} holds a control character: names must be printable"
+    )]
+    ControlCharacter { column: usize, name: String },
+    #[error(
+        "header, column {second}: the name `{name}` is also column {first}: column names must be unique"
+    )]
+    DuplicateName {
+        name: String,
+        first: usize,
+        second: usize,
+    },
+    #[error(
+        "row {row} has {found} fields, the header has {expected}: every row needs one per column"
+    )]
+    Ragged {
+        row: u64,
+        found: usize,
+        expected: usize,
+    },
+    #[error("row {row}, column `{column}`: {value:?} is not a number")]
+    NotANumber {
+        row: u64,
+        column: String,
+        value: String,
+    },
+    #[error(
+        "row {row}, column `{column}`: {value:?} is not finite: NaN and infinities are refused (a history must hold measured or computed values)"
+    )]
+    NotFinite {
+        row: u64,
+        column: String,
+        value: String,
+    },
+    #[error("row {row}, column `{column}`: {value:?} overflows a 64-bit float (beyond ±1.8e308)")]
+    Overflow {
+        row: u64,
+        column: String,
+        value: String,
+    },
+    #[error(
+        "row {row}: {TIME_COLUMN} = {value} does not increase (previous {previous}): times must strictly increase"
+    )]
+    TimeNotIncreasing { row: u64, value: f64, previous: f64 },
+    #[error("{rows} rows of data, fewer than the 2 a history needs")]
+    TooFewRows { rows: usize },
+    #[error("no channel `{name}` in the header (it has: {available})")]
+    NoChannel { name: String, available: String },
+    #[error(
+        "row {row}: {TIME_COLUMN} = {value} is {step} s after the row before, not {dt} s: the time must be uniformly sampled"
+    )]
+    NotUniform {
+        row: u64,
+        value: f64,
+        step: f64,
+        dt: f64,
+    },
+}
+
+impl CsvErrorKind {
+    /// The rule broken, without the values: one name per kind of error (for
+    /// counting which rules a test reached).
+    pub fn rule(&self) -> &'static str {
+        match self {
+            CsvErrorKind::Io(_) => "io",
+            CsvErrorKind::TooLarge { .. } => "too large",
+            CsvErrorKind::TooLargeWhileReading { .. } => "too large while reading",
+            CsvErrorKind::Binary { .. } => "binary",
+            CsvErrorKind::Syntax { .. } => "syntax",
+            CsvErrorKind::NotUtf8 { .. } => "not UTF-8",
+            CsvErrorKind::NoTimeColumn => "no time column",
+            CsvErrorKind::EmptyName { .. } => "empty name",
+            CsvErrorKind::ControlCharacter { .. } => "control character in a name",
+            CsvErrorKind::DuplicateName { .. } => "duplicate name",
+            CsvErrorKind::Ragged { .. } => "ragged row",
+            CsvErrorKind::NotANumber { .. } => "not a number",
+            CsvErrorKind::NotFinite { .. } => "not finite",
+            CsvErrorKind::Overflow { .. } => "overflow",
+            CsvErrorKind::TimeNotIncreasing { .. } => "time does not increase",
+            CsvErrorKind::TooFewRows { .. } => "too few rows",
+            CsvErrorKind::NoChannel { .. } => "no such channel",
+            CsvErrorKind::NotUniform { .. } => "not uniformly sampled",
+        }
+    }
+}
+
+/// A time-history CSV as read from a file: any columns, one named `t_s`,
+/// every value finite.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CsvSeries {
+    /// The file it came from, for messages.
+    pub file: PathBuf,
     pub times: Vec<f64>,
+    /// Every column but the time, in header order.
     pub columns: Vec<(String, Vec<f64>)>,
 }
 
-/// Reads a CSV with a `t_s` column, strictly increasing, every other column
-/// numeric.
-pub fn read_csv(path: &Path) -> Result<CsvSeries, Error> {
-    let mut reader =
-        csv::Reader::from_path(path).map_err(|e| input_error(path, format!("cannot read: {e}")))?;
-    let headers: Vec<String> = reader
-        .headers()
-        .map_err(|e| input_error(path, format!("cannot read the header: {e}")))?
+/// Reads a history file (see the module's rules).
+pub fn read_csv(path: &Path) -> Result<CsvSeries, CsvError> {
+    let error = |kind| CsvError {
+        file: path.to_owned(),
+        kind,
+    };
+    let file = std::fs::File::open(path).map_err(|e| error(CsvErrorKind::Io(e)))?;
+    let meta = file.metadata().map_err(|e| error(CsvErrorKind::Io(e)))?;
+    if meta.is_file() && meta.len() > MAX_CSV_BYTES {
+        return Err(error(CsvErrorKind::TooLarge {
+            size: meta.len(),
+            limit: MAX_CSV_BYTES,
+        }));
+    }
+    read_csv_from(file, path)
+}
+
+/// Reads a history from any byte stream, at most [`MAX_CSV_BYTES`] of it;
+/// `file` names it in errors.
+pub fn read_csv_from(input: impl Read, file: &Path) -> Result<CsvSeries, CsvError> {
+    read_bounded(input, file, MAX_CSV_BYTES)
+}
+
+/// Why the bounded reader stopped: carried through the CSV parser as the
+/// payload of an `io::Error`.
+#[derive(Debug)]
+enum Stop {
+    TooLarge,
+    Nul(u64),
+}
+
+impl std::fmt::Display for Stop {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{self:?}")
+    }
+}
+
+impl std::error::Error for Stop {}
+
+/// A reader that fails once more than `limit` bytes have come, or at the
+/// first NUL byte.
+struct Bounded<R> {
+    inner: R,
+    read: u64,
+    limit: u64,
+}
+
+impl<R: Read> Read for Bounded<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        // one byte beyond the limit tells "exactly at the limit" from "more"
+        let room = (self.limit + 1).saturating_sub(self.read);
+        let want = buf.len().min(usize::try_from(room).unwrap_or(usize::MAX));
+        if want == 0 {
+            return Err(std::io::Error::other(Stop::TooLarge));
+        }
+        let n = self.inner.read(&mut buf[..want])?;
+        if let Some(k) = buf[..n].iter().position(|&b| b == 0) {
+            return Err(std::io::Error::other(Stop::Nul(self.read + k as u64)));
+        }
+        self.read += n as u64;
+        if self.read > self.limit {
+            return Err(std::io::Error::other(Stop::TooLarge));
+        }
+        Ok(n)
+    }
+}
+
+/// The kind of a CSV parser error, the bounded reader's stops unwrapped.
+fn parse_error(e: csv::Error, row: u64, limit: u64) -> CsvErrorKind {
+    if let csv::ErrorKind::Io(io) = e.kind() {
+        if let Some(stop) = io.get_ref().and_then(|s| s.downcast_ref::<Stop>()) {
+            return match stop {
+                Stop::TooLarge => CsvErrorKind::TooLargeWhileReading { limit },
+                Stop::Nul(offset) => CsvErrorKind::Binary { offset: *offset },
+            };
+        }
+    }
+    let message = e.to_string();
+    match e.into_kind() {
+        csv::ErrorKind::Io(io) => CsvErrorKind::Io(io),
+        _ => CsvErrorKind::Syntax { row, message },
+    }
+}
+
+/// Parses a field: finite numbers only.
+fn number(field: &[u8], row: u64, column: usize, name: &str) -> Result<f64, CsvErrorKind> {
+    let text = std::str::from_utf8(field)
+        .map_err(|_| CsvErrorKind::NotUtf8 {
+            row,
+            column: column + 1,
+        })?
+        .trim();
+    let value: f64 = text.parse().map_err(|_| CsvErrorKind::NotANumber {
+        row,
+        column: name.to_owned(),
+        value: text.to_owned(),
+    })?;
+    if value.is_finite() {
+        return Ok(value);
+    }
+    // "nan", "inf", "infinity" written out, or a finite literal too large
+    let lower = text.trim_start_matches(['+', '-']).to_ascii_lowercase();
+    let spelled = lower.starts_with("nan") || lower.starts_with("inf");
+    let (row, column, value) = (row, name.to_owned(), text.to_owned());
+    Err(if spelled {
+        CsvErrorKind::NotFinite { row, column, value }
+    } else {
+        CsvErrorKind::Overflow { row, column, value }
+    })
+}
+
+/// The header's names, checked: unique, non-empty, printable, `t_s` among
+/// them. Returns the names and the time column's index.
+fn header_names(record: &csv::ByteRecord) -> Result<(Vec<String>, usize), CsvErrorKind> {
+    let mut names: Vec<String> = Vec::with_capacity(record.len());
+    for (i, field) in record.iter().enumerate() {
+        let name = std::str::from_utf8(field)
+            .map_err(|_| CsvErrorKind::NotUtf8 {
+                row: 1,
+                column: i + 1,
+            })?
+            .trim()
+            .to_owned();
+        if name.is_empty() {
+            return Err(CsvErrorKind::EmptyName { column: i + 1 });
+        }
+        if name.chars().any(char::is_control) {
+            return Err(CsvErrorKind::ControlCharacter {
+                column: i + 1,
+                name,
+            });
+        }
+        if let Some(first) = names.iter().position(|n| *n == name) {
+            return Err(CsvErrorKind::DuplicateName {
+                name,
+                first: first + 1,
+                second: i + 1,
+            });
+        }
+        names.push(name);
+    }
+    let time = names
         .iter()
-        .map(|h| h.trim().to_owned())
-        .collect();
-    let time_col = headers
-        .iter()
-        .position(|h| h == crate::history::TIME_COLUMN)
-        .ok_or_else(|| {
-            input_error(
-                path,
-                format!("no `{}` column in the header", crate::history::TIME_COLUMN),
-            )
-        })?;
-    let mut times = Vec::new();
-    let mut columns: Vec<(String, Vec<f64>)> = headers
+        .position(|h| h == TIME_COLUMN)
+        .ok_or(CsvErrorKind::NoTimeColumn)?;
+    Ok((names, time))
+}
+
+fn read_bounded(input: impl Read, file: &Path, limit: u64) -> Result<CsvSeries, CsvError> {
+    let error = |kind| CsvError {
+        file: file.to_owned(),
+        kind,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .flexible(true)
+        .from_reader(Bounded {
+            inner: input,
+            read: 0,
+            limit,
+        });
+    let header = reader
+        .byte_headers()
+        .map_err(|e| error(parse_error(e, 1, limit)))?
+        .clone();
+    let (names, time_col) = header_names(&header).map_err(error)?;
+    let mut times: Vec<f64> = Vec::new();
+    let mut columns: Vec<(String, Vec<f64>)> = names
         .iter()
         .enumerate()
         .filter(|(i, _)| *i != time_col)
         .map(|(_, h)| (h.clone(), Vec::new()))
         .collect();
-    for (row, record) in reader.records().enumerate() {
-        let line = row + 2; // 1-based, after the header
-        let record = record.map_err(|e| input_error(path, format!("row {line}: {e}")))?;
+    let mut record = csv::ByteRecord::new();
+    let mut row: u64 = 1;
+    loop {
+        row += 1;
+        match reader.read_byte_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) => break,
+            Err(e) => return Err(error(parse_error(e, row, limit))),
+        }
+        if record.len() != names.len() {
+            return Err(error(CsvErrorKind::Ragged {
+                row,
+                found: record.len(),
+                expected: names.len(),
+            }));
+        }
         let mut k = 0;
         for (i, field) in record.iter().enumerate() {
-            let value: f64 = field.trim().parse().map_err(|_| {
-                input_error(
-                    path,
-                    format!(
-                        "row {line}, column `{}`: {field:?} is not a number",
-                        headers[i]
-                    ),
-                )
-            })?;
+            let value = number(field, row, i, &names[i]).map_err(error)?;
             if i == time_col {
-                if !value.is_finite() {
-                    return Err(input_error(
-                        path,
-                        format!("row {line}: t_s = {value} is not finite"),
-                    ));
-                }
-                if let Some(&last) = times.last()
-                    && value <= last
+                if let Some(&previous) = times.last()
+                    && value <= previous
                 {
-                    return Err(input_error(
-                        path,
-                        format!(
-                            "row {line}: t_s = {value} does not increase (previous {last}): times must strictly increase"
-                        ),
-                    ));
+                    return Err(error(CsvErrorKind::TimeNotIncreasing {
+                        row,
+                        value,
+                        previous,
+                    }));
                 }
                 times.push(value);
             } else {
@@ -79,39 +368,172 @@ pub fn read_csv(path: &Path) -> Result<CsvSeries, Error> {
         }
     }
     if times.len() < 2 {
-        return Err(input_error(path, "fewer than 2 rows of data"));
+        return Err(error(CsvErrorKind::TooFewRows { rows: times.len() }));
     }
-    Ok(CsvSeries { times, columns })
+    Ok(CsvSeries {
+        file: file.to_owned(),
+        times,
+        columns,
+    })
 }
 
 impl CsvSeries {
-    /// The named column.
-    pub fn column(&self, path: &Path, name: &str) -> Result<&[f64], Error> {
+    fn error(&self, kind: CsvErrorKind) -> CsvError {
+        CsvError {
+            file: self.file.clone(),
+            kind,
+        }
+    }
+
+    /// The names of the columns besides the time, in header order.
+    pub fn names(&self) -> impl Iterator<Item = &str> {
+        self.columns.iter().map(|(n, _)| n.as_str())
+    }
+
+    /// The named column; the error lists the columns there are.
+    pub fn column(&self, name: &str) -> Result<&[f64], CsvError> {
         self.columns
             .iter()
             .find(|(n, _)| n == name)
             .map(|(_, v)| v.as_slice())
-            .ok_or_else(|| input_error(path, format!("no channel `{name}` in the header")))
+            .ok_or_else(|| {
+                self.error(CsvErrorKind::NoChannel {
+                    name: name.to_owned(),
+                    available: self.names().collect::<Vec<_>>().join(", "),
+                })
+            })
     }
 
     /// The sample period of a uniformly sampled file (steps equal to 1e-6 of
     /// the first, allowing for rounded decimal times); the error names the
     /// first row that breaks it.
-    pub fn uniform_period(&self, path: &Path) -> Result<f64, Error> {
+    pub fn uniform_period(&self) -> Result<f64, CsvError> {
         let dt = self.times[1] - self.times[0];
         for (k, w) in self.times.windows(2).enumerate() {
             let step = w[1] - w[0];
-            if (step - dt).abs() > 1e-6 * dt {
-                return Err(input_error(
-                    path,
-                    format!(
-                        "row {}: t_s = {} is {step} s after the row before, not {dt} s: the time must be uniformly sampled",
-                        k + 3,
-                        w[1]
-                    ),
-                ));
+            // false for a step that is not finite (times near ±1.8e308)
+            let uniform = (step - dt).abs() <= 1e-6 * dt;
+            if !uniform {
+                return Err(self.error(CsvErrorKind::NotUniform {
+                    row: k as u64 + 3,
+                    value: w[1],
+                    step,
+                    dt,
+                }));
             }
         }
         Ok(dt)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str) -> Result<CsvSeries, CsvErrorKind> {
+        read_csv_from(text.as_bytes(), Path::new("x.csv")).map_err(|e| e.kind)
+    }
+
+    #[test]
+    fn a_clean_history_loads() {
+        let s = read("t_s, a ,b\n0,1,2\n0.1,3,4\n").unwrap();
+        assert_eq!(s.times, vec![0.0, 0.1]);
+        assert_eq!(s.names().collect::<Vec<_>>(), vec!["a", "b"]);
+        assert_eq!(s.column("b").unwrap(), &[2.0, 4.0]);
+        assert_eq!(s.uniform_period().unwrap(), 0.1);
+    }
+
+    #[test]
+    fn regress_non_finite_values_are_refused_naming_row_and_column() {
+        for (text, rule, needle) in [
+            (
+                "t_s,a\n0,1\n0.1,nan\n",
+                "not finite",
+                "row 3, column `a`: \"nan\"",
+            ),
+            ("t_s,a\n0,1\n0.1,-inf\n", "not finite", "\"-inf\""),
+            ("t_s,a\n0,1\n0.1,1e400\n", "overflow", "\"1e400\" overflows"),
+            ("t_s,a\n0,1\nNaN,2\n", "not finite", "column `t_s`"),
+        ] {
+            let e = read(text).unwrap_err();
+            assert_eq!(e.rule(), rule, "{text}");
+            assert!(e.to_string().contains(needle), "{e}");
+        }
+    }
+
+    #[test]
+    fn regress_bad_headers_are_refused() {
+        for (text, rule, needle) in [
+            (
+                "t_s,a,a\n0,1,2\n0.1,1,2\n",
+                "duplicate name",
+                "column 3: the name `a` is also column 2",
+            ),
+            ("t_s,t_s\n0,1\n0.1,1\n", "duplicate name", "`t_s`"),
+            ("t_s,,a\n0,1,2\n0.1,1,2\n", "empty name", "column 2"),
+            ("t_s,\" \"\n0,1\n0.1,1\n", "empty name", "column 2"),
+            (
+                "t_s,\"a\nb\"\n0,1\n0.1,1\n",
+                "control character in a name",
+                "column 2",
+            ),
+            ("time,a\n0,1\n0.1,1\n", "no time column", "no `t_s` column"),
+            ("", "no time column", "t_s"),
+        ] {
+            let e = read(text).unwrap_err();
+            assert_eq!(e.rule(), rule, "{text:?}: {e}");
+            assert!(e.to_string().contains(needle), "{e}");
+        }
+    }
+
+    #[test]
+    fn regress_ragged_rows_are_refused_naming_the_row() {
+        let e = read("t_s,a\n0,1\n0.1,1,5\n").unwrap_err();
+        assert_eq!(e.rule(), "ragged row");
+        assert!(
+            e.to_string()
+                .starts_with("row 3 has 3 fields, the header has 2"),
+            "{e}"
+        );
+        let e = read("t_s,a,b\n0,1,2\n0.1,1\n").unwrap_err();
+        assert!(e.to_string().starts_with("row 3 has 2 fields"), "{e}");
+    }
+
+    #[test]
+    fn regress_input_is_bounded_and_binary_refused() {
+        // a stream that never ends stops at the bound, not at memory's end
+        let endless = std::io::repeat(b'1');
+        let e = read_bounded(endless, Path::new("fifo"), 1000).unwrap_err();
+        assert_eq!(e.kind.rule(), "too large while reading", "{e}");
+        // zeros stop at the first byte
+        let e = read_csv_from(std::io::repeat(0), Path::new("/dev/zero")).unwrap_err();
+        assert_eq!(e.kind.rule(), "binary");
+        assert!(e.to_string().starts_with("/dev/zero: byte 0 is NUL"), "{e}");
+        // exactly at the bound is fine
+        let text = "t_s,a\n0,1\n0.1,2\n";
+        assert!(read_bounded(text.as_bytes(), Path::new("x"), text.len() as u64).is_ok());
+        assert!(read_bounded(text.as_bytes(), Path::new("x"), text.len() as u64 - 1).is_err());
+    }
+
+    #[test]
+    fn times_must_increase_and_there_must_be_two_rows() {
+        let e = read("t_s,a\n0,1\n0.1,2\n0.1,3\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("row 4: t_s = 0.1 does not increase"),
+            "{e}"
+        );
+        assert_eq!(read("t_s,a\n0,1\n").unwrap_err().rule(), "too few rows");
+        assert_eq!(read("t_s,a\n0,x\n").unwrap_err().rule(), "not a number");
+    }
+
+    #[test]
+    fn missing_channels_list_the_columns_there_are() {
+        let s = read("t_s,a,b\n0,1,2\n0.1,3,4\n").unwrap();
+        let e = s.column("z").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "x.csv: no channel `z` in the header (it has: a, b)"
+        );
     }
 }

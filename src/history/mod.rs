@@ -11,7 +11,7 @@ mod sample;
 
 pub use channel::{Channel, TIME_COLUMN};
 pub use csv_file::{CsvHistory, write_row};
-pub use csv_read::{CsvSeries, read_csv};
+pub use csv_read::{CsvError, CsvErrorKind, CsvSeries, MAX_CSV_BYTES, read_csv, read_csv_from};
 pub use figures::{FigureAccumulator, KeyFigures};
 pub use grid::OutputGrid;
 pub use sample::Sample;
