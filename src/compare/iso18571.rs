@@ -88,11 +88,15 @@ pub struct Rating {
 /// Rates `candidate` against `reference`, sampled on the same uniform grid.
 ///
 /// # Panics
-/// When the lengths differ or there are fewer than 10 samples: callers
-/// resample first.
+/// When the lengths differ, or there are fewer than 10 samples or more than
+/// [`MAX_RATED_SAMPLES`]: callers resample first ([`rate_sampled`] checks).
 pub fn rate(reference: &[f64], candidate: &[f64]) -> Rating {
     assert_eq!(reference.len(), candidate.len(), "curves on one grid");
     assert!(reference.len() >= 10, "at least 10 samples");
+    assert!(
+        reference.len() <= MAX_RATED_SAMPLES,
+        "at most MAX_RATED_SAMPLES samples"
+    );
     let corridor = corridor_score(reference, candidate);
     let (shift, phase) = phase_score(reference, candidate);
     let (t, c) = shifted(reference, candidate, shift);
@@ -206,61 +210,79 @@ pub fn magnitude_score(t: &[f64], c: &[f64]) -> f64 {
 /// |i − j| < ⌈0.1·n⌉, local cost (C_i − T_j)², steps (i−1, j), (i, j−1),
 /// (i−1, j−1) of unit weight; returns (‖Cw − Tw‖₁, ‖Tw‖₁) along the optimal
 /// path from (0, 0) to (n−1, n−1).
+///
+/// Memory: two rows of the band's cumulative costs (f64) and the band's
+/// traceback at 2 bits a cell, n·(2·⌈0.1·n⌉ − 1)/4 bytes: 45 MB at
+/// [`MAX_RATED_SAMPLES`]. Each cell records the predecessor the traceback
+/// takes: the cheapest, the diagonal winning ties, then (i−1, j), then
+/// (i, j−1).
 fn warped_l1(t: &[f64], c: &[f64]) -> (f64, f64) {
+    const DIAGONAL: u8 = 1;
+    const UP: u8 = 2; // from (i − 1, j)
+    const LEFT: u8 = 3; // from (i, j − 1)
     let n = t.len();
     let band = ((WARP_BAND * n as f64).ceil() as usize).max(1);
-    // Row i holds columns j in (i − band, i + band), stored at j + band − i.
+    // Row i holds columns j in (i − band, i + band), stored at j + band − 1 − i.
     let width = 2 * band - 1;
-    let mut cost = vec![f64::INFINITY; n * width];
-    let at = |i: usize, j: usize| i * width + (j + band - 1 - i);
+    let slot = |i: usize, j: usize| j + band - 1 - i;
     let inside = |i: usize, j: usize| i.abs_diff(j) < band;
+    let mut steps = vec![0u8; (n * width).div_ceil(4)];
+    let set = |steps: &mut [u8], i: usize, j: usize, step: u8| {
+        let cell = i * width + slot(i, j);
+        steps[cell / 4] |= step << (2 * (cell % 4));
+    };
+    let get = |steps: &[u8], i: usize, j: usize| {
+        let cell = i * width + slot(i, j);
+        (steps[cell / 4] >> (2 * (cell % 4))) & 3
+    };
+    let mut prev = vec![f64::INFINITY; width];
+    let mut cur = vec![f64::INFINITY; width];
     for i in 0..n {
+        cur.fill(f64::INFINITY);
         let lo = i.saturating_sub(band - 1);
         let hi = (i + band - 1).min(n - 1);
         for j in lo..=hi {
             let local = (c[i] - t[j]) * (c[i] - t[j]);
-            let prior = if i == 0 && j == 0 {
-                0.0
-            } else {
-                let mut m = f64::INFINITY;
-                if i > 0 && inside(i - 1, j) {
-                    m = m.min(cost[at(i - 1, j)]);
-                }
-                if j > 0 && inside(i, j - 1) {
-                    m = m.min(cost[at(i, j - 1)]);
-                }
-                if i > 0 && j > 0 {
-                    m = m.min(cost[at(i - 1, j - 1)]);
-                }
-                m
+            if i == 0 && j == 0 {
+                cur[slot(0, 0)] = local;
+                continue;
+            }
+            // the predecessors in the traceback's order of preference; a
+            // later one wins only when strictly cheaper
+            let mut best: Option<(f64, u8)> = None;
+            let mut consider = |cost: f64, step: u8| match best {
+                Some((b, _)) if b <= cost => {}
+                _ => best = Some((cost, step)),
             };
-            cost[at(i, j)] = prior + local;
+            if i > 0 && j > 0 {
+                // row i − 1 stores (i − 1, j − 1) at slot(i, j)
+                consider(prev[slot(i, j)], DIAGONAL);
+            }
+            if i > 0 && inside(i - 1, j) {
+                // and (i − 1, j) one further
+                consider(prev[slot(i, j) + 1], UP);
+            }
+            if j > 0 && inside(i, j - 1) {
+                consider(cur[slot(i, j) - 1], LEFT);
+            }
+            let (prior, step) = best.expect("a cell other than the origin has a predecessor");
+            cur[slot(i, j)] = prior + local;
+            set(&mut steps, i, j, step);
         }
+        std::mem::swap(&mut prev, &mut cur);
     }
-    // Back along the optimal path; the diagonal wins ties.
+    // Back along the recorded steps.
     let (mut i, mut j) = (n - 1, n - 1);
     let (mut diff, mut norm) = (0.0, 0.0);
     loop {
         diff += (c[i] - t[j]).abs();
         norm += t[j].abs();
-        if i == 0 && j == 0 {
-            break;
+        match get(&steps, i, j) {
+            DIAGONAL => (i, j) = (i - 1, j - 1),
+            UP => i -= 1,
+            LEFT => j -= 1,
+            _ => break, // the origin
         }
-        let candidates = [
-            (i > 0 && j > 0).then(|| (i - 1, j - 1)),
-            (i > 0 && inside(i - 1, j)).then(|| (i - 1, j)),
-            (j > 0 && inside(i, j - 1)).then(|| (i, j - 1)),
-        ];
-        let (ni, nj) = candidates
-            .into_iter()
-            .flatten()
-            .fold(None::<(usize, usize)>, |best, p| match best {
-                Some(b) if cost[at(b.0, b.1)] <= cost[at(p.0, p.1)] => Some(b),
-                _ => Some(p),
-            })
-            .expect("a cell other than the origin has a predecessor");
-        i = ni;
-        j = nj;
     }
     (diff, norm)
 }
@@ -329,19 +351,67 @@ pub fn resample(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// The most samples rated (3 s at the standard's 10 kHz), so that memory
+/// stays bounded: the time warping keeps a band of 20 % of the samples for
+/// every sample (45 MB of traceback here, growing with the square of the
+/// duration) and the phase search tries 40 % of the samples as shifts. A
+/// crash event lasts well under 0.3 s.
+pub const MAX_RATED_SAMPLES: usize = 30_001;
+
+/// A rating that is not attempted.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RatingError {
+    #[error(
+        "the ISO/TS 18571 rating resamples to 10 kHz: {span_s} s gives {samples} samples, more than the {max} ({max_s} s) it rates within bounded memory; compare a shorter span",
+        max = MAX_RATED_SAMPLES,
+        max_s = (MAX_RATED_SAMPLES - 1) as f64 / 1e4
+    )]
+    TooLong { span_s: f64, samples: f64 },
+}
+
+/// The number of points of the 10 kHz grid over \[t0, t1\], as a float (it
+/// may be beyond any allocation).
+fn grid_points(t0: f64, t1: f64) -> f64 {
+    ((t1 - t0) * 1e4 + 1e-9).floor() + 1.0
+}
+
+/// Checks a span can be rated: at most [`MAX_RATED_SAMPLES`] on the 10 kHz
+/// grid.
+pub fn check_span(t0: f64, t1: f64) -> Result<(), RatingError> {
+    let samples = grid_points(t0, t1);
+    // also refuses a span that is not finite
+    let fits = samples <= MAX_RATED_SAMPLES as f64;
+    if fits {
+        Ok(())
+    } else {
+        Err(RatingError::TooLong {
+            span_s: t1 - t0,
+            samples,
+        })
+    }
+}
+
 /// Rates two series sampled at the same `times` after resampling both onto
-/// the standard's 10 kHz grid over those times; `None` when that grid has
-/// fewer than 10 points (a run shorter than 1 ms).
-pub fn rate_sampled(times: &[f64], reference: &[f64], candidate: &[f64]) -> Option<Rating> {
-    let (first, last) = (*times.first()?, *times.last()?);
+/// the standard's 10 kHz grid over those times; `Ok(None)` when that grid
+/// has fewer than 10 points (a run shorter than 1 ms); an error, before
+/// anything is allocated, beyond [`MAX_RATED_SAMPLES`].
+pub fn rate_sampled(
+    times: &[f64],
+    reference: &[f64],
+    candidate: &[f64],
+) -> Result<Option<Rating>, RatingError> {
+    let (Some(&first), Some(&last)) = (times.first(), times.last()) else {
+        return Ok(None);
+    };
+    check_span(first, last)?;
     let grid = grid_10khz(first, last);
     if grid.len() < 10 {
-        return None;
+        return Ok(None);
     }
-    Some(rate(
+    Ok(Some(rate(
         &resample(times, reference, &grid),
         &resample(times, candidate, &grid),
-    ))
+    )))
 }
 
 /// The standard's 10 kHz grid over \[t0, t1\], the last point at t1 or before.
@@ -455,5 +525,108 @@ mod tests {
             vec![0.0, 1.0, 4.0, 6.0, 6.0]
         );
         assert_eq!(grid_10khz(0.0, 0.001).len(), 11);
+    }
+
+    /// The warping as first written: the band's whole cost matrix kept, the
+    /// traceback read from it (the diagonal winning ties).
+    fn warped_l1_full_matrix(t: &[f64], c: &[f64]) -> (f64, f64) {
+        let n = t.len();
+        let band = ((WARP_BAND * n as f64).ceil() as usize).max(1);
+        let width = 2 * band - 1;
+        let mut cost = vec![f64::INFINITY; n * width];
+        let at = |i: usize, j: usize| i * width + (j + band - 1 - i);
+        let inside = |i: usize, j: usize| i.abs_diff(j) < band;
+        for i in 0..n {
+            for j in i.saturating_sub(band - 1)..=(i + band - 1).min(n - 1) {
+                let local = (c[i] - t[j]) * (c[i] - t[j]);
+                let prior = if i == 0 && j == 0 {
+                    0.0
+                } else {
+                    let mut m = f64::INFINITY;
+                    if i > 0 && inside(i - 1, j) {
+                        m = m.min(cost[at(i - 1, j)]);
+                    }
+                    if j > 0 && inside(i, j - 1) {
+                        m = m.min(cost[at(i, j - 1)]);
+                    }
+                    if i > 0 && j > 0 {
+                        m = m.min(cost[at(i - 1, j - 1)]);
+                    }
+                    m
+                };
+                cost[at(i, j)] = prior + local;
+            }
+        }
+        let (mut i, mut j) = (n - 1, n - 1);
+        let (mut diff, mut norm) = (0.0, 0.0);
+        loop {
+            diff += (c[i] - t[j]).abs();
+            norm += t[j].abs();
+            if i == 0 && j == 0 {
+                break;
+            }
+            let candidates = [
+                (i > 0 && j > 0).then(|| (i - 1, j - 1)),
+                (i > 0 && inside(i - 1, j)).then(|| (i - 1, j)),
+                (j > 0 && inside(i, j - 1)).then(|| (i, j - 1)),
+            ];
+            (i, j) = candidates
+                .into_iter()
+                .flatten()
+                .fold(None::<(usize, usize)>, |best, p| match best {
+                    Some(b) if cost[at(b.0, b.1)] <= cost[at(p.0, p.1)] => Some(b),
+                    _ => Some(p),
+                })
+                .unwrap();
+        }
+        (diff, norm)
+    }
+
+    #[test]
+    fn regress_the_compact_warping_takes_the_full_matrix_path() {
+        // bit for bit, on curves with warps, plateaus (ties) and noise
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut noise = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for n in [10, 11, 37, 200, 1001] {
+            let t: Vec<f64> = (0..n).map(|k| (k as f64 * 0.05).sin()).collect();
+            let warped: Vec<f64> = (0..n)
+                .map(|k| 1.2 * (k as f64 * 0.05 + 0.3 * (k as f64 * 0.01).sin()).sin())
+                .collect();
+            let plateau: Vec<f64> = (0..n).map(|k| ((k / 7) % 3) as f64).collect();
+            let noisy: Vec<f64> = t.iter().map(|v| v + 0.1 * noise()).collect();
+            for (a, b) in [(&t, &warped), (&t, &plateau), (&plateau, &t), (&t, &noisy)] {
+                assert_eq!(warped_l1(a, b), warped_l1_full_matrix(a, b), "n = {n}");
+            }
+        }
+    }
+
+    #[test]
+    fn regress_a_long_span_is_refused_before_allocating() {
+        // 20 s at 100 Hz: 200 001 samples at 10 kHz (it once asked for 64 GB)
+        let times: Vec<f64> = (0..2001).map(|k| k as f64 * 0.01).collect();
+        let values: Vec<f64> = times.iter().map(|t| t.sin()).collect();
+        let e = rate_sampled(&times, &values, &values).unwrap_err();
+        assert_eq!(
+            e,
+            RatingError::TooLong {
+                span_s: 20.0,
+                samples: 200_001.0
+            }
+        );
+        let text = e.to_string();
+        assert!(
+            text.contains("200001 samples, more than the 30001 (3 s)"),
+            "{text}"
+        );
+        // a span that is not finite is refused too
+        assert!(check_span(0.0, f64::MAX).is_err());
+        // the largest span rated: 3 s
+        assert!(check_span(0.0, 3.0).is_ok());
+        assert!(check_span(0.0, 3.0001).is_err());
     }
 }
