@@ -2,8 +2,11 @@
 //! (analytic as the reference, engine as the candidate), accumulated while
 //! both stream by.
 
+pub mod coverage;
 pub mod iso18571;
 pub mod verdict;
+
+pub use coverage::{Coverage, CoverageError};
 
 use crate::contact::ContactEvent;
 use crate::history::{Channel, Sample};
@@ -21,7 +24,9 @@ pub struct ChannelComparison {
     pub t_max_abs_diff_s: f64,
     pub reference_at_max_diff: f64,
     pub candidate_at_max_diff: f64,
-    /// `max_abs_diff` / max |reference| (0 when the reference is all zero)
+    /// `max_abs_diff` / max |reference|; when the reference is zero
+    /// throughout, 0 if the candidate is too and infinite (`null` in JSON)
+    /// otherwise: no relative bound can pass a difference from nothing.
     pub max_abs_diff_rel_to_peak: f64,
     /// root mean square of the difference over the samples
     pub rms_diff: f64,
@@ -79,8 +84,10 @@ impl SeriesComparison {
             candidate_at_max_diff: self.cand_at_max,
             max_abs_diff_rel_to_peak: if peak > 0.0 {
                 self.max_abs_diff / peak
-            } else {
+            } else if self.max_abs_diff == 0.0 {
                 0.0
+            } else {
+                f64::INFINITY
             },
             rms_diff: (self.sum_sq / self.samples.max(1) as f64).sqrt(),
             reference_peak: self.ref_peak.0,
@@ -129,22 +136,45 @@ impl ComparisonAccumulator {
     }
 }
 
+/// Whether the ISO/TS 18571 rating applies to a channel, by its column
+/// name: the one rule of `check` and `compare`. Not to the energy
+/// (`energy_j`), a conserved quantity whose reference slope is zero, so its
+/// slope score would only measure the candidate's drift, which the
+/// tolerance judges already; to every other channel, ours or not.
+pub fn iso18571_applies(channel: &str) -> bool {
+    Channel::from_name(channel).is_none_or(Channel::iso18571_rated)
+}
+
 /// The ISO/TS 18571 rating of every rated channel of two histories on one
-/// output grid, over the times both have (`None` for unrated channels).
-pub fn rate_histories(reference: &[Sample], candidate: &[Sample]) -> Vec<Option<iso18571::Rating>> {
+/// output grid, over the times both have (`None` for unrated channels), or
+/// why the rating is not attempted (a span beyond
+/// [`iso18571::MAX_RATED_SAMPLES`]).
+pub fn rate_histories_checked(
+    reference: &[Sample],
+    candidate: &[Sample],
+) -> Result<Vec<Option<iso18571::Rating>>, iso18571::RatingError> {
     let n = reference.len().min(candidate.len());
     let times: Vec<f64> = reference[..n].iter().map(|s| s.t_s).collect();
+    if let (Some(&t0), Some(&t1)) = (times.first(), times.last()) {
+        iso18571::check_span(t0, t1)?;
+    }
     Channel::ALL
         .iter()
         .map(|&channel| {
-            if !channel.iso18571_rated() {
-                return None;
+            if !iso18571_applies(channel.name()) {
+                return Ok(None);
             }
             let r: Vec<f64> = reference[..n].iter().map(|s| s.value(channel)).collect();
             let c: Vec<f64> = candidate[..n].iter().map(|s| s.value(channel)).collect();
             iso18571::rate_sampled(&times, &r, &c)
         })
         .collect()
+}
+
+/// [`rate_histories_checked`], with `None` for every channel when the
+/// rating is not attempted. Prefer the checked form, which says why.
+pub fn rate_histories(reference: &[Sample], candidate: &[Sample]) -> Vec<Option<iso18571::Rating>> {
+    rate_histories_checked(reference, candidate).unwrap_or_else(|_| vec![None; Channel::ALL.len()])
 }
 
 /// How the two solvers' first contacts differ (candidate − reference).
@@ -247,7 +277,43 @@ mod tests {
         assert!((x1.rms_diff - (1.25f64 / 3.0).sqrt()).abs() < 1e-15);
         assert_eq!((x1.reference_peak, x1.reference_peak_t_s), (-4.0, 0.2));
         assert_eq!((x1.candidate_peak, x1.candidate_peak_t_s), (-4.5, 0.2));
-        // an all-zero reference channel has no relative error
+        // a channel zero in both has no relative error
         assert_eq!(acc.result()[1].max_abs_diff_rel_to_peak, 0.0);
+    }
+
+    #[test]
+    fn regress_a_zero_reference_against_a_non_zero_candidate_is_infinitely_off() {
+        let mut s = SeriesComparison::default();
+        for (t, c) in [(0.0, 0.0), (0.1, 1e-9), (0.2, -2e-9)] {
+            s.push(t, 0.0, c);
+        }
+        let r = s.result("a", "");
+        assert_eq!(r.max_abs_diff, 2e-9);
+        assert_eq!(r.max_abs_diff_rel_to_peak, f64::INFINITY);
+    }
+
+    #[test]
+    fn regress_check_and_compare_rate_the_same_channels() {
+        // the rule check's histories use is the rule compare's names use
+        for channel in Channel::ALL {
+            assert_eq!(
+                iso18571_applies(channel.name()),
+                channel != Channel::Energy,
+                "{channel:?}"
+            );
+        }
+        assert!(iso18571_applies("anything_else"));
+        let h: Vec<Sample> = (0..20).map(|k| sample(k as f64 * 1e-4, k as f64)).collect();
+        let rated = rate_histories_checked(&h, &h).unwrap();
+        for (channel, r) in Channel::ALL.iter().zip(&rated) {
+            assert_eq!(r.is_some(), iso18571_applies(channel.name()), "{channel:?}");
+        }
+    }
+
+    #[test]
+    fn regress_long_histories_are_not_rated_rather_than_exhausting_memory() {
+        let h = vec![sample(0.0, 1.0), sample(20.0, 1.0)];
+        assert!(rate_histories_checked(&h, &h).is_err());
+        assert!(rate_histories(&h, &h).iter().all(Option::is_none));
     }
 }

@@ -3,7 +3,7 @@
 //! and for the impact (HIC, peak head acceleration, contact duration).
 
 use super::iso18571::Rating;
-use super::{ChannelComparison, ContactComparison, InjuryComparison};
+use super::{ChannelComparison, ContactComparison, Coverage, InjuryComparison};
 use crate::contact::ContactEvent;
 use crate::injury::InjuryFigures;
 use crate::scenario::Tolerances;
@@ -56,7 +56,21 @@ impl Tolerances {
             LimitKind::MaxRelToPeak => comparison.max_abs_diff_rel_to_peak,
         };
         let mut failures = Vec::new();
-        if error > tolerance || error.is_nan() {
+        let zero_reference = comparison.reference_peak == 0.0 && comparison.max_abs_diff != 0.0;
+        if kind == LimitKind::MaxRelToPeak && zero_reference {
+            failures.push(format!(
+                "{0}: the reference is zero throughout, so a difference relative to its peak is undefined (max |difference| {1:.3e}{2}, at t = {3} s: candidate {4}); judge it by an absolute bound: --max-abs {0}=VALUE (compare) or [tolerance] max_abs = {{ {0} = VALUE }} (check)",
+                comparison.channel,
+                comparison.max_abs_diff,
+                if comparison.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", comparison.unit)
+                },
+                comparison.t_max_abs_diff_s,
+                comparison.candidate_at_max_diff
+            ));
+        } else if error > tolerance || error.is_nan() {
             let what = match kind {
                 LimitKind::MaxAbs => format!("max |difference| {error:.3e} {}", comparison.unit),
                 LimitKind::MaxRelToPeak => format!("max |difference| / peak {error:.3e}"),
@@ -262,6 +276,9 @@ pub struct CaseVerdict {
     pub contact: Option<ContactVerdict>,
     /// Under a `[contact]` law.
     pub injury: Option<InjuryVerdict>,
+    /// The spans compared, when judged (see [`Coverage`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub coverage: Option<Coverage>,
     pub pass: bool,
 }
 
@@ -282,8 +299,22 @@ impl CaseVerdict {
             channels,
             contact,
             injury: None,
+            coverage: None,
             pass,
         }
+    }
+
+    /// With the spans judged too: a partial span fails the case unless it
+    /// was allowed.
+    pub fn with_coverage(mut self, coverage: Coverage) -> CaseVerdict {
+        self.pass &= coverage.pass;
+        self.coverage = Some(coverage);
+        self
+    }
+
+    /// Notes that do not fail the case (an allowed partial span).
+    pub fn notes(&self) -> Vec<&str> {
+        self.coverage.iter().filter_map(Coverage::note).collect()
     }
 
     /// With the impact figures judged too.
@@ -312,7 +343,7 @@ impl CaseVerdict {
             .min_by(|a, b| a.1.overall.total_cmp(&b.1.overall))
     }
 
-    /// Every failure message, channels first.
+    /// Every failure message, channels first, the coverage last.
     pub fn failures(&self) -> Vec<&str> {
         self.channels
             .iter()
@@ -320,6 +351,51 @@ impl CaseVerdict {
             .chain(self.contact.iter().flat_map(|c| c.failures.iter()))
             .chain(self.injury.iter().flat_map(|c| c.failures.iter()))
             .map(String::as_str)
+            .chain(self.coverage.iter().filter_map(Coverage::failure))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::compare::SeriesComparison;
+
+    fn compared(reference: &[f64], candidate: &[f64]) -> ChannelComparison {
+        let mut s = SeriesComparison::default();
+        for (k, (r, c)) in reference.iter().zip(candidate).enumerate() {
+            s.push(k as f64 * 1e-3, *r, *c);
+        }
+        s.result("a", "g")
+    }
+
+    #[test]
+    fn regress_a_zero_reference_fails_and_suggests_an_absolute_bound() {
+        let v = Tolerances::default().judge(compared(&[0.0; 4], &[0.0, 1e-9, 0.0, 0.0]), None);
+        assert!(!v.pass);
+        assert_eq!(v.error, f64::INFINITY);
+        assert_eq!(v.failures.len(), 1, "{:?}", v.failures);
+        assert!(
+            v.failures[0].contains("the reference is zero throughout")
+                && v.failures[0].contains("--max-abs a=VALUE"),
+            "{}",
+            v.failures[0]
+        );
+        // an absolute bound judges it
+        let t = Tolerances {
+            max_abs: vec![("a".into(), 1e-6)],
+            ..Tolerances::default()
+        };
+        assert!(
+            t.judge(compared(&[0.0; 4], &[0.0, 1e-9, 0.0, 0.0]), None)
+                .pass
+        );
+    }
+
+    #[test]
+    fn channels_zero_in_both_are_identical() {
+        let v = Tolerances::default().judge(compared(&[0.0; 4], &[0.0; 4]), None);
+        assert!(v.pass, "{:?}", v.failures);
+        assert_eq!(v.error, 0.0);
     }
 }
