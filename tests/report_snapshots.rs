@@ -69,6 +69,7 @@ fn outcome() -> CheckOutcome {
         hic_rel: 0.02,
         peak_head_accel_rel: 0.02,
         contact_duration_s: 1e-4,
+        allow_partial: false,
     };
     let good = CaseVerdict::new(
         "good",

@@ -83,6 +83,9 @@ pub struct Tolerances {
     pub peak_head_accel_rel: f64,
     /// |contact duration difference|.
     pub contact_duration_s: f64,
+    /// A candidate that does not cover the reference's span (to within one
+    /// reference sample interval at each end) is a note, not a failure.
+    pub allow_partial: bool,
 }
 
 /// Default `[tolerance] max_abs`: the bounds the engine meets on the paper
@@ -128,6 +131,7 @@ impl Default for Tolerances {
             hic_rel: DEFAULT_HIC_REL,
             peak_head_accel_rel: DEFAULT_PEAK_HEAD_ACCEL_REL,
             contact_duration_s: DEFAULT_CONTACT_DURATION_S,
+            allow_partial: false,
         }
     }
 }
@@ -460,23 +464,25 @@ impl Scenario {
                 "hic_rel",
                 "peak_head_accel_rel",
                 "contact_duration_s",
+                "allow_partial",
             ],
         )? {
             None => Tolerances::default(),
             Some(t) => {
                 let names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
-                let max_abs = match t.table("max_abs", &names)? {
-                    None => default_max_abs(),
-                    Some(m) => {
-                        let mut list = Vec::new();
-                        for channel in Channel::ALL {
-                            if let Some(v) = m.optional(channel.name(), Rule::Positive)? {
-                                list.push((channel.name().to_owned(), v));
+                // Each entry overrides its own channel's bound; the defaults
+                // of the channels it does not name stay.
+                let mut max_abs = default_max_abs();
+                if let Some(m) = t.table("max_abs", &names)? {
+                    for channel in Channel::ALL {
+                        if let Some(v) = m.optional(channel.name(), Rule::Positive)? {
+                            match max_abs.iter_mut().find(|(c, _)| c == channel.name()) {
+                                Some(entry) => entry.1 = v,
+                                None => max_abs.push((channel.name().to_owned(), v)),
                             }
                         }
-                        list
                     }
-                };
+                }
                 Tolerances {
                     max_abs,
                     max_rel_to_peak: t.number_or(
@@ -506,6 +512,7 @@ impl Scenario {
                         DEFAULT_CONTACT_DURATION_S,
                         Rule::Positive,
                     )?,
+                    allow_partial: t.bool_or("allow_partial", false)?,
                 }
             }
         };
@@ -655,6 +662,60 @@ mod tests {
         );
         let s = Scenario::parse(&text, Path::new("t.toml")).unwrap();
         assert_eq!(s.vehicle.front_stiffness_n_per_m, 800000.0);
+    }
+
+    fn with_tolerance(table: &str) -> Result<Scenario, ScenarioError> {
+        Scenario::parse(
+            &format!("{BUILT_IN_PAPER}\n[tolerance]\n{table}\n"),
+            Path::new("t.toml"),
+        )
+    }
+
+    #[test]
+    fn regress_a_max_abs_entry_overrides_only_its_own_channel() {
+        // once, naming head_a_g replaced the whole default list, and θ2 was
+        // judged by 5e-4 of its peak instead of 2e-4 rad
+        let s = with_tolerance("max_abs = { head_a_g = 0.5 }").unwrap();
+        let bound = |name: &str| {
+            s.tolerance
+                .max_abs
+                .iter()
+                .find(|(c, _)| c == name)
+                .map(|(_, v)| *v)
+        };
+        for (channel, v) in DEFAULT_MAX_ABS {
+            assert_eq!(
+                bound(channel.name()),
+                Some(v),
+                "{channel:?} keeps its default"
+            );
+        }
+        assert_eq!(bound("head_a_g"), Some(0.5));
+        assert_eq!(s.tolerance.max_abs.len(), DEFAULT_MAX_ABS.len() + 1);
+        // overriding a default changes that one only
+        let s = with_tolerance("max_abs = { theta2_rad = 1e-3 }").unwrap();
+        assert_eq!(
+            s.tolerance.max_abs,
+            vec![
+                ("x1_m".to_owned(), 1e-4),
+                ("v1_m_per_s".to_owned(), 5e-3),
+                ("theta2_rad".to_owned(), 1e-3),
+                ("theta3_rad".to_owned(), 5e-4),
+            ]
+        );
+    }
+
+    #[test]
+    fn allow_partial_defaults_to_false_and_must_be_a_bool() {
+        assert!(!Scenario::built_in().tolerance.allow_partial);
+        assert!(
+            with_tolerance("allow_partial = true")
+                .unwrap()
+                .tolerance
+                .allow_partial
+        );
+        let e = with_tolerance("allow_partial = 1").unwrap_err().to_string();
+        assert!(e.contains("tolerance.allow_partial"), "{e}");
     }
 
     #[test]
