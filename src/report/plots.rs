@@ -90,14 +90,47 @@ fn tick_label(v: f64, span: f64) -> String {
     }
 }
 
+/// The largest magnitude drawn: beyond it (and for NaN and infinities) a
+/// point is left out, so the axes' arithmetic cannot overflow.
+const DRAWABLE: f64 = 1e300;
+
+fn drawable(&(t, y): &(f64, f64)) -> bool {
+    t.abs() <= DRAWABLE && y.abs() <= DRAWABLE
+}
+
+/// A line's drawable stretches (split where points are left out), and how
+/// many points were left out.
+fn stretches(points: &[(f64, f64)]) -> (Vec<Vec<(f64, f64)>>, usize) {
+    let mut out: Vec<Vec<(f64, f64)>> = vec![Vec::new()];
+    let mut left_out = 0;
+    for p in points {
+        if drawable(p) {
+            out.last_mut().expect("one at least").push(*p);
+        } else {
+            left_out += 1;
+            if !out.last().expect("one at least").is_empty() {
+                out.push(Vec::new());
+            }
+        }
+    }
+    out.retain(|s| !s.is_empty());
+    (out, left_out)
+}
+
 /// A time-history chart: lines over t in ms, a vertical mark at `marker`.
+/// Points that are not finite (or beyond ±1e300) are not drawn: the line
+/// breaks there, and its legend says how many were left out. Never panics
+/// on the values; an error only when there is no time span to draw.
 fn chart(
     title: &str,
     y_label: &str,
     lines: &[Line],
     marker: Option<(f64, &str)>,
 ) -> Result<String, String> {
-    let all = lines.iter().flat_map(|l| l.points.iter());
+    let all = lines
+        .iter()
+        .flat_map(|l| l.points.iter())
+        .filter(|p| drawable(p));
     let (mut t0, mut t1, mut y0, mut y1) = (
         f64::INFINITY,
         f64::NEG_INFINITY,
@@ -107,21 +140,24 @@ fn chart(
     for &(t, y) in all {
         t0 = t0.min(t);
         t1 = t1.max(t);
-        if y.is_finite() {
-            y0 = y0.min(y);
-            y1 = y1.max(y);
-        }
+        y0 = y0.min(y);
+        y1 = y1.max(y);
     }
     if !t0.is_finite() || t1 <= t0 {
         return Err(format!("{title}: no data to plot"));
     }
-    if y1 <= y0 || !y0.is_finite() {
+    if y1 <= y0 {
+        // one level (or none drawable): a band around it
+        if !y0.is_finite() {
+            (y0, y1) = (0.0, 0.0);
+        }
         let pad = y0.abs().max(1e-12) * 0.1;
         y0 -= pad;
         y1 += pad;
     }
     let pad = 0.05 * (y1 - y0);
     let (y0, y1) = (y0 - pad, y1 + pad);
+    let marker = marker.filter(|(t, _)| (t * 1e3).abs() <= DRAWABLE);
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, (720, 400)).into_drawing_area();
@@ -157,17 +193,36 @@ fn chart(
         for line in lines {
             let color = line.color;
             let style = color.stroke_width(2);
-            let drawn = if line.dashed {
-                c.draw_series(DashedLineSeries::new(line.points.clone(), 5, 4, style))
+            let (parts, left_out) = stretches(&line.points);
+            let label = if left_out == 0 {
+                line.label.clone()
             } else {
-                c.draw_series(LineSeries::new(line.points.clone(), style))
+                format!(
+                    "{} ({left_out} of {} samples not drawn: not finite or beyond ±1e300)",
+                    line.label,
+                    line.points.len()
+                )
             };
-            drawn
-                .map_err(e)?
-                .label(line.label.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+            // the legend entry goes with the first stretch (an empty one
+            // when nothing is drawable)
+            let parts = if parts.is_empty() {
+                vec![Vec::new()]
+            } else {
+                parts
+            };
+            for (k, part) in parts.into_iter().enumerate() {
+                let drawn = if line.dashed {
+                    c.draw_series(DashedLineSeries::new(part, 5, 4, style))
+                } else {
+                    c.draw_series(LineSeries::new(part, style))
+                }
+                .map_err(e)?;
+                if k == 0 {
+                    drawn.label(label.clone()).legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+                }
+            }
         }
         c.configure_series_labels()
             .position(SeriesLabelPosition::UpperLeft)
@@ -333,4 +388,64 @@ pub fn head_acceleration_figure(
         ),
     ];
     chart("Head-centre acceleration, resultant", "[g]", &lines, None)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regress_non_finite_and_huge_values_are_left_out_not_a_panic() {
+        let times: Vec<f64> = (0..50).map(|k| k as f64 * 1e-3).collect();
+        let smooth: Vec<f64> = times.iter().map(|t| (t * 20.0).sin()).collect();
+        let mut holes = smooth.clone();
+        holes[3] = f64::NAN;
+        holes[10] = f64::INFINITY;
+        holes[11] = f64::NEG_INFINITY;
+        holes[20] = 1e308;
+        let tiny: Vec<f64> = (0..50).map(|k| 1e-320 * f64::from(k % 2)).collect();
+        let extremes: Vec<f64> = (0..50)
+            .map(|k| if k % 2 == 0 { 1e300 } else { -1e300 })
+            .collect();
+        for (name, candidate) in [
+            ("holes", holes.clone()),
+            ("all NaN", vec![f64::NAN; 50]),
+            ("tiny", tiny),
+            ("extremes", extremes),
+            ("constant", vec![-100.0; 50]),
+        ] {
+            let svg = pair_figure(name, &times, &smooth, &candidate)
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(svg.contains("<svg"), "{name}");
+        }
+        let svg = pair_figure("holes", &times, &smooth, &holes).unwrap();
+        assert!(
+            svg.contains("candidate (4 of 50 samples not drawn: not finite or beyond ±1e300)"),
+            "the legend says what was left out"
+        );
+        // a history with NaN in it draws (check once panicked here)
+        let samples: Vec<Sample> = times
+            .iter()
+            .map(|&t| Sample {
+                t_s: t,
+                state: crate::model::State {
+                    theta2_rad: if t > 0.02 { f64::NAN } else { t },
+                    ..Default::default()
+                },
+                accelerations: Default::default(),
+                v_cg3_rel_m_per_s: 0.0,
+                energy_j: f64::NAN,
+                head_accel_m_per_s2: [0.0; 2],
+                penetration_m: 0.0,
+                contact_force_n: 0.0,
+            })
+            .collect();
+        for figure in &PAPER_FIGURES {
+            paper_figure(figure, &samples, &samples, Some(0.01)).unwrap();
+        }
+        difference_figure(Channel::Theta2, &samples, &samples, None).unwrap();
+        // no time span at all is an error, not a panic
+        assert!(pair_figure("one", &[0.0], &[1.0], &[1.0]).is_err());
+        assert!(pair_figure("none", &[f64::NAN, f64::NAN], &[1.0, 2.0], &[1.0, 2.0]).is_err());
+    }
 }
