@@ -40,7 +40,11 @@ pub fn hics<const M: usize>(
         acc += 0.5 * (a_g[k - 1] + a_g[k]) * dt_s;
         v.push(acc);
     }
-    let widths = max_windows_s.map(|w| ((w / dt_s) * (1.0 + 1e-12)).floor() as usize);
+    // A window never holds more than the n − 1 intervals there are: so the
+    // tables below stay within the data's size whatever dt is (a period
+    // of 1e-12 s once asked for 288 GB here).
+    let widths = max_windows_s
+        .map(|w| (((w / dt_s) * (1.0 + 1e-12)).floor() as usize).min(n.saturating_sub(1)));
     let w = widths.iter().copied().max().unwrap_or(0);
     // HIC² = (ΔV)⁵ / d³ grows with HIC: maximize it with products only
     // (1/d³ tabulated per window length), then take one root at the end.
@@ -265,6 +269,17 @@ mod tests {
             sliding_max(&[1.0, 3.0, 2.0, 0.0, 5.0], 1),
             vec![3.0, 3.0, 2.0, 5.0, 5.0]
         );
+    }
+
+    #[test]
+    fn regress_a_tiny_sample_period_allocates_only_the_data() {
+        // 1e-12 s once asked for 3.6e10 window lengths (288 GB); 1e-300 s
+        // overflowed the index arithmetic
+        // (the tools refuse such rates; the computation must still return)
+        let h = hic(0.0, 1e-12, &[50.0; 400], 0.036);
+        close(h.value, 399e-12 * 50f64.powf(2.5), "a 399 ps square pulse");
+        let h = hic(0.0, 1e-300, &[50.0; 400], 0.036);
+        assert!(h.t2_s >= h.t1_s, "{h:?}");
     }
 
     #[test]
