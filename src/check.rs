@@ -1,13 +1,12 @@
-//! `occupant check` and `occupant compare`: cases run (or read), compared,
-//! judged against their tolerances, and reported for CI.
+//! `occupant check`: cases run, compared, judged against their tolerances,
+//! and reported for CI (`occupant compare` is in [`crate::compare_csv`]).
 //!
 //! Exit-code contract (see `main.rs`): 0 when every case is within its
 //! tolerances, 1 when any is not, 2 on an error.
 
-use crate::compare::iso18571;
+use crate::compare::rate_histories;
 use crate::compare::verdict::CaseVerdict;
-use crate::compare::{SeriesComparison, rate_histories};
-use crate::history::{Channel, CsvSeries, Sample};
+use crate::history::{Channel, Sample};
 use crate::output::{OutputError, write_atomic};
 use crate::report::plots;
 use crate::run::{self, Error, Keep, Selection};
@@ -190,84 +189,4 @@ fn write_head_figure(
         .map_err(|m| figure_error(folder, plots::HEAD_FIGURE, m))?;
     write_atomic(&folder.join(plots::HEAD_FIGURE), svg.as_bytes())?;
     Ok(())
-}
-
-/// `occupant compare`: the candidate resampled (linearly) onto the
-/// reference's times within their common span, compared channel by channel
-/// and rated, judged by `criteria`, reported in `out_dir`.
-pub fn compare_files(
-    reference: &Path,
-    candidate: &Path,
-    channels: &[String],
-    criteria: &crate::scenario::Tolerances,
-    out_dir: &Path,
-) -> Result<CheckOutcome, Error> {
-    let (r, c) = (
-        crate::history::read_csv(reference)?,
-        crate::history::read_csv(candidate)?,
-    );
-    let names: Vec<String> = if channels.is_empty() {
-        r.columns
-            .iter()
-            .map(|(n, _)| n.clone())
-            .filter(|n| c.columns.iter().any(|(m, _)| m == n))
-            .collect()
-    } else {
-        channels.to_vec()
-    };
-    if names.is_empty() {
-        return Err(input_error(
-            candidate,
-            "no channel in common with the reference",
-        ));
-    }
-    let column = |s: &CsvSeries, path: &Path, name: &str| s.column(path, name).map(<[f64]>::to_vec);
-    let (c0, c1) = (c.times[0], *c.times.last().expect("two rows at least"));
-    let keep: Vec<usize> = (0..r.times.len())
-        .filter(|&i| r.times[i] >= c0 && r.times[i] <= c1)
-        .collect();
-    if keep.len() < 2 {
-        return Err(input_error(
-            candidate,
-            "its time span does not overlap the reference's",
-        ));
-    }
-    let times: Vec<f64> = keep.iter().map(|&i| r.times[i]).collect();
-    let name = "compare";
-    let folder = out_dir.join(name);
-    let verdicts = run::in_folder(&folder, |folder| {
-        let mut verdicts = Vec::new();
-        for channel in &names {
-            let rv: Vec<f64> = {
-                let all = column(&r, reference, channel)?;
-                keep.iter().map(|&i| all[i]).collect()
-            };
-            let cv = iso18571::resample(&c.times, &column(&c, candidate, channel)?, &times);
-            let mut series = SeriesComparison::default();
-            for ((t, a), b) in times.iter().zip(&rv).zip(&cv) {
-                series.push(*t, *a, *b);
-            }
-            let unit = Channel::from_name(channel).map_or("", |c| c.unit());
-            let rating = iso18571::rate_sampled(&times, &rv, &cv);
-            verdicts.push(criteria.judge(series.result(channel, unit), rating));
-            let svg = plots::pair_figure(channel, &times, &rv, &cv)
-                .map_err(|e| figure_error(folder, channel, e))?;
-            write_atomic(&folder.join(format!("{channel}.svg")), svg.as_bytes())?;
-        }
-        Ok(verdicts)
-    })?;
-    let outcome = CheckOutcome {
-        cases: vec![CaseVerdict::new(
-            name,
-            &format!("{} against {}", candidate.display(), reference.display()),
-            (
-                &reference.display().to_string(),
-                &candidate.display().to_string(),
-            ),
-            verdicts,
-            None,
-        )],
-    };
-    crate::report::check::write_reports(&outcome, out_dir)?;
-    Ok(outcome)
 }

@@ -1,6 +1,7 @@
 //! The command line, clap only: what the user typed. Validation of the
 //! scenario itself happens in the library.
 
+use clap::builder::TypedValueParser as _;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -63,46 +64,87 @@ pub enum Command {
     /// Compare two time-history CSVs that have a t_s column (a test against
     /// the model, two codes, two versions): per channel the differences and
     /// the ISO/TS 18571 rating, the candidate resampled linearly onto the
-    /// reference's times. Writes the same reports as `check` (the figures
-    /// under DIR/compare/). Exit 0 when all pass, 1 when any fails, 2 on an
-    /// error.
+    /// reference's times.
+    ///
+    /// The candidate must cover the reference's span to within one reference
+    /// sample interval at each end, or the comparison fails (--allow-partial
+    /// makes it a note); the span compared is in the reports. A channel zero
+    /// throughout the reference can only be judged by --max-abs. The energy
+    /// channel (energy_j) is not rated, as in `check`. Everything is checked
+    /// before anything is written. Writes DIR/report.md, DIR/report.html,
+    /// DIR/junit.xml, DIR/summary.json and one figure per channel under
+    /// DIR/compare/, named after the channel (made safe: other characters
+    /// than letters, digits, '_', '-' and '.' give a sanitized name with a
+    /// tag).
+    ///
+    /// Files: at most 64 MiB, unique non-empty column names, every row as
+    /// long as the header, every value a finite number, t_s strictly
+    /// increasing. The ISO/TS 18571 rating resamples to 10 kHz and rates at
+    /// most 3 s (30 001 samples).
+    ///
+    /// Exit status: 0 every channel within tolerance, 1 some channel (or the
+    /// span) out of tolerance, 2 error (bad file or flag, unwritable output).
     Compare {
         /// The reference CSV.
         reference: PathBuf,
         /// The candidate CSV.
         candidate: PathBuf,
-        /// Channels (column names) to compare; default: every column both
-        /// files have.
+        /// Channels (column names) to compare, each once; default: every
+        /// column both files have.
         #[arg(long = "channel", value_name = "NAME")]
         channels: Vec<String>,
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
-        /// Judge NAME by its max |difference| in its own unit (repeatable).
+        /// Judge NAME, a compared channel, by its max |difference| in its own
+        /// unit (repeatable, once per channel). No channel has an absolute
+        /// bound unless given here.
         #[arg(long = "max-abs", value_name = "NAME=VALUE", value_parser = parse_max_abs)]
         max_abs: Vec<(String, f64)>,
         /// Every other channel: max |difference| / max |reference| at most this.
         #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_MAX_REL_TO_PEAK, value_parser = parse_positive)]
         max_rel_to_peak: f64,
-        /// Least ISO/TS 18571 overall rating of every channel, in [0, 1].
+        /// Least ISO/TS 18571 overall rating of every rated channel, in [0, 1].
         #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_ISO18571_MIN, value_parser = parse_unit_interval)]
         iso18571_min: f64,
+        /// Accept a candidate that covers only part of the reference's span:
+        /// the span compared becomes a note instead of a failure.
+        #[arg(long)]
+        allow_partial: bool,
     },
     /// HIC15 and HIC36 (exact, over every sub-window up to 15 / 36 ms, with
     /// their windows), the cumulative 3 ms acceleration and the peak, of one
     /// acceleration channel of a uniformly sampled CSV with a t_s column.
+    ///
+    /// The channel's unit: --unit when given; otherwise its name's suffix
+    /// (`_g`: g, `_m_per_s2`: m/s²); otherwise g, with a warning. A --unit
+    /// that contradicts the suffix is an error. HIC is defined on the
+    /// resultant magnitude: a channel with negative values is warned about
+    /// on stderr.
+    ///
+    /// Files as for `compare` (at most 64 MiB, finite numbers only), sampled
+    /// uniformly between 1 kHz and 1 MHz. Values whose HIC overflows a
+    /// 64-bit float are an error.
+    ///
+    /// Exit status: 0 success, 2 error (bad file, channel, unit or rate).
     Hic {
         /// The CSV file.
         file: PathBuf,
         /// The acceleration channel (a resultant, for the regulations' HIC).
         #[arg(long, value_name = "NAME")]
         channel: String,
-        /// The channel's unit.
-        #[arg(long, value_enum, default_value_t = UnitChoice::G)]
-        unit: UnitChoice,
+        /// The channel's unit; default: the column name's suffix, else g.
+        #[arg(long, value_enum)]
+        unit: Option<UnitChoice>,
         /// SAE J211 filter applied first (the regulations use CFC 1000 on
-        /// each axis before the resultant).
-        #[arg(long, value_name = "CLASS", default_value = "1000", value_parser = parse_cfc)]
+        /// each axis before the resultant), or none.
+        #[arg(
+            long,
+            value_name = "CLASS",
+            default_value = "1000",
+            value_parser = clap::builder::PossibleValuesParser::new(["1000", "600", "180", "60", "none"])
+                .map(|s| parse_cfc(&s).expect("one of the possible values"))
+        )]
         cfc: CfcOrNone,
         /// Print one JSON object: hic15, hic15_t1_s, hic15_t2_s, hic36,
         /// hic36_t1_s, hic36_t2_s, a3ms_g, peak_g.
@@ -112,13 +154,25 @@ pub enum Command {
     /// Apply the SAE J211 / ISO 6487 channel filter (zero-phase 2-pole
     /// Butterworth, forward and backward) to channels of a uniformly sampled
     /// CSV; every other column is copied as it is.
+    ///
+    /// Files as for `compare` (at most 64 MiB, finite numbers only; a NaN is
+    /// refused, not spread by the filter), sampled uniformly between 1 kHz
+    /// and 1 MHz, and fast enough for the class.
+    ///
+    /// Exit status: 0 success, 2 error (bad file, channel or rate; nothing
+    /// is written).
     Filter {
         /// The CSV file.
         file: PathBuf,
-        /// Channel frequency class: 1000, 600, 180 or 60.
-        #[arg(long, value_name = "CLASS", value_parser = parse_cfc_class)]
+        /// Channel frequency class.
+        #[arg(
+            long,
+            value_name = "CLASS",
+            value_parser = clap::builder::PossibleValuesParser::new(["1000", "600", "180", "60"])
+                .map(|s| parse_cfc_class(&s).expect("one of the possible values"))
+        )]
         cfc: occupant::injury::cfc::Cfc,
-        /// A channel to filter (repeatable, at least one).
+        /// A channel to filter (repeatable, each once, at least one).
         #[arg(long = "channel", value_name = "NAME", required = true)]
         channels: Vec<String>,
         /// The output CSV (written under a temporary name, then renamed).

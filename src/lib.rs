@@ -9,10 +9,12 @@
 //! [`history`] (typed channels, samples, streaming sinks) → [`compare`]
 //! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
 //! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
-//! together; [`check`] runs many and judges them.
+//! together; [`check`] runs many and judges them; [`compare_csv`] judges
+//! two history files.
 
 pub mod check;
 pub mod compare;
+pub mod compare_csv;
 pub mod contact;
 pub mod history;
 pub mod injury;

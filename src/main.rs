@@ -19,15 +19,15 @@ fn main() -> ExitCode {
         Ok(true) => ExitCode::SUCCESS,
         Ok(false) => ExitCode::from(1),
         Err(e) => {
-            eprintln!("error: {}", chain(&e));
+            eprintln!("error: {}", chain(e.as_ref()));
             ExitCode::from(2)
         }
     }
 }
 
 /// Runs a command; `Ok(false)` when a check or comparison is out of
-/// tolerance.
-fn execute(command: Command) -> Result<bool, Error> {
+/// tolerance. Each stage's typed error comes back as it is.
+fn execute(command: Command) -> Result<bool, Box<dyn std::error::Error>> {
     match command {
         Command::Run {
             scenario,
@@ -69,15 +69,23 @@ fn execute(command: Command) -> Result<bool, Error> {
             max_abs,
             max_rel_to_peak,
             iso18571_min,
+            allow_partial,
         } => {
+            // the flags alone: no default absolute bound for another file's
+            // channels
             let criteria = occupant::scenario::Tolerances {
                 max_abs,
                 max_rel_to_peak,
                 iso18571_min,
+                allow_partial,
                 ..Default::default()
             };
-            let outcome =
-                occupant::check::compare_files(&reference, &candidate, &channels, &criteria, &out)?;
+            let outcome = occupant::compare_csv::compare_files(
+                &reference, &candidate, &channels, &criteria, &out,
+            )?;
+            for note in outcome.cases.iter().flat_map(|c| c.notes()) {
+                eprintln!("note: {note}");
+            }
             print!("{}", table::check(&outcome));
             println!(
                 "wrote {}",
@@ -92,18 +100,21 @@ fn execute(command: Command) -> Result<bool, Error> {
             cfc,
             json,
         } => {
-            let unit = match unit {
+            let unit = unit.map(|u| match u {
                 UnitChoice::G => AccelUnit::G,
                 UnitChoice::MPerS2 => AccelUnit::MPerS2,
-            };
-            let figures = occupant::injury::tools::hic_of_csv(&file, &channel, unit, cfc.0)?;
+            });
+            let report = occupant::injury::tools::hic_of_csv(&file, &channel, unit, cfc.0)?;
+            for warning in &report.warnings {
+                eprintln!("warning: {warning}");
+            }
             if json {
                 println!(
                     "{}",
-                    serde_json::to_string(&figures).expect("figures serialize")
+                    serde_json::to_string(&report.figures).expect("figures serialize")
                 );
             } else {
-                print!("{}", table::head_figures(&figures));
+                print!("{}", table::head_figures(&report.figures));
             }
             Ok(true)
         }

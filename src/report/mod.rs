@@ -2,7 +2,9 @@
 //! of a run, `table` the text the CLI prints.
 
 pub mod check;
+pub mod compare;
 pub mod comparison;
+pub mod escape;
 pub mod plots;
 pub mod poses;
 pub mod summary;
