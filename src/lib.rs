@@ -9,12 +9,14 @@
 //! [`history`] (typed channels, samples, streaming sinks) → [`compare`]
 //! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
 //! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
-//! together; [`check`] runs many and judges them; [`results`] holds what
-//! both produce and the reports read; [`output`] writes it whole (files,
-//! sets of files, folders swapped into place, locks).
+//! together; [`check`] runs many and judges them; [`compare_csv`] judges
+//! two history files; [`results`] holds what both produce and the reports
+//! read; [`output`] writes it whole (files, sets of files, folders swapped
+//! into place, locks).
 
 pub mod check;
 pub mod compare;
+pub mod compare_csv;
 /// The head-to-panel contact is part of the model description; this path
 /// keeps `crate::contact` working.
 pub use model::contact;

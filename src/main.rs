@@ -22,7 +22,7 @@ fn main() -> ExitCode {
         Ok(Status::Fail) => ExitCode::from(1),
         Ok(Status::Error) => ExitCode::from(2),
         Err(e) => {
-            eprintln!("error: {}", chain(&e));
+            eprintln!("error: {}", chain(e.as_ref()));
             ExitCode::from(2)
         }
     }
@@ -30,8 +30,9 @@ fn main() -> ExitCode {
 
 /// Runs a command; `Ok(Status::Fail)` when a check or comparison is out of
 /// tolerance, `Ok(Status::Error)` when a case of a check errored (the check
-/// itself ran and reported it).
-fn execute(command: Command) -> Result<Status, Error> {
+/// itself ran and reported it). Each stage's typed error comes back as it
+/// is.
+fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
     match command {
         Command::Run {
             scenario,
@@ -68,16 +69,7 @@ fn execute(command: Command) -> Result<Status, Error> {
                     eprintln!("error: {} ({}): {}", e.name, e.source, e.message);
                 }
             }
-            // The step summary is a courtesy to GitHub: failing to write it
-            // must not hide the verdict.
-            if let Some(path) = occupant::report::check::step_summary_path()
-                && let Err(e) = occupant::report::check::append_step_summary(&path, &report)
-            {
-                eprintln!(
-                    "warning: $GITHUB_STEP_SUMMARY: {}; the reports and the verdict stand",
-                    chain(&e)
-                );
-            }
+            append_step_summary(&report);
             println!(
                 "wrote {}",
                 out.join(occupant::report::check::MARKDOWN_FILE).display()
@@ -94,21 +86,35 @@ fn execute(command: Command) -> Result<Status, Error> {
             max_abs,
             max_rel_to_peak,
             iso18571_min,
+            allow_partial,
         } => {
+            // the flags alone: no default absolute bound for another file's
+            // channels
             let criteria = occupant::scenario::Tolerances {
                 max_abs,
                 max_rel_to_peak,
                 iso18571_min,
+                allow_partial,
                 ..Default::default()
             };
-            let outcome =
-                occupant::check::compare_files(&reference, &candidate, &channels, &criteria, &out)?;
-            print!("{}", table::check(&outcome));
+            let report = occupant::compare_csv::compare_files(
+                &reference, &candidate, &channels, &criteria, &out,
+            )?;
+            for note in report
+                .cases
+                .iter()
+                .filter_map(CaseOutcome::verdict)
+                .flat_map(|c| c.notes())
+            {
+                eprintln!("note: {note}");
+            }
+            append_step_summary(&report);
             println!(
                 "wrote {}",
                 out.join(occupant::report::check::MARKDOWN_FILE).display()
             );
-            Ok(Status::from_pass(outcome.pass()))
+            print!("{}", table::check_report(&report));
+            Ok(report.status())
         }
         Command::Hic {
             file,
@@ -117,18 +123,21 @@ fn execute(command: Command) -> Result<Status, Error> {
             cfc,
             json,
         } => {
-            let unit = match unit {
+            let unit = unit.map(|u| match u {
                 UnitChoice::G => AccelUnit::G,
                 UnitChoice::MPerS2 => AccelUnit::MPerS2,
-            };
-            let figures = occupant::injury::tools::hic_of_csv(&file, &channel, unit, cfc.0)?;
+            });
+            let report = occupant::injury::tools::hic_of_csv(&file, &channel, unit, cfc.0)?;
+            for warning in &report.warnings {
+                eprintln!("warning: {warning}");
+            }
             if json {
                 println!(
                     "{}",
-                    serde_json::to_string(&figures).expect("figures serialize")
+                    serde_json::to_string(&report.figures).expect("figures serialize")
                 );
             } else {
-                print!("{}", table::head_figures(&figures));
+                print!("{}", table::head_figures(&report.figures));
             }
             Ok(Status::Pass)
         }
@@ -207,6 +216,19 @@ fn load(path: Option<PathBuf>) -> Result<(Scenario, PathBuf), Error> {
         Some(p) => (Scenario::load(&p)?, p),
         None => (Scenario::built_in(), Path::new(BUILT_IN_NAME).to_owned()),
     })
+}
+
+/// Appends the step summary when `$GITHUB_STEP_SUMMARY` is set: a courtesy
+/// to GitHub, so failing to write it warns and never hides the verdict.
+fn append_step_summary(report: &occupant::results::CheckReport) {
+    if let Some(path) = occupant::report::check::step_summary_path()
+        && let Err(e) = occupant::report::check::append_step_summary(&path, report)
+    {
+        eprintln!(
+            "warning: $GITHUB_STEP_SUMMARY: {}; the reports and the verdict stand",
+            chain(&e)
+        );
+    }
 }
 
 /// The error and its causes on one line.

@@ -150,16 +150,24 @@ impl Status {
 /// in the order given (never the order of completion).
 #[derive(Clone, Debug)]
 pub struct CheckReport {
+    /// What the reports are titled: [`CHECK_TITLE`] or [`COMPARE_TITLE`].
+    pub title: &'static str,
     pub cases: Vec<CaseOutcome>,
 }
+
+/// The reports' titles, by the command that wrote them.
+pub const CHECK_TITLE: &str = "occupant check";
+pub const COMPARE_TITLE: &str = "occupant compare";
 
 impl CheckReport {
     /// Cases that all ran, each with the figures named by `figures`.
     pub fn from_verdicts(
+        title: &'static str,
         outcome: CheckOutcome,
         figures: impl Fn(&CaseVerdict) -> Vec<String>,
     ) -> CheckReport {
         CheckReport {
+            title,
             cases: outcome
                 .cases
                 .into_iter()

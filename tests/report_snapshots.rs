@@ -70,6 +70,7 @@ fn outcome() -> CheckReport {
         hic_rel: 0.02,
         peak_head_accel_rel: 0.02,
         contact_duration_s: 1e-4,
+        allow_partial: false,
     };
     let good = CaseVerdict::new(
         "good",
@@ -118,6 +119,7 @@ fn outcome() -> CheckReport {
         message: "analytic solver: the state is non-finite at t = 0.003 s <&>".into(),
     });
     CheckReport {
+        title: occupant::results::CHECK_TITLE,
         cases: vec![judged(good), judged(bad), errored],
     }
 }

@@ -6,7 +6,7 @@
 
 use crate::compare::verdict::{CaseVerdict, ChannelVerdict, LimitKind};
 use crate::output::{OutputError, remove_files, write_set};
-use crate::results::{CaseError, CaseOutcome, CheckOutcome, CheckReport, JudgedCase, Status};
+use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -247,8 +247,32 @@ fn verdict_line(report: &CheckReport) -> String {
     )
 }
 
+/// The span a comparison covered, as a sentence with its note.
+fn span_text(c: &crate::compare::Coverage) -> String {
+    let mut text = format!(
+        "Compared span: {}–{} s of the reference's {}–{} s (the candidate spans {}–{} s): {}.",
+        c.compared_s[0],
+        c.compared_s[1],
+        c.reference_s[0],
+        c.reference_s[1],
+        c.candidate_s[0],
+        c.candidate_s[1],
+        if c.complete {
+            "complete"
+        } else if c.allow_partial {
+            "partial, allowed"
+        } else {
+            "partial: FAIL"
+        }
+    );
+    if let Some(note) = c.note() {
+        text.push_str(&format!(" Note: {note}."));
+    }
+    text
+}
+
 fn heading(report: &CheckReport) -> String {
-    format!("# occupant check: {}\n\n", verdict_line(report))
+    format!("# {}: {}\n\n", report.title, verdict_line(report))
 }
 
 /// An errored case's paragraph: where it came from and what stopped it.
@@ -286,6 +310,9 @@ pub fn markdown(report: &CheckReport) -> String {
             case.reference,
             case.source
         );
+        if let Some(c) = &case.coverage {
+            let _ = writeln!(out, "{}\n", span_text(c));
+        }
         out.push_str(&channel_table(case));
         out.push('\n');
         let injury = injury_table(case);
@@ -306,7 +333,7 @@ pub fn markdown(report: &CheckReport) -> String {
 /// its error. No figures: GitHub cannot show images linked by relative
 /// paths, and they are in `report.html`.
 pub fn step_summary(report: &CheckReport) -> String {
-    let mut out = format!("## occupant check: {}\n\n", verdict_line(report));
+    let mut out = format!("## {}: {}\n\n", report.title, verdict_line(report));
     out.push_str(&summary_table(&report.cases));
     for outcome in &report.cases {
         match outcome {
@@ -398,7 +425,8 @@ pub fn junit(report: &CheckReport) -> String {
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
     let _ = writeln!(
         out,
-        "<testsuites name=\"occupant check\" tests=\"{total}\" failures=\"{failed}\" errors=\"{}\">",
+        "<testsuites name=\"{}\" tests=\"{total}\" failures=\"{failed}\" errors=\"{}\">",
+        escape_xml(report.title),
         report.errored()
     );
     for outcome in &report.cases {
@@ -492,9 +520,8 @@ fn html_table(markdown: &str) -> String {
 /// `out_dir/<case>/<figure>` for exactly the figures each case wrote (a
 /// figure that cannot be read is an error, not a silent gap).
 pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError> {
-    let mut out = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>occupant check</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail, td.error { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\np.error { color: #b00; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\n</style>\n</head>\n<body>\n",
-    );
+    let mut out =         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>TITLE</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail, td.error { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\np.error { color: #b00; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\n</style>\n</head>\n<body>\n"
+        .replacen("TITLE", &escape_xml(report.title), 1);
     let title = heading(report);
     let _ = writeln!(
         out,
@@ -528,6 +555,13 @@ pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError>
             escape_xml(&case.reference),
             escape_xml(&case.source)
         );
+        if let Some(c) = &case.coverage {
+            let _ = writeln!(
+                out,
+                "<p class=\"coverage\">{}</p>",
+                escape_xml(&span_text(c))
+            );
+        }
         out.push_str(&html_table(&channel_table(case)));
         let injury = injury_table(case);
         if !injury.is_empty() {
@@ -669,31 +703,4 @@ pub fn step_summary_path() -> Option<std::path::PathBuf> {
     std::env::var_os("GITHUB_STEP_SUMMARY")
         .filter(|p| !p.is_empty())
         .map(std::path::PathBuf::from)
-}
-
-/// The reports of cases that all ran, as `occupant compare` has them: each
-/// case's figures are `<case>/<channel>.svg` for its channels, the files
-/// compare writes. Also appends the step summary when `$GITHUB_STEP_SUMMARY`
-/// is set; if that fails, it warns on stderr and the reports stand.
-///
-/// Kept for `compare_files` until it builds a [`CheckReport`] with the
-/// figures it wrote and calls [`write_check_reports`] (and leaves the step
-/// summary to `main`, as `check` does).
-pub fn write_reports(outcome: &CheckOutcome, out_dir: &Path) -> Result<(), OutputError> {
-    let report = CheckReport::from_verdicts(outcome.clone(), |case| {
-        case.channels
-            .iter()
-            .map(|c| format!("{}.svg", c.comparison.channel))
-            .collect()
-    });
-    write_check_reports(&report, out_dir)?;
-    if let Some(path) = step_summary_path()
-        && let Err(e) = append_step_summary(&path, &report)
-    {
-        eprintln!(
-            "warning: $GITHUB_STEP_SUMMARY: {}",
-            crate::results::error_chain(&e)
-        );
-    }
-    Ok(())
 }

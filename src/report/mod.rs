@@ -3,6 +3,7 @@
 
 pub mod check;
 pub mod comparison;
+pub mod escape;
 pub mod plots;
 pub mod poses;
 pub mod summary;

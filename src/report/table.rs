@@ -5,7 +5,7 @@
 use super::summary::{RunSummary, SolverSummary};
 use crate::contact::ContactEvent;
 use crate::history::KeyFigures;
-use crate::results::{CaseOutcome, CheckOutcome, CheckReport};
+use crate::results::{CaseOutcome, CheckReport};
 use std::fmt::Write;
 
 fn never_or(x: Option<f64>, scale: f64, digits: usize) -> String {
@@ -234,12 +234,6 @@ pub fn check_report(report: &CheckReport) -> String {
     }
     let _ = writeln!(out, "{}", report.counts());
     out
-}
-
-/// The verdict of a comparison (cases that all ran), as [`check_report`]
-/// shows it.
-pub fn check(outcome: &CheckOutcome) -> String {
-    check_report(&CheckReport::from_verdicts(outcome.clone(), |_| Vec::new()))
 }
 
 /// `occupant hic`'s table.

@@ -176,7 +176,7 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
     let table_error = |message: String| p.invalid("file", format!("{}: {message}", path.display()));
     let series = crate::history::read_csv(&path).map_err(|e| table_error(e.to_string()))?;
     let values = series
-        .column(&path, column)
+        .column(column)
         .map_err(|e| p.invalid("column", e.to_string()))?;
     let t0 = series.times[0];
     if t0 > 0.0 {
@@ -187,7 +187,7 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
     let mut values: Vec<f64> = values.iter().map(|a| a * scale).collect();
     if let Some(cfc) = cfc {
         let period = series
-            .uniform_period(&path)
+            .uniform_period()
             .map_err(|e| p.invalid("cfc", format!("filtering needs uniform sampling: {e}")))?;
         values = crate::injury::cfc::filter(cfc, period, &values);
     }

@@ -28,6 +28,7 @@ fn reports(c: &mut Criterion) {
     });
     let case = check_scenario(&scenario, Path::new("paper.toml"), dir.path()).unwrap();
     let report = CheckReport {
+        title: occupant::results::CHECK_TITLE,
         cases: vec![CaseOutcome::Judged(case)],
     };
     group.bench_function("check_paper_reports", |b| {
