@@ -73,9 +73,9 @@ pub enum Command {
     /// channel (energy_j) is not rated, as in `check`. Everything is checked
     /// before anything is written. Writes DIR/report.md, DIR/report.html,
     /// DIR/junit.xml, DIR/summary.json and one figure per channel under
-    /// DIR/compare/, named after the channel (made safe: other characters
-    /// than letters, digits, '_', '-' and '.' give a sanitized name with a
-    /// tag).
+    /// DIR/compare/ (earlier figures there are removed), named after the
+    /// channel (made safe: other characters than letters, digits, '_', '-'
+    /// and '.' give a sanitized name with a tag).
     ///
     /// Files: at most 64 MiB, unique non-empty column names, every row as
     /// long as the header, every value a finite number, t_s strictly

@@ -409,7 +409,15 @@ mod tests {
             .collect();
         for (name, candidate) in [
             ("holes", holes.clone()),
+            // plotters panicked on a line of NaN only (check: exit 101)
             ("all NaN", vec![f64::NAN; 50]),
+            // and never returned from ±1e308 (its axis span overflows)
+            (
+                "huge",
+                (0..50)
+                    .map(|k| if k % 2 == 0 { 1e308 } else { -1e308 })
+                    .collect(),
+            ),
             ("tiny", tiny),
             ("extremes", extremes),
             ("constant", vec![-100.0; 50]),
