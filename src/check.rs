@@ -7,7 +7,6 @@
 //! that cannot be written) is reported as errored beside the others; only
 //! invalid input (a scenario file, the paths) stops a check before it runs.
 
-use crate::compare::rate_histories;
 use crate::compare::verdict::CaseVerdict;
 use crate::history::{Channel, Sample};
 use crate::output::{Lock, OnError, OutputError, write_atomic};
@@ -195,12 +194,25 @@ fn judge_scenario(
         let (analytic, engine) = (&histories[0], &histories[1]);
         let criteria = &scenario.tolerance;
         let comparison = results.comparison.expect("both solvers ran");
+        // A rating refused (a run beyond the rating's documented span) is
+        // the case's error, never a silent gap.
+        let ratings = crate::compare::rate_histories_checked(analytic, engine)
+            .map_err(|e| input_error(source, e.to_string()))?;
         let channels = comparison
             .channels
             .into_iter()
-            .zip(rate_histories(analytic, engine))
+            .zip(ratings)
             .map(|(c, r)| criteria.judge(c, r))
             .collect();
+        // the engine's history must cover the analytic one's (a stop at
+        // contact may end them one row apart)
+        let times = |h: &[Sample]| h.iter().map(|s| s.t_s).collect::<Vec<f64>>();
+        let coverage = crate::compare::Coverage::judge(
+            &times(analytic),
+            &times(engine),
+            criteria.allow_partial,
+        )
+        .map_err(|e| input_error(source, e.to_string()))?;
         let contact_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
         let (ca, ce) = (contact_of(&results.analytic), contact_of(&results.engine));
         let contact =
@@ -226,7 +238,8 @@ fn judge_scenario(
             channels,
             contact,
         )
-        .with_injury(injury);
+        .with_injury(injury)
+        .with_coverage(coverage);
         Ok(JudgedCase { verdict, figures })
     })
 }

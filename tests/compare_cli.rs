@@ -591,7 +591,7 @@ fn regress_the_reports_are_titled_occupant_compare() {
         "{html}"
     );
     assert!(text(out.join("junit.xml")).contains("<testsuites name=\"occupant compare\""));
-    assert!(text(step).starts_with("# occupant compare: pass"));
+    assert!(text(step).starts_with("## occupant compare: pass"));
     for f in ["report.md", "report.html", "junit.xml"] {
         assert!(!text(out.join(f)).contains("occupant check"), "{f}");
     }

@@ -42,7 +42,7 @@ fn num(x: Option<f64>, digits: usize) -> String {
 
 /// Text for a Markdown table cell: no pipes, no line breaks.
 fn cell(s: &str) -> String {
-    s.replace('|', "\\|").replace(['\n', '\r'], " ")
+    super::escape::markdown_cell(s)
 }
 
 /// The one-row-per-case table; an errored case has a row with its verdict
@@ -75,18 +75,21 @@ pub fn summary_table(cases: &[CaseOutcome]) -> String {
             |w| {
                 format!(
                     "{}: {:.3e} / {:.1e} ({:.2})",
-                    w.comparison.channel, w.error, w.tolerance, w.error_to_tolerance
+                    cell(&w.comparison.channel),
+                    w.error,
+                    w.tolerance,
+                    w.error_to_tolerance
                 )
             },
         );
         let lowest = case.lowest_rating().map_or_else(
             || "–".to_owned(),
-            |(c, r)| format!("{:.4} {} ({c})", r.overall, r.grade.name()),
+            |(c, r)| format!("{:.4} {} ({})", r.overall, r.grade.name(), cell(c)),
         );
         let _ = writeln!(
             out,
             "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            case.name,
+            cell(&case.name),
             ms(reference.map(|c| c.t_s)),
             ms(candidate.map(|c| c.t_s)),
             dt,
@@ -119,8 +122,8 @@ pub fn channel_table(case: &CaseVerdict) -> String {
         let _ = writeln!(
             out,
             "| {} | {} | {:.3e} | {:.2} | {:.2e} | {:.3e} | {} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
-            k.channel,
-            k.unit,
+            cell(&k.channel),
+            cell(&k.unit),
             k.max_abs_diff,
             k.t_max_abs_diff_s * 1e3,
             k.max_abs_diff_rel_to_peak,
@@ -356,8 +359,8 @@ pub fn step_summary(report: &CheckReport) -> String {
                         let _ = writeln!(
                             out,
                             "| {} | {} | {:.3e} | {:.2} | {} | {:.2} | {} | {} |",
-                            k.channel,
-                            k.unit,
+                            cell(&k.channel),
+                            cell(&k.unit),
                             k.max_abs_diff,
                             k.t_max_abs_diff_s * 1e3,
                             tolerance_text(c),
@@ -392,11 +395,7 @@ pub fn step_summary(report: &CheckReport) -> String {
 }
 
 fn escape_xml(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-        .replace('\'', "&apos;")
+    super::escape::xml(s)
 }
 
 /// `junit.xml`: a test suite per case, a test case per channel (and one for
