@@ -578,3 +578,43 @@ fn bad_stop_at_contact_with_a_contact_law_is_refused() {
         ],
     );
 }
+
+/// Pins: `run --solver engine` failed on an analytic-solver error while
+/// drawing `poses.svg` (the poses were always the analytic solver's). Now a
+/// run of one solver never depends on the other: the engine draws its own
+/// poses when it runs alone.
+#[test]
+fn regress_an_engine_run_does_not_depend_on_the_analytic_solver() {
+    let text = with(
+        "paper",
+        &[
+            ("occupant.hip_stiffness_n_m_per_rad", "2.5e9"),
+            ("initial.theta2_rad", "0.01"),
+            ("simulation.t_end_s", "0.02"),
+        ],
+    );
+    let (dir, path) = write_case(&text);
+    let out = dir.path().join("out");
+    let result = occupant()
+        .args(["run", path.to_str().unwrap(), "--solver", "engine", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert_eq!(result.status.code(), Some(0), "{stderr}");
+    let svg = std::fs::read_to_string(out.join("paper/poses.svg")).unwrap();
+    assert!(svg.contains("(engine solver)"), "the engine drew the poses");
+    // the analytic solver alone is refused: its step is beyond its limit
+    let result = occupant()
+        .args([
+            "run",
+            path.to_str().unwrap(),
+            "--solver",
+            "analytic",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(result.status.code(), Some(2));
+}
