@@ -7,7 +7,7 @@
 
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
-use crate::contact::ContactEvent;
+use crate::model::contact::ContactEvent;
 use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
 

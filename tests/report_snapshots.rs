@@ -8,7 +8,7 @@
 use occupant::compare::ChannelComparison;
 use occupant::compare::iso18571::{Grade, Rating};
 use occupant::compare::verdict::CaseVerdict;
-use occupant::contact::ContactEvent;
+use occupant::model::contact::ContactEvent;
 use occupant::report::check::{channel_table, junit, summary_table};
 use occupant::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use occupant::scenario::Tolerances;

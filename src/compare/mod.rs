@@ -8,7 +8,7 @@ pub mod verdict;
 
 pub use coverage::{Coverage, CoverageError};
 
-use crate::contact::ContactEvent;
+use crate::model::contact::ContactEvent;
 use crate::history::{Channel, Sample};
 use crate::injury::InjuryFigures;
 use serde::Serialize;

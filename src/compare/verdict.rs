@@ -4,7 +4,7 @@
 
 use super::iso18571::Rating;
 use super::{ChannelComparison, ContactComparison, Coverage, InjuryComparison};
-use crate::contact::ContactEvent;
+use crate::model::contact::ContactEvent;
 use crate::injury::InjuryFigures;
 use crate::scenario::Tolerances;
 use serde::Serialize;

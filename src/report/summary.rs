@@ -1,7 +1,7 @@
 //! `summary.json`: one serde record per run, unit-suffixed keys.
 
 use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
-use crate::contact::ContactEvent;
+use crate::model::contact::ContactEvent;
 use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
 use crate::results::{Comparison, SolverResult};

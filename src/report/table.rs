@@ -3,7 +3,7 @@
 //! `occupant check` and `compare` the verdicts.
 
 use super::summary::{RunSummary, SolverSummary};
-use crate::contact::ContactEvent;
+use crate::model::contact::ContactEvent;
 use crate::history::KeyFigures;
 use crate::results::{CaseOutcome, CheckReport};
 use std::fmt::Write;
