@@ -233,15 +233,5 @@ fn append_step_summary(report: &occupant::results::CheckReport) {
 
 /// The error and its causes on one line.
 fn chain(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut cause = e.source();
-    while let Some(c) = cause {
-        let text = c.to_string();
-        if !s.contains(&text) {
-            s.push_str(": ");
-            s.push_str(&text);
-        }
-        cause = c.source();
-    }
-    s
+    occupant::results::error_chain(e)
 }

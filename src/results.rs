@@ -7,9 +7,9 @@
 
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
-use crate::model::contact::ContactEvent;
 use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
+use crate::model::contact::ContactEvent;
 
 /// What one solver produced.
 #[derive(Clone, Debug, PartialEq)]

@@ -8,9 +8,9 @@ pub mod verdict;
 
 pub use coverage::{Coverage, CoverageError};
 
-use crate::model::contact::ContactEvent;
 use crate::history::{Channel, Sample};
 use crate::injury::InjuryFigures;
+use crate::model::contact::ContactEvent;
 use serde::Serialize;
 
 /// The figures of one channel's comparison.

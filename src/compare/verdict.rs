@@ -4,8 +4,8 @@
 
 use super::iso18571::Rating;
 use super::{ChannelComparison, ContactComparison, Coverage, InjuryComparison};
-use crate::model::contact::ContactEvent;
 use crate::injury::InjuryFigures;
+use crate::model::contact::ContactEvent;
 use crate::scenario::Tolerances;
 use serde::Serialize;
 

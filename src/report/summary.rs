@@ -1,9 +1,9 @@
 //! `summary.json`: one serde record per run, unit-suffixed keys.
 
 use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
-use crate::model::contact::ContactEvent;
 use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
+use crate::model::contact::ContactEvent;
 use crate::results::{Comparison, SolverResult};
 use crate::scenario::Scenario;
 use serde::Serialize;

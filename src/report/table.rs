@@ -3,8 +3,8 @@
 //! `occupant check` and `compare` the verdicts.
 
 use super::summary::{RunSummary, SolverSummary};
-use crate::model::contact::ContactEvent;
 use crate::history::KeyFigures;
+use crate::model::contact::ContactEvent;
 use crate::results::{CaseOutcome, CheckReport};
 use std::fmt::Write;
 

@@ -390,15 +390,13 @@ fn check_explicit_step(
     force: [f64; 2],
     h: f64,
 ) -> Result<(), (String, f64)> {
-    use super::limits::{EXPLICIT_MAX_OMEGA_DT, explicit_stability_omega_dt};
-    let k_local = if law.exponent == 1.0 {
-        law.stiffness_n_per_m
-    } else {
-        law.exponent * law.stiffness_n_per_m * delta.powf(law.exponent - 1.0)
-    };
-    let omega = (k_local / mass).sqrt();
-    let zeta = law.damping_n_s_per_m / (2.0 * (k_local * mass).sqrt());
-    let bound = EXPLICIT_MAX_OMEGA_DT * explicit_stability_omega_dt(zeta) / 2.0;
+    use super::limits::{ContactSpring, EXPLICIT_MAX_OMEGA_DT};
+    let spring = ContactSpring::of(law, mass, delta);
+    let (k_local, omega, bound) = (
+        spring.stiffness_n_per_m,
+        spring.omega_rad_per_s,
+        spring.explicit_max_omega_dt,
+    );
     let slip_damping =
         law.friction * force[0].hypot(force[1]) / crate::model::contact::law::FRICTION_SLIP_M_PER_S;
     let mut needed = f64::INFINITY;

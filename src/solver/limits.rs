@@ -10,6 +10,7 @@
 
 use super::SolverKind;
 use crate::model::contact::gap;
+use crate::model::contact::law::ContactLaw;
 use crate::model::{Model, State};
 use crate::scenario::{Scenario, ScenarioError, number};
 use nalgebra::{Matrix3, SymmetricEigen};
@@ -302,6 +303,35 @@ pub fn explicit_stability_omega_dt(zeta: f64) -> f64 {
     2.0 * ((1.0 + zeta * zeta).sqrt() - zeta)
 }
 
+/// The contact law as a spring on the head's least effective mass `mass_kg`
+/// at a penetration: its local stiffness e·k·δ^(e−1) \[N/m\], frequency ω
+/// \[rad/s\], damping ratio ζ, and the largest ω·h the engine's explicit
+/// force is accepted at (half the damped stability bound).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ContactSpring {
+    pub stiffness_n_per_m: f64,
+    pub omega_rad_per_s: f64,
+    pub zeta: f64,
+    pub explicit_max_omega_dt: f64,
+}
+
+impl ContactSpring {
+    pub fn of(law: &ContactLaw, mass_kg: f64, delta_m: f64) -> ContactSpring {
+        let k = if law.exponent == 1.0 {
+            law.stiffness_n_per_m
+        } else {
+            law.exponent * law.stiffness_n_per_m * delta_m.max(0.0).powf(law.exponent - 1.0)
+        };
+        let zeta = law.damping_n_s_per_m / (2.0 * (k * mass_kg).sqrt());
+        ContactSpring {
+            stiffness_n_per_m: k,
+            omega_rad_per_s: (k / mass_kg).sqrt(),
+            zeta,
+            explicit_max_omega_dt: EXPLICIT_MAX_OMEGA_DT * explicit_stability_omega_dt(zeta) / 2.0,
+        }
+    }
+}
+
 /// The linear contact law (exponent 1) is checked before the run, for both
 /// solvers; a law that stiffens with the penetration is checked by the
 /// engine at each step (and the energy guard covers RK4).
@@ -317,13 +347,13 @@ fn contact_stability(
         return Ok(());
     }
     let k = law.stiffness_n_per_m;
-    let omega = (k / m).sqrt();
-    let zeta = law.damping_n_s_per_m / (2.0 * (k * m).sqrt());
+    let spring = ContactSpring::of(law, m, 0.0);
+    let (omega, zeta) = (spring.omega_rad_per_s, spring.zeta);
     let (dt, bound, method) = match kind {
         SolverKind::Analytic => (scenario.analytic.dt_s, RK4_MAX_OMEGA_DT, "RK4"),
         SolverKind::Engine => (
             scenario.engine.dt_s,
-            EXPLICIT_MAX_OMEGA_DT * explicit_stability_omega_dt(zeta) / 2.0,
+            spring.explicit_max_omega_dt,
             "the engine's explicit contact force",
         ),
     };
