@@ -100,7 +100,10 @@ pub struct AtomicFile {
 impl AtomicFile {
     pub fn create(target: &Path) -> Result<AtomicFile, OutputError> {
         let temp = temporary_beside(target, "tmp");
-        let file = File::create(&temp).map_err(|e| OutputError::new(&temp, e))?;
+        // The error names the path the user gave, not the temporary (a
+        // missing folder is the target's problem; the user never named
+        // `.<file>.<pid>.tmp`).
+        let file = File::create(&temp).map_err(|e| OutputError::new(target, e))?;
         Ok(AtomicFile {
             target: target.to_owned(),
             temp,
