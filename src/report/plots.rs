@@ -75,19 +75,83 @@ fn series(samples: &[Sample], channel: Channel) -> Vec<(f64, f64)> {
 }
 
 /// A tick label: 0 for round-off-sized values, plain decimals for
-/// moderate magnitudes, else scientific.
+/// moderate magnitudes, else scientific; with as many digits as the tick
+/// spacing (about a tenth of `span`) needs, so neighbouring ticks never
+/// print alike (an energy of 1.2143e5 J varying by 100 J once gave five
+/// ticks labelled `1.21e5`).
 fn tick_label(v: f64, span: f64) -> String {
     if v.abs() <= 1e-9 * span {
         return "0".to_owned();
     }
     let m = v.abs();
+    let step = (span / 10.0).max(f64::MIN_POSITIVE);
+    let step_exp = step.log10().floor() as i32;
     if (1e-2..1e4).contains(&m) {
-        let s = format!("{v:.4}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
+        let decimals = (1 - step_exp).clamp(0, 12) as usize;
+        let s = format!("{v:.decimals$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            &s
+        };
         s.to_owned()
     } else {
-        format!("{v:.2e}")
+        let digits = (m.log10().floor() as i32 - step_exp + 1).clamp(2, 12) as usize;
+        format!("{v:.digits$e}")
     }
+}
+
+/// One legend entry: drawn in a strip below the plot area, so it never
+/// covers data; a dashed line's entry is dashed too.
+pub(crate) struct LegendEntry {
+    pub label: String,
+    pub color: RGBColor,
+    pub width: u32,
+    pub dashed: bool,
+    /// A filled swatch (a panel) instead of a line.
+    pub filled: bool,
+}
+
+/// The height of a legend strip of `n` entries, in pixels.
+pub(crate) fn legend_height(n: usize) -> u32 {
+    12 + 18 * n as u32
+}
+
+/// Draws `entries` one per row into `area` (the strip below the chart).
+pub(crate) fn draw_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    entries: &[LegendEntry],
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let x = 80;
+    for (i, entry) in entries.iter().enumerate() {
+        let y = 12 + 18 * i as i32;
+        let style = entry.color.stroke_width(entry.width);
+        if entry.filled {
+            area.draw(&Rectangle::new(
+                [(x, y - 5), (x + 24, y + 5)],
+                entry.color.mix(0.4).filled(),
+            ))
+            .map_err(e)?;
+        } else if entry.dashed {
+            // the lines' own pattern: 5 px drawn, 4 px gap
+            for k in 0..3 {
+                let a = x + 9 * k;
+                area.draw(&PathElement::new(vec![(a, y), (a + 5, y)], style))
+                    .map_err(e)?;
+            }
+        } else {
+            area.draw(&PathElement::new(vec![(x, y), (x + 24, y)], style))
+                .map_err(e)?;
+        }
+        area.draw(&Text::new(
+            entry.label.clone(),
+            (x + 34, y - 7),
+            ("sans-serif", 13).into_font().color(&BLACK),
+        ))
+        .map_err(e)?;
+    }
+    Ok(())
 }
 
 /// The largest magnitude drawn: beyond it (and for NaN and infinities) a
@@ -158,12 +222,17 @@ fn chart(
     let pad = 0.05 * (y1 - y0);
     let (y0, y1) = (y0 - pad, y1 + pad);
     let marker = marker.filter(|(t, _)| (t * 1e3).abs() <= DRAWABLE);
+    let mut legend = Vec::new();
+    let cursor;
     let mut text = String::new();
     {
-        let root = SVGBackend::with_string(&mut text, (720, 400)).into_drawing_area();
+        let entries = lines.len() + usize::from(marker.is_some());
+        let root = SVGBackend::with_string(&mut text, (720, 400 + legend_height(entries)))
+            .into_drawing_area();
         let e = |e: DrawingAreaErrorKind<_>| e.to_string();
         root.fill(&WHITE).map_err(e)?;
-        let mut c = ChartBuilder::on(&root)
+        let (plot, strip) = root.split_vertically(400);
+        let mut c = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 16))
             .margin(12)
             .x_label_area_size(40)
@@ -186,9 +255,14 @@ fn chart(
                 4,
                 color.stroke_width(1),
             ))
-            .map_err(e)?
-            .label(label.to_owned())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            .map_err(e)?;
+            legend.push(LegendEntry {
+                label: label.to_owned(),
+                color,
+                width: 1,
+                dashed: true,
+                filled: false,
+            });
         }
         for line in lines {
             let color = line.color;
@@ -203,34 +277,37 @@ fn chart(
                     line.points.len()
                 )
             };
-            // the legend entry goes with the first stretch (an empty one
-            // when nothing is drawable)
-            let parts = if parts.is_empty() {
-                vec![Vec::new()]
-            } else {
-                parts
-            };
-            for (k, part) in parts.into_iter().enumerate() {
-                let drawn = if line.dashed {
+            for part in parts {
+                if line.dashed {
                     c.draw_series(DashedLineSeries::new(part, 5, 4, style))
                 } else {
                     c.draw_series(LineSeries::new(part, style))
                 }
                 .map_err(e)?;
-                if k == 0 {
-                    drawn.label(label.clone()).legend(move |(x, y)| {
-                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                    });
-                }
             }
+            legend.push(LegendEntry {
+                label,
+                color,
+                width: 2,
+                dashed: line.dashed,
+                filled: false,
+            });
         }
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(e)?;
+        draw_legend(&strip, &legend)?;
+        cursor = c.plotting_area().get_pixel_range();
         root.present().map_err(e)?;
+    }
+    // A hidden time cursor, with the map from t to pixels, for the page
+    // that shows the figure (report.html's animation moves it).
+    let (xs, ys) = cursor;
+    if let Some(end) = text.rfind("</svg>") {
+        text.insert_str(
+            end,
+            &format!(
+                "<line class=\"time-cursor\" data-t0-ms=\"{t0}\" data-t1-ms=\"{t1}\" data-x0-px=\"{}\" data-x1-px=\"{}\" x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#d00\" stroke-width=\"1.5\" visibility=\"hidden\"/>\n",
+                xs.start, xs.end, xs.start, ys.start, xs.start, ys.end
+            ),
+        );
     }
     Ok(text)
 }
@@ -283,6 +360,10 @@ pub fn difference_figure(
         .zip(engine)
         .map(|(a, e)| (a.t_s * 1e3, e.value(channel) - a.value(channel)))
         .collect();
+    let points: Vec<(f64, f64)> = points;
+    if !points.is_empty() && points.iter().all(|&(_, d)| d == 0.0) {
+        return identical_figure(channel, points.len());
+    }
     let marker = marker_label(contact_s);
     chart(
         &format!("{}: engine − analytic", channel.name()),
@@ -295,6 +376,29 @@ pub fn difference_figure(
         }],
         marker.as_ref().map(|(t, l)| (*t, l.as_str())),
     )
+}
+
+/// What an identical pair gets instead of a plot of zeros (whose axes,
+/// padded around 0, once read ±1e-13): a figure that says so.
+pub const IDENTICAL: &str = "identical";
+
+fn identical_figure(channel: Channel, samples: usize) -> Result<String, String> {
+    let mut text = String::new();
+    {
+        let root = SVGBackend::with_string(&mut text, (720, 160)).into_drawing_area();
+        let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+        root.fill(&WHITE).map_err(e)?;
+        let title = format!("{}: engine − analytic", channel.name());
+        root.draw(&Text::new(title, (20, 20), ("sans-serif", 16)))
+            .map_err(e)?;
+        let body = format!(
+            "{IDENTICAL}: the engine and the analytic solver agree exactly at all {samples} samples (difference 0 throughout)"
+        );
+        root.draw(&Text::new(body, (20, 80), ("sans-serif", 14)))
+            .map_err(e)?;
+        root.present().map_err(e)?;
+    }
+    Ok(text)
 }
 
 /// Reference and candidate of any named series (for `occupant compare`).

@@ -8,6 +8,7 @@
 
 use crate::history::OutputGrid;
 use crate::model::{Model, State};
+use crate::report::plots::{LegendEntry, draw_legend};
 use crate::solver::{SolveError, Solver};
 use plotters::prelude::*;
 
@@ -73,8 +74,11 @@ pub fn svg(model: &Model, poses: &[Pose], title: &str) -> Result<String, String>
         let top = model.head_point_rel_m(&pose.state, l3);
         let line = vec![(0.0, 0.0), (neck[0], neck[1]), (top[0], top[1])];
         line.iter().for_each(|p| extend(*p));
-        let ring = head.map(|h| circle(model.head_center_rel_m(&pose.state), h.radius_m));
-        ring.iter().flatten().for_each(|p| extend(*p));
+        let ring = head.map(|h| {
+            let c = model.head_center_rel_m(&pose.state);
+            circle(c, h.radius_m).iter().for_each(|p| extend(*p));
+            (c, h.radius_m)
+        });
         segments.push((pose.t_s, line, ring));
     }
     let panels: Vec<(String, Vec<(f64, f64)>)> = model
@@ -93,14 +97,21 @@ pub fn svg(model: &Model, poses: &[Pose], title: &str) -> Result<String, String>
     let (y0, y1) = (bounds.2 - margin, bounds.3 + margin);
     let plot_w = 760.0;
     let plot_h = (plot_w * (y1 - y0) / (x1 - x0)).clamp(200.0, 1200.0);
-    let size = ((plot_w + 90.0) as u32, (plot_h + 110.0) as u32);
+    let plot_size = ((plot_w + 90.0) as u32, (plot_h + 110.0) as u32);
+    let entries = panels.len() + segments.len();
+    let size = (
+        plot_size.0,
+        plot_size.1 + crate::report::plots::legend_height(entries),
+    );
+    let mut legend = Vec::new();
 
     let mut text = String::new();
     {
         let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
         let e = |e: DrawingAreaErrorKind<_>| e.to_string();
         root.fill(&WHITE).map_err(e)?;
-        let mut chart = ChartBuilder::on(&root)
+        let (plot, strip) = root.split_vertically(plot_size.1);
+        let mut chart = ChartBuilder::on(&plot)
             .caption(title, ("sans-serif", 16))
             .margin(12)
             .x_label_area_size(40)
@@ -130,11 +141,14 @@ pub fn svg(model: &Model, poses: &[Pose], title: &str) -> Result<String, String>
                     outline,
                     color.stroke_width(2),
                 )))
-                .map_err(e)?
-                .label(format!("panel {name}"))
-                .legend(move |(x, y)| {
-                    Rectangle::new([(x, y - 5), (x + 20, y + 5)], color.mix(0.4).filled())
-                });
+                .map_err(e)?;
+            legend.push(LegendEntry {
+                label: format!("panel {name}"),
+                color,
+                width: 2,
+                dashed: false,
+                filled: true,
+            });
         }
         let n = segments.len().max(2) - 1;
         for (k, (t, line, ring)) in segments.into_iter().enumerate() {
@@ -145,11 +159,14 @@ pub fn svg(model: &Model, poses: &[Pose], title: &str) -> Result<String, String>
             let color = RGBColor(mix(160.0, 10.0), mix(190.0, 30.0), mix(235.0, 110.0));
             chart
                 .draw_series(LineSeries::new(line, color.stroke_width(3)))
-                .map_err(e)?
-                .label(format!("t = {:.2} ms", t * 1e3))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(3))
-                });
+                .map_err(e)?;
+            legend.push(LegendEntry {
+                label: format!("t = {:.2} ms", t * 1e3),
+                color,
+                width: 3,
+                dashed: false,
+                filled: false,
+            });
             chart
                 .draw_series(
                     line_joints
@@ -157,19 +174,18 @@ pub fn svg(model: &Model, poses: &[Pose], title: &str) -> Result<String, String>
                         .map(|p| Circle::new(*p, 3, color.filled())),
                 )
                 .map_err(e)?;
-            if let Some(ring) = ring {
-                chart
-                    .draw_series(LineSeries::new(ring, color.stroke_width(1)))
+            if let Some((center, r)) = ring {
+                // a true SVG circle (a polyline on plotters' whole pixels
+                // showed its facets), its radius in pixels on the equal
+                // scales
+                let c = chart.backend_coord(&(center[0], center[1]));
+                let edge = chart.backend_coord(&(center[0] + r, center[1]));
+                let radius = (edge.0 - c.0).unsigned_abs().max(1);
+                plot.draw(&Circle::new(c, radius, color.stroke_width(1)))
                     .map_err(e)?;
             }
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()
-            .map_err(e)?;
+        draw_legend(&strip, &legend)?;
         root.present().map_err(e)?;
     }
     Ok(text)
