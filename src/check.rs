@@ -7,7 +7,6 @@
 //! that cannot be written) is reported as errored beside the others; only
 //! invalid input (a scenario file, the paths) stops a check before it runs.
 
-use crate::compare::verdict::CaseVerdict;
 use crate::history::{Channel, Sample};
 use crate::output::{Lock, OnError, OutputError, write_atomic};
 use crate::report::plots;
@@ -15,7 +14,6 @@ pub use crate::results::CheckOutcome;
 use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase};
 use crate::run::{self, Error, Keep, Selection};
 use crate::scenario::Scenario;
-use crate::solver::SolverKind;
 use rayon::prelude::*;
 use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
@@ -33,7 +31,8 @@ pub(crate) fn input_error(path: &Path, message: impl Into<String>) -> Error {
 }
 
 /// The scenario files named by `paths`: files as given, folders by their
-/// `*.toml` files in name order.
+/// `*.toml` files in name order; a file named more than once (by a folder
+/// and by itself, or by two spellings of its path) counts once.
 pub fn scenario_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
     let mut files = Vec::new();
     for path in paths {
@@ -54,7 +53,18 @@ pub fn scenario_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
             return Err(input_error(path, "no such file or folder"));
         }
     }
-    Ok(files)
+    // One file named twice (a folder and a file in it, `./a.toml` and
+    // `a.toml`, a link) is one case, kept where it first appears.
+    let mut seen = std::collections::HashSet::new();
+    let mut unique = Vec::with_capacity(files.len());
+    for file in files {
+        let key = std::fs::canonicalize(&file)
+            .map_err(|e| input_error(&file, format!("cannot resolve the path: {e}")))?;
+        if seen.insert(key) {
+            unique.push(file);
+        }
+    }
+    Ok(unique)
 }
 
 /// The number of worker threads `check` uses by default: one per core.
@@ -192,54 +202,36 @@ fn judge_scenario(
             &|_| {},
         )?;
         let (analytic, engine) = (&histories[0], &histories[1]);
-        let criteria = &scenario.tolerance;
-        let comparison = results.comparison.expect("both solvers ran");
-        // A rating refused (a run beyond the rating's documented span) is
-        // the case's error, never a silent gap.
-        let ratings = crate::compare::rate_histories_checked(analytic, engine)
-            .map_err(|e| input_error(source, e.to_string()))?;
-        let channels = comparison
-            .channels
-            .into_iter()
-            .zip(ratings)
-            .map(|(c, r)| criteria.judge(c, r))
-            .collect();
-        // the engine's history must cover the analytic one's (a stop at
-        // contact may end them one row apart)
-        let times = |h: &[Sample]| h.iter().map(|s| s.t_s).collect::<Vec<f64>>();
-        let coverage = crate::compare::Coverage::judge(
-            &times(analytic),
-            &times(engine),
-            criteria.allow_partial,
-        )
-        .map_err(|e| input_error(source, e.to_string()))?;
+        let verdict = run::judge(scenario, source, &results, analytic, engine)?;
         let contact_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
-        let (ca, ce) = (contact_of(&results.analytic), contact_of(&results.engine));
-        let contact =
-            (!scenario.panels.is_empty()).then(|| criteria.judge_contact(ca.as_ref(), ce.as_ref()));
+        let ca = contact_of(&results.analytic);
         // The figures in reading order: the paper's, the poses (written by
         // `write_run`), the differences, the head's acceleration.
         let mut figures =
             write_paper_figures(folder, analytic, engine, ca.as_ref().map(|c| c.t_s))?;
         figures.insert(plots::PAPER_FIGURES.len(), run::POSES_FILE.to_owned());
+        // the occupant moving, both solvers, for report.html (after the
+        // poses it animates)
+        let ce = contact_of(&results.engine);
+        let animation = crate::report::animation::Animation::new(
+            &crate::model::Model::from_scenario(scenario),
+            analytic,
+            engine,
+            (ca.as_ref(), ce.as_ref()),
+        );
+        write_atomic(
+            &folder.join(crate::report::animation::ANIMATION_FILE),
+            animation.to_json().as_bytes(),
+        )?;
+        figures.insert(
+            plots::PAPER_FIGURES.len() + 1,
+            crate::report::animation::ANIMATION_FILE.to_owned(),
+        );
         let injury_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
-        let injury = match (injury_of(&results.analytic), injury_of(&results.engine)) {
-            (Some(a), Some(e)) => {
-                write_head_figure(folder, analytic, engine, &a, &e)?;
-                figures.push(plots::HEAD_FIGURE.to_owned());
-                Some(criteria.judge_injury(&a, &e))
-            }
-            _ => None,
-        };
-        let verdict = CaseVerdict::new(
-            &scenario.name,
-            &source.display().to_string(),
-            (SolverKind::Analytic.name(), SolverKind::Engine.name()),
-            channels,
-            contact,
-        )
-        .with_injury(injury)
-        .with_coverage(coverage);
+        if let (Some(a), Some(e)) = (injury_of(&results.analytic), injury_of(&results.engine)) {
+            write_head_figure(folder, analytic, engine, &a, &e)?;
+            figures.push(plots::HEAD_FIGURE.to_owned());
+        }
         Ok(JudgedCase { verdict, figures })
     })
 }

@@ -350,9 +350,12 @@ fn regress_reports_show_only_the_figures_this_check_wrote() {
     assert_eq!(html.matches("<figure ").count(), expected);
     let summary = json(out.join("summary.json"));
     let figures = summary["cases"][0]["figures"].as_array().unwrap();
-    assert_eq!(figures.len(), expected);
+    // the figures and, after the poses, the animation's data (linked in
+    // report.md, played in report.html, never an image)
+    assert_eq!(figures.len(), expected + 1);
     assert_eq!(figures[0], "fig4_x1.svg");
     assert_eq!(figures[7], "poses.svg");
+    assert_eq!(figures[8], "animation.json");
 }
 
 /// Regression: a failing check kept the previous run's figures and a
@@ -522,4 +525,37 @@ fn regress_the_step_summary_has_tables_and_failing_channels_not_images() {
         "{text}"
     );
     assert!(text.contains("- theta3_rad: max |difference|"), "{text}");
+}
+
+/// Regression: `occupant check scenarios/ scenarios/paper.toml` failed as a
+/// name clash of the file with itself. A file named twice, by its folder
+/// and by itself (or by two spellings of its path), is one case.
+#[test]
+fn regress_a_file_named_by_its_folder_and_by_itself_is_one_case() {
+    let short = common::paper_with("t_end_s", "t_end_s = 0.01");
+    let dir = scenarios(&[("paper.toml", short)]);
+    let folder = dir.path().join("in");
+    let file = folder.join("paper.toml");
+    let spelled_again = folder.join(".").join("paper.toml");
+    let result = check(
+        dir.path(),
+        &[
+            folder.to_str().unwrap(),
+            file.to_str().unwrap(),
+            spelled_again.to_str().unwrap(),
+        ],
+    );
+    let stdout = String::from_utf8_lossy(&result.stdout);
+    // judged (whatever the verdict on this short run), not refused
+    assert!(
+        matches!(result.status.code(), Some(0 | 1)),
+        "{stdout}{}",
+        String::from_utf8_lossy(&result.stderr)
+    );
+    let summary = json(dir.path().join("out/summary.json"));
+    assert_eq!(
+        summary["cases"].as_array().map(Vec::len),
+        Some(1),
+        "one case: {summary}"
+    );
 }
