@@ -34,7 +34,13 @@ pub enum Command {
     /// under a temporary name and swapped into place when the run succeeded,
     /// so it holds this run's files and nothing else, and a failed run leaves
     /// the old one as it was. A second process writing the same folder is
-    /// refused (lock DIR/.<name>.lock).
+    /// refused (lock DIR/.<name>.lock). With both solvers it also prints
+    /// the verdict `check` would give (the worst channel against the
+    /// scenario's [tolerance]), for information: it does not change the
+    /// exit status.
+    ///
+    /// Exit status: 0 success (whatever the verdict), 2 error (bad scenario,
+    /// failed run, unwritable output, a folder another process is writing).
     Run {
         /// Scenario file (TOML; keys in scenarios/README.md). Without it, the
         /// built-in paper scenario (scenarios/paper.toml) runs.
@@ -182,10 +188,12 @@ pub enum Command {
                 .map(|s| parse_cfc_class(&s).expect("one of the possible values"))
         )]
         cfc: occupant::injury::cfc::Cfc,
-        /// A channel to filter (repeatable, each once, at least one).
+        /// A channel to filter; repeat the flag for more (`--channel a
+        /// --channel b`), each once, at least one.
         #[arg(long = "channel", value_name = "NAME", required = true)]
         channels: Vec<String>,
-        /// The output CSV (written under a temporary name, then renamed).
+        /// The output CSV (written under a temporary name, then renamed);
+        /// `-` writes it to stdout.
         #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
         output: PathBuf,
     },

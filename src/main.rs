@@ -52,6 +52,9 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             bar.finish();
             print!("{}", table::key_figures(&outcome.summary));
             print!("{}", table::comparison(&outcome.summary));
+            if let Some(verdict) = &outcome.verdict {
+                print!("{}", table::run_verdict(verdict));
+            }
             println!("wrote {}", outcome.folder.display());
             Ok(Status::Pass)
         }
@@ -147,8 +150,12 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             channels,
             output,
         } => {
-            occupant::injury::tools::filter_csv(&file, cfc, &channels, &output)?;
-            println!("wrote {}", output.display());
+            if output == Path::new("-") {
+                filter_to_stdout(&file, cfc, &channels)?;
+            } else {
+                occupant::injury::tools::filter_csv(&file, cfc, &channels, &output)?;
+                println!("wrote {}", output.display());
+            }
             Ok(Status::Pass)
         }
     }
@@ -209,6 +216,30 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
         bar.set_style(style);
     }
     bar
+}
+
+/// `filter -o -`: the filtered CSV on stdout, and nothing else there. The
+/// library writes files only, so the CSV is written into a private
+/// temporary folder first (removed afterwards), then copied out whole: an
+/// error still prints nothing to stdout.
+fn filter_to_stdout(
+    file: &Path,
+    cfc: occupant::injury::cfc::Cfc,
+    channels: &[String],
+) -> Result<(), Box<dyn std::error::Error>> {
+    use std::io::Write as _;
+    let dir = std::env::temp_dir().join(format!(".occupant-filter.{}.tmp", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let staged = dir.join("filtered.csv");
+    let result = occupant::injury::tools::filter_csv(file, cfc, channels, &staged)
+        .map_err(Box::<dyn std::error::Error>::from)
+        .and_then(|()| Ok(std::fs::read(&staged)?));
+    let _ = std::fs::remove_dir_all(&dir);
+    let bytes = result?;
+    let mut stdout = std::io::stdout().lock();
+    stdout.write_all(&bytes)?;
+    stdout.flush()?;
+    Ok(())
 }
 
 fn load(path: Option<PathBuf>) -> Result<(Scenario, PathBuf), Error> {

@@ -3,6 +3,7 @@
 //! `<out>/<name>/` is built whole under a temporary name and swapped into
 //! place only after everything succeeded ([`crate::output::replace_folder`]).
 
+use crate::compare::verdict::CaseVerdict;
 use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
 use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, Sample};
 use crate::injury::InjuryAccumulator;
@@ -81,6 +82,65 @@ pub struct Simulated {
 pub struct RunOutcome {
     pub folder: PathBuf,
     pub summary: RunSummary,
+    /// When both solvers ran: the verdict `check` would give, the engine
+    /// against the analytic solver by the scenario's `[tolerance]`.
+    pub verdict: Option<CaseVerdict>,
+}
+
+/// The engine judged against the analytic solver by the scenario's
+/// `[tolerance]`, from both histories (kept by [`Keep::Histories`]): every
+/// channel's differences and rating, the coverage, the contact and the
+/// impact. The one judgement of `check` and of `run`'s printed verdict.
+pub fn judge(
+    scenario: &Scenario,
+    source: &Path,
+    results: &Results,
+    analytic: &[Sample],
+    engine: &[Sample],
+) -> Result<CaseVerdict, Error> {
+    let input = |message: String| Error::Input {
+        path: source.to_owned(),
+        message,
+    };
+    let criteria = &scenario.tolerance;
+    let comparison = results
+        .comparison
+        .clone()
+        .ok_or_else(|| input("a verdict needs both solvers".to_owned()))?;
+    // A rating refused (a run beyond the rating's documented span) is the
+    // case's error, never a silent gap.
+    let ratings = crate::compare::rate_histories_checked(analytic, engine)
+        .map_err(|e| input(e.to_string()))?;
+    let channels = comparison
+        .channels
+        .into_iter()
+        .zip(ratings)
+        .map(|(c, r)| criteria.judge(c, r))
+        .collect();
+    // the engine's history must cover the analytic one's (a stop at
+    // contact may end them one row apart)
+    let times = |h: &[Sample]| h.iter().map(|s| s.t_s).collect::<Vec<f64>>();
+    let coverage =
+        crate::compare::Coverage::judge(&times(analytic), &times(engine), criteria.allow_partial)
+            .map_err(|e| input(e.to_string()))?;
+    let contact_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
+    let (ca, ce) = (contact_of(&results.analytic), contact_of(&results.engine));
+    let contact =
+        (!scenario.panels.is_empty()).then(|| criteria.judge_contact(ca.as_ref(), ce.as_ref()));
+    let injury_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
+    let injury = match (injury_of(&results.analytic), injury_of(&results.engine)) {
+        (Some(a), Some(e)) => Some(criteria.judge_injury(&a, &e)),
+        _ => None,
+    };
+    Ok(CaseVerdict::new(
+        &scenario.name,
+        &source.display().to_string(),
+        (SolverKind::Analytic.name(), SolverKind::Engine.name()),
+        channels,
+        contact,
+    )
+    .with_injury(injury)
+    .with_coverage(coverage))
 }
 
 /// A solver of the run, its samples judged by the energy and finiteness
@@ -288,10 +348,29 @@ pub fn run_scenario(
     let model = Model::from_scenario(scenario);
     crate::solver::limits::check(scenario, &model, selection.kinds())?;
     crate::output::remove_stale_temporaries(out_dir, None);
+    // Both solvers: the histories are kept for the verdict `check` would
+    // give (printed, never the exit status).
+    let keep = if selection == Selection::Both {
+        Keep::Histories
+    } else {
+        Keep::Figures
+    };
     in_folder(&folder, |folder| {
-        write_run(scenario, source, folder, selection, Keep::Figures, progress)
+        let (summary, results, histories) =
+            write_run(scenario, source, folder, selection, keep, progress)?;
+        let verdict = match histories.as_slice() {
+            [analytic, engine] if keep == Keep::Histories => {
+                Some(judge(scenario, source, &results, analytic, engine)?)
+            }
+            _ => None,
+        };
+        Ok((summary, verdict))
     })
-    .map(|(summary, _, _)| RunOutcome { folder, summary })
+    .map(|(summary, verdict)| RunOutcome {
+        folder,
+        summary,
+        verdict,
+    })
 }
 
 /// Runs and writes everything `occupant run` writes into `folder` (which

@@ -120,7 +120,15 @@ pub struct RunSummary {
     pub scenario: String,
     pub description: Option<String>,
     pub source: String,
+    /// The scenario file: its absolute path and the SHA-256 of its bytes
+    /// (for the built-in scenario, `null` path and the built-in text's hash).
+    pub scenario_file: ScenarioFile,
     pub tool: String,
+    /// The tool's version (Cargo's), as in `occupant --version`.
+    pub version: &'static str,
+    /// The validated scenario as the solvers saw it: every key, defaults
+    /// filled in, SI units in the names.
+    pub resolved: serde_json::Value,
     pub simulation: SimulationSummary,
     /// Under a `[pulse]`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -145,7 +153,10 @@ impl RunSummary {
             scenario: scenario.name.clone(),
             description: scenario.description.clone(),
             source: source.display().to_string(),
+            scenario_file: ScenarioFile::of(source),
             tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
+            version: env!("CARGO_PKG_VERSION"),
+            resolved: resolved(scenario),
             simulation: SimulationSummary {
                 t_end_s: scenario.simulation.t_end_s,
                 output_interval_s: scenario.simulation.output_interval_s,
@@ -184,4 +195,161 @@ impl RunSummary {
         s.push('\n');
         s
     }
+}
+
+/// Where a result came from: the scenario file, resolved, and its hash.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScenarioFile {
+    /// Absolute (canonical) path; `null` for the built-in scenario.
+    pub path: Option<String>,
+    /// SHA-256 of the file's bytes, lower-case hex; `null` when the file
+    /// can no longer be read.
+    pub sha256: Option<String>,
+}
+
+impl ScenarioFile {
+    /// [`ScenarioFile::of`] when `source` is the built-in scenario or a
+    /// file that can be read, else `None`.
+    pub fn existing(source: &Path) -> Option<ScenarioFile> {
+        Some(ScenarioFile::of(source)).filter(|f| f.sha256.is_some())
+    }
+
+    pub fn of(source: &Path) -> ScenarioFile {
+        if source == Path::new(crate::scenario::BUILT_IN_NAME) {
+            return ScenarioFile {
+                path: None,
+                sha256: Some(sha256_hex(crate::scenario::BUILT_IN_PAPER.as_bytes())),
+            };
+        }
+        ScenarioFile {
+            path: Some(
+                std::fs::canonicalize(source)
+                    .unwrap_or_else(|_| source.to_owned())
+                    .display()
+                    .to_string(),
+            ),
+            sha256: std::fs::read(source).ok().map(|b| sha256_hex(&b)),
+        }
+    }
+}
+
+/// SHA-256 in lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest as _;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The validated scenario, every key with its default filled in, in the
+/// scenario file's layout (tables and SI-unit key names).
+pub fn resolved(s: &Scenario) -> serde_json::Value {
+    use crate::scenario::{PulseShape, VehicleMotion};
+    use serde_json::json;
+    let mut vehicle = json!({ "speed_m_per_s": s.vehicle.speed_m_per_s });
+    let mut pulse = serde_json::Value::Null;
+    match &s.vehicle.motion {
+        VehicleMotion::FrontStructure {
+            mass_kg,
+            front_stiffness_n_per_m,
+        } => {
+            vehicle["mass_kg"] = json!(mass_kg);
+            vehicle["front_stiffness_n_per_m"] = json!(front_stiffness_n_per_m);
+        }
+        VehicleMotion::Pulse(shape) => {
+            pulse = match shape {
+                PulseShape::HalfSine {
+                    peak_m_per_s2,
+                    duration_s,
+                }
+                | PulseShape::Haversine {
+                    peak_m_per_s2,
+                    duration_s,
+                } => json!({
+                    "shape": shape.name(),
+                    "peak_deceleration_m_per_s2": peak_m_per_s2,
+                    "duration_s": duration_s,
+                }),
+                PulseShape::Trapezoid {
+                    peak_m_per_s2,
+                    rise_s,
+                    plateau_s,
+                    fall_s,
+                } => json!({
+                    "shape": shape.name(),
+                    "peak_deceleration_m_per_s2": peak_m_per_s2,
+                    "rise_s": rise_s,
+                    "plateau_s": plateau_s,
+                    "fall_s": fall_s,
+                }),
+                PulseShape::Table { samples } => json!({
+                    "shape": shape.name(),
+                    "samples_t_s_a1_m_per_s2": samples,
+                }),
+            };
+        }
+    }
+    let o = &s.occupant;
+    let i = &s.initial;
+    let t = &s.tolerance;
+    json!({
+        "name": s.name,
+        "description": s.description,
+        "vehicle": vehicle,
+        "pulse": pulse,
+        "occupant": {
+            "torso_mass_kg": o.torso_mass_kg,
+            "torso_length_m": o.torso_length_m,
+            "head_mass_kg": o.head_mass_kg,
+            "head_length_m": o.head_length_m,
+            "hip_stiffness_n_m_per_rad": o.hip_stiffness_n_m_per_rad,
+            "neck_stiffness_n_m_per_rad": o.neck_stiffness_n_m_per_rad,
+        },
+        "initial": {
+            "x1_m": i.x1_m,
+            "theta2_rad": i.theta2_rad,
+            "theta3_rad": i.theta3_rad,
+            "omega2_rad_per_s": i.omega2_rad_per_s,
+            "omega3_rad_per_s": i.omega3_rad_per_s,
+        },
+        "environment": { "gravity_m_per_s2": s.gravity_m_per_s2 },
+        "simulation": {
+            "t_end_s": s.simulation.t_end_s,
+            "output_interval_s": s.simulation.output_interval_s,
+            "stop_at_contact": s.simulation.stop_at_contact,
+        },
+        "analytic": { "dt_s": s.analytic.dt_s },
+        "engine": {
+            "dt_s": s.engine.dt_s,
+            "substeps": s.engine.substeps,
+            "richardson": s.engine.richardson,
+        },
+        "head": s.head.as_ref().map(|h| json!({
+            "radius_m": h.radius_m,
+            "center_from_neck_m": h.center_from_neck_m,
+        })),
+        "panel": s.panels.iter().map(|p| json!({
+            "name": p.name,
+            "points_m": p.points_m,
+        })).collect::<Vec<_>>(),
+        "contact": s.contact.as_ref().map(|c| json!({
+            "stiffness_n_per_m": c.stiffness_n_per_m,
+            "exponent": c.exponent,
+            "damping_n_s_per_m": c.damping_n_s_per_m,
+            "unloading": c.unloading,
+            "friction": c.friction,
+        })),
+        "tolerance": {
+            "max_abs": t.max_abs.iter().cloned().collect::<std::collections::BTreeMap<_, _>>(),
+            "max_rel_to_peak": t.max_rel_to_peak,
+            "contact_time_s": t.contact_time_s,
+            "closing_speed_rel": t.closing_speed_rel,
+            "iso18571_min": t.iso18571_min,
+            "hic_rel": t.hic_rel,
+            "peak_head_accel_rel": t.peak_head_accel_rel,
+            "contact_duration_s": t.contact_duration_s,
+            "allow_partial": t.allow_partial,
+        },
+    })
 }

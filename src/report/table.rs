@@ -3,6 +3,7 @@
 //! `occupant check` and `compare` the verdicts.
 
 use super::summary::{RunSummary, SolverSummary};
+use crate::compare::verdict::CaseVerdict;
 use crate::contact::ContactEvent;
 use crate::history::KeyFigures;
 use crate::results::{CaseOutcome, CheckReport};
@@ -162,7 +163,9 @@ const INJURY_FIGURES: [InjuryFigure; 7] = [
     }),
 ];
 
-/// The comparison, one channel per line.
+/// The comparison, one channel per line: the differences, the time of the
+/// largest, and each solver's peak |value| (over the run, not at that
+/// time).
 pub fn comparison(summary: &RunSummary) -> String {
     let Some(c) = &summary.comparison else {
         return String::new();
@@ -179,8 +182,8 @@ pub fn comparison(summary: &RunSummary) -> String {
         "rel. peak",
         "rms diff",
         "at [ms]",
-        c.reference,
-        c.candidate
+        format!("peak {}", c.reference),
+        format!("peak {}", c.candidate)
     );
     for ch in &c.channels {
         let _ = writeln!(
@@ -213,6 +216,26 @@ pub fn check_report(report: &CheckReport) -> String {
                 continue;
             }
         };
+        out.push_str(&case_line(case));
+    }
+    let _ = writeln!(out, "{}", report.counts());
+    out
+}
+
+/// `run`'s verdict: what `check` would say of this case, marked as
+/// information (the exit status of `run` does not depend on it).
+pub fn run_verdict(case: &CaseVerdict) -> String {
+    format!(
+        "verdict of `occupant check` (engine against analytic, by [tolerance]; not the exit status):\n{}",
+        case_line(case)
+    )
+}
+
+/// A judged case: pass or FAIL, the worst channel against its tolerance,
+/// the lowest rating, then every failure.
+fn case_line(case: &CaseVerdict) -> String {
+    let mut out = String::new();
+    {
         let worst = case.worst_channel().map_or_else(String::new, |w| {
             format!(
                 "worst {} at {:.2} of its tolerance",
@@ -232,7 +255,6 @@ pub fn check_report(report: &CheckReport) -> String {
             let _ = writeln!(out, "      {failure}");
         }
     }
-    let _ = writeln!(out, "{}", report.counts());
     out
 }
 
