@@ -12,6 +12,12 @@ fn chromium() -> String {
 
 /// The page's DOM after load, as the browser serialized it.
 fn dump_dom(page: &Path, profile: &Path) -> String {
+    dump_dom_at(page, "", profile)
+}
+
+/// [`dump_dom`] of the page at `fragment` (`#frame=K` moves every
+/// animation's slider to frame K, firing its input event).
+fn dump_dom_at(page: &Path, fragment: &str, profile: &Path) -> String {
     let out = std::process::Command::new(chromium())
         .args([
             "--headless",
@@ -26,7 +32,7 @@ fn dump_dom(page: &Path, profile: &Path) -> String {
         ])
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg("--dump-dom")
-        .arg(format!("file://{}", page.display()))
+        .arg(format!("file://{}{fragment}", page.display()))
         .output()
         .unwrap_or_else(|e| {
             panic!(
@@ -81,4 +87,72 @@ fn every_figure_of_the_html_report_renders() {
         rendered, figures,
         "every figure rendered with a non-empty box"
     );
+}
+
+/// The value of attribute `name` of the first element after `marker`.
+fn attribute_after(dom: &str, marker: &str, name: &str) -> String {
+    let start = dom
+        .find(marker)
+        .unwrap_or_else(|| panic!("{marker} in the page"));
+    let key = format!("{name}=\"");
+    let from = start + dom[start..].find(&key).expect("the attribute") + key.len();
+    dom[from..].split('"').next().unwrap().to_owned()
+}
+
+/// Moving the animation's slider redraws both solvers' poses and moves the
+/// cursor on the case's figures to the same time.
+#[test]
+#[ignore = "needs Chromium; .ci/run installs it and runs this test"]
+fn the_animation_slider_moves_the_pose_and_the_cursor() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let scenarios = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios");
+    Command::cargo_bin("occupant")
+        .unwrap()
+        .args(["check", scenarios.join("paper.toml").to_str().unwrap()])
+        .args(["--out", out.to_str().unwrap()])
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .assert()
+        .code(0);
+    let page = out.join("report.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(
+        html.contains("<div class=\"animation\""),
+        "the animation is in the page"
+    );
+    assert!(
+        html.contains("class=\"time-cursor\""),
+        "the figures carry a cursor"
+    );
+    let at =
+        |fragment: &str, profile: &str| dump_dom_at(&page, fragment, &dir.path().join(profile));
+    let start = at("", "p0");
+    let later = at("#frame=150", "p1");
+    assert_eq!(
+        attribute_after(&start, "<div class=\"animation\"", "data-frame"),
+        "0"
+    );
+    assert_eq!(
+        attribute_after(&later, "<div class=\"animation\"", "data-frame"),
+        "150"
+    );
+    for solver in ["<g class=\"analytic\"", "<g class=\"engine\""] {
+        let (a, b) = (
+            attribute_after(&start, solver, "points"),
+            attribute_after(&later, solver, "points"),
+        );
+        assert_ne!(a, b, "{solver}: the pose moved with the slider");
+        assert_ne!(a, "0,0", "{solver}: drawn at load");
+    }
+    let cursor = |dom: &str| {
+        let x: f64 = attribute_after(dom, "class=\"time-cursor\"", "x1")
+            .parse()
+            .unwrap();
+        let visible = attribute_after(dom, "class=\"time-cursor\"", "visibility");
+        (x, visible)
+    };
+    let (x0, v0) = cursor(&start);
+    let (x1, v1) = cursor(&later);
+    assert_eq!((v0.as_str(), v1.as_str()), ("visible", "visible"));
+    assert!(x1 > x0 + 100.0, "the cursor moved on in time: {x0} -> {x1}");
 }

@@ -4,6 +4,8 @@
 //! (`$GITHUB_STEP_SUMMARY`). They only read the outcomes, and show exactly
 //! the figures each case says it wrote, never what a folder happens to hold.
 
+use super::animation::{ANIMATION_FILE, Animation};
+use super::summary::ScenarioFile;
 use crate::compare::verdict::{CaseVerdict, ChannelVerdict, LimitKind};
 use crate::output::{OutputError, remove_files, write_set};
 use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
@@ -325,7 +327,15 @@ pub fn markdown(report: &CheckReport) -> String {
         }
         out.push_str(&case_failures(case));
         for figure in figures {
-            let _ = writeln!(out, "![{figure}]({}/{figure})", case.name);
+            if figure == ANIMATION_FILE {
+                let _ = writeln!(
+                    out,
+                    "[{figure}]({}/{figure}) (the occupant moving, both solvers: in `{HTML_FILE}`)\n",
+                    case.name
+                );
+            } else {
+                let _ = writeln!(out, "![{figure}]({}/{figure})", case.name);
+            }
         }
     }
     out
@@ -519,7 +529,7 @@ fn html_table(markdown: &str) -> String {
 /// `out_dir/<case>/<figure>` for exactly the figures each case wrote (a
 /// figure that cannot be read is an error, not a silent gap).
 pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError> {
-    let mut out =         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>TITLE</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail, td.error { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\np.error { color: #b00; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\n</style>\n</head>\n<body>\n"
+    let mut out =         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>TITLE</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail, td.error { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\np.error { color: #b00; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\ndiv.animation svg { max-width: 720px; height: auto; border: 1px solid #ddd; }\ninput.animation-slider { width: 600px; }\n</style>\n</head>\n<body>\n"
         .replacen("TITLE", &escape_xml(report.title), 1);
     let title = heading(report);
     let _ = writeln!(
@@ -547,7 +557,7 @@ pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError>
         };
         let _ = writeln!(
             out,
-            "<h2 id=\"{0}\">{0}: {1}</h2>\n<p>{2} against {3}; source: {4}</p>",
+            "<section class=\"case\">\n<h2 id=\"{0}\">{0}: {1}</h2>\n<p>{2} against {3}; source: {4}</p>",
             escape_xml(&case.name),
             verdict_word(case.pass),
             escape_xml(&case.candidate),
@@ -578,6 +588,16 @@ pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError>
         for figure in figures {
             let path = folder.join(figure);
             let svg = std::fs::read_to_string(&path).map_err(|e| OutputError::new(&path, e))?;
+            if figure == ANIMATION_FILE {
+                let animation = Animation::from_json(&svg).map_err(|e| {
+                    OutputError::new(
+                        &path,
+                        std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+                    )
+                })?;
+                out.push_str(&super::animation::html(&animation, &escape_xml(&case.name)));
+                continue;
+            }
             let _ = writeln!(
                 out,
                 "<figure data-file=\"{}/{}\">{}<figcaption>{}</figcaption></figure>",
@@ -587,10 +607,12 @@ pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError>
                 escape_xml(figure)
             );
         }
+        out.push_str("</section>\n");
     }
     // On load, count the figures the browser laid out with a non-empty box
     // and record it on <body>: what a headless browser test reads back.
     out.push_str(RENDER_CHECK);
+    out.push_str(super::animation::SCRIPT);
     out.push_str("</body>\n</html>\n");
     Ok(out)
 }
@@ -608,12 +630,17 @@ enum CaseSummary<'a> {
         status: &'static str,
         #[serde(flatten)]
         verdict: &'a CaseVerdict,
+        /// The case's file (absolute path, SHA-256), when it is one.
+        #[serde(skip_serializing_if = "Option::is_none")]
+        file: Option<ScenarioFile>,
         figures: &'a [String],
     },
     Errored {
         status: &'static str,
         name: &'a str,
         source: &'a str,
+        #[serde(skip_serializing_if = "Option::is_none")]
+        file: Option<ScenarioFile>,
         error: &'a str,
     },
 }
@@ -638,12 +665,14 @@ pub fn summary_json(report: &CheckReport) -> String {
             CaseOutcome::Judged(j) => CaseSummary::Judged {
                 status: c.status().name(),
                 verdict: &j.verdict,
+                file: ScenarioFile::existing(Path::new(&j.verdict.source)),
                 figures: &j.figures,
             },
             CaseOutcome::Errored(e) => CaseSummary::Errored {
                 status: c.status().name(),
                 name: &e.name,
                 source: &e.source,
+                file: ScenarioFile::existing(Path::new(&e.source)),
                 error: &e.message,
             },
         })

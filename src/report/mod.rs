@@ -1,6 +1,7 @@
 //! Reports: they only read results. `summary` is the machine-readable record
 //! of a run, `table` the text the CLI prints.
 
+pub mod animation;
 pub mod check;
 pub mod comparison;
 pub mod escape;

@@ -1,0 +1,73 @@
+//! The README's command lines, run as a user would: every `occupant …`
+//! line of its ```sh blocks, in order, from a temporary folder holding a
+//! copy of `scenarios/`, with the built binary. A line must not error
+//! (exit 2) or crash; `check` and `compare` may give their verdict (0 or 1).
+//! `cargo …` lines (building the tool) are left to CI itself.
+
+use assert_cmd::Command;
+use std::path::Path;
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let entry = entry.unwrap();
+        let target = to.join(entry.file_name());
+        if entry.file_type().unwrap().is_dir() {
+            copy_dir(&entry.path(), &target);
+        } else {
+            std::fs::copy(entry.path(), target).unwrap();
+        }
+    }
+}
+
+/// The lines of every ```sh block, comments and blank lines dropped.
+fn sh_lines(markdown: &str) -> Vec<String> {
+    let mut lines = Vec::new();
+    let mut inside = false;
+    for line in markdown.lines() {
+        let trimmed = line.trim();
+        if trimmed.starts_with("```") {
+            inside = !inside && trimmed == "```sh";
+            continue;
+        }
+        if inside && !trimmed.is_empty() && !trimmed.starts_with('#') {
+            lines.push(trimmed.to_owned());
+        }
+    }
+    lines
+}
+
+#[test]
+fn every_occupant_command_of_the_readme_runs() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let commands: Vec<String> = sh_lines(&readme)
+        .into_iter()
+        .filter(|l| l.starts_with("occupant "))
+        .collect();
+    assert!(
+        commands.len() >= 5,
+        "the README shows its commands in ```sh blocks: {commands:?}"
+    );
+    let dir = tempfile::tempdir().unwrap();
+    copy_dir(&root.join("scenarios"), &dir.path().join("scenarios"));
+    for line in &commands {
+        // no quoting in the README's lines: plain words
+        let words: Vec<&str> = line.split_whitespace().skip(1).collect();
+        let out = Command::cargo_bin("occupant")
+            .unwrap()
+            .args(&words)
+            .current_dir(dir.path())
+            .env_remove("GITHUB_STEP_SUMMARY")
+            .output()
+            .unwrap();
+        let code = out.status.code();
+        let verdict_command = matches!(words.first(), Some(&"check") | Some(&"compare"));
+        assert!(
+            code == Some(0) || (verdict_command && code == Some(1)),
+            "README line `{line}` exited {code:?}:\n{}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
