@@ -60,7 +60,10 @@ pub enum Command {
     /// DIR/report.html (self-contained), DIR/junit.xml and DIR/summary.json,
     /// and per scenario DIR/<name>/: what `run` writes, the paper's figures
     /// (fig4_x1.svg, fig4_v1.svg, fig4_a1.svg, fig5_theta.svg, fig5_omega.svg,
-    /// fig5_eps.svg, fig6_v_cg3_rel.svg) and a diff_<channel>.svg per channel.
+    /// fig5_eps.svg, fig6_v_cg3_rel.svg), a diff_<channel>.svg per channel,
+    /// animation.json (both solvers' poses over time, played in report.html)
+    /// and under a [contact] law head_acceleration.svg. A file named twice
+    /// (by its folder and by itself) is checked once.
     /// Scenarios run in parallel. A scenario whose run fails is reported as
     /// errored beside the others. Exit 0 when all pass, 1 when any fails (and
     /// none errored), 2 when any errored or the check could not run (an

@@ -498,6 +498,67 @@ pub fn head_acceleration_figure(
 mod tests {
     use super::*;
 
+    /// Regression: compare/energy_j.svg labelled all five y ticks `1.21e5`.
+    #[test]
+    fn regress_neighbouring_tick_labels_differ() {
+        for (lo, hi) in [
+            (121_410.0, 121_432.0),
+            (0.5, 0.5001),
+            (-3e-7, 2e-7),
+            (14.0, 15.0),
+        ] {
+            let span = hi - lo;
+            let labels: Vec<String> = (0..=5)
+                .map(|k| tick_label(lo + span * k as f64 / 5.0, span))
+                .collect();
+            for pair in labels.windows(2) {
+                assert_ne!(pair[0], pair[1], "{lo}..{hi}: {labels:?}");
+            }
+        }
+    }
+
+    /// Regression: a channel zero in both solvers got a plot of zeros with
+    /// ±1e-13 axes; the dashed engine line had a solid legend entry; the
+    /// legend covered the data.
+    #[test]
+    fn regress_identical_channels_say_so_and_legends_sit_below_the_plot() {
+        let samples: Vec<Sample> = (0..50)
+            .map(|k| Sample {
+                t_s: k as f64 * 1e-3,
+                state: crate::model::State {
+                    theta2_rad: k as f64 * 1e-2,
+                    ..Default::default()
+                },
+                accelerations: Default::default(),
+                v_cg3_rel_m_per_s: 0.0,
+                energy_j: 0.0,
+                head_accel_m_per_s2: [0.0; 2],
+                penetration_m: 0.0,
+                contact_force_n: 0.0,
+                pulse_work_j: 0.0,
+            })
+            .collect();
+        let same = difference_figure(Channel::Penetration, &samples, &samples, None).unwrap();
+        assert!(same.contains(IDENTICAL), "{same}");
+        assert!(!same.contains("e-13"), "no axes of round-off");
+        let svg = paper_figure(&PAPER_FIGURES[3], &samples, &samples, None).unwrap();
+        // the legend strip is below the 400 px plot: its text sits lower
+        let legend_y: Vec<i32> = svg
+            .match_indices("engine\n</text>")
+            .filter_map(|(i, _)| {
+                let tag = &svg[svg[..i].rfind("<text").unwrap()..i];
+                tag.split("y=\"").nth(1)?.split('"').next()?.parse().ok()
+            })
+            .collect();
+        assert!(
+            !legend_y.is_empty() && legend_y.iter().all(|y| *y > 400),
+            "{legend_y:?}"
+        );
+        // a dashed entry: three 5 px strokes per engine line in the strip
+        let short_strokes = svg.matches("<polyline").count();
+        assert!(short_strokes >= 6, "dashed legend entries drawn as dashes");
+    }
+
     #[test]
     fn regress_non_finite_and_huge_values_are_left_out_not_a_panic() {
         let times: Vec<f64> = (0..50).map(|k| k as f64 * 1e-3).collect();
