@@ -34,7 +34,13 @@ pub enum Command {
     /// under a temporary name and swapped into place when the run succeeded,
     /// so it holds this run's files and nothing else, and a failed run leaves
     /// the old one as it was. A second process writing the same folder is
-    /// refused (lock DIR/.<name>.lock).
+    /// refused (lock DIR/.<name>.lock). With both solvers it also prints
+    /// the verdict `check` would give (the worst channel against the
+    /// scenario's [tolerance]), for information: it does not change the
+    /// exit status.
+    ///
+    /// Exit status: 0 success (whatever the verdict), 2 error (bad scenario,
+    /// failed run, unwritable output, a folder another process is writing).
     Run {
         /// Scenario file (TOML; keys in scenarios/README.md). Without it, the
         /// built-in paper scenario (scenarios/paper.toml) runs.
@@ -54,7 +60,10 @@ pub enum Command {
     /// DIR/report.html (self-contained), DIR/junit.xml and DIR/summary.json,
     /// and per scenario DIR/<name>/: what `run` writes, the paper's figures
     /// (fig4_x1.svg, fig4_v1.svg, fig4_a1.svg, fig5_theta.svg, fig5_omega.svg,
-    /// fig5_eps.svg, fig6_v_cg3_rel.svg) and a diff_<channel>.svg per channel.
+    /// fig5_eps.svg, fig6_v_cg3_rel.svg), a diff_<channel>.svg per channel,
+    /// animation.json (both solvers' poses over time, played in report.html)
+    /// and under a [contact] law head_acceleration.svg. A file named twice
+    /// (by its folder and by itself) is checked once.
     /// Scenarios run in parallel. A scenario whose run fails is reported as
     /// errored beside the others. Exit 0 when all pass, 1 when any fails (and
     /// none errored), 2 when any errored or the check could not run (an
@@ -182,10 +191,12 @@ pub enum Command {
                 .map(|s| parse_cfc_class(&s).expect("one of the possible values"))
         )]
         cfc: occupant::injury::cfc::Cfc,
-        /// A channel to filter (repeatable, each once, at least one).
+        /// A channel to filter; repeat the flag for more (`--channel a
+        /// --channel b`), each once, at least one.
         #[arg(long = "channel", value_name = "NAME", required = true)]
         channels: Vec<String>,
-        /// The output CSV (written under a temporary name, then renamed).
+        /// The output CSV (written under a temporary name, then renamed);
+        /// `-` writes it to stdout.
         #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
         output: PathBuf,
     },
