@@ -16,6 +16,7 @@
 //! which rule broke, where.
 
 use super::TIME_COLUMN;
+use super::unit::Unit;
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -57,8 +58,8 @@ pub enum CsvErrorKind {
     Syntax { row: u64, message: String },
     #[error("row {row}, column {column}: not UTF-8 text")]
     NotUtf8 { row: u64, column: usize },
-    #[error("no `{TIME_COLUMN}` column in the header")]
-    NoTimeColumn,
+    #[error("no `{name}` column in the header (name the time column with --time)")]
+    NoTimeColumn { name: String },
     #[error("header, column {column}: the column name is empty: every column needs a name")]
     EmptyName { column: usize },
     #[error(
@@ -102,9 +103,14 @@ pub enum CsvErrorKind {
         value: String,
     },
     #[error(
-        "row {row}: {TIME_COLUMN} = {value} does not increase (previous {previous}): times must strictly increase"
+        "row {row}: {column} = {value} does not increase (previous {previous}): times must strictly increase"
     )]
-    TimeNotIncreasing { row: u64, value: f64, previous: f64 },
+    TimeNotIncreasing {
+        row: u64,
+        column: String,
+        value: f64,
+        previous: f64,
+    },
     #[error("{rows} rows of data, fewer than the 2 a history needs")]
     TooFewRows { rows: usize },
     #[error("no channel `{name}` in the header (it has: {available})")]
@@ -131,7 +137,7 @@ impl CsvErrorKind {
             CsvErrorKind::Binary { .. } => "binary",
             CsvErrorKind::Syntax { .. } => "syntax",
             CsvErrorKind::NotUtf8 { .. } => "not UTF-8",
-            CsvErrorKind::NoTimeColumn => "no time column",
+            CsvErrorKind::NoTimeColumn { .. } => "no time column",
             CsvErrorKind::EmptyName { .. } => "empty name",
             CsvErrorKind::ControlCharacter { .. } => "control character in a name",
             CsvErrorKind::DuplicateName { .. } => "duplicate name",
@@ -147,19 +153,60 @@ impl CsvErrorKind {
     }
 }
 
-/// A time-history CSV as read from a file: any columns, one named `t_s`,
-/// every value finite.
+/// A time history as read from a file (a CSV, or an ISO-MME dataset read
+/// by [`super::iso_mme`]): the times in seconds, any columns, every value
+/// finite.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CsvSeries {
     /// The file it came from, for messages.
     pub file: PathBuf,
+    /// In seconds (a CSV's time column converted from its unit).
     pub times: Vec<f64>,
     /// Every column but the time, in header order.
     pub columns: Vec<(String, Vec<f64>)>,
+    /// The unit each column's values are in, in `columns` order: for a CSV
+    /// the unit its name's suffix says (`None` without one, the values as
+    /// written); for a dataset the SI unit its values were converted to.
+    pub units: Vec<Option<Unit>>,
+}
+
+/// The time column of a CSV: its name and the factor of its unit to
+/// seconds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CsvTime {
+    pub name: String,
+    pub to_s: f64,
+}
+
+impl Default for CsvTime {
+    /// `t_s`, in seconds: our own outputs.
+    fn default() -> Self {
+        CsvTime {
+            name: TIME_COLUMN.to_owned(),
+            to_s: 1.0,
+        }
+    }
+}
+
+impl CsvTime {
+    /// The column `name` in `unit` (`s` or `ms`), or when no unit is
+    /// given, the unit its suffix says (`_ms`: ms, otherwise s).
+    pub fn named(name: &str, unit_to_s: Option<f64>) -> CsvTime {
+        let to_s = unit_to_s.unwrap_or(if name.ends_with("_ms") { 1e-3 } else { 1.0 });
+        CsvTime {
+            name: name.to_owned(),
+            to_s,
+        }
+    }
 }
 
 /// Reads a history file (see the module's rules).
 pub fn read_csv(path: &Path) -> Result<CsvSeries, CsvError> {
+    read_csv_timed(path, &CsvTime::default())
+}
+
+/// Reads a history file whose time column is `time`.
+pub fn read_csv_timed(path: &Path, time: &CsvTime) -> Result<CsvSeries, CsvError> {
     let error = |kind| CsvError {
         file: path.to_owned(),
         kind,
@@ -172,13 +219,13 @@ pub fn read_csv(path: &Path) -> Result<CsvSeries, CsvError> {
             limit: MAX_CSV_BYTES,
         }));
     }
-    read_csv_from(file, path)
+    read_bounded(file, path, MAX_CSV_BYTES, time)
 }
 
 /// Reads a history from any byte stream, at most [`MAX_CSV_BYTES`] of it;
 /// `file` names it in errors.
 pub fn read_csv_from(input: impl Read, file: &Path) -> Result<CsvSeries, CsvError> {
-    read_bounded(input, file, MAX_CSV_BYTES)
+    read_bounded(input, file, MAX_CSV_BYTES, &CsvTime::default())
 }
 
 /// Why the bounded reader stopped: carried through the CSV parser as the
@@ -271,7 +318,10 @@ fn number(field: &[u8], row: u64, column: usize, name: &str) -> Result<f64, CsvE
 
 /// The header's names, checked: unique, non-empty, printable, `t_s` among
 /// them. Returns the names and the time column's index.
-fn header_names(record: &csv::ByteRecord) -> Result<(Vec<String>, usize), CsvErrorKind> {
+fn header_names(
+    record: &csv::ByteRecord,
+    time: &str,
+) -> Result<(Vec<String>, usize), CsvErrorKind> {
     let mut names: Vec<String> = Vec::with_capacity(record.len());
     for (i, field) in record.iter().enumerate() {
         let name = std::str::from_utf8(field)
@@ -301,12 +351,19 @@ fn header_names(record: &csv::ByteRecord) -> Result<(Vec<String>, usize), CsvErr
     }
     let time = names
         .iter()
-        .position(|h| h == TIME_COLUMN)
-        .ok_or(CsvErrorKind::NoTimeColumn)?;
+        .position(|h| h == time)
+        .ok_or_else(|| CsvErrorKind::NoTimeColumn {
+            name: time.to_owned(),
+        })?;
     Ok((names, time))
 }
 
-fn read_bounded(input: impl Read, file: &Path, limit: u64) -> Result<CsvSeries, CsvError> {
+fn read_bounded(
+    input: impl Read,
+    file: &Path,
+    limit: u64,
+    time: &CsvTime,
+) -> Result<CsvSeries, CsvError> {
     let error = |kind| CsvError {
         file: file.to_owned(),
         kind,
@@ -323,7 +380,7 @@ fn read_bounded(input: impl Read, file: &Path, limit: u64) -> Result<CsvSeries, 
         .byte_headers()
         .map_err(|e| error(parse_error(e, 1, limit)))?
         .clone();
-    let (names, time_col) = header_names(&header).map_err(error)?;
+    let (names, time_col) = header_names(&header, &time.name).map_err(error)?;
     let mut times: Vec<f64> = Vec::new();
     let mut columns: Vec<(String, Vec<f64>)> = names
         .iter()
@@ -356,6 +413,7 @@ fn read_bounded(input: impl Read, file: &Path, limit: u64) -> Result<CsvSeries, 
                 {
                     return Err(error(CsvErrorKind::TimeNotIncreasing {
                         row,
+                        column: time.name.clone(),
                         value,
                         previous,
                     }));
@@ -370,10 +428,18 @@ fn read_bounded(input: impl Read, file: &Path, limit: u64) -> Result<CsvSeries, 
     if times.len() < 2 {
         return Err(error(CsvErrorKind::TooFewRows { rows: times.len() }));
     }
+    // in seconds; the order survives a positive factor
+    if time.to_s != 1.0 {
+        for t in &mut times {
+            *t *= time.to_s;
+        }
+    }
+    let units = columns.iter().map(|(n, _)| Unit::from_suffix(n)).collect();
     Ok(CsvSeries {
         file: file.to_owned(),
         times,
         columns,
+        units,
     })
 }
 
@@ -388,6 +454,12 @@ impl CsvSeries {
     /// The names of the columns besides the time, in header order.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.columns.iter().map(|(n, _)| n.as_str())
+    }
+
+    /// The unit of the named column's values, when known.
+    pub fn unit_of(&self, name: &str) -> Option<Unit> {
+        let i = self.columns.iter().position(|(n, _)| n == name)?;
+        self.units.get(i).copied().flatten()
     }
 
     /// The named column; the error lists the columns there are.
@@ -503,7 +575,7 @@ mod tests {
     fn regress_input_is_bounded_and_binary_refused() {
         // a stream that never ends stops at the bound, not at memory's end
         let endless = std::io::repeat(b'1');
-        let e = read_bounded(endless, Path::new("fifo"), 1000).unwrap_err();
+        let e = read_bounded(endless, Path::new("fifo"), 1000, &CsvTime::default()).unwrap_err();
         assert_eq!(e.kind.rule(), "too large while reading", "{e}");
         // zeros stop at the first byte
         let e = read_csv_from(std::io::repeat(0), Path::new("/dev/zero")).unwrap_err();
@@ -511,8 +583,9 @@ mod tests {
         assert!(e.to_string().starts_with("/dev/zero: byte 0 is NUL"), "{e}");
         // exactly at the bound is fine
         let text = "t_s,a\n0,1\n0.1,2\n";
-        assert!(read_bounded(text.as_bytes(), Path::new("x"), text.len() as u64).is_ok());
-        assert!(read_bounded(text.as_bytes(), Path::new("x"), text.len() as u64 - 1).is_err());
+        let t = CsvTime::default();
+        assert!(read_bounded(text.as_bytes(), Path::new("x"), text.len() as u64, &t).is_ok());
+        assert!(read_bounded(text.as_bytes(), Path::new("x"), text.len() as u64 - 1, &t).is_err());
     }
 
     #[test]
