@@ -16,7 +16,9 @@ use crate::compare::coverage::{Coverage, CoverageError};
 use crate::compare::iso18571::{self, RatingError};
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{SeriesComparison, iso18571_applies};
-use crate::history::{Channel, CsvError, CsvSeries, read_csv};
+use crate::history::{
+    Channel, CsvError, CsvSeries, CsvTime, ReadError, ReadOptions, Unit, read_series,
+};
 use crate::output::{OutputError, write_atomic};
 use crate::report::{escape, plots};
 use crate::results::{COMPARE_TITLE, CaseOutcome, CheckReport, JudgedCase};
@@ -33,7 +35,20 @@ pub enum CompareError {
     #[error(transparent)]
     Csv(#[from] CsvError),
     #[error(transparent)]
+    Read(#[from] ReadError),
+    #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(
+        "{}: channel `{candidate_channel}` is in {candidate_unit}, the reference's `{reference_channel}` in {reference_unit}: they do not measure the same thing",
+        candidate.display()
+    )]
+    UnitMismatch {
+        candidate: PathBuf,
+        reference_channel: String,
+        candidate_channel: String,
+        reference_unit: &'static str,
+        candidate_unit: &'static str,
+    },
     #[error("{}: {source}", candidate.display())]
     Coverage {
         candidate: PathBuf,
@@ -77,13 +92,23 @@ pub enum CompareError {
     Figure { path: PathBuf, message: String },
 }
 
-/// The channels to compare: those named (each once, in both files), or
-/// every column both files have, in the reference's order.
+/// A `--channel` value: `NAME` (the same in both files) or
+/// `REF_NAME=CAND_NAME`, as (reference's, candidate's).
+fn pair(channel: &str) -> (String, String) {
+    match channel.split_once('=') {
+        Some((r, c)) => (r.trim().to_owned(), c.trim().to_owned()),
+        None => (channel.to_owned(), channel.to_owned()),
+    }
+}
+
+/// The channels to compare as (reference's name, candidate's name): those
+/// named (each once, in both files), or every column both files have, in
+/// the reference's order.
 fn channel_names(
     channels: &[String],
     r: &CsvSeries,
     c: &CsvSeries,
-) -> Result<Vec<String>, CompareError> {
+) -> Result<Vec<(String, String)>, CompareError> {
     if channels.is_empty() {
         let names: Vec<String> = r
             .names()
@@ -99,13 +124,34 @@ fn channel_names(
                 candidate_names: list(c),
             });
         }
-        return Ok(names);
+        return Ok(names.into_iter().map(|n| (n.clone(), n)).collect());
     }
-    for name in channels {
-        r.column(name)?;
-        c.column(name)?;
+    let pairs: Vec<(String, String)> = channels.iter().map(|c| pair(c)).collect();
+    for (rn, cn) in &pairs {
+        r.column(rn)?;
+        c.column(cn)?;
     }
-    Ok(channels.to_vec())
+    Ok(pairs)
+}
+
+/// The factor that brings the candidate's channel into the reference's
+/// unit (1 when either unit is unknown or they agree).
+fn unit_factor(
+    candidate: &Path,
+    r: &CsvSeries,
+    c: &CsvSeries,
+    (rn, cn): &(String, String),
+) -> Result<f64, CompareError> {
+    match (r.unit_of(rn), c.unit_of(cn)) {
+        (Some(ru), Some(cu)) => cu.factor_to(ru).ok_or(CompareError::UnitMismatch {
+            candidate: candidate.to_owned(),
+            reference_channel: rn.clone(),
+            candidate_channel: cn.clone(),
+            reference_unit: ru.mme(),
+            candidate_unit: cu.mme(),
+        }),
+        _ => Ok(1.0),
+    }
 }
 
 /// Flags that contradict themselves, found before any file is read.
@@ -133,16 +179,34 @@ struct Compared {
 /// `criteria` (its `max_abs` names compared channels only, its
 /// `allow_partial` turns a partial span into a note), and writes the
 /// figures under `out_dir/compare/` and the reports in `out_dir`.
+///
+/// Either file may be a CSV (its time column `time`) or an ISO-MME dataset
+/// (a `.mme` file or its folder, its channels named by code). A channel
+/// `REF_NAME=CAND_NAME` compares two differently named channels, under the
+/// reference's name; when both units are known (a dataset's, a CSV name's
+/// suffix) the candidate is converted into the reference's unit.
 pub fn compare_files(
     reference: &Path,
     candidate: &Path,
+    time: &CsvTime,
     channels: &[String],
     criteria: &Tolerances,
     out_dir: &Path,
 ) -> Result<CheckReport, CompareError> {
     check_flags(channels, criteria)?;
-    let (r, c) = (read_csv(reference)?, read_csv(candidate)?);
-    let names = channel_names(channels, &r, &c)?;
+    let pairs: Vec<(String, String)> = channels.iter().map(|c| pair(c)).collect();
+    let options = |names: Vec<String>| ReadOptions {
+        time: time.clone(),
+        channels: names,
+    };
+    let r = read_series(reference, &options(pairs.iter().map(|p| p.0.clone()).collect()))?;
+    let c = read_series(candidate, &options(pairs.iter().map(|p| p.1.clone()).collect()))?;
+    let pairs = channel_names(channels, &r, &c)?;
+    let mut factors = Vec::with_capacity(pairs.len());
+    for p in &pairs {
+        factors.push(unit_factor(candidate, &r, &c, p)?);
+    }
+    let names: Vec<String> = pairs.iter().map(|p| p.0.clone()).collect();
     if let Some((name, _)) = criteria.max_abs.iter().find(|(n, _)| !names.contains(n)) {
         return Err(CompareError::MaxAbsNotCompared {
             name: name.clone(),
@@ -168,16 +232,22 @@ pub fn compare_files(
     let stems = escape::file_stems(&names);
     let folder = out_dir.join(CASE);
     let mut computed = Vec::with_capacity(names.len());
-    for (channel, stem) in names.iter().zip(&stems) {
+    for (((channel, cand_name), stem), factor) in pairs.iter().zip(&stems).zip(&factors) {
         let rv = &r.column(channel)?[coverage.rows.clone()];
-        let cv = iso18571::resample(&c.times, c.column(channel)?, times);
+        let scaled: Vec<f64>;
+        let cand_values = if *factor == 1.0 {
+            c.column(cand_name)?
+        } else {
+            scaled = c.column(cand_name)?.iter().map(|v| v * factor).collect();
+            &scaled
+        };
+        let cv = iso18571::resample(&c.times, cand_values, times);
         if cv
             .iter()
             .zip(rv)
             .any(|(b, a)| !b.is_finite() || !(a - b).is_finite())
         {
-            let largest = c
-                .column(channel)?
+            let largest = cand_values
                 .iter()
                 .chain(rv)
                 .fold(0.0f64, |m, v| m.max(v.abs()));
@@ -191,7 +261,10 @@ pub fn compare_files(
         for ((t, a), b) in times.iter().zip(rv).zip(&cv) {
             series.push(*t, *a, *b);
         }
-        let unit = Channel::from_name(channel).map_or("", |c| c.unit());
+        let unit = Channel::from_name(channel)
+            .map(|c| c.unit())
+            .or_else(|| r.unit_of(channel).map(Unit::mme))
+            .unwrap_or("");
         let rating = if iso18571_applies(channel) {
             iso18571::rate_sampled(times, rv, &cv).map_err(|source| CompareError::Rating {
                 candidate: candidate.to_owned(),

@@ -84,17 +84,50 @@ impl InjuryAccumulator {
     /// The resultant of the axes resampled to 10 kHz and CFC 1000-filtered,
     /// as (t, a \[g\]); empty for a run shorter than 1 ms.
     pub fn filtered_resultant(&self) -> Vec<(f64, f64)> {
+        let f = self.filtered_axes();
+        f.times
+            .into_iter()
+            .zip(f.ax_g.iter().zip(&f.ay_g).map(|(x, y)| x.hypot(*y)))
+            .collect()
+    }
+
+    /// The axes resampled to 10 kHz and CFC 1000-filtered, from which
+    /// [`filtered_resultant`](Self::filtered_resultant) is computed (and
+    /// the ISO-MME export's `…ACXA`, `…ACZA`, `…ACRA`); empty for a run
+    /// shorter than 1 ms.
+    pub fn filtered_axes(&self) -> FilteredHead {
         let (Some(&t0), Some(&t1)) = (self.times.first(), self.times.last()) else {
-            return Vec::new();
+            return FilteredHead::default();
         };
         let grid = grid_10khz(t0, t1);
         if grid.len() < 10 {
-            return Vec::new();
+            return FilteredHead::default();
         }
         let axis = |a: &[f64]| cfc::filter(Cfc::Cfc1000, 1e-4, &resample(&self.times, a, &grid));
-        let (ax, ay) = (axis(&self.ax_g), axis(&self.ay_g));
-        grid.into_iter()
-            .zip(ax.iter().zip(&ay).map(|(x, y)| x.hypot(*y)))
+        FilteredHead {
+            ax_g: axis(&self.ax_g),
+            ay_g: axis(&self.ay_g),
+            times: grid,
+        }
+    }
+}
+
+/// The head-centre acceleration's axes on the 10 kHz grid, CFC
+/// 1000-filtered, in g (model axes: x forward, y up).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FilteredHead {
+    pub times: Vec<f64>,
+    pub ax_g: Vec<f64>,
+    pub ay_g: Vec<f64>,
+}
+
+impl FilteredHead {
+    /// The resultant \[g\], per sample.
+    pub fn resultant_g(&self) -> Vec<f64> {
+        self.ax_g
+            .iter()
+            .zip(&self.ay_g)
+            .map(|(x, y)| x.hypot(*y))
             .collect()
     }
 }

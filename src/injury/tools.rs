@@ -11,7 +11,10 @@
 
 use super::cfc::{Cfc, Coefficients};
 use super::hic::{G, HeadFigures};
-use crate::history::{CsvError, CsvSeries, read_csv, write_row};
+use crate::history::iso_mme::{self, Dataset, MmeError, MmeErrorKind};
+use crate::history::{
+    CsvError, CsvSeries, CsvTime, ReadError, ReadOptions, Unit, read_series, write_row,
+};
 use crate::output::{OutputError, write_atomic};
 use std::path::{Path, PathBuf};
 
@@ -30,7 +33,25 @@ pub enum ToolError {
     #[error(transparent)]
     Csv(#[from] CsvError),
     #[error(transparent)]
+    Read(#[from] ReadError),
+    #[error(transparent)]
+    Mme(#[from] MmeError),
+    #[error(transparent)]
     Output(#[from] OutputError),
+    #[error(
+        "{}: --unit is not taken with an ISO-MME dataset: channel `{channel}` carries its own unit",
+        file.display()
+    )]
+    UnitFromDataset { file: PathBuf, channel: String },
+    #[error(
+        "{}: channel `{channel}` is in {unit}, not an acceleration",
+        file.display()
+    )]
+    NotAcceleration {
+        file: PathBuf,
+        channel: String,
+        unit: &'static str,
+    },
     #[error(
         "{}: sampled at {rate_hz:.3e} Hz (every {dt_s:.3e} s), outside the {MIN_RATE_HZ:e} Hz to {MAX_RATE_HZ:e} Hz the tools accept: is `t_s` in seconds?",
         file.display()
@@ -213,15 +234,46 @@ pub struct HicReport {
 /// HIC15, HIC36, the cumulative 3 ms figure and the peak of one channel,
 /// after converting to g (`unit`, or the column's suffix, see
 /// [`channel_unit`]) and filtering with `cfc` (or not).
+///
+/// `path` is a CSV (its time column `time`) or an ISO-MME dataset (a `.mme`
+/// file or its folder; `channel` a channel code), whose channel carries its
+/// unit: `unit` must then be `None`.
 pub fn hic_of_csv(
     path: &Path,
+    time: &CsvTime,
     channel: &str,
     unit: Option<AccelUnit>,
     cfc: Option<Cfc>,
 ) -> Result<HicReport, ToolError> {
-    let series = read_csv(path)?;
+    let dataset = iso_mme::is_dataset(path);
+    let series = read_series(
+        path,
+        &ReadOptions {
+            time: time.clone(),
+            channels: vec![channel.to_owned()],
+        },
+    )?;
     let values = series.column(channel)?;
-    let (unit, unit_note) = channel_unit(path, channel, unit)?;
+    let (unit, unit_note) = if dataset {
+        if unit.is_some() {
+            return Err(ToolError::UnitFromDataset {
+                file: path.to_owned(),
+                channel: channel.to_owned(),
+            });
+        }
+        match series.unit_of(channel) {
+            Some(Unit::MPerS2) => (AccelUnit::MPerS2, None),
+            other => {
+                return Err(ToolError::NotAcceleration {
+                    file: path.to_owned(),
+                    channel: channel.to_owned(),
+                    unit: other.map_or("no unit", Unit::mme),
+                });
+            }
+        }
+    } else {
+        channel_unit(path, channel, unit)?
+    };
     let dt = sample_period(&series)?;
     let mut warnings: Vec<String> = unit_note.into_iter().collect();
     let a: Vec<f64> = values.iter().map(|v| v * unit.to_g()).collect();
@@ -271,8 +323,16 @@ pub fn hic_of_csv(
 }
 
 /// Writes `out`: the file with the named channels J211-filtered, every other
-/// column as it was. Each channel may be named once.
-pub fn filter_csv(path: &Path, cfc: Cfc, channels: &[String], out: &Path) -> Result<(), ToolError> {
+/// column as it was. Each channel may be named once. A CSV gives a CSV (its
+/// time column `time`, written back under its name and unit); an ISO-MME
+/// dataset gives a dataset in the folder `out` (see [`filter_dataset`]).
+pub fn filter_csv(
+    path: &Path,
+    time: &CsvTime,
+    cfc: Cfc,
+    channels: &[String],
+    out: &Path,
+) -> Result<(), ToolError> {
     for (i, name) in channels.iter().enumerate() {
         if channels[..i].contains(name) {
             return Err(ToolError::RepeatedChannel {
@@ -280,7 +340,16 @@ pub fn filter_csv(path: &Path, cfc: Cfc, channels: &[String], out: &Path) -> Res
             });
         }
     }
-    let series = read_csv(path)?;
+    if iso_mme::is_dataset(path) {
+        return filter_dataset(path, cfc, channels, out);
+    }
+    let series = read_series(
+        path,
+        &ReadOptions {
+            time: time.clone(),
+            channels: Vec::new(),
+        },
+    )?;
     for name in channels {
         series.column(name)?;
     }
@@ -295,13 +364,14 @@ pub fn filter_csv(path: &Path, cfc: Cfc, channels: &[String], out: &Path) -> Res
     }
     let mut writer = csv::Writer::from_writer(Vec::new());
     let io = |e: csv::Error| OutputError::new(out, std::io::Error::other(e));
-    let header =
-        std::iter::once(crate::history::TIME_COLUMN).chain(columns.iter().map(|(n, _)| n.as_str()));
+    let header = std::iter::once(time.name.as_str()).chain(columns.iter().map(|(n, _)| n.as_str()));
     writer.write_record(header).map_err(io)?;
     for (k, t) in times.iter().enumerate() {
+        // back in the time column's own unit
+        let t = if time.to_s == 1.0 { *t } else { t / time.to_s };
         write_row(
             &mut writer,
-            std::iter::once(*t).chain(columns.iter().map(|(_, v)| v[k])),
+            std::iter::once(t).chain(columns.iter().map(|(_, v)| v[k])),
         )
         .map_err(io)?;
     }
@@ -309,6 +379,92 @@ pub fn filter_csv(path: &Path, cfc: Cfc, channels: &[String], out: &Path) -> Res
         .into_inner()
         .map_err(|e| OutputError::new(out, e.into_error()))?;
     write_atomic(out, &bytes)?;
+    Ok(())
+}
+
+/// Filters channels of an ISO-MME dataset into a new dataset, the folder
+/// `out` (replaced whole): every file copied as it is, but each filtered
+/// channel's values (in the file's own unit: the filter is linear), its
+/// `Channel frequency class`, and its code's last character, the filter
+/// class letter (A: CFC 1000, B: 600, C: 180, D: 60), also in the channel
+/// list. The dataset is read and checked whole first, as `hic` reads it.
+pub fn filter_dataset(
+    path: &Path,
+    cfc: Cfc,
+    channels: &[String],
+    out: &Path,
+) -> Result<(), ToolError> {
+    let series = iso_mme::read_dataset(path, channels)?;
+    let filter = coefficients(&series.file, cfc, sample_period(&series)?)?;
+    let mut dataset = Dataset::open(path)?;
+    let letter = iso_mme::filter_letter(cfc.class());
+    let renamed = |code: &str| {
+        let mut c: Vec<char> = code.chars().collect();
+        if let Some(last) = c.last_mut() {
+            *last = letter;
+        }
+        c.into_iter().collect::<String>()
+    };
+    let read = |p: &Path| {
+        std::fs::read_to_string(p).map_err(|e| MmeError {
+            file: p.to_owned(),
+            kind: MmeErrorKind::Io(e),
+        })
+    };
+    let mut files: Vec<(PathBuf, String)> = Vec::new();
+    let base = dataset.mme.parent().unwrap_or(Path::new(".")).to_owned();
+    let relative = |p: &Path| p.strip_prefix(&base).unwrap_or(p).to_owned();
+    files.push((relative(&dataset.mme), read(&dataset.mme)?));
+    let mut chn = read(&dataset.chn)?;
+    for code in channels {
+        // the list's line `… :<code> / <name>`
+        chn = chn
+            .lines()
+            .map(|line| match line.split_once(':') {
+                Some((name, value))
+                    if name.trim().starts_with("Name of channel")
+                        && value.trim().split('/').next().map(str::trim) == Some(code) =>
+                {
+                    format!("{name}:{}", value.replacen(code.as_str(), &renamed(code), 1))
+                }
+                _ => line.to_owned(),
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n";
+    }
+    files.push((relative(&dataset.chn), chn));
+    for (code, _, file) in dataset.channels.clone() {
+        if !channels.contains(&code) {
+            files.push((relative(&file), read(&file)?));
+            continue;
+        }
+        let (file, mut raw) = dataset.raw_channel(&code)?;
+        let values: Vec<f64> = raw
+            .values
+            .iter()
+            .map(|(_, v)| v.parse::<f64>().unwrap_or(f64::NAN))
+            .collect();
+        let y = filtered(&file, &code, &filter, &values)?;
+        raw.header.set("Channel code", &renamed(&code));
+        raw.header
+            .set("Channel frequency class", &format!("{}", cfc.class()));
+        files.push((relative(&file), iso_mme::channel_text(&raw.header, &y)));
+    }
+    crate::output::replace_folder(
+        out,
+        crate::output::OnError::KeepOld,
+        |tmp| -> Result<(), OutputError> {
+            for (name, text) in &files {
+                let target = tmp.join(name);
+                if let Some(parent) = target.parent() {
+                    std::fs::create_dir_all(parent).map_err(|e| OutputError::new(parent, e))?;
+                }
+                write_atomic(&target, text.as_bytes())?;
+            }
+            Ok(())
+        },
+    )?;
     Ok(())
 }
 

@@ -149,11 +149,22 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
         "file",
         "the table's CSV file, relative to the scenario file",
     )?;
-    let column = p.string("column")?.unwrap_or("a1_m_per_s2");
-    let scale = match p.string("unit")?.unwrap_or("m_per_s2") {
-        "m_per_s2" => 1.0,
-        "g" => G,
-        _ => return Err(p.invalid("unit", "must be \"m_per_s2\" or \"g\" (9.80665 m/s²)")),
+    let dataset = crate::history::iso_mme::is_dataset(std::path::Path::new(name));
+    let column = p
+        .string("column")?
+        .unwrap_or(if dataset { "10VEHC0000CGACX0" } else { "a1_m_per_s2" });
+    let scale = match p.string("unit")? {
+        // a dataset's channel carries its unit, converted when read
+        Some(_) if dataset => {
+            return Err(p.invalid(
+                "unit",
+                "is not taken with an ISO-MME dataset (`file` ending in .mme): its channel carries its own unit",
+            ));
+        }
+        None => 1.0,
+        Some("m_per_s2") => 1.0,
+        Some("g") => G,
+        Some(_) => return Err(p.invalid("unit", "must be \"m_per_s2\" or \"g\" (9.80665 m/s²)")),
     };
     const CFC_RULE: &str = "must be \"none\" or a channel class: 60, 180, 600 or 1000";
     let cfc = match p.value("cfc") {
@@ -174,7 +185,19 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
         .unwrap_or(std::path::Path::new("."))
         .join(name);
     let table_error = |message: String| p.invalid("file", format!("{}: {message}", path.display()));
-    let series = crate::history::read_csv(&path).map_err(|e| table_error(e.to_string()))?;
+    let series = if dataset {
+        let series = crate::history::iso_mme::read_dataset(&path, &[column.to_owned()])
+            .map_err(|e| table_error(e.to_string()))?;
+        if series.unit_of(column) != Some(crate::history::Unit::MPerS2) {
+            return Err(p.invalid(
+                "column",
+                format!("{}: channel `{column}` is not an acceleration", path.display()),
+            ));
+        }
+        series
+    } else {
+        crate::history::read_csv(&path).map_err(|e| table_error(e.to_string()))?
+    };
     let values = series
         .column(column)
         .map_err(|e| p.invalid("column", e.to_string()))?;
