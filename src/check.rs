@@ -80,6 +80,19 @@ pub fn check(
     jobs: NonZeroUsize,
     progress: &(dyn Fn(&str) + Sync),
 ) -> Result<CheckReport, Error> {
+    check_exporting(paths, out_dir, jobs, false, progress)
+}
+
+/// [`check`], with an ISO-MME dataset per case and solver when `iso_mme`
+/// (`occupant check --iso-mme`: `<name>/iso-mme/<solver>/`, see
+/// [`crate::report::iso_mme`]).
+pub fn check_exporting(
+    paths: &[PathBuf],
+    out_dir: &Path,
+    jobs: NonZeroUsize,
+    iso_mme: bool,
+    progress: &(dyn Fn(&str) + Sync),
+) -> Result<CheckReport, Error> {
     let files = scenario_files(paths)?;
     // Every file is read, validated and held against the solvers' limits
     // before anything runs.
@@ -120,7 +133,7 @@ pub fn check(
         scenarios
             .par_iter()
             .map(|(scenario, file)| {
-                let case = check_case(scenario, file, out_dir);
+                let case = check_case(scenario, file, out_dir, iso_mme);
                 progress(&scenario.name);
                 case
             })
@@ -137,7 +150,7 @@ pub fn check(
 /// One case, never an error: a run that fails is an errored case (its old
 /// folder removed, so nothing of an earlier check stands beside this
 /// check's report). A panic is caught and reported the same way.
-fn check_case(scenario: &Scenario, source: &Path, out_dir: &Path) -> CaseOutcome {
+fn check_case(scenario: &Scenario, source: &Path, out_dir: &Path, iso_mme: bool) -> CaseOutcome {
     let errored = |e: &dyn std::error::Error| {
         CaseOutcome::Errored(CaseError::new(
             &scenario.name,
@@ -146,7 +159,7 @@ fn check_case(scenario: &Scenario, source: &Path, out_dir: &Path) -> CaseOutcome
         ))
     };
     let run = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        judge_scenario(scenario, source, out_dir, OnError::RemoveOld)
+        judge_scenario(scenario, source, out_dir, OnError::RemoveOld, iso_mme)
     }));
     match run {
         Ok(Ok(judged)) => CaseOutcome::Judged(judged),
@@ -172,7 +185,7 @@ pub fn check_scenario(
     source: &Path,
     out_dir: &Path,
 ) -> Result<JudgedCase, Error> {
-    judge_scenario(scenario, source, out_dir, OnError::KeepOld)
+    judge_scenario(scenario, source, out_dir, OnError::KeepOld, false)
 }
 
 fn judge_scenario(
@@ -180,6 +193,7 @@ fn judge_scenario(
     source: &Path,
     out_dir: &Path,
     on_error: OnError,
+    iso_mme: bool,
 ) -> Result<JudgedCase, Error> {
     let folder = out_dir.join(&scenario.name);
     crate::output::replace_folder(&folder, on_error, |folder| {
@@ -189,6 +203,7 @@ fn judge_scenario(
             folder,
             Selection::Both,
             Keep::Histories,
+            iso_mme,
             &|_| {},
         )?;
         let (analytic, engine) = (&histories[0], &histories[1]);

@@ -45,6 +45,11 @@ pub enum Command {
         /// Which solvers to run; `both` also compares them.
         #[arg(long, value_enum, default_value_t = SolverChoice::Both)]
         solver: SolverChoice,
+        /// Also write an ISO-MME 1.6 dataset per solver in
+        /// DIR/<name>/iso-mme/<solver>/ (<name>.mme, Channel/<name>.chn,
+        /// Channel/<name>.001, …; channel codes in README.md).
+        #[arg(long)]
+        iso_mme: bool,
     },
 
     /// Run scenarios with both solvers, judge the engine against the analytic
@@ -70,6 +75,10 @@ pub enum Command {
         /// the same bytes for any N.
         #[arg(long, value_name = "N", value_parser = parse_jobs)]
         jobs: Option<NonZeroUsize>,
+        /// Also write an ISO-MME 1.6 dataset per case and solver in
+        /// DIR/<name>/iso-mme/<solver>/, as `run --iso-mme` does.
+        #[arg(long)]
+        iso_mme: bool,
     },
     /// Compare two time-history CSVs that have a t_s column (a test against
     /// the model, two codes, two versions): per channel the differences and
@@ -95,14 +104,20 @@ pub enum Command {
     /// Exit status: 0 every channel within tolerance, 1 some channel (or the
     /// span) out of tolerance, 2 error (bad file or flag, unwritable output).
     Compare {
-        /// The reference CSV.
+        /// The reference: a CSV, or an ISO-MME dataset (a .mme file or its
+        /// folder).
         reference: PathBuf,
-        /// The candidate CSV.
+        /// The candidate: a CSV, or an ISO-MME dataset.
         candidate: PathBuf,
-        /// Channels (column names) to compare, each once; default: every
-        /// column both files have.
+        /// Channels (column names, or a dataset's channel codes) to compare,
+        /// each once; REF_NAME=CAND_NAME compares two differently named
+        /// channels (e.g. 11HEAD0000H3ACRA=head_a_g), the candidate
+        /// converted into the reference's unit when both are known; default:
+        /// every column both files have.
         #[arg(long = "channel", value_name = "NAME")]
         channels: Vec<String>,
+        #[command(flatten)]
+        time: TimeArgs,
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
@@ -138,14 +153,18 @@ pub enum Command {
     ///
     /// Exit status: 0 success, 2 error (bad file, channel, unit or rate).
     Hic {
-        /// The CSV file.
+        /// The CSV file, or an ISO-MME dataset (a .mme file or its folder).
         file: PathBuf,
-        /// The acceleration channel (a resultant, for the regulations' HIC).
+        /// The acceleration channel (a resultant, for the regulations' HIC);
+        /// in a dataset, its channel code (e.g. 11HEAD000000ACRA).
         #[arg(long, value_name = "NAME")]
         channel: String,
-        /// The channel's unit; default: the column name's suffix, else g.
+        /// The channel's unit; default: the column name's suffix, else g. Not
+        /// taken with a dataset, whose channel carries its unit.
         #[arg(long, value_enum)]
         unit: Option<UnitChoice>,
+        #[command(flatten)]
+        time: TimeArgs,
         /// SAE J211 filter applied first (the regulations use CFC 1000 on
         /// each axis before the resultant), or none.
         #[arg(
@@ -172,8 +191,13 @@ pub enum Command {
     /// Exit status: 0 success, 2 error (bad file, channel or rate; nothing
     /// is written).
     Filter {
-        /// The CSV file.
+        /// The CSV file, or an ISO-MME dataset (a .mme file or its folder):
+        /// then the output is a dataset too, the folder OUT, each filtered
+        /// channel's code ending in its class letter (A 1000, B 600, C 180,
+        /// D 60).
         file: PathBuf,
+        #[command(flatten)]
+        time: TimeArgs,
         /// Channel frequency class.
         #[arg(
             long,
@@ -185,10 +209,43 @@ pub enum Command {
         /// A channel to filter (repeatable, each once, at least one).
         #[arg(long = "channel", value_name = "NAME", required = true)]
         channels: Vec<String>,
-        /// The output CSV (written under a temporary name, then renamed).
+        /// The output CSV (written under a temporary name, then renamed); for
+        /// a dataset, the output dataset's folder (replaced whole).
         #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
         output: PathBuf,
     },
+}
+
+/// The time column of a CSV (not used for an ISO-MME dataset, whose time
+/// axis is in its channel headers).
+#[derive(Debug, clap::Args)]
+pub struct TimeArgs {
+    /// The CSV's time column.
+    #[arg(long = "time", value_name = "NAME", default_value = "t_s")]
+    pub name: String,
+    /// Its unit; default: from the name's suffix (`_ms`: ms, else s).
+    #[arg(long = "time-unit", value_enum)]
+    pub unit: Option<TimeUnitChoice>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum TimeUnitChoice {
+    /// seconds
+    S,
+    /// milliseconds
+    Ms,
+}
+
+impl TimeArgs {
+    pub fn csv_time(&self) -> occupant::history::CsvTime {
+        occupant::history::CsvTime::named(
+            &self.name,
+            self.unit.map(|u| match u {
+                TimeUnitChoice::S => 1.0,
+                TimeUnitChoice::Ms => 1e-3,
+            }),
+        )
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]

@@ -38,6 +38,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             scenario,
             out,
             solver,
+            iso_mme,
         } => {
             let (scenario, source) = load(scenario)?;
             let selection = match solver {
@@ -46,7 +47,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 SolverChoice::Both => Selection::Both,
             };
             let bar = run_progress_bar();
-            let outcome = run::run_scenario(&scenario, &source, &out, selection, &|done| {
+            let outcome = run::run_scenario(&scenario, &source, &out, selection, iso_mme, &|done| {
                 bar.update(done)
             })?;
             bar.finish();
@@ -55,11 +56,16 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             println!("wrote {}", outcome.folder.display());
             Ok(Status::Pass)
         }
-        Command::Check { paths, out, jobs } => {
+        Command::Check {
+            paths,
+            out,
+            jobs,
+            iso_mme,
+        } => {
             let files = occupant::check::scenario_files(&paths)?;
             let bar = progress_bar(files.len() as u64);
             let jobs = jobs.unwrap_or_else(occupant::check::default_jobs);
-            let report = occupant::check::check(&paths, &out, jobs, &|name| {
+            let report = occupant::check::check_exporting(&paths, &out, jobs, iso_mme, &|name| {
                 bar.set_message(name.to_owned());
                 bar.inc(1);
             })?;
@@ -82,6 +88,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             reference,
             candidate,
             channels,
+            time,
             out,
             max_abs,
             max_rel_to_peak,
@@ -98,7 +105,12 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 ..Default::default()
             };
             let report = occupant::compare_csv::compare_files(
-                &reference, &candidate, &channels, &criteria, &out,
+                &reference,
+                &candidate,
+                &time.csv_time(),
+                &channels,
+                &criteria,
+                &out,
             )?;
             for note in report
                 .cases
@@ -120,6 +132,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             file,
             channel,
             unit,
+            time,
             cfc,
             json,
         } => {
@@ -127,7 +140,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 UnitChoice::G => AccelUnit::G,
                 UnitChoice::MPerS2 => AccelUnit::MPerS2,
             });
-            let report = occupant::injury::tools::hic_of_csv(&file, &channel, unit, cfc.0)?;
+            let report = occupant::injury::tools::hic_of_csv(&file, &time.csv_time(), &channel, unit, cfc.0)?;
             for warning in &report.warnings {
                 eprintln!("warning: {warning}");
             }
@@ -143,11 +156,12 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
         }
         Command::Filter {
             file,
+            time,
             cfc,
             channels,
             output,
         } => {
-            occupant::injury::tools::filter_csv(&file, cfc, &channels, &output)?;
+            occupant::injury::tools::filter_csv(&file, &time.csv_time(), cfc, &channels, &output)?;
             println!("wrote {}", output.display());
             Ok(Status::Pass)
         }

@@ -54,6 +54,10 @@ pub const SUMMARY_FILE: &str = "summary.json";
 pub const COMPARISON_FILE: &str = "comparison.csv";
 pub const POSES_FILE: &str = "poses.svg";
 
+/// The folder of the ISO-MME datasets inside `<out>/<name>/`: one per
+/// solver, `iso-mme/<solver>/`.
+pub const ISO_MME_FOLDER: &str = "iso-mme";
+
 /// The history file of a solver.
 pub fn history_file(kind: SolverKind) -> String {
     format!("{}.csv", kind.name())
@@ -74,6 +78,10 @@ pub struct Simulated {
     pub csvs: Vec<CsvHistory>,
     /// Per selected solver, in [`Selection::kinds`] order; empty unless kept.
     pub histories: Vec<Vec<Sample>>,
+    /// Per selected solver, the head acceleration of every sample (the
+    /// output grid refined to 10 kHz under a contact law), from which the
+    /// CFC 1000 channels are computed as the HIC is; empty unless kept.
+    pub heads: Vec<InjuryAccumulator>,
 }
 
 /// What a run wrote.
@@ -164,6 +172,7 @@ pub fn simulate_reporting(
     let mut comparison = (kinds.len() == 2).then(ComparisonAccumulator::new);
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
+    let mut heads: Vec<InjuryAccumulator> = vec![InjuryAccumulator::default(); kinds.len()];
     let mut injuries: Vec<Option<InjuryAccumulator>> = kinds
         .iter()
         .map(|_| model.contact_law.is_some().then(InjuryAccumulator::default))
@@ -183,6 +192,8 @@ pub fn simulate_reporting(
                 figures[i].push(sample);
                 if let Some(injury) = &mut injuries[i] {
                     injury.push(sample);
+                } else if keep == Keep::Histories {
+                    heads[i].push(sample);
                 }
                 if !written {
                     continue;
@@ -220,6 +231,15 @@ pub fn simulate_reporting(
                 .and_then(|acc| acc.figures(solvers[i].contact_intervals())),
         })
     };
+    if keep == Keep::Histories {
+        for (head, injury) in heads.iter_mut().zip(&injuries) {
+            if let Some(injury) = injury {
+                *head = injury.clone();
+            }
+        }
+    } else {
+        heads.clear();
+    }
     let analytic = result_of(SolverKind::Analytic);
     let engine = result_of(SolverKind::Engine);
     let comparison = comparison.map(|c| Comparison {
@@ -250,6 +270,7 @@ pub fn simulate_reporting(
         results,
         csvs,
         histories,
+        heads,
     })
 }
 
@@ -280,6 +301,7 @@ pub fn run_scenario(
     source: &Path,
     out_dir: &Path,
     selection: Selection,
+    iso_mme: bool,
     progress: &dyn Fn(f64),
 ) -> Result<RunOutcome, Error> {
     let folder = out_dir.join(&scenario.name);
@@ -289,26 +311,40 @@ pub fn run_scenario(
     crate::solver::limits::check(scenario, &model, selection.kinds())?;
     crate::output::remove_stale_temporaries(out_dir, None);
     in_folder(&folder, |folder| {
-        write_run(scenario, source, folder, selection, Keep::Figures, progress)
+        write_run(
+            scenario,
+            source,
+            folder,
+            selection,
+            Keep::Figures,
+            iso_mme,
+            progress,
+        )
     })
     .map(|(summary, _, _)| RunOutcome { folder, summary })
 }
 
 /// Runs and writes everything `occupant run` writes into `folder` (which
 /// exists, and is empty: the temporary folder of [`in_folder`]); returns the
-/// summary and what [`simulate`] produced.
+/// summary and what [`simulate`] produced. With `iso_mme`, also an ISO-MME
+/// dataset per solver in `iso-mme/<solver>/` ([`crate::report::iso_mme`]):
+/// the histories are then kept in memory whatever `keep` says, as the
+/// dataset's channel files need every sample of a channel at once.
 pub fn write_run(
     scenario: &Scenario,
     source: &Path,
     folder: &Path,
     selection: Selection,
     keep: Keep,
+    iso_mme: bool,
     progress: &dyn Fn(f64),
 ) -> Result<(RunSummary, Results, Vec<Vec<Sample>>), Error> {
+    let keep = if iso_mme { Keep::Histories } else { keep };
     let Simulated {
         results,
         csvs,
         histories,
+        heads,
     } = simulate_reporting(scenario, selection, Some(folder), keep, progress)?;
     let summary = RunSummary::new(
         scenario,
@@ -340,6 +376,21 @@ pub fn write_run(
     }
     crate::output::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
     crate::output::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
+    if iso_mme {
+        for ((kind, history), head) in selection.kinds().iter().zip(&histories).zip(&heads) {
+            let info = crate::report::iso_mme::RunInfo {
+                scenario: &scenario.name,
+                source: &source.display().to_string(),
+                solver: kind.name(),
+                output_interval_s: scenario.simulation.output_interval_s,
+            };
+            let test = crate::report::iso_mme::run_dataset(&info, history, &head.filtered_axes());
+            crate::history::iso_mme::write_dataset(
+                &folder.join(ISO_MME_FOLDER).join(kind.name()),
+                &test,
+            )?;
+        }
+    }
     Ok((summary, results, histories))
 }
 

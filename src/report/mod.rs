@@ -4,6 +4,7 @@
 pub mod check;
 pub mod comparison;
 pub mod escape;
+pub mod iso_mme;
 pub mod plots;
 pub mod poses;
 pub mod summary;
