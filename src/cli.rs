@@ -222,10 +222,10 @@ pub enum Command {
 pub struct TimeArgs {
     /// The CSV's time column.
     #[arg(long = "time", value_name = "NAME", default_value = "t_s")]
-    pub name: String,
+    pub time_name: String,
     /// Its unit; default: from the name's suffix (`_ms`: ms, else s).
     #[arg(long = "time-unit", value_enum)]
-    pub unit: Option<TimeUnitChoice>,
+    pub time_unit: Option<TimeUnitChoice>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -239,8 +239,8 @@ pub enum TimeUnitChoice {
 impl TimeArgs {
     pub fn csv_time(&self) -> occupant::history::CsvTime {
         occupant::history::CsvTime::named(
-            &self.name,
-            self.unit.map(|u| match u {
+            &self.time_name,
+            self.time_unit.map(|u| match u {
                 TimeUnitChoice::S => 1.0,
                 TimeUnitChoice::Ms => 1e-3,
             }),

@@ -199,8 +199,14 @@ pub fn compare_files(
         time: time.clone(),
         channels: names,
     };
-    let r = read_series(reference, &options(pairs.iter().map(|p| p.0.clone()).collect()))?;
-    let c = read_series(candidate, &options(pairs.iter().map(|p| p.1.clone()).collect()))?;
+    let r = read_series(
+        reference,
+        &options(pairs.iter().map(|p| p.0.clone()).collect()),
+    )?;
+    let c = read_series(
+        candidate,
+        &options(pairs.iter().map(|p| p.1.clone()).collect()),
+    )?;
     let pairs = channel_names(channels, &r, &c)?;
     let mut factors = Vec::with_capacity(pairs.len());
     for p in &pairs {

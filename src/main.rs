@@ -47,9 +47,10 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 SolverChoice::Both => Selection::Both,
             };
             let bar = run_progress_bar();
-            let outcome = run::run_scenario(&scenario, &source, &out, selection, iso_mme, &|done| {
-                bar.update(done)
-            })?;
+            let outcome =
+                run::run_scenario(&scenario, &source, &out, selection, iso_mme, &|done| {
+                    bar.update(done)
+                })?;
             bar.finish();
             print!("{}", table::key_figures(&outcome.summary));
             print!("{}", table::comparison(&outcome.summary));
@@ -140,7 +141,13 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 UnitChoice::G => AccelUnit::G,
                 UnitChoice::MPerS2 => AccelUnit::MPerS2,
             });
-            let report = occupant::injury::tools::hic_of_csv(&file, &time.csv_time(), &channel, unit, cfc.0)?;
+            let report = occupant::injury::tools::hic_of_csv(
+                &file,
+                &time.csv_time(),
+                &channel,
+                unit,
+                cfc.0,
+            )?;
             for warning in &report.warnings {
                 eprintln!("warning: {warning}");
             }

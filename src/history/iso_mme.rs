@@ -93,9 +93,7 @@ pub enum MmeErrorKind {
         declared: usize,
         found: usize,
     },
-    #[error(
-        "channel `{code}`: the explicit time channel {reference:?} cannot be resolved: {why}"
-    )]
+    #[error("channel `{code}`: the explicit time channel {reference:?} cannot be resolved: {why}")]
     UnresolvedTimeChannel {
         code: String,
         reference: String,
@@ -434,7 +432,10 @@ impl Dataset {
         };
         match header.get("Reference channel").map(str::to_ascii_lowercase) {
             Some(r) if r == "explicit" => {
-                let reference = header.get("Reference channel name").unwrap_or("").to_owned();
+                let reference = header
+                    .get("Reference channel name")
+                    .unwrap_or("")
+                    .to_owned();
                 let unresolved = |why: String| {
                     e(MmeErrorKind::UnresolvedTimeChannel {
                         code: code.to_owned(),
@@ -454,14 +455,16 @@ impl Dataset {
                 let to_s = match tfile.header.get("Unit").and_then(Unit::from_mme) {
                     Some(Unit::S) => 1.0,
                     Some(Unit::Ms) => 1e-3,
-                    _ => return Err(unresolved(format!("{}: its unit is not s or ms", tpath.display()))),
+                    _ => {
+                        return Err(unresolved(format!(
+                            "{}: its unit is not s or ms",
+                            tpath.display()
+                        )));
+                    }
                 };
                 let t = values(&reference, &tfile).map_err(|x| unresolved(x.to_string()))?;
                 if t.len() != n {
-                    return Err(unresolved(format!(
-                        "{} times for {n} values",
-                        t.len()
-                    )));
+                    return Err(unresolved(format!("{} times for {n} values", t.len())));
                 }
                 if t.windows(2).any(|w| w[1] <= w[0]) {
                     return Err(unresolved("its times do not strictly increase".into()));
@@ -625,7 +628,10 @@ pub fn channel_text(header: &Header, values: &[f64]) -> String {
 
 /// The files of `test`, as (path relative to the dataset folder, text).
 pub fn dataset_files(test: &MmeTest) -> Vec<(PathBuf, String)> {
-    let mut files = vec![(PathBuf::from(format!("{}.mme", test.name)), test.header.text())];
+    let mut files = vec![(
+        PathBuf::from(format!("{}.mme", test.name)),
+        test.header.text(),
+    )];
     let mut chn = Header::default();
     chn.set("Instrumentation standard", "SAE J211 / ISO 6487");
     chn.set("Number of channels", &test.channels.len().to_string());
@@ -644,8 +650,14 @@ pub fn dataset_files(test: &MmeTest) -> Vec<(PathBuf, String)> {
             ("Laboratory channel code", "NOVALUE".into()),
             ("Customer channel code", "NOVALUE".into()),
             ("Channel code", c.code.clone()),
-            ("Name of the dimension", c.code[12..14].to_owned()),
-            ("Direction", c.code[14..15].to_owned()),
+            (
+                "Name of the dimension",
+                c.code.get(12..14).unwrap_or("NOVALUE").to_owned(),
+            ),
+            (
+                "Direction",
+                c.code.get(14..15).unwrap_or("NOVALUE").to_owned(),
+            ),
             ("Channel frequency class", c.cfc.to_owned()),
             ("Unit", c.unit.mme().to_owned()),
             ("Reference system", "SAE J211".into()),

@@ -17,11 +17,11 @@ pub use csv_read::{
     CsvError, CsvErrorKind, CsvSeries, CsvTime, MAX_CSV_BYTES, read_csv, read_csv_from,
     read_csv_timed,
 };
-pub use iso_mme::{MmeError, MmeErrorKind};
-pub use unit::Unit;
 pub use figures::{FigureAccumulator, KeyFigures};
 pub use grid::OutputGrid;
+pub use iso_mme::{MmeError, MmeErrorKind};
 pub use sample::Sample;
+pub use unit::Unit;
 
 use crate::output::OutputError;
 use std::path::Path;

@@ -425,7 +425,10 @@ pub fn filter_dataset(
                     if name.trim().starts_with("Name of channel")
                         && value.trim().split('/').next().map(str::trim) == Some(code) =>
                 {
-                    format!("{name}:{}", value.replacen(code.as_str(), &renamed(code), 1))
+                    format!(
+                        "{name}:{}",
+                        value.replacen(code.as_str(), &renamed(code), 1)
+                    )
                 }
                 _ => line.to_owned(),
             })

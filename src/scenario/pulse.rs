@@ -150,9 +150,11 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
         "the table's CSV file, relative to the scenario file",
     )?;
     let dataset = crate::history::iso_mme::is_dataset(std::path::Path::new(name));
-    let column = p
-        .string("column")?
-        .unwrap_or(if dataset { "10VEHC0000CGACX0" } else { "a1_m_per_s2" });
+    let column = p.string("column")?.unwrap_or(if dataset {
+        "10VEHC0000CGACX0"
+    } else {
+        "a1_m_per_s2"
+    });
     let scale = match p.string("unit")? {
         // a dataset's channel carries its unit, converted when read
         Some(_) if dataset => {
@@ -191,7 +193,10 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
         if series.unit_of(column) != Some(crate::history::Unit::MPerS2) {
             return Err(p.invalid(
                 "column",
-                format!("{}: channel `{column}` is not an acceleration", path.display()),
+                format!(
+                    "{}: channel `{column}` is not an acceleration",
+                    path.display()
+                ),
             ));
         }
         series
