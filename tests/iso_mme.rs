@@ -384,3 +384,32 @@ fn time_columns_named_time_s_and_t_ms_are_read_with_time() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--time"));
 }
+
+#[test]
+fn check_with_iso_mme_writes_a_dataset_per_case_and_solver() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let run = occupant()
+        .args([
+            "check",
+            repo("scenarios/paper_impact.toml").to_str().unwrap(),
+        ])
+        .args(["--out", out.to_str().unwrap(), "--iso-mme", "--jobs", "1"])
+        .output()
+        .unwrap();
+    // 0 or 1 by the case's verdict; either way the case ran and wrote
+    assert!(
+        matches!(run.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    for solver in ["analytic", "engine"] {
+        let ds = out.join("paper_impact/iso-mme").join(solver);
+        let set = read_dataset(&ds, &["11HEAD000000ACRA".to_owned()]).unwrap();
+        assert!(
+            set.times.len() > 100,
+            "{solver}: {} samples",
+            set.times.len()
+        );
+    }
+}
