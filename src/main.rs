@@ -38,6 +38,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             scenario,
             out,
             solver,
+            iso_mme,
         } => {
             let (scenario, source) = load(scenario)?;
             let selection = match solver {
@@ -46,9 +47,10 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 SolverChoice::Both => Selection::Both,
             };
             let bar = run_progress_bar();
-            let outcome = run::run_scenario(&scenario, &source, &out, selection, &|done| {
-                bar.update(done)
-            })?;
+            let outcome =
+                run::run_scenario(&scenario, &source, &out, selection, iso_mme, &|done| {
+                    bar.update(done)
+                })?;
             bar.finish();
             print!("{}", table::key_figures(&outcome.summary));
             print!("{}", table::comparison(&outcome.summary));
@@ -58,11 +60,16 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             println!("wrote {}", outcome.folder.display());
             Ok(Status::Pass)
         }
-        Command::Check { paths, out, jobs } => {
+        Command::Check {
+            paths,
+            out,
+            jobs,
+            iso_mme,
+        } => {
             let files = occupant::check::scenario_files(&paths)?;
             let bar = progress_bar(files.len() as u64);
             let jobs = jobs.unwrap_or_else(occupant::check::default_jobs);
-            let report = occupant::check::check(&paths, &out, jobs, &|name| {
+            let report = occupant::check::check_exporting(&paths, &out, jobs, iso_mme, &|name| {
                 bar.set_message(name.to_owned());
                 bar.inc(1);
             })?;
@@ -85,6 +92,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             reference,
             candidate,
             channels,
+            time,
             out,
             max_abs,
             max_rel_to_peak,
@@ -101,7 +109,12 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 ..Default::default()
             };
             let report = occupant::compare_csv::compare_files(
-                &reference, &candidate, &channels, &criteria, &out,
+                &reference,
+                &candidate,
+                &time.csv_time(),
+                &channels,
+                &criteria,
+                &out,
             )?;
             for note in report
                 .cases
@@ -123,6 +136,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             file,
             channel,
             unit,
+            time,
             cfc,
             json,
         } => {
@@ -130,7 +144,13 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 UnitChoice::G => AccelUnit::G,
                 UnitChoice::MPerS2 => AccelUnit::MPerS2,
             });
-            let report = occupant::injury::tools::hic_of_csv(&file, &channel, unit, cfc.0)?;
+            let report = occupant::injury::tools::hic_of_csv(
+                &file,
+                &time.csv_time(),
+                &channel,
+                unit,
+                cfc.0,
+            )?;
             for warning in &report.warnings {
                 eprintln!("warning: {warning}");
             }
@@ -146,14 +166,21 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
         }
         Command::Filter {
             file,
+            time,
             cfc,
             channels,
             output,
         } => {
             if output == Path::new("-") {
-                filter_to_stdout(&file, cfc, &channels)?;
+                filter_to_stdout(&file, &time.csv_time(), cfc, &channels)?;
             } else {
-                occupant::injury::tools::filter_csv(&file, cfc, &channels, &output)?;
+                occupant::injury::tools::filter_csv(
+                    &file,
+                    &time.csv_time(),
+                    cfc,
+                    &channels,
+                    &output,
+                )?;
                 println!("wrote {}", output.display());
             }
             Ok(Status::Pass)
@@ -224,6 +251,7 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
 /// error still prints nothing to stdout.
 fn filter_to_stdout(
     file: &Path,
+    time: &occupant::history::CsvTime,
     cfc: occupant::injury::cfc::Cfc,
     channels: &[String],
 ) -> Result<(), Box<dyn std::error::Error>> {
@@ -231,7 +259,7 @@ fn filter_to_stdout(
     let dir = std::env::temp_dir().join(format!(".occupant-filter.{}.tmp", std::process::id()));
     std::fs::create_dir_all(&dir)?;
     let staged = dir.join("filtered.csv");
-    let result = occupant::injury::tools::filter_csv(file, cfc, channels, &staged)
+    let result = occupant::injury::tools::filter_csv(file, time, cfc, channels, &staged)
         .map_err(Box::<dyn std::error::Error>::from)
         .and_then(|()| Ok(std::fs::read(&staged)?));
     let _ = std::fs::remove_dir_all(&dir);
