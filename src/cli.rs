@@ -125,6 +125,47 @@ pub enum Command {
         #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
         output: PathBuf,
     },
+    /// Run a parameter study: every run of a design of experiments over a
+    /// base scenario, in parallel, figures only (no histories).
+    ///
+    /// Writes into DIR/<name>/: runs.csv (one row per run in run order: run,
+    /// one column per parameter, status, message, then the run's figures;
+    /// with the engine the same prefixed engine_, and pass), summary.json
+    /// (the design, the counts, the shard, the time taken) and report.html
+    /// with its SVG figures under figures/. Rows are appended as runs finish;
+    /// --resume keeps them and runs the rest. Exit 0 when every run is ok, 1
+    /// when any run failed (its row says why; the rest still run), 2 when the
+    /// sweep file is invalid.
+    Sweep {
+        /// The sweep file (TOML; keys in README.md, "Parameter studies").
+        sweep: PathBuf,
+        /// Output directory; the sweep writes into DIR/<sweep name>/.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+        /// Worker threads (default: every core). runs.csv is the same for any.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
+        jobs: Option<u32>,
+        /// Run only shard K of N: the runs whose index ≡ K − 1 (mod N).
+        /// `occupant merge` joins the shards' folders.
+        #[arg(long, value_name = "K/N", value_parser = parse_shard)]
+        shard: Option<occupant::sweep::Shard>,
+        /// Keep the rows an interrupted sweep already wrote and run the rest.
+        #[arg(long)]
+        resume: bool,
+    },
+    /// Merge the folders of a sharded sweep (each shard's DIR/<name>/) into
+    /// DIR/<name>/: runs.csv, summary.json and the report, the same bytes as
+    /// the unsharded sweep apart from the summary's timing. The parts must
+    /// be complete, of one sweep, and cover it exactly. Exit 0 when every run
+    /// is ok, 1 when any failed, 2 when the parts do not make one sweep.
+    Merge {
+        /// Each shard's output folder, DIR/<name>/ (any order).
+        #[arg(value_name = "PART_DIR", required = true)]
+        parts: Vec<PathBuf>,
+        /// Output directory; the merge writes into DIR/<sweep name>/.
+        #[arg(long, value_name = "DIR", default_value = "out")]
+        out: PathBuf,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -153,6 +194,10 @@ fn parse_cfc(s: &str) -> Result<CfcOrNone, String> {
             .map(|c| CfcOrNone(Some(c)))
             .map_err(|e| format!("{e}, or none"))
     }
+}
+
+fn parse_shard(s: &str) -> Result<occupant::sweep::Shard, String> {
+    s.parse()
 }
 
 fn parse_positive(s: &str) -> Result<f64, String> {

@@ -9,7 +9,8 @@
 //! [`history`] (typed channels, samples, streaming sinks) → [`compare`]
 //! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
 //! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
-//! together; [`check`] runs many and judges them.
+//! together; [`check`] runs many and judges them; [`sweep`] runs a design
+//! of experiments over one scenario, on one machine or in shards.
 
 pub mod check;
 pub mod compare;
@@ -24,6 +25,7 @@ pub mod report;
 pub mod run;
 pub mod scenario;
 pub mod solver;
+pub mod sweep;
 
 pub use model::Model;
 pub use scenario::Scenario;

@@ -117,6 +117,44 @@ fn execute(command: Command) -> Result<bool, Error> {
             println!("wrote {}", output.display());
             Ok(true)
         }
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            resume,
+        } => {
+            let options = occupant::sweep::Options {
+                sweep,
+                out,
+                jobs: jobs.map(|j| j as usize),
+                shard: shard.unwrap_or(occupant::sweep::Shard::WHOLE),
+                resume,
+            };
+            let bar = runs_bar();
+            let outcome = occupant::sweep::sweep(&options, &|p| {
+                bar.set_length(p.total);
+                bar.set_position(p.done);
+            })?;
+            bar.finish_and_clear();
+            print!(
+                "{}",
+                occupant::sweep::report::printed(
+                    &outcome.summary,
+                    &outcome.folder,
+                    &outcome.first_errors
+                )
+            );
+            Ok(outcome.all_ok())
+        }
+        Command::Merge { parts, out } => {
+            let outcome = occupant::sweep::merge::merge(&parts, &out)?;
+            print!(
+                "{}",
+                occupant::sweep::report::printed(&outcome.summary, &outcome.folder, &[])
+            );
+            Ok(outcome.all_ok())
+        }
     }
 }
 
@@ -130,6 +168,22 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(len);
     if let Ok(style) =
         indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} scenarios, last: {msg}")
+    {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// The sweep's progress bar on stderr, with the rate and the time left;
+/// hidden when stderr is not a terminal or `CI` is set.
+fn runs_bar() -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() || std::env::var_os("CI").is_some() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(0);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {per_sec}, ETA {eta}")
     {
         bar.set_style(style);
     }

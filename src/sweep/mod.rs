@@ -1,0 +1,374 @@
+//! `occupant sweep` and `occupant merge`: parameter studies over a base
+//! scenario, run in parallel on one machine or split into shards that merge
+//! back into exactly the single-machine result.
+//!
+//! The flow: the sweep file ([`file`]) names a base scenario and the
+//! parameters; the [`design`] says which values run i takes; [`vary`]
+//! writes them into the base scenario's TOML and validates the result as any
+//! scenario; every run of the folder is validated before the first one
+//! starts. The runs go through [`run::solve`](crate::run::solve) (figures
+//! only, nothing written, no history kept) in a rayon pool, and their rows
+//! ([`rows`]) are appended to `runs.csv` in run order as they finish
+//! ([`runner`]). [`summary`] and [`report`] are written last, from
+//! `runs.csv` itself, so a merge ([`merge`]) of shards writes the same bytes.
+
+pub mod design;
+mod error;
+pub mod file;
+pub mod merge;
+pub mod report;
+pub mod rows;
+pub mod runner;
+pub mod summary;
+pub mod vary;
+
+pub use error::SweepError;
+pub use file::{Solvers, SweepFile};
+pub use runner::{Options, Progress, SweepOutcome, sweep};
+
+use crate::run::{self, Keep, Selection, SolverResult};
+use crate::scenario::{Scenario, ScenarioError};
+use crate::solver::SolverKind;
+use design::Design;
+use file::Values;
+use rows::{Outcome, Row};
+use std::fmt::Write as _;
+use std::path::Path;
+use vary::{Base, Target};
+
+/// File names inside `<out>/<name>/`.
+pub const RUNS_FILE: &str = "runs.csv";
+pub const SUMMARY_FILE: &str = "summary.json";
+pub const REPORT_FILE: &str = "report.html";
+/// The report's SVG figures, one folder.
+pub const FIGURES_DIR: &str = "figures";
+
+/// An error and its causes on one line (a row's `message`).
+pub fn one_line(e: &dyn std::error::Error) -> String {
+    let mut s = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        let text = c.to_string();
+        if !s.contains(&text) {
+            s.push_str(": ");
+            s.push_str(&text);
+        }
+        cause = c.source();
+    }
+    s.split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// `--shard K/N`: the runs whose index ≡ K − 1 (mod N).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// K, from 1.
+    pub index: u64,
+    /// N.
+    pub count: u64,
+}
+
+impl Shard {
+    /// The whole sweep (1/1).
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+
+    /// How many of `total` runs are this shard's.
+    pub fn len_of(self, total: u64) -> u64 {
+        let first = self.index - 1;
+        if first >= total {
+            0
+        } else {
+            (total - 1 - first) / self.count + 1
+        }
+    }
+
+    /// The run index of the shard's `position`-th run.
+    pub fn run_index(self, position: u64) -> u64 {
+        self.index - 1 + position * self.count
+    }
+
+    pub fn is_whole(self) -> bool {
+        self.count == 1
+    }
+}
+
+impl std::fmt::Display for Shard {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}/{}", self.index, self.count)
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let rule = || format!("{s:?}: a shard is K/N with 1 ≤ K ≤ N, e.g. 2/8");
+        let (k, n) = s.split_once('/').ok_or_else(rule)?;
+        let (k, n): (u64, u64) = (
+            k.trim().parse().map_err(|_| rule())?,
+            n.trim().parse().map_err(|_| rule())?,
+        );
+        if k < 1 || k > n {
+            return Err(rule());
+        }
+        Ok(Shard { index: k, count: n })
+    }
+}
+
+/// A sweep file with its base scenario, every parameter resolved and its
+/// values checked one by one against the scenario's rules.
+#[derive(Clone, Debug)]
+pub struct Sweep {
+    pub file: SweepFile,
+    pub base: Base,
+    /// Per parameter, where its value goes.
+    pub targets: Vec<Target>,
+    /// See [`summary::SweepSummary::fingerprint`].
+    pub fingerprint: String,
+}
+
+impl Sweep {
+    /// Reads the sweep file and its base scenario; resolves every parameter
+    /// and checks each of its values alone on the base (every grid value,
+    /// a range's two ends), so a value a rule refuses is named with its
+    /// parameter. Combinations are checked by [`validate`](Self::validate).
+    pub fn load(path: &Path) -> Result<Sweep, SweepError> {
+        let file = SweepFile::load(path)?;
+        let base = Base::load(&file.base_path).map_err(|source| SweepError::Base {
+            file: path.to_owned(),
+            source: Box::new(source),
+        })?;
+        let mut targets = Vec::new();
+        for (index, p) in file.parameters.iter().enumerate() {
+            let target =
+                Target::resolve(&p.key, &base.table).map_err(|rule| SweepError::Parameter {
+                    file: path.to_owned(),
+                    index,
+                    key: p.key.clone(),
+                    rule,
+                })?;
+            targets.push(target);
+        }
+        for (index, p) in file.parameters.iter().enumerate() {
+            let values: Vec<f64> = match (&file.design, &p.values) {
+                (Design::Grid { values }, _) => values[index].clone(),
+                (_, Values::Range { from, to, .. }) => vec![*from, *to],
+                (_, Values::List(v)) => v.clone(),
+            };
+            for v in values {
+                if let Err(source) = base.vary(std::slice::from_ref(&targets[index]), &[v]) {
+                    return Err(SweepError::Value {
+                        file: path.to_owned(),
+                        index,
+                        key: p.key.clone(),
+                        value: rows::format_number(v),
+                        source: Box::new(source),
+                    });
+                }
+            }
+        }
+        let fingerprint = fingerprint(&file, &base);
+        Ok(Sweep {
+            file,
+            base,
+            targets,
+            fingerprint,
+        })
+    }
+
+    /// Runs in the whole design.
+    pub fn len(&self) -> u64 {
+        self.file.design.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The parameters' keys, in file order.
+    pub fn keys(&self) -> Vec<String> {
+        self.file.parameters.iter().map(|p| p.key.clone()).collect()
+    }
+
+    /// The columns of `runs.csv`.
+    pub fn header(&self) -> Vec<String> {
+        rows::header(&self.keys(), self.file.solvers)
+    }
+
+    /// The parameters' values in run `index`.
+    pub fn point(&self, index: u64) -> Vec<f64> {
+        self.file.design.point(index)
+    }
+
+    /// The scenario of run `index`, validated.
+    pub fn scenario(&self, index: u64) -> Result<Scenario, ScenarioError> {
+        self.base.vary(&self.targets, &self.point(index))
+    }
+
+    /// The scenario of run `index` as TOML text (what `occupant run` would
+    /// be given to reproduce the run).
+    pub fn scenario_text(&self, index: u64) -> String {
+        self.base.varied_text(&self.targets, &self.point(index))
+    }
+
+    /// Validates every run of `shard` (in parallel on the current rayon
+    /// pool), nothing kept; the error of the lowest run refused.
+    pub fn validate(&self, shard: Shard) -> Result<(), SweepError> {
+        use rayon::prelude::*;
+        let found = (0..shard.len_of(self.len()))
+            .into_par_iter()
+            .find_map_first(|position| {
+                let index = shard.run_index(position);
+                self.scenario(index).err().map(|e| (index, e))
+            });
+        match found {
+            None => Ok(()),
+            Some((run, source)) => Err(SweepError::Combination {
+                file: self.file.path.clone(),
+                run,
+                values: self.describe(run),
+                source: Box::new(source),
+            }),
+        }
+    }
+
+    /// `key = value, ...` of run `index`, for messages.
+    pub fn describe(&self, index: u64) -> String {
+        self.keys()
+            .iter()
+            .zip(self.point(index))
+            .map(|(k, v)| format!("{k} = {}", rows::format_number(v)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// Runs run `index` and makes its row. A failed run, even a panic in a
+    /// solver, is a row with `status = error`.
+    pub fn run(&self, index: u64) -> Row {
+        let values = self.point(index);
+        let outcome = match self.base.vary(&self.targets, &values) {
+            Err(e) => Outcome::Error(one_line(&e)),
+            Ok(scenario) => {
+                let solvers = self.file.solvers;
+                std::panic::catch_unwind(|| outcome_of(&scenario, solvers)).unwrap_or_else(
+                    |panic| {
+                        let what = panic
+                            .downcast_ref::<&str>()
+                            .map(|s| (*s).to_owned())
+                            .or_else(|| panic.downcast_ref::<String>().cloned())
+                            .unwrap_or_default();
+                        Outcome::Error(format!("internal error: the run panicked: {what}"))
+                    },
+                )
+            }
+        };
+        rows::row(index, &values, self.file.solvers, &outcome)
+    }
+}
+
+/// A run of `scenario` with the selected solvers: the figures only, as
+/// [`run::solve`] computes them for `occupant run` (no file written, no
+/// history kept); with both, the engine judged against the analytic
+/// solver as `occupant check` judges it.
+pub fn outcome_of(scenario: &Scenario, solvers: Solvers) -> Outcome {
+    let result = match solvers {
+        Solvers::Analytic => run::solve(scenario, SolverKind::Analytic).map(|a| Outcome::Ok {
+            analytic: Some(a),
+            engine: None,
+            pass: None,
+        }),
+        Solvers::Engine => run::solve(scenario, SolverKind::Engine).map(|e| Outcome::Ok {
+            analytic: None,
+            engine: Some(e),
+            pass: None,
+        }),
+        Solvers::Both => run::simulate(scenario, Selection::Both, None, Keep::Histories).map(|s| {
+            let pass = engine_passes(scenario, &s);
+            Outcome::Ok {
+                analytic: s.results.analytic,
+                engine: s.results.engine,
+                pass: Some(pass),
+            }
+        }),
+    };
+    result.unwrap_or_else(|e| Outcome::Error(one_line(&e)))
+}
+
+/// The verdict `occupant check` gives the run: every channel within its
+/// tolerance and ISO/TS 18571 rating, the contact, and the impact figures.
+fn engine_passes(scenario: &Scenario, s: &run::Simulated) -> bool {
+    use crate::compare::verdict::CaseVerdict;
+    let results = &s.results;
+    let criteria = &scenario.tolerance;
+    let Some(comparison) = results.comparison.clone() else {
+        return false;
+    };
+    let (analytic, engine) = (&s.histories[0], &s.histories[1]);
+    let channels = comparison
+        .channels
+        .into_iter()
+        .zip(crate::compare::rate_histories(analytic, engine))
+        .map(|(c, r)| criteria.judge(c, r))
+        .collect();
+    let contact_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
+    let (ca, ce) = (contact_of(&results.analytic), contact_of(&results.engine));
+    let contact =
+        (!scenario.panels.is_empty()).then(|| criteria.judge_contact(ca.as_ref(), ce.as_ref()));
+    let injury_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
+    let injury = match (injury_of(&results.analytic), injury_of(&results.engine)) {
+        (Some(a), Some(e)) => Some(criteria.judge_injury(&a, &e)),
+        _ => None,
+    };
+    CaseVerdict::new(
+        &scenario.name,
+        "",
+        (SolverKind::Analytic.name(), SolverKind::Engine.name()),
+        channels,
+        contact,
+    )
+    .with_injury(injury)
+    .pass
+}
+
+/// What tells two sweeps apart: the tool, every setting of the sweep file
+/// that changes a row (values to the bit), and the base scenario's TOML.
+fn fingerprint(file: &SweepFile, base: &Base) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "occupant {}", env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(
+        s,
+        "{}\n{}\n{}",
+        file.name,
+        file.solvers.name(),
+        file.design.name()
+    );
+    match &file.design {
+        Design::Grid { values } => {
+            for (p, vs) in file.parameters.iter().zip(values) {
+                let _ = write!(s, "{}:", p.key);
+                for v in vs {
+                    let _ = write!(s, " {:016x}", v.to_bits());
+                }
+                s.push('\n');
+            }
+        }
+        Design::LatinHypercube {
+            samples,
+            seed,
+            ranges,
+        } => {
+            let _ = writeln!(s, "{samples} {seed}");
+            for (p, r) in file.parameters.iter().zip(ranges) {
+                let _ = writeln!(
+                    s,
+                    "{}: {:016x} {:016x} {}",
+                    p.key,
+                    r.from.to_bits(),
+                    r.to.to_bits(),
+                    r.spacing.name()
+                );
+            }
+        }
+    }
+    s.push_str(&base.canonical);
+    format!("{:016x}", summary::fnv1a64(s.as_bytes()))
+}

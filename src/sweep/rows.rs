@@ -1,0 +1,224 @@
+//! `runs.csv`: the typed list of figures a run reports, the columns, and
+//! one row per run. Numbers are written at full round-trip precision (the
+//! shortest text that reads back to the same f64, as in the histories).
+
+use super::file::Solvers;
+use crate::run::SolverResult;
+
+/// A figure of one solver's run, under its name in `runs.csv`. They are the
+/// figures of the run's `summary.json` (`peak_head_g` is its
+/// `injury.peak_g`, `contact_*` its `contact.panel` and `contact.t_s`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Figure {
+    MaxX1,
+    TV1Zero,
+    Theta2End,
+    Theta3End,
+    MaxVCg3Rel,
+    ContactPanel,
+    ContactT,
+    ClosingSpeed,
+    HeadSpeedRel,
+    Hic15,
+    Hic36,
+    A3ms,
+    PeakHeadG,
+}
+
+/// One cell of a row.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cell<'a> {
+    /// The figure does not apply (no contact, no contact law, never
+    /// stops).
+    Empty,
+    Number(f64),
+    Text(&'a str),
+}
+
+impl Figure {
+    pub const ALL: [Figure; 13] = [
+        Figure::MaxX1,
+        Figure::TV1Zero,
+        Figure::Theta2End,
+        Figure::Theta3End,
+        Figure::MaxVCg3Rel,
+        Figure::ContactPanel,
+        Figure::ContactT,
+        Figure::ClosingSpeed,
+        Figure::HeadSpeedRel,
+        Figure::Hic15,
+        Figure::Hic36,
+        Figure::A3ms,
+        Figure::PeakHeadG,
+    ];
+
+    pub const fn name(self) -> &'static str {
+        match self {
+            Figure::MaxX1 => "max_x1_m",
+            Figure::TV1Zero => "t_v1_zero_s",
+            Figure::Theta2End => "theta2_end_rad",
+            Figure::Theta3End => "theta3_end_rad",
+            Figure::MaxVCg3Rel => "max_v_cg3_rel_m_per_s",
+            Figure::ContactPanel => "contact_panel",
+            Figure::ContactT => "contact_t_s",
+            Figure::ClosingSpeed => "closing_speed_m_per_s",
+            Figure::HeadSpeedRel => "head_speed_rel_m_per_s",
+            Figure::Hic15 => "hic15",
+            Figure::Hic36 => "hic36",
+            Figure::A3ms => "a3ms_g",
+            Figure::PeakHeadG => "peak_head_g",
+        }
+    }
+
+    /// Whether the figure is a number (all but the panel's name).
+    pub const fn numeric(self) -> bool {
+        !matches!(self, Figure::ContactPanel)
+    }
+
+    /// The figure's value in a solver's result.
+    pub fn of(self, r: &SolverResult) -> Cell<'_> {
+        let f = &r.figures;
+        let num = |x: Option<f64>| x.map_or(Cell::Empty, Cell::Number);
+        let contact = r.contact.as_ref();
+        let head = r.injury.as_ref().map(|i| &i.head);
+        match self {
+            Figure::MaxX1 => Cell::Number(f.max_x1_m),
+            Figure::TV1Zero => num(f.t_v1_zero_s),
+            Figure::Theta2End => Cell::Number(f.theta2_end_rad),
+            Figure::Theta3End => Cell::Number(f.theta3_end_rad),
+            Figure::MaxVCg3Rel => Cell::Number(f.max_v_cg3_rel_m_per_s),
+            Figure::ContactPanel => contact.map_or(Cell::Empty, |c| Cell::Text(&c.panel)),
+            Figure::ContactT => num(contact.map(|c| c.t_s)),
+            Figure::ClosingSpeed => num(contact.map(|c| c.closing_speed_m_per_s)),
+            Figure::HeadSpeedRel => num(contact.map(|c| c.head_speed_rel_m_per_s)),
+            Figure::Hic15 => num(head.map(|h| h.hic15)),
+            Figure::Hic36 => num(head.map(|h| h.hic36)),
+            Figure::A3ms => num(head.map(|h| h.a3ms_g)),
+            Figure::PeakHeadG => num(head.map(|h| h.peak_g)),
+        }
+    }
+}
+
+/// The prefix of the engine's figures.
+pub const ENGINE_PREFIX: &str = "engine_";
+pub const RUN_COLUMN: &str = "run";
+pub const STATUS_COLUMN: &str = "status";
+pub const MESSAGE_COLUMN: &str = "message";
+pub const PASS_COLUMN: &str = "pass";
+pub const OK: &str = "ok";
+pub const ERROR: &str = "error";
+
+/// The columns of `runs.csv`: `run`, one per parameter (its key), `status`,
+/// `message`, then the analytic solver's figures, and with the engine its
+/// figures prefixed `engine_` and `pass` (the engine against the analytic
+/// solver by the base scenario's `[tolerance]`; empty when only the engine
+/// ran).
+pub fn header(parameters: &[String], solvers: Solvers) -> Vec<String> {
+    let mut h = vec![RUN_COLUMN.to_owned()];
+    h.extend(parameters.iter().cloned());
+    h.push(STATUS_COLUMN.to_owned());
+    h.push(MESSAGE_COLUMN.to_owned());
+    if solvers.analytic() {
+        h.extend(Figure::ALL.iter().map(|f| f.name().to_owned()));
+    }
+    if solvers.engine() {
+        h.extend(
+            Figure::ALL
+                .iter()
+                .map(|f| format!("{ENGINE_PREFIX}{}", f.name())),
+        );
+        h.push(PASS_COLUMN.to_owned());
+    }
+    h
+}
+
+/// What one run produced.
+// One at a time per worker, turned into a row at once: its size is no cost.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    Ok {
+        analytic: Option<SolverResult>,
+        engine: Option<SolverResult>,
+        /// With both solvers: the engine within the `[tolerance]`.
+        pass: Option<bool>,
+    },
+    /// The run failed (a limit, the energy guard, a non-finite state); the
+    /// message on one line.
+    Error(String),
+}
+
+/// One finished row: the CSV line, and what the summary counts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    pub index: u64,
+    pub ok: bool,
+    pub message: Option<String>,
+    /// The CSV line, newline included.
+    pub line: Vec<u8>,
+}
+
+/// A number as `runs.csv` writes it.
+pub fn format_number(x: f64) -> String {
+    ryu::Buffer::new().format(x).to_owned()
+}
+
+/// The row of run `index` with the parameters' `values`.
+pub fn row(index: u64, values: &[f64], solvers: Solvers, outcome: &Outcome) -> Row {
+    let mut fields: Vec<String> = Vec::with_capacity(4 + values.len() + 2 * Figure::ALL.len() + 1);
+    fields.push(index.to_string());
+    fields.extend(values.iter().map(|v| format_number(*v)));
+    let cells = |r: Option<&SolverResult>, fields: &mut Vec<String>| {
+        for f in Figure::ALL {
+            fields.push(match r.map(|r| f.of(r)) {
+                None | Some(Cell::Empty) => String::new(),
+                Some(Cell::Number(x)) => format_number(x),
+                Some(Cell::Text(s)) => s.to_owned(),
+            });
+        }
+    };
+    let (ok, message) = match outcome {
+        Outcome::Ok {
+            analytic,
+            engine,
+            pass,
+        } => {
+            fields.push(OK.to_owned());
+            fields.push(String::new());
+            if solvers.analytic() {
+                cells(analytic.as_ref(), &mut fields);
+            }
+            if solvers.engine() {
+                cells(engine.as_ref(), &mut fields);
+                fields.push(pass.map_or(String::new(), |p| p.to_string()));
+            }
+            (true, None)
+        }
+        Outcome::Error(message) => {
+            fields.push(ERROR.to_owned());
+            fields.push(message.clone());
+            let empty = header(&[], solvers).len() - 3;
+            fields.extend(std::iter::repeat_n(String::new(), empty));
+            (false, Some(message.clone()))
+        }
+    };
+    Row {
+        index,
+        ok,
+        message,
+        line: csv_line(&fields),
+    }
+}
+
+/// One CSV record, as the `csv` crate quotes it, with its newline.
+pub fn csv_line<I, S>(fields: I) -> Vec<u8>
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<[u8]>,
+{
+    let mut w = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    w.write_record(fields).expect("writing to memory");
+    w.into_inner().expect("writing to memory")
+}

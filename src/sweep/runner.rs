@@ -1,0 +1,417 @@
+//! Running a sweep: validate every run of the folder, then run them in a
+//! rayon pool and append each row to `runs.csv` in run order as soon as the
+//! rows before it are written, so a killed sweep leaves the rows of a
+//! prefix of its runs (a row cut by the kill itself is dropped on
+//! `--resume`). `--resume` keeps that prefix and runs the rest.
+//!
+//! Workers take runs in order from a shared counter and never run more than
+//! [`WINDOW`] runs ahead of the last row written: whatever the number of
+//! runs, the rows waiting for their turn stay bounded, and no run's history
+//! outlives its run.
+
+use super::rows::{self, OK};
+use super::summary::{ShardSummary, SweepSummary, Timing};
+use super::{RUNS_FILE, SUMMARY_FILE, Shard, Sweep, SweepError};
+use crate::output::{OutputError, write_atomic};
+use std::collections::BTreeMap;
+use std::io::{BufRead, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Condvar, Mutex};
+use std::time::Instant;
+
+/// The most runs a worker may be ahead of the last row written.
+pub const WINDOW: u64 = 1024;
+/// How many failed runs the outcome quotes.
+pub const QUOTED_ERRORS: usize = 5;
+
+/// What `occupant sweep` was asked.
+#[derive(Clone, Debug)]
+pub struct Options {
+    pub sweep: PathBuf,
+    pub out: PathBuf,
+    /// Worker threads; `None`: every core.
+    pub jobs: Option<usize>,
+    pub shard: Shard,
+    pub resume: bool,
+}
+
+/// Rows written so far, of the folder's runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Progress {
+    pub done: u64,
+    pub total: u64,
+}
+
+/// What a sweep wrote.
+#[derive(Clone, Debug)]
+pub struct SweepOutcome {
+    pub folder: PathBuf,
+    pub summary: SweepSummary,
+    /// Rows kept from before (`--resume`).
+    pub resumed: u64,
+    /// The first failed runs: (run, message).
+    pub first_errors: Vec<(u64, String)>,
+}
+
+impl SweepOutcome {
+    /// Every run ok: exit 0, else 1.
+    pub fn all_ok(&self) -> bool {
+        self.summary.error == 0
+    }
+}
+
+/// Counts of rows, and the first failures.
+#[derive(Clone, Debug, Default)]
+struct Tally {
+    rows: u64,
+    ok: u64,
+    error: u64,
+    first_errors: Vec<(u64, String)>,
+}
+
+impl Tally {
+    fn count(&mut self, index: u64, ok: bool, message: Option<&str>) {
+        self.rows += 1;
+        if ok {
+            self.ok += 1;
+        } else {
+            self.error += 1;
+            if self.first_errors.len() < QUOTED_ERRORS {
+                self.first_errors
+                    .push((index, message.unwrap_or_default().to_owned()));
+            }
+        }
+    }
+}
+
+fn resume_error(path: &Path, message: impl Into<String>) -> SweepError {
+    SweepError::Resume {
+        path: path.to_owned(),
+        message: message.into(),
+    }
+}
+
+/// Runs the sweep (or its shard) and writes `runs.csv`, `summary.json` and
+/// the report into `<out>/<name>/`.
+pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutcome, SweepError> {
+    let started = Instant::now();
+    let sweep = Sweep::load(&options.sweep)?;
+    let mut pool = rayon::ThreadPoolBuilder::new();
+    if let Some(jobs) = options.jobs {
+        pool = pool.num_threads(jobs);
+    }
+    let pool = pool
+        .build()
+        .map_err(|e| OutputError::new(&options.out, std::io::Error::other(e)))?;
+    let jobs = pool.current_num_threads();
+    let shard = options.shard;
+    // every run of this folder is validated before the first one runs
+    pool.install(|| sweep.validate(shard))?;
+    let total = shard.len_of(sweep.len());
+    let folder = options.out.join(&sweep.file.name);
+    std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
+    let runs_path = folder.join(RUNS_FILE);
+    let summary_path = folder.join(SUMMARY_FILE);
+    let header = rows::csv_line(sweep.header());
+    let mut summary = SweepSummary::of(&sweep.file, &sweep.fingerprint);
+    summary.shard = (!shard.is_whole()).then_some(ShardSummary {
+        index: shard.index,
+        count: shard.count,
+    });
+    summary.runs_here = total;
+
+    let kept = if options.resume {
+        kept_rows(&sweep, shard, &folder, &header)?
+    } else {
+        None
+    };
+    let (mut tally, kept_len) = kept.unwrap_or_default();
+    let resumed = tally.rows;
+    // The summary names the sweep before any row is written, so that
+    // `--resume` can tell which sweep a folder's rows belong to.
+    write_atomic(&summary_path, summary.to_json().as_bytes())?;
+    let mut file = open_rows(&runs_path, &header, kept_len)?;
+    progress(Progress {
+        done: tally.rows,
+        total,
+    });
+
+    let running = Instant::now();
+    let start = tally.rows;
+    execute(
+        &pool,
+        &sweep,
+        shard,
+        total,
+        &mut file,
+        &runs_path,
+        &mut tally,
+        &|done| progress(Progress { done, total }),
+    )?;
+    file.sync_all()
+        .map_err(|e| OutputError::new(&runs_path, e))?;
+    let running_s = running.elapsed().as_secs_f64();
+    let runs_run = tally.rows - start;
+
+    summary.complete = tally.rows == total;
+    summary.ok = tally.ok;
+    summary.error = tally.error;
+    super::report::write(&folder, &summary)?;
+    summary.timing = Timing {
+        elapsed_s: started.elapsed().as_secs_f64(),
+        running_s,
+        runs_run,
+        runs_per_s: if running_s > 0.0 {
+            runs_run as f64 / running_s
+        } else {
+            0.0
+        },
+        jobs: Some(jobs),
+        parts: None,
+    };
+    write_atomic(&summary_path, summary.to_json().as_bytes())?;
+    Ok(SweepOutcome {
+        folder,
+        summary,
+        resumed,
+        first_errors: tally.first_errors,
+    })
+}
+
+/// `runs.csv` ready to append to: cut to the `kept` bytes of rows kept by
+/// `--resume`, or created with its header.
+fn open_rows(path: &Path, header: &[u8], kept: u64) -> Result<std::fs::File, SweepError> {
+    let err = |e| SweepError::Output(OutputError::new(path, e));
+    if kept > 0 {
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(err)?;
+        file.set_len(kept).map_err(err)?;
+        drop(file);
+        return std::fs::OpenOptions::new()
+            .append(true)
+            .open(path)
+            .map_err(err);
+    }
+    let mut file = std::fs::File::create(path).map_err(err)?;
+    file.write_all(header).map_err(err)?;
+    Ok(file)
+}
+
+/// The rows `--resume` keeps: those of a prefix of the folder's runs, with
+/// the byte length they end at. `None` when there is nothing to keep.
+fn kept_rows(
+    sweep: &Sweep,
+    shard: Shard,
+    folder: &Path,
+    header: &[u8],
+) -> Result<Option<(Tally, u64)>, SweepError> {
+    let runs_path = folder.join(RUNS_FILE);
+    let summary_path = folder.join(SUMMARY_FILE);
+    let file = match std::fs::File::open(&runs_path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(OutputError::new(&runs_path, e).into()),
+        Ok(f) => f,
+    };
+    let previous: SweepSummary = std::fs::read_to_string(&summary_path)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .ok_or_else(|| {
+            resume_error(
+                &summary_path,
+                "missing or unreadable, so the rows of runs.csv cannot be told to belong to this sweep: run without --resume to start again",
+            )
+        })?;
+    if previous.fingerprint != sweep.fingerprint {
+        return Err(resume_error(
+            &summary_path,
+            format!(
+                "the folder holds another sweep (fingerprint {}, this sweep's {}): the sweep file, its base scenario or the tool changed; run without --resume to start again, or into another --out",
+                previous.fingerprint, sweep.fingerprint
+            ),
+        ));
+    }
+    let here = (!shard.is_whole()).then_some(ShardSummary {
+        index: shard.index,
+        count: shard.count,
+    });
+    if previous.shard != here {
+        let name = |s: Option<ShardSummary>| {
+            s.map_or("the whole sweep".to_owned(), |s| {
+                format!("shard {}/{}", s.index, s.count)
+            })
+        };
+        return Err(resume_error(
+            &summary_path,
+            format!(
+                "the folder holds {}, not {}",
+                name(previous.shard),
+                name(here)
+            ),
+        ));
+    }
+    let total = shard.len_of(sweep.len());
+    let params = sweep.file.parameters.len();
+    let columns = sweep.header().len();
+    let mut reader = std::io::BufReader::new(file);
+    let mut line = Vec::new();
+    let mut offset = 0u64;
+    let read = |reader: &mut std::io::BufReader<std::fs::File>, line: &mut Vec<u8>| {
+        line.clear();
+        reader
+            .read_until(b'\n', line)
+            .map_err(|e| SweepError::Output(OutputError::new(&runs_path, e)))
+    };
+    read(&mut reader, &mut line)?;
+    if line.last() != Some(&b'\n') {
+        // killed before the header was whole: nothing to keep
+        return Ok(None);
+    }
+    if line != header {
+        return Err(resume_error(
+            &runs_path,
+            "its header is not this sweep's columns: run without --resume to start again",
+        ));
+    }
+    offset += line.len() as u64;
+    let mut tally = Tally::default();
+    loop {
+        read(&mut reader, &mut line)?;
+        if line.last() != Some(&b'\n') {
+            // the end, or a row cut by the kill: dropped
+            break;
+        }
+        let position = tally.rows;
+        let index = shard.run_index(position);
+        let bad = |why: String| {
+            resume_error(
+                &runs_path,
+                format!(
+                    "row {} (line {}): {why}; run without --resume to start again",
+                    position,
+                    position + 2
+                ),
+            )
+        };
+        if position >= total {
+            return Err(bad(format!(
+                "more rows than the {total} runs of the folder"
+            )));
+        }
+        let record = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .from_reader(line.as_slice())
+            .into_records()
+            .next()
+            .and_then(Result::ok)
+            .ok_or_else(|| bad("not a CSV row".to_owned()))?;
+        if record.len() != columns {
+            return Err(bad(format!(
+                "{} fields, the header has {columns}",
+                record.len()
+            )));
+        }
+        if record[0] != *index.to_string() {
+            return Err(bad(format!("run {} where run {index} belongs", &record[0])));
+        }
+        let point = sweep.point(index);
+        for (p, v) in point.iter().enumerate() {
+            if record[1 + p] != *rows::format_number(*v) {
+                return Err(bad(format!(
+                    "`{}` = {} where run {index} has {}",
+                    sweep.file.parameters[p].key,
+                    &record[1 + p],
+                    rows::format_number(*v)
+                )));
+            }
+        }
+        let status = &record[1 + params];
+        let message = &record[2 + params];
+        if status != OK && status != rows::ERROR {
+            return Err(bad(format!("status {status:?} is neither ok nor error")));
+        }
+        tally.count(index, status == OK, Some(message));
+        offset += line.len() as u64;
+    }
+    Ok(Some((tally, offset)))
+}
+
+/// Runs positions `start..total` of `shard` on every thread of `pool`,
+/// appending rows to `file` in run order and counting them in `tally`.
+#[allow(clippy::too_many_arguments)]
+fn execute(
+    pool: &rayon::ThreadPool,
+    sweep: &Sweep,
+    shard: Shard,
+    total: u64,
+    file: &mut std::fs::File,
+    path: &Path,
+    tally: &mut Tally,
+    progress: &dyn Fn(u64),
+) -> Result<(), SweepError> {
+    let start = tally.rows;
+    if start >= total {
+        return Ok(());
+    }
+    let next = AtomicU64::new(start);
+    let written = Mutex::new(start);
+    let advanced = Condvar::new();
+    let abort = AtomicBool::new(false);
+    let (tx, rx) = std::sync::mpsc::channel::<(u64, rows::Row)>();
+    let worker = |tx: std::sync::mpsc::Sender<(u64, rows::Row)>| {
+        while !abort.load(Ordering::Relaxed) {
+            let position = next.fetch_add(1, Ordering::Relaxed);
+            if position >= total {
+                break;
+            }
+            {
+                let mut w = written.lock().expect("not poisoned");
+                while position >= *w + WINDOW && !abort.load(Ordering::Relaxed) {
+                    w = advanced.wait(w).expect("not poisoned");
+                }
+            }
+            let row = sweep.run(shard.run_index(position));
+            if tx.send((position, row)).is_err() {
+                break;
+            }
+        }
+    };
+    std::thread::scope(|scope| {
+        scope.spawn(move || {
+            pool.broadcast(|_| worker(tx.clone()));
+        });
+        let mut pending: BTreeMap<u64, rows::Row> = BTreeMap::new();
+        let mut buffer = Vec::new();
+        let result = (|| -> Result<(), SweepError> {
+            // ends when every worker is done and their senders dropped
+            while let Ok((position, row)) = rx.recv() {
+                pending.insert(position, row);
+                while let Ok((p, row)) = rx.try_recv() {
+                    pending.insert(p, row);
+                }
+                while let Some(row) = pending.remove(&tally.rows) {
+                    buffer.extend_from_slice(&row.line);
+                    tally.count(row.index, row.ok, row.message.as_deref());
+                }
+                if buffer.is_empty() {
+                    continue;
+                }
+                file.write_all(&buffer)
+                    .map_err(|e| OutputError::new(path, e))?;
+                buffer.clear();
+                *written.lock().expect("not poisoned") = tally.rows;
+                advanced.notify_all();
+                progress(tally.rows);
+            }
+            Ok(())
+        })();
+        if result.is_err() {
+            abort.store(true, Ordering::Relaxed);
+            advanced.notify_all();
+        }
+        drop(rx);
+        result
+    })
+}

@@ -1,0 +1,157 @@
+//! A sweep's `summary.json`: the design, the parameters, the counts, the
+//! shard, and the time taken. Everything but `timing` is the same for the
+//! same sweep however it was run (threads, shards merged, resumed).
+
+use super::design::Design;
+use super::file::{SweepFile, Values};
+use serde::{Deserialize, Serialize};
+
+/// One parameter as the summary shows it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ParameterSummary {
+    pub key: String,
+    /// A grid's values, in run order.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub values: Option<Vec<f64>>,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub from: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub to: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub spacing: Option<String>,
+}
+
+/// Shard K of N.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ShardSummary {
+    pub index: u64,
+    pub count: u64,
+}
+
+/// How long it took: the only fields that differ between runs of the same
+/// sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Timing {
+    /// Wall time of this invocation, validation and report included \[s\].
+    pub elapsed_s: f64,
+    /// Wall time spent running (after validation, before the report) \[s\].
+    pub running_s: f64,
+    /// Runs run by this invocation (not those kept by `--resume`).
+    pub runs_run: u64,
+    /// `runs_run` / `running_s`.
+    pub runs_per_s: f64,
+    /// Worker threads (`--jobs`); `null` for a merge.
+    pub jobs: Option<usize>,
+    /// A merge: each part's timing, in shard order.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub parts: Option<Vec<Timing>>,
+}
+
+/// Everything `summary.json` holds.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SweepSummary {
+    pub sweep: String,
+    pub tool: String,
+    /// A hash of the sweep's definition and its base scenario: parts with
+    /// the same fingerprint belong to the same sweep.
+    pub fingerprint: String,
+    /// The base scenario as the sweep file names it.
+    pub base: String,
+    pub solvers: String,
+    pub design: String,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub samples: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub seed: Option<u64>,
+    pub parameters: Vec<ParameterSummary>,
+    /// Runs in the whole design.
+    pub runs: u64,
+    /// `null` for the whole sweep (unsharded, or shards merged).
+    pub shard: Option<ShardSummary>,
+    /// Runs this folder holds when complete (all, or the shard's).
+    pub runs_here: u64,
+    /// Whether every run of this folder has its row.
+    pub complete: bool,
+    /// Rows with `status = ok` and `status = error`.
+    pub ok: u64,
+    pub error: u64,
+    pub timing: Timing,
+}
+
+impl SweepSummary {
+    /// The summary of `file`'s sweep with no run counted yet.
+    pub fn of(file: &SweepFile, fingerprint: &str) -> SweepSummary {
+        let parameters = file
+            .parameters
+            .iter()
+            .enumerate()
+            .map(|(i, p)| match (&file.design, &p.values) {
+                (Design::Grid { values }, _) => ParameterSummary {
+                    key: p.key.clone(),
+                    values: Some(values[i].clone()),
+                    from: None,
+                    to: None,
+                    spacing: None,
+                },
+                (
+                    Design::LatinHypercube { .. },
+                    Values::Range {
+                        from, to, spacing, ..
+                    },
+                ) => ParameterSummary {
+                    key: p.key.clone(),
+                    values: None,
+                    from: Some(*from),
+                    to: Some(*to),
+                    spacing: Some(spacing.name().to_owned()),
+                },
+                (Design::LatinHypercube { .. }, Values::List(_)) => {
+                    unreachable!("a latin_hypercube parameter is a range")
+                }
+            })
+            .collect();
+        let (samples, seed) = match file.design {
+            Design::LatinHypercube { samples, seed, .. } => (Some(samples), Some(seed)),
+            Design::Grid { .. } => (None, None),
+        };
+        SweepSummary {
+            sweep: file.name.clone(),
+            tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
+            fingerprint: fingerprint.to_owned(),
+            base: file.base.clone(),
+            solvers: file.solvers.name().to_owned(),
+            design: file.design.name().to_owned(),
+            samples,
+            seed,
+            parameters,
+            runs: file.design.len(),
+            shard: None,
+            runs_here: file.design.len(),
+            complete: false,
+            ok: 0,
+            error: 0,
+            timing: Timing {
+                elapsed_s: 0.0,
+                running_s: 0.0,
+                runs_run: 0,
+                runs_per_s: 0.0,
+                jobs: None,
+                parts: None,
+            },
+        }
+    }
+
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("summary serializes");
+        s.push('\n');
+        s
+    }
+}
+
+/// FNV-1a, 64 bits: a hash that is the same on every machine and version
+/// of Rust (std's hasher promises neither), for telling sweeps apart.
+pub fn fnv1a64(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
+        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
+}

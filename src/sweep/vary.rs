@@ -1,0 +1,263 @@
+//! Varying the base scenario: a parameter's value is written into the base
+//! scenario's parsed TOML at its dotted key (or moves every point of a named
+//! panel), and the result is validated by [`Scenario::parse`], the same code
+//! path as any scenario file, so every rule of `scenarios/README.md` applies
+//! to every run.
+
+use crate::scenario::{Scenario, ScenarioError, limits::MAX_SCENARIO_BYTES};
+use std::path::{Path, PathBuf};
+use toml::{Table, Value};
+
+/// The base scenario: its parsed TOML, which every run edits.
+#[derive(Clone, Debug)]
+pub struct Base {
+    /// Where it was read from; the varied scenarios' messages name it.
+    pub path: PathBuf,
+    pub table: Table,
+    /// The table written back as TOML (no comments): what the fingerprint
+    /// of the sweep covers.
+    pub canonical: String,
+}
+
+impl Base {
+    /// Reads the base scenario and validates it as it stands.
+    pub fn load(path: &Path) -> Result<Base, ScenarioError> {
+        let text = super::file::read_capped(path, MAX_SCENARIO_BYTES).map_err(|source| {
+            ScenarioError::Read {
+                file: path.to_owned(),
+                source,
+            }
+        })?;
+        // the scenario's own parser reports syntax and rules with lines
+        Scenario::parse(&text, path)?;
+        let table: Table = text
+            .parse()
+            .expect("the scenario parser accepted this TOML");
+        let canonical = toml::to_string(&table).expect("a TOML table serializes");
+        Ok(Base {
+            path: path.to_owned(),
+            table,
+            canonical,
+        })
+    }
+
+    /// The base with `values[i]` written at `targets[i]`, validated.
+    pub fn vary(&self, targets: &[Target], values: &[f64]) -> Result<Scenario, ScenarioError> {
+        let mut table = self.table.clone();
+        for (target, value) in targets.iter().zip(values) {
+            target.apply(&mut table, *value);
+        }
+        let text = toml::to_string(&table).expect("a TOML table serializes");
+        Scenario::parse(&text, &self.path)
+    }
+
+    /// The varied scenario as TOML text, for `occupant run` on one run.
+    pub fn varied_text(&self, targets: &[Target], values: &[f64]) -> String {
+        let mut table = self.table.clone();
+        for (target, value) in targets.iter().zip(values) {
+            target.apply(&mut table, *value);
+        }
+        toml::to_string(&table).expect("a TOML table serializes")
+    }
+}
+
+/// Where a parameter's value goes.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Target {
+    /// A key by its path of tables: `["occupant", "head_mass_kg"]`.
+    Key(Vec<String>),
+    /// `panel.<name>.dx_m` / `dy_m`: every point of the `index`-th
+    /// `[[panel]]` moves by the value along `axis` (0: x, 1: y).
+    PanelShift { index: usize, axis: usize },
+}
+
+fn kind(value: &Value) -> &'static str {
+    match value {
+        Value::String(_) => "a string",
+        Value::Integer(_) | Value::Float(_) => "a number",
+        Value::Boolean(_) => "a boolean",
+        Value::Datetime(_) => "a date",
+        Value::Array(_) => "an array",
+        Value::Table(_) => "a table",
+    }
+}
+
+/// A value as TOML holds it: whole numbers as integers (the reader takes
+/// an integer wherever a number is wanted, and integer keys such as
+/// `engine.substeps` need one), everything else as a float.
+fn toml_number(value: f64) -> Value {
+    const EXACT: f64 = 9_007_199_254_740_992.0; // 2^53
+    if value.fract() == 0.0 && value.abs() <= EXACT && !(value == 0.0 && value.is_sign_negative()) {
+        Value::Integer(value as i64)
+    } else {
+        Value::Float(value)
+    }
+}
+
+impl Target {
+    /// Where `key` points in the base scenario; the rule it breaks
+    /// otherwise. A key the base leaves out (an optional key at its
+    /// default) is allowed here: whether the scenario knows it is the
+    /// scenario parser's to say.
+    pub fn resolve(key: &str, base: &Table) -> Result<Target, String> {
+        if let Some(rest) = key.strip_prefix("panel.") {
+            let rule = "a panel is moved by `panel.<name>.dx_m` or `panel.<name>.dy_m`";
+            let Some((name, what)) = rest.rsplit_once('.') else {
+                return Err(rule.to_owned());
+            };
+            let axis = match what {
+                "dx_m" => 0,
+                "dy_m" => 1,
+                _ => return Err(format!("`{what}`: {rule}")),
+            };
+            let names: Vec<&str> = match base.get("panel") {
+                Some(Value::Array(panels)) => panels
+                    .iter()
+                    .map(|p| p.get("name").and_then(Value::as_str).unwrap_or(""))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            return match names.iter().position(|n| *n == name) {
+                Some(index) => Ok(Target::PanelShift { index, axis }),
+                None if names.is_empty() => Err(format!(
+                    "the base scenario has no panels, so there is no panel {name:?} to move"
+                )),
+                None => Err(format!(
+                    "the base scenario has no panel named {name:?} (its panels: {})",
+                    names
+                        .iter()
+                        .map(|n| format!("{n:?}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )),
+            };
+        }
+        let path: Vec<String> = key.split('.').map(str::to_owned).collect();
+        if path.iter().any(|p| p.trim().is_empty()) {
+            return Err(
+                "must be a scenario key by its dotted path, e.g. \"occupant.head_mass_kg\""
+                    .to_owned(),
+            );
+        }
+        let mut table = base;
+        for (depth, part) in path.iter().enumerate() {
+            let last = depth + 1 == path.len();
+            match table.get(part) {
+                None => break,
+                Some(Value::Integer(_) | Value::Float(_)) if last => {}
+                Some(Value::Table(t)) if !last => table = t,
+                Some(other) => {
+                    let at = path[..=depth].join(".");
+                    return Err(if last {
+                        format!(
+                            "`{at}` is {} in the base scenario, not a number: only numeric keys can be varied",
+                            kind(other)
+                        )
+                    } else {
+                        format!(
+                            "`{at}` is {} in the base scenario, not a table",
+                            kind(other)
+                        )
+                    });
+                }
+            }
+        }
+        Ok(Target::Key(path))
+    }
+
+    /// Writes `value` into `table` (resolved against the same base).
+    pub fn apply(&self, table: &mut Table, value: f64) {
+        match self {
+            Target::Key(path) => {
+                let (leaf, tables) = path.split_last().expect("a key has a name");
+                let mut t = table;
+                for part in tables {
+                    let entry = t
+                        .entry(part.clone())
+                        .or_insert_with(|| Value::Table(Table::new()));
+                    t = entry
+                        .as_table_mut()
+                        .expect("resolved: the path's tables are tables");
+                }
+                t.insert(leaf.clone(), toml_number(value));
+            }
+            Target::PanelShift { index, axis } => {
+                let panel = table
+                    .get_mut("panel")
+                    .and_then(Value::as_array_mut)
+                    .and_then(|panels| panels.get_mut(*index))
+                    .and_then(Value::as_table_mut)
+                    .expect("resolved: the panel exists");
+                if let Some(Value::Array(points)) = panel.get_mut("points_m") {
+                    for point in points.iter_mut() {
+                        if let Some(c) = point.as_array_mut().and_then(|xy| xy.get_mut(*axis)) {
+                            let x = match c {
+                                Value::Float(x) => *x,
+                                Value::Integer(i) => *i as f64,
+                                // the base was validated: points are numbers
+                                _ => continue,
+                            };
+                            *c = Value::Float(x + value);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper() -> Table {
+        crate::scenario::BUILT_IN_PAPER.parse().unwrap()
+    }
+
+    #[test]
+    fn a_key_is_written_at_its_dotted_path() {
+        let base = paper();
+        let t = Target::resolve("occupant.neck_stiffness_n_m_per_rad", &base).unwrap();
+        let mut table = base.clone();
+        t.apply(&mut table, 400.0);
+        assert_eq!(
+            table["occupant"]["neck_stiffness_n_m_per_rad"].as_integer(),
+            Some(400)
+        );
+        t.apply(&mut table, 412.5);
+        assert_eq!(
+            table["occupant"]["neck_stiffness_n_m_per_rad"].as_float(),
+            Some(412.5)
+        );
+    }
+
+    #[test]
+    fn a_panel_shift_moves_every_point() {
+        let base = paper();
+        let t = Target::resolve("panel.instrument_panel.dx_m", &base).unwrap();
+        let mut table = base.clone();
+        t.apply(&mut table, -0.05);
+        let points = table["panel"][0]["points_m"].as_array().unwrap();
+        let x: Vec<f64> = points.iter().map(|p| p[0].as_float().unwrap()).collect();
+        assert_eq!(x, vec![0.55 - 0.05, 0.80 - 0.05, 0.80 - 0.05, 0.55 - 0.05]);
+        let y: Vec<f64> = points.iter().map(|p| p[1].as_float().unwrap()).collect();
+        assert_eq!(y, vec![0.20, 0.20, 0.60, 0.60], "dx leaves y alone");
+    }
+
+    #[test]
+    fn keys_that_cannot_be_varied_are_refused_with_the_rule() {
+        let base = paper();
+        let err = Target::resolve("panel.glovebox.dx_m", &base).unwrap_err();
+        assert!(err.contains("no panel named \"glovebox\""), "{err}");
+        assert!(
+            err.contains("\"instrument_panel\""),
+            "names the panels: {err}"
+        );
+        let err = Target::resolve("panel.instrument_panel.dz_m", &base).unwrap_err();
+        assert!(err.contains("dx_m"), "{err}");
+        let err = Target::resolve("name", &base).unwrap_err();
+        assert!(err.contains("a string"), "{err}");
+        let err = Target::resolve("vehicle.mass_kg.x", &base).unwrap_err();
+        assert!(err.contains("not a table"), "{err}");
+    }
+}
