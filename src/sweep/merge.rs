@@ -128,9 +128,10 @@ fn arrange(mut parts: Vec<Part>) -> Result<Vec<Part>, SweepError> {
         return Err(refuse(
             &parts[0].folder,
             format!(
-                "the parts do not cover the sweep: shard{} {} missing",
-                if missing.len() == 1 { " is" } else { "s are" },
-                missing.join(", ")
+                "the parts do not cover the sweep: shard{} {} {} missing",
+                if missing.len() == 1 { "" } else { "s" },
+                missing.join(", "),
+                if missing.len() == 1 { "is" } else { "are" }
             ),
         ));
     }
