@@ -432,6 +432,19 @@ fn escape(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// A number to 4 significant digits, for heat maps.
+fn short(x: f64) -> String {
+    let m = x.abs();
+    if m == 0.0 || !m.is_finite() {
+        return format!("{x}");
+    }
+    if !(1e-3..1e4).contains(&m) {
+        return format!("{x:.3e}");
+    }
+    let decimals = (3 - m.log10().floor() as i32).max(0) as usize;
+    format!("{x:.decimals$}")
+}
+
 /// A number for the report's tables.
 fn show(x: f64) -> String {
     let m = x.abs();
@@ -796,10 +809,32 @@ fn heat_figure(
                 }),
         )
         .map_err(e)?;
+        // the mean in each cell, while the cells are few enough to read
+        if na * nb <= MAX_LABELLED_CELLS {
+            let labels = (0..na)
+                .flat_map(|i| (0..nb).map(move |j| (i, j)))
+                .filter_map(|(i, j)| {
+                    means[i * nb + j].map(|m| {
+                        let t = if hi > lo { (m - lo) / (hi - lo) } else { 0.5 };
+                        let ink = if t > 0.6 { BLACK } else { WHITE };
+                        let style = ("sans-serif", 12).into_font().color(&ink).pos(
+                            plotters::style::text_anchor::Pos::new(
+                                plotters::style::text_anchor::HPos::Center,
+                                plotters::style::text_anchor::VPos::Center,
+                            ),
+                        );
+                        Text::new(short(m), (j as f64 + 0.5, i as f64 + 0.5), style)
+                    })
+                });
+            c.draw_series(labels).map_err(e)?;
+        }
         root.present().map_err(e)?;
     }
     Ok(text)
 }
+
+/// Heat maps with at most this many cells carry their values.
+const MAX_LABELLED_CELLS: usize = 64;
 
 #[cfg(test)]
 mod tests {

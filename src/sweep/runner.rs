@@ -338,6 +338,34 @@ fn kept_rows(
     Ok(Some((tally, offset)))
 }
 
+/// Runs every run of `shard` on `jobs` threads and writes their rows, in
+/// run order, to `out` (no file, no summary, no report: what the
+/// benchmarks time). Returns the number of runs that failed.
+pub fn run_rows(
+    sweep: &Sweep,
+    shard: Shard,
+    jobs: usize,
+    out: &mut dyn Write,
+) -> Result<u64, SweepError> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .map_err(|e| OutputError::new(Path::new("-"), std::io::Error::other(e)))?;
+    let mut tally = Tally::default();
+    let total = shard.len_of(sweep.len());
+    execute(
+        &pool,
+        sweep,
+        shard,
+        total,
+        out,
+        Path::new("-"),
+        &mut tally,
+        &|_| {},
+    )?;
+    Ok(tally.error)
+}
+
 /// Runs positions `start..total` of `shard` on every thread of `pool`,
 /// appending rows to `file` in run order and counting them in `tally`.
 #[allow(clippy::too_many_arguments)]
@@ -346,7 +374,7 @@ fn execute(
     sweep: &Sweep,
     shard: Shard,
     total: u64,
-    file: &mut std::fs::File,
+    file: &mut dyn Write,
     path: &Path,
     tally: &mut Tally,
     progress: &dyn Fn(u64),
