@@ -372,3 +372,33 @@ fn fingerprint(file: &SweepFile, base: &Base) -> String {
     s.push_str(&base.canonical);
     format!("{:016x}", summary::fnv1a64(s.as_bytes()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shards_split_the_runs_by_index_modulo_their_count() {
+        let total = 10;
+        let shards: Vec<Shard> = (1..=3).map(|k| Shard { index: k, count: 3 }).collect();
+        let runs: Vec<Vec<u64>> = shards
+            .iter()
+            .map(|s| (0..s.len_of(total)).map(|p| s.run_index(p)).collect())
+            .collect();
+        assert_eq!(runs, vec![vec![0, 3, 6, 9], vec![1, 4, 7], vec![2, 5, 8]]);
+        assert_eq!(
+            Shard { index: 5, count: 8 }.len_of(3),
+            0,
+            "a shard past the runs is empty"
+        );
+        assert_eq!(Shard::WHOLE.len_of(total), total);
+    }
+
+    #[test]
+    fn a_shard_is_k_of_n_with_k_from_1_to_n() {
+        assert_eq!("2/8".parse(), Ok(Shard { index: 2, count: 8 }));
+        for bad in ["0/3", "4/3", "3", "1/0", "-1/2", "a/b"] {
+            assert!(bad.parse::<Shard>().is_err(), "{bad}");
+        }
+    }
+}

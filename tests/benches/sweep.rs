@@ -2,11 +2,16 @@
 //! sweep executed and their rows written (to memory), as `occupant sweep`
 //! runs them after validation. `sweep_paper`: the paper scenario with its
 //! panel, no contact law; `sweep_paper_impact`: `paper_impact`, through the
-//! impact with the HIC. `sweep_validate_*`: building and validating every
-//! run's scenario, the pass made before anything runs.
+//! impact with the HIC. `*/solve_only`: the same runs' `run::solve` alone,
+//! on scenarios built beforehand, one thread: what the sweep adds is the
+//! difference to `jobs_1`. `sweep_validate_*`: building and validating
+//! every run's scenario, the pass made before anything runs.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use occupant::run::solve;
+use occupant::solver::SolverKind;
 use occupant::sweep::{Shard, Sweep, runner::run_rows};
+use std::hint::black_box;
 use std::time::Duration;
 
 /// Runs per measured iteration.
@@ -38,6 +43,16 @@ fn sweeps(c: &mut Criterion) {
             .throughput(Throughput::Elements(RUNS as u64))
             .sample_size(10)
             .measurement_time(Duration::from_secs(15));
+        let scenarios: Vec<_> = (0..RUNS as u64)
+            .map(|i| sweep.scenario(i).unwrap())
+            .collect();
+        group.bench_function("solve_only", |b| {
+            b.iter(|| {
+                for s in &scenarios {
+                    black_box(solve(black_box(s), SolverKind::Analytic).unwrap());
+                }
+            })
+        });
         for jobs in [1usize, 2] {
             group.bench_function(format!("jobs_{jobs}"), |b| {
                 b.iter(|| {
