@@ -354,18 +354,18 @@ to = 16.0
             .stderr(std::process::Stdio::null())
             .spawn()
             .unwrap();
-        // wait until some rows are written, then a random while longer
+        // kill once a random number of rows more are written (a row count,
+        // not a time, so a fast machine cannot finish first)
         let lines = |p: &Path| {
             std::fs::read(p)
                 .map(|b| b.iter().filter(|c| **c == b'\n').count())
                 .unwrap_or(0)
         };
         let started = std::time::Instant::now();
-        let before = lines(&runs);
-        while lines(&runs) < before + 20 && started.elapsed().as_secs() < 60 {
-            std::thread::sleep(std::time::Duration::from_millis(1));
+        let target = lines(&runs) + 1 + (next() % 400) as usize;
+        while lines(&runs) < target && started.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_micros(200));
         }
-        std::thread::sleep(std::time::Duration::from_micros(next() % 150_000));
         child.kill().unwrap(); // SIGKILL
         child.wait().unwrap();
         let at_kill = lines(&runs);
