@@ -10,9 +10,10 @@
 //! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
 //! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
 //! together; [`check`] runs many and judges them; [`compare_csv`] judges
-//! two history files; [`results`] holds what both produce and the reports
-//! read; [`output`] writes it whole (files, sets of files, folders swapped
-//! into place, locks).
+//! two history files; [`sweep`] runs a design of experiments over one
+//! scenario, on one machine or in shards; [`results`] holds what they
+//! produce and the reports read; [`output`] writes it whole (files, sets of
+//! files, folders swapped into place, locks).
 
 pub mod check;
 pub mod compare;
@@ -29,6 +30,7 @@ pub mod results;
 pub mod run;
 pub mod scenario;
 pub mod solver;
+pub mod sweep;
 
 pub use model::Model;
 pub use scenario::Scenario;

@@ -185,6 +185,44 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             }
             Ok(Status::Pass)
         }
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            resume,
+        } => {
+            let options = occupant::sweep::Options {
+                sweep,
+                out,
+                jobs: jobs.map(|j| j as usize),
+                shard: shard.unwrap_or(occupant::sweep::Shard::WHOLE),
+                resume,
+            };
+            let bar = runs_bar();
+            let outcome = occupant::sweep::sweep(&options, &|p| {
+                bar.set_length(p.total);
+                bar.set_position(p.done);
+            })?;
+            bar.finish_and_clear();
+            print!(
+                "{}",
+                occupant::sweep::report::printed(
+                    &outcome.summary,
+                    &outcome.folder,
+                    &outcome.first_errors
+                )
+            );
+            Ok(Status::from_pass(outcome.all_ok()))
+        }
+        Command::Merge { parts, out } => {
+            let outcome = occupant::sweep::merge::merge(&parts, &out)?;
+            print!(
+                "{}",
+                occupant::sweep::report::printed(&outcome.summary, &outcome.folder, &[])
+            );
+            Ok(Status::from_pass(outcome.all_ok()))
+        }
     }
 }
 
@@ -268,6 +306,22 @@ fn filter_to_stdout(
     stdout.write_all(&bytes)?;
     stdout.flush()?;
     Ok(())
+}
+
+/// The sweep's progress bar on stderr, with the rate and the time left;
+/// hidden when stderr is not a terminal or `CI` is set.
+fn runs_bar() -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() || std::env::var_os("CI").is_some() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(0);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} runs, {per_sec}, ETA {eta}")
+    {
+        bar.set_style(style);
+    }
+    bar
 }
 
 fn load(path: Option<PathBuf>) -> Result<(Scenario, PathBuf), Error> {
