@@ -5,7 +5,7 @@
 //!
 //! The flow: [`scenario`] (validated input) → [`model`] (the one model
 //! description both solvers are built from) → [`solver`] (analytic and
-//! engine, with [`contact`] detected and resolved the same way in both) →
+//! engine, with [`model::contact`] detected and resolved the same way in both) →
 //! [`history`] (typed channels, samples, streaming sinks) → [`compare`]
 //! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
 //! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
@@ -18,9 +18,6 @@
 pub mod check;
 pub mod compare;
 pub mod compare_csv;
-/// The head-to-panel contact is part of the model description; this path
-/// keeps `crate::contact` working.
-pub use model::contact;
 pub mod history;
 pub mod injury;
 pub mod model;

@@ -5,9 +5,9 @@
 //! Positions are computed here by the model (one description for both
 //! solvers and the page); the script only draws them.
 
-use crate::contact::ContactEvent;
 use crate::history::Sample;
 use crate::model::Model;
+use crate::model::contact::ContactEvent;
 use serde::{Deserialize, Serialize};
 
 /// The file a checked case writes its animation to.

@@ -18,9 +18,14 @@
 //! tolerances judge. Its bound is the solver's own error scale, relative to
 //! the energy scale S = T + |V| at t = 0 (each potential term counted by its
 //! size, so a zero total does not make it vanish):
-//! - analytic (RK4, fourth order, contact events located): 1e-6·S. The
-//!   largest rise measured on the repository's scenarios is 1e-10·S
-//!   (through the stiff panel's impact).
+//! - analytic (RK4, fourth order, contact events located): 1e-6·S plus
+//!   0.1 % of E_c, the largest elastic energy the contact law has held so
+//!   far. The largest rise measured on the repository's scenarios is
+//!   1e-10·S (through the stiff panel's impact); across a sweep of
+//!   `paper_impact` (panel moved 5 cm closer, a 5.5 kg head) RK4 at 1e-4 s
+//!   gained 0.16 J through the impact, 1.3e-6·S but 1.7e-4 of its 979 J
+//!   E_c, and converged at 5e-5 s: an impact's error scales with the energy
+//!   it exchanges, not with the car's.
 //! - engine (first order in its step dt): 10 s⁻¹·dt·S + 1 % of E_c, where
 //!   E_c is the largest elastic energy the contact law has held so far. The
 //!   first term covers the springs (the paper run loses 22 J at 1e-5 s and
@@ -47,6 +52,8 @@ pub const ENGINE_ENERGY_RISE_REL_PER_S: f64 = 10.0;
 /// The share of the contact's largest elastic energy the engine's explicit
 /// contact force may add.
 pub const ENGINE_CONTACT_ENERGY_SHARE: f64 = 0.01;
+/// The share RK4 may add through an impact.
+pub const ANALYTIC_CONTACT_ENERGY_SHARE: f64 = 1e-3;
 
 /// A solver whose samples are checked as they come.
 pub struct Guarded<'m> {
@@ -55,7 +62,7 @@ pub struct Guarded<'m> {
     dt_s: f64,
     /// The bound without the contact's term \[J\].
     base_bound_j: f64,
-    /// The contact's term of the bound so far \[J\] (engine only).
+    /// The contact's term of the bound so far \[J\].
     contact_bound_j: f64,
     /// The lowest energy so far, and when.
     lowest: Option<(f64, f64)>,
@@ -81,14 +88,15 @@ impl<'m> Guarded<'m> {
         }
     }
 
-    /// The engine's contact term of the bound at a sample's penetration.
+    /// The contact's term of the bound at a sample's penetration.
     fn contact_term_j(&self, penetration_m: f64) -> f64 {
-        match (&self.model.contact_law, self.inner.kind()) {
-            (Some(law), SolverKind::Engine) => {
-                ENGINE_CONTACT_ENERGY_SHARE * law.potential_j(penetration_m)
-            }
-            _ => 0.0,
-        }
+        let share = match self.inner.kind() {
+            SolverKind::Analytic => ANALYTIC_CONTACT_ENERGY_SHARE,
+            SolverKind::Engine => ENGINE_CONTACT_ENERGY_SHARE,
+        };
+        self.model
+            .contact_law
+            .map_or(0.0, |law| share * law.potential_j(penetration_m))
     }
 
     fn judge(&mut self, sample: &Sample) -> Result<(), SolveError> {
@@ -155,7 +163,7 @@ impl Solver for Guarded<'_> {
 /// The bound in words, for messages.
 pub fn bound_text(kind: SolverKind) -> &'static str {
     match kind {
-        SolverKind::Analytic => "1e-6 × S",
+        SolverKind::Analytic => "1e-6 × S, plus 0.1 % of the contact's largest elastic energy",
         SolverKind::Engine => "10 s⁻¹ × dt × S, plus 1 % of the contact's largest elastic energy",
     }
 }
