@@ -2,7 +2,8 @@
 //! line of its ```sh blocks, in order, from a temporary folder holding a
 //! copy of `scenarios/`, with the built binary. A line must not error
 //! (exit 2) or crash; `check` and `compare` may give their verdict (0 or 1).
-//! `cargo …` lines (building the tool) are left to CI itself.
+//! `cargo …` lines (building the tool) are left to CI itself, and so are the
+//! batch schedulers' job scripts, which the README shows as ```bash.
 
 use assert_cmd::Command;
 use std::path::Path;
