@@ -141,60 +141,38 @@ fn step_of(scenario: &Scenario, kind: SolverKind) -> f64 {
 /// g·B. Which spring dominates is returned too, for the message.
 pub fn highest_spring_frequency(model: &Model) -> (f64, &'static str) {
     let c = model.constants();
-    // under a pulse body 1 is prescribed: its row has no spring
-    let (k01, k12, k23) = (
-        model.base.spring_stiffness_n_per_m().unwrap_or(0.0),
-        model.hip_stiffness_n_m_per_rad,
-        model.neck_stiffness_n_m_per_rad,
-    );
-    let g = model.gravity_m_per_s2;
-    #[rustfmt::skip]
-    let k = Matrix3::new(
-        k01, 0.0,                  0.0,
-        0.0, k12 + k23 + g * c.b2, -k23,
-        0.0, -k23,                 k23 + g * c.b3,
-    );
+    let k = stiffness_matrix(model);
     let dynamics = model.dynamics();
     let mut best = (0.0_f64, Mode::Car);
-    const N: usize = 12;
-    for i in 0..N {
-        for j in 0..N {
-            let angle =
-                |n: usize| -std::f64::consts::PI + n as f64 * std::f64::consts::TAU / N as f64;
-            let s = State {
-                theta2_rad: angle(i),
-                theta3_rad: angle(j),
-                ..State::default()
+    for s in poses() {
+        let (a, _) = dynamics.mass_matrix_and_forces(&s);
+        let Some(chol) = a.cholesky() else { continue };
+        let l_inv = chol
+            .l()
+            .try_inverse()
+            .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
+        let m = l_inv * k * l_inv.transpose();
+        let eigen = SymmetricEigen::new(0.5 * (m + m.transpose()));
+        let (idx, w2) = eigen.eigenvalues.iter().copied().enumerate().fold(
+            (0, f64::NEG_INFINITY),
+            |b, (i, v)| if v > b.1 { (i, v) } else { b },
+        );
+        if w2 > best.0 {
+            // which coordinate the mode moves most, in A's metric
+            let v = l_inv.transpose() * eigen.eigenvectors.column(idx);
+            let parts = [
+                v[0].abs() * c.total_mass.sqrt(),
+                v[1].abs() * c.i2.sqrt(),
+                v[2].abs() * c.i3.sqrt(),
+            ];
+            let dominant = if parts[0] >= parts[1] && parts[0] >= parts[2] {
+                Mode::Car
+            } else if parts[1] >= parts[2] {
+                Mode::Torso
+            } else {
+                Mode::Head
             };
-            let (a, _) = dynamics.mass_matrix_and_forces(&s);
-            let Some(chol) = a.cholesky() else { continue };
-            let l_inv = chol
-                .l()
-                .try_inverse()
-                .unwrap_or_else(|| Matrix3::repeat(f64::NAN));
-            let m = l_inv * k * l_inv.transpose();
-            let eigen = SymmetricEigen::new(0.5 * (m + m.transpose()));
-            let (idx, w2) = eigen.eigenvalues.iter().copied().enumerate().fold(
-                (0, f64::NEG_INFINITY),
-                |b, (i, v)| if v > b.1 { (i, v) } else { b },
-            );
-            if w2 > best.0 {
-                // which coordinate the mode moves most, in A's metric
-                let v = l_inv.transpose() * eigen.eigenvectors.column(idx);
-                let parts = [
-                    v[0].abs() * c.total_mass.sqrt(),
-                    v[1].abs() * c.i2.sqrt(),
-                    v[2].abs() * c.i3.sqrt(),
-                ];
-                let dominant = if parts[0] >= parts[1] && parts[0] >= parts[2] {
-                    Mode::Car
-                } else if parts[1] >= parts[2] {
-                    Mode::Torso
-                } else {
-                    Mode::Head
-                };
-                best = (w2, dominant);
-            }
+            best = (w2, dominant);
         }
     }
     let keys = match best.1 {
@@ -216,9 +194,64 @@ enum Mode {
     Head,
 }
 
+/// An upper bound on the highest spring frequency \[rad/s\], cheap enough
+/// for every run: the eigenvalues of A⁻¹K are ≥ 0 (K and A are positive
+/// semi-definite and definite), so the largest is at most their sum,
+/// trace(A⁻¹K), taken at its largest over the same poses.
+fn spring_frequency_bound(model: &Model) -> f64 {
+    let k = stiffness_matrix(model);
+    let dynamics = model.dynamics();
+    poses()
+        .map(|s| {
+            let (a, _) = dynamics.mass_matrix_and_forces(&s);
+            a.try_inverse()
+                .map_or(f64::INFINITY, |inv| (inv * k).trace())
+        })
+        .fold(0.0, f64::max)
+        .max(0.0)
+        .sqrt()
+}
+
+/// The springs' stiffness matrix on (x1, θ2, θ3), gravity's stiffness
+/// counted at its largest, g·B (under a pulse body 1's row has no spring).
+fn stiffness_matrix(model: &Model) -> Matrix3<f64> {
+    let c = model.constants();
+    let k01 = model.base.spring_stiffness_n_per_m().unwrap_or(0.0);
+    let (k12, k23) = (
+        model.hip_stiffness_n_m_per_rad,
+        model.neck_stiffness_n_m_per_rad,
+    );
+    let g = model.gravity_m_per_s2;
+    #[rustfmt::skip]
+    let k = Matrix3::new(
+        k01, 0.0,                  0.0,
+        0.0, k12 + k23 + g * c.b2, -k23,
+        0.0, -k23,                 k23 + g * c.b3,
+    );
+    k
+}
+
+/// The poses the frequencies are taken over: a 12 × 12 grid of (θ2, θ3).
+fn poses() -> impl Iterator<Item = State> {
+    const N: usize = 12;
+    let angle = |n: usize| -std::f64::consts::PI + n as f64 * std::f64::consts::TAU / N as f64;
+    (0..N).flat_map(move |i| {
+        (0..N).map(move |j| State {
+            theta2_rad: angle(i),
+            theta3_rad: angle(j),
+            ..State::default()
+        })
+    })
+}
+
 fn rk4_stability(scenario: &Scenario, model: &Model) -> Result<(), ScenarioError> {
-    let (omega, keys) = highest_spring_frequency(model);
     let dt = scenario.analytic.dt_s;
+    // the bound settles almost every scenario; the eigenproblems are solved
+    // only when it does not (and to name the spring in the message)
+    if spring_frequency_bound(model) * dt <= RK4_MAX_OMEGA_DT {
+        return Ok(());
+    }
+    let (omega, keys) = highest_spring_frequency(model);
     // (a NaN frequency is refused too)
     if omega.is_nan() || omega * dt > RK4_MAX_OMEGA_DT {
         return Err(invalid(
