@@ -2,11 +2,11 @@
 //! scenario, run in parallel on one machine or split into shards that merge
 //! back into exactly the single-machine result.
 //!
-//! The flow: the sweep file ([`file`]) names a base scenario and the
+//! The flow: the sweep file ([`file`](mod@file)) names a base scenario and the
 //! parameters; the [`design`] says which values run i takes; [`vary`]
 //! writes them into the base scenario's TOML and validates the result as any
 //! scenario; every run of the folder is validated before the first one
-//! starts. The runs go through [`run::solve`](crate::run::solve) (figures
+//! starts. The runs go through [`run::solve`] (figures
 //! only, nothing written, no history kept) in a rayon pool, and their rows
 //! ([`rows`]) are appended to `runs.csv` in run order as they finish
 //! ([`runner`]). [`summary`] and [`report`] are written last, from
