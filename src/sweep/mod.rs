@@ -26,7 +26,7 @@ pub use error::SweepError;
 pub use file::{Solvers, SweepFile};
 pub use runner::{Options, Progress, SweepOutcome, sweep};
 
-use crate::run::{self, Keep, Selection, SolverResult};
+use crate::run::{self, Keep, Selection};
 use crate::scenario::{Scenario, ScenarioError};
 use crate::solver::SolverKind;
 use design::Design;
@@ -45,17 +45,10 @@ pub const FIGURES_DIR: &str = "figures";
 
 /// An error and its causes on one line (a row's `message`).
 pub fn one_line(e: &dyn std::error::Error) -> String {
-    let mut s = e.to_string();
-    let mut cause = e.source();
-    while let Some(c) = cause {
-        let text = c.to_string();
-        if !s.contains(&text) {
-            s.push_str(": ");
-            s.push_str(&text);
-        }
-        cause = c.source();
-    }
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
+    crate::results::error_chain(e)
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// `--shard K/N`: the runs whose index ≡ K − 1 (mod N).
@@ -281,52 +274,28 @@ pub fn outcome_of(scenario: &Scenario, solvers: Solvers) -> Outcome {
             engine: Some(e),
             pass: None,
         }),
-        Solvers::Both => run::simulate(scenario, Selection::Both, None, Keep::Histories).map(|s| {
-            let pass = engine_passes(scenario, &s);
-            Outcome::Ok {
-                analytic: s.results.analytic,
-                engine: s.results.engine,
-                pass: Some(pass),
-            }
-        }),
+        Solvers::Both => {
+            // the engine judged by the one judge `run` and `check` use
+            let judged = run::simulate(scenario, Selection::Both, None, Keep::Histories)
+                .map_err(run::Error::from)
+                .and_then(|s| {
+                    let verdict = run::judge(
+                        scenario,
+                        &scenario.file,
+                        &s.results,
+                        &s.histories[0],
+                        &s.histories[1],
+                    )?;
+                    Ok(Outcome::Ok {
+                        analytic: s.results.analytic,
+                        engine: s.results.engine,
+                        pass: Some(verdict.pass),
+                    })
+                });
+            return judged.unwrap_or_else(|e| Outcome::Error(one_line(&e)));
+        }
     };
     result.unwrap_or_else(|e| Outcome::Error(one_line(&e)))
-}
-
-/// The verdict `occupant check` gives the run: every channel within its
-/// tolerance and ISO/TS 18571 rating, the contact, and the impact figures.
-fn engine_passes(scenario: &Scenario, s: &run::Simulated) -> bool {
-    use crate::compare::verdict::CaseVerdict;
-    let results = &s.results;
-    let criteria = &scenario.tolerance;
-    let Some(comparison) = results.comparison.clone() else {
-        return false;
-    };
-    let (analytic, engine) = (&s.histories[0], &s.histories[1]);
-    let channels = comparison
-        .channels
-        .into_iter()
-        .zip(crate::compare::rate_histories(analytic, engine))
-        .map(|(c, r)| criteria.judge(c, r))
-        .collect();
-    let contact_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
-    let (ca, ce) = (contact_of(&results.analytic), contact_of(&results.engine));
-    let contact =
-        (!scenario.panels.is_empty()).then(|| criteria.judge_contact(ca.as_ref(), ce.as_ref()));
-    let injury_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
-    let injury = match (injury_of(&results.analytic), injury_of(&results.engine)) {
-        (Some(a), Some(e)) => Some(criteria.judge_injury(&a, &e)),
-        _ => None,
-    };
-    CaseVerdict::new(
-        &scenario.name,
-        "",
-        (SolverKind::Analytic.name(), SolverKind::Engine.name()),
-        channels,
-        contact,
-    )
-    .with_injury(injury)
-    .pass
 }
 
 /// What tells two sweeps apart: the tool, every setting of the sweep file
