@@ -37,14 +37,13 @@ fn text(path: PathBuf) -> String {
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
-/// The paper scenario under another name with the engine step set to `dt`.
+/// The paper scenario under another name with the engine step set to `dt`
+/// (the engine alone, without Richardson extrapolation).
 fn paper_named(name: &str, engine_dt: &str) -> String {
-    paper_text()
-        .replace("name = \"paper\"", &format!("name = \"{name}\""))
-        .replace(
-            "[engine]\ndt_s = 1e-5",
-            &format!("[engine]\ndt_s = {engine_dt}"),
-        )
+    common::with_engine(
+        &paper_text().replace("name = \"paper\"", &format!("name = \"{name}\"")),
+        &format!("dt_s = {engine_dt}\nrichardson = false"),
+    )
 }
 
 #[test]

@@ -263,8 +263,7 @@ fn one_solver_runs_alone_and_stale_outputs_of_the_other_are_removed() {
 #[test]
 fn bad_engine_settings() {
     // the [engine] table's dt_s line (the [analytic] table has one too)
-    let with_engine =
-        |line: &str| paper_text().replace("[engine]\ndt_s = 1e-5", &format!("[engine]\n{line}"));
+    let with_engine = |line: &str| common::with_engine(&paper_text(), line);
     refuses(
         &with_engine("dt_s = 0.0"),
         &["`engine.dt_s` = 0.0", "from 1e-9 to 10000"],

@@ -16,8 +16,11 @@ const THETA2_MAX_ABS_RAD: f64 = 2e-4;
 const THETA3_MAX_ABS_RAD: f64 = 5e-4;
 /// ω2, ω3 and v_cg3_rel: max difference relative to the channel's peak.
 const RATES_MAX_REL_TO_PEAK: f64 = 5e-4;
-/// With Richardson extrapolation: θ2 and θ3.
-const RICHARDSON_THETA_MAX_ABS_RAD: f64 = 1e-6;
+/// At the defaults (Richardson extrapolation at 1e-4 s): θ2 and θ3, the
+/// issue's target for the paper scenario.
+const DEFAULT_THETA_MAX_ABS_RAD: f64 = 2e-6;
+/// Richardson at 1e-5 s: its second-order remainder, 100 times smaller.
+const RICHARDSON_FINE_THETA_MAX_ABS_RAD: f64 = 2e-8;
 /// First order: halving the step halves the error.
 const FIRST_ORDER_RATIO: f64 = 2.0;
 const FIRST_ORDER_RATIO_TOL: f64 = 0.3;
@@ -30,6 +33,16 @@ const REST_TOL: f64 = 1e-12;
 
 fn paper() -> Scenario {
     Scenario::built_in()
+}
+
+/// The paper scenario with the engine alone (no Richardson extrapolation)
+/// at 1e-5 s and 4 substeps: the first-order method the tests below measure.
+fn paper_engine_alone() -> Scenario {
+    let mut s = paper();
+    s.engine.dt_s = 1e-5;
+    s.engine.substeps = 4;
+    s.engine.richardson = false;
+    s
 }
 
 /// Fails with the channel, the time of the worst difference and both values.
@@ -46,7 +59,7 @@ fn assert_within(analytic: &[Sample], engine: &[Sample], channel: Channel, tol: 
 
 #[test]
 fn val_engine_matches_analytic_on_the_paper_scenario() {
-    let s = paper();
+    let s = paper_engine_alone();
     let (a, e) = (analytic_samples(&s), engine_samples(&s));
     assert_within(&a, &e, Channel::X1, X1_MAX_ABS_M, "absolute");
     assert_within(&a, &e, Channel::V1, V1_MAX_ABS_M_PER_S, "absolute");
@@ -60,17 +73,30 @@ fn val_engine_matches_analytic_on_the_paper_scenario() {
 
 #[test]
 fn val_richardson_extrapolation_reaches_the_analytic_angles() {
-    let mut s = paper();
-    s.engine.richardson = true;
+    let s = paper();
+    assert!(s.engine.richardson, "the default");
     let (a, e) = (analytic_samples(&s), engine_samples(&s));
     for channel in [Channel::Theta2, Channel::Theta3] {
-        assert_within(&a, &e, channel, RICHARDSON_THETA_MAX_ABS_RAD, "Richardson");
+        assert_within(&a, &e, channel, DEFAULT_THETA_MAX_ABS_RAD, "the defaults");
+    }
+    // second order: a tenth of the step, a hundredth of the error
+    let mut fine = paper_engine_alone();
+    fine.engine.richardson = true;
+    let e = engine_samples(&fine);
+    for channel in [Channel::Theta2, Channel::Theta3] {
+        assert_within(
+            &a,
+            &e,
+            channel,
+            RICHARDSON_FINE_THETA_MAX_ABS_RAD,
+            "Richardson at 1e-5 s",
+        );
     }
 }
 
 #[test]
 fn val_engine_converges_at_first_order_and_loses_energy_in_proportion() {
-    let mut s = paper();
+    let mut s = paper_engine_alone();
     let a = analytic_samples(&s);
     let coarse = engine_samples(&s);
     s.engine.dt_s *= 0.5;

@@ -14,9 +14,9 @@ fn occupant() -> Command {
 
 /// The paper scenario over its first 20 ms (fast), written into `dir`.
 fn short_paper(dir: &Path, engine_dt: &str) -> std::path::PathBuf {
-    let text = common::paper_with("t_end_s", "t_end_s = 0.02").replace(
-        "[engine]\ndt_s = 1e-5",
-        &format!("[engine]\ndt_s = {engine_dt}"),
+    let text = common::with_engine(
+        &common::paper_with("t_end_s", "t_end_s = 0.02"),
+        &format!("dt_s = {engine_dt}\nrichardson = false"),
     );
     let path = dir.join("short.toml");
     std::fs::write(&path, text).unwrap();

@@ -172,3 +172,57 @@ fn val_analytic_impact_figures_converge_with_the_step() {
         coarse.2
     );
 }
+
+/// Richardson extrapolation through the impact. The engine's steps land on
+/// every switch (onset, the turn to unloading, release, and the head's
+/// passage from the panel's face to its corner), so each smooth piece
+/// extrapolates: against a converged analytic run (RK4 at 2e-6 s), halving
+/// the step divides the extrapolated θ3 error by more than first order's 2
+/// (measured 3.6: the steps around each switch leave a second-order
+/// remainder), while the engine alone halves it. At the defaults under a
+/// law (1.25e-5 s, 1 substep) HIC15, the peak head acceleration and θ3 are
+/// within a tenth of the old default's differences (3.4e-5, 1.3e-4 and
+/// 1.9e-4 rad; measured 2.1e-6, 2.4e-6 and 1.1e-6 rad).
+#[test]
+fn val_richardson_holds_through_the_impact() {
+    let mut reference = impact();
+    reference.analytic.dt_s = 2e-6;
+    let truth = analytic_samples(&reference);
+    let theta3 = |dt: f64, richardson: bool| {
+        let mut s = impact();
+        s.engine.dt_s = dt;
+        s.engine.substeps = 1;
+        s.engine.richardson = richardson;
+        let e = common::engine_samples(&s);
+        common::worst_difference(&truth, &e, occupant::history::Channel::Theta3).0
+    };
+    let alone = theta3(2.5e-5, false) / theta3(1.25e-5, false);
+    assert!(
+        (1.6..2.5).contains(&alone),
+        "the engine alone is first order: ratio {alone:.2}"
+    );
+    let (coarse, fine) = (theta3(2.5e-5, true), theta3(1.25e-5, true));
+    assert!(
+        coarse / fine > 3.0,
+        "extrapolated: θ3 {coarse:.3e} → {fine:.3e} rad, ratio {:.2}",
+        coarse / fine
+    );
+    // the defaults, against the converged run
+    let s = impact();
+    assert!(s.engine.richardson && s.engine.dt_s == 1.25e-5 && s.engine.substeps == 1);
+    let injury = |s: &Scenario, kind| solve(s, kind).unwrap().injury.unwrap().head;
+    let (a, e) = (
+        injury(&reference, SolverKind::Analytic),
+        injury(&s, SolverKind::Engine),
+    );
+    let hic = (e.hic15 / a.hic15 - 1.0).abs();
+    let peak = (e.peak_g / a.peak_g - 1.0).abs();
+    assert!(hic < 3.4e-6, "HIC15 {} vs {}: {hic:.2e}", e.hic15, a.hic15);
+    assert!(
+        peak < 1.3e-5,
+        "peak {} vs {}: {peak:.2e}",
+        e.peak_g,
+        a.peak_g
+    );
+    assert!(fine < 1.9e-5, "θ3 at the defaults {fine:.2e} rad");
+}

@@ -195,6 +195,11 @@ fn val_contact_force_off_the_cg_does_work_not_energy_in_both_solvers() {
                 ("head.center_from_neck_m", center),
                 ("contact.friction", friction),
                 ("simulation.t_end_s", "0.09"),
+                // the engine alone at 1e-5 s: its first-order error is
+                // what this test measures
+                ("engine.dt_s", "1e-5"),
+                ("engine.substeps", "4"),
+                ("engine.richardson", "false"),
             ],
         );
         let s = scenario(&text);
@@ -281,10 +286,14 @@ fn bad_energy_created_by_a_stiff_contact_is_an_error_naming_solver_and_time() {
             "RK4 needs a step",
         ],
     );
+    // the engine alone, at 1e-5 s and 4 substeps
     let stiff = [
         ("contact.stiffness_n_per_m", "3e8"),
         ("analytic.dt_s", "1e-5"),
         ("simulation.t_end_s", "0.07"),
+        ("engine.dt_s", "1e-5"),
+        ("engine.substeps", "4"),
+        ("engine.richardson", "false"),
     ];
     let (code, stderr, _, _) = run(&with("paper_impact", &stiff));
     assert_eq!(code, Some(2), "{stderr}");
@@ -333,7 +342,8 @@ fn bad_values_the_engine_cannot_represent_are_refused() {
             &[
                 &format!("`{key}` = 1e-9"),
                 "Rapier turns a joint spring rigid",
-                "at least 1.600e-7",
+                // 100·1e-20 / (1e-4 s / 4 substeps / 2 for Richardson)²
+                "at least 6.400e-9",
             ],
         );
     }
@@ -356,6 +366,9 @@ fn bad_values_the_engine_cannot_represent_are_refused() {
 fn val_the_soft_spring_cut_off_is_rapiers() {
     let mut s = scenario(&repo_scenario("paper"));
     s.simulation.t_end_s = 0.02;
+    s.engine.dt_s = 1e-5;
+    s.engine.substeps = 4;
+    s.engine.richardson = false;
     let theta3_end = |k: f64| {
         let mut s = s.clone();
         s.occupant.neck_stiffness_n_m_per_rad = k;
@@ -498,7 +511,8 @@ fn bad_runs_that_overflow_degenerate_or_never_end_are_refused() {
         &with("paper", &[("engine.dt_s", "1e-8")]),
         &[
             "`engine.dt_s` = 1e-8",
-            "4.000e7 Rapier substeps, more than the 2e7 allowed",
+            // 1e7 steps of 4 substeps, three runs' worth with Richardson
+            "1.200e8 Rapier substeps, more than the 2e7 allowed",
         ],
     );
     refused(

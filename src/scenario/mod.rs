@@ -34,12 +34,23 @@ pub const DEFAULT_ANALYTIC_DT_S: f64 = 1e-4;
 /// Default sampling of the written histories: 10 kHz, the rate crash data
 /// are compared at (ISO/TS 18571, SAE J211 channel classes).
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 1e-4;
-/// Default Rapier step: the largest at which the engine meets the paper
-/// scenario's tolerances against the analytic solver (θ3 within 5e-4 rad,
-/// rates within 0.05 % of their peaks); first-order errors halve with it.
-pub const DEFAULT_ENGINE_DT_S: f64 = 1e-5;
-/// Default solver substeps per Rapier step (Rapier's own default).
+/// Default Rapier step without a `[contact]` law, with Richardson
+/// extrapolation: the cheapest setting on the measured frontier
+/// (`scenarios/README.md`, "The engine's accuracy per cost") that brings the
+/// paper scenario's θ3 within 2e-6 rad of the analytic solver (1.0e-6 rad,
+/// at 0.36 of the cost of the old default, 1e-5 s and 4 substeps alone).
+pub const DEFAULT_ENGINE_DT_S: f64 = 1e-4;
+/// Default solver substeps per Rapier step without a law.
 pub const DEFAULT_ENGINE_SUBSTEPS: u32 = 4;
+/// Default Rapier step under a `[contact]` law, with Richardson
+/// extrapolation through the impact: the cheapest on the frontier that
+/// brings `paper_impact`'s HIC15, peak head acceleration and θ3 ten times
+/// closer to the analytic solver than the old default did, at no more cost.
+pub const DEFAULT_ENGINE_IMPACT_DT_S: f64 = 1.25e-5;
+/// Default solver substeps per Rapier step under a law: one substep at a
+/// quarter of the step beats four at the step (the explicit contact force
+/// is held over a whole step, not a substep).
+pub const DEFAULT_ENGINE_IMPACT_SUBSTEPS: u32 = 1;
 /// Most substeps accepted: beyond this a smaller `dt_s` is the better tool.
 pub const MAX_ENGINE_SUBSTEPS: u32 = 64;
 /// Standard gravity rounded as in the paper.
@@ -236,6 +247,25 @@ pub struct EngineSettings {
     pub substeps: u32,
     /// Combine runs at dt and dt/2 as 2·y(dt/2) − y(dt).
     pub richardson: bool,
+}
+
+impl EngineSettings {
+    /// The settings with no `[engine]` keys: Richardson extrapolation on,
+    /// at [`DEFAULT_ENGINE_DT_S`] and [`DEFAULT_ENGINE_SUBSTEPS`], or under a
+    /// contact law at [`DEFAULT_ENGINE_IMPACT_DT_S`] and
+    /// [`DEFAULT_ENGINE_IMPACT_SUBSTEPS`]; the step no longer than the run.
+    pub fn default_for(contact_law: bool, t_end_s: f64) -> EngineSettings {
+        let (dt_s, substeps) = if contact_law {
+            (DEFAULT_ENGINE_IMPACT_DT_S, DEFAULT_ENGINE_IMPACT_SUBSTEPS)
+        } else {
+            (DEFAULT_ENGINE_DT_S, DEFAULT_ENGINE_SUBSTEPS)
+        };
+        EngineSettings {
+            dt_s: dt_s.min(t_end_s),
+            substeps,
+            richardson: true,
+        }
+    }
 }
 
 impl Scenario {
@@ -465,34 +495,6 @@ impl Scenario {
             }
         };
 
-        let default_engine_dt = DEFAULT_ENGINE_DT_S.min(t_end_s);
-        let engine = match root.table("engine", &["dt_s", "substeps", "richardson"])? {
-            None => EngineSettings {
-                dt_s: default_engine_dt,
-                substeps: DEFAULT_ENGINE_SUBSTEPS,
-                richardson: false,
-            },
-            Some(e) => {
-                let dt_s = e.number_or("dt_s", default_engine_dt, Rule::Range(limits::STEP_S))?;
-                if dt_s > t_end_s {
-                    return Err(e.invalid(
-                        "dt_s",
-                        format!("must not exceed simulation.t_end_s = {t_end_s}"),
-                    ));
-                }
-                EngineSettings {
-                    dt_s,
-                    substeps: e.integer_in(
-                        "substeps",
-                        DEFAULT_ENGINE_SUBSTEPS,
-                        1,
-                        MAX_ENGINE_SUBSTEPS,
-                    )?,
-                    richardson: e.bool_or("richardson", false)?,
-                }
-            }
-        };
-
         let head = match root.table("head", &["radius_m", "center_from_neck_m"])? {
             None => None,
             Some(h) => {
@@ -686,20 +688,38 @@ impl Scenario {
             }
         };
 
+        // The engine's defaults depend on whether a law acts: see
+        // `EngineSettings::default_for`.
+        let defaults = EngineSettings::default_for(contact.is_some(), t_end_s);
+        let engine = match root.table("engine", &["dt_s", "substeps", "richardson"])? {
+            None => defaults,
+            Some(e) => {
+                let dt_s = e.number_or("dt_s", defaults.dt_s, Rule::Range(limits::STEP_S))?;
+                if dt_s > t_end_s {
+                    return Err(e.invalid(
+                        "dt_s",
+                        format!("must not exceed simulation.t_end_s = {t_end_s}"),
+                    ));
+                }
+                EngineSettings {
+                    dt_s,
+                    substeps: e.integer_in(
+                        "substeps",
+                        defaults.substeps,
+                        1,
+                        MAX_ENGINE_SUBSTEPS,
+                    )?,
+                    richardson: e.bool_or("richardson", defaults.richardson)?,
+                }
+            }
+        };
+
         if contact.is_some() && simulation.stop_at_contact {
             return Err(ScenarioError::Invalid {
                 file: file.to_owned(),
                 key: "simulation.stop_at_contact".to_owned(),
                 value: "true".to_owned(),
                 rule: "a run that stops at the head's first contact never lets the [contact] law act, so it would report no impact: remove `stop_at_contact` to run through the impact, or the [contact] table to stop at the contact".to_owned(),
-            });
-        }
-        if contact.is_some() && engine.richardson {
-            return Err(ScenarioError::Invalid {
-                file: file.to_owned(),
-                key: "engine.richardson".to_owned(),
-                value: "true".to_owned(),
-                rule: "Richardson extrapolation assumes a smooth solution and does not apply across an impact: not with a [contact] law".to_owned(),
             });
         }
 

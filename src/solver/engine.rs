@@ -44,8 +44,8 @@
 use super::{SolveError, Solver, SolverKind};
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
-use crate::model::contact::law::{penetration_from, response_by_rate};
-use crate::model::contact::{ContactEvent, Gap, head_gap};
+use crate::model::contact::law::{Branch, Mode, penetration_from, response_touching};
+use crate::model::contact::{ContactEvent, Feature, Gap, head_gap};
 use crate::model::{Accelerations, Dynamics, Model, State};
 use crate::scenario::EngineSettings;
 use rapier2d_f64::prelude::*;
@@ -219,6 +219,41 @@ impl RapierOccupant {
         self.world.step();
     }
 
+    /// Puts the occupant back at state `s`, to take a step again: sets the
+    /// multibody's generalized coordinates and velocities (all the state a
+    /// step changes: the world has no colliders, its bodies never sleep,
+    /// and multibody joint constraints start each step from zero impulses)
+    /// and places the bodies by forward kinematics. Measured: a step taken
+    /// again from here differs from the first by about 1 ulp of θ3.
+    fn restore(&mut self, s: &State) {
+        let (links, dofs, slide) = (self.links, self.dofs, self.slide);
+        let (mb, _) = self
+            .world
+            .multibody_joints
+            .get_mut(self.handle)
+            .expect("the multibody lives as long as the world");
+        let coord =
+            |link: usize, axis: usize| mb.link(link).expect("link exists").joint().coords()[axis];
+        let [_, q_hip, q_neck] = to_joints(s.x1_m, s.theta2_rad, s.theta3_rad);
+        let [v_slide, w_hip, w_neck] =
+            to_joints(s.v1_m_per_s, s.omega2_rad_per_s, s.omega3_rad_per_s);
+        let mut displacement = vec![0.0; mb.ndofs()];
+        displacement[dofs[0]] = q_hip - coord(links[0], AXIS_ANGLE);
+        displacement[dofs[1]] = q_neck - coord(links[1], AXIS_ANGLE);
+        if let Some((link, d)) = slide {
+            displacement[d] = s.x1_m - coord(link, AXIS_X);
+        }
+        mb.apply_displacements(&displacement);
+        mb.forward_kinematics(&self.world.bodies, false);
+        mb.update_rigid_bodies(&mut self.world.bodies, true);
+        let mut velocity = mb.generalized_velocity_mut();
+        velocity[dofs[0]] = w_hip;
+        velocity[dofs[1]] = w_neck;
+        if let Some((_, d)) = slide {
+            velocity[d] = v_slide;
+        }
+    }
+
     /// Sets the contact force for the next step: `force` on body 3 at
     /// `point` (world frame) and its reaction on body 1 through the panel;
     /// `None` clears it. Rapier keeps user forces until they are reset.
@@ -287,6 +322,12 @@ impl RapierOccupant {
 struct Schedule {
     grid: OutputGrid,
     max_step: f64,
+    /// Each step of `max_step` is split into this many (2 for the run at
+    /// dt/2 of a Richardson pair, so its steps halve the other's exactly).
+    refine: u64,
+    /// A step after a switch shorter than this joins the step before it
+    /// \[s\].
+    min_step: f64,
     /// Current output interval: from time(k) to time(k + 1).
     k: usize,
     /// Steps taken in it, and how many it has.
@@ -297,10 +338,12 @@ struct Schedule {
 }
 
 impl Schedule {
-    fn new(grid: OutputGrid, max_step: f64) -> Schedule {
+    fn new(grid: OutputGrid, max_step: f64, refine: u64, min_step: f64) -> Schedule {
         let mut s = Schedule {
             grid,
             max_step,
+            refine,
+            min_step,
             k: 0,
             j: 0,
             n: 0,
@@ -316,7 +359,7 @@ impl Schedule {
         self.j = 0;
         if k + 1 < self.grid.len() {
             let (t0, t1) = (self.grid.time(k), self.grid.time(k + 1));
-            self.n = super::ode::steps_between(t0, t1, self.max_step);
+            self.n = self.refine * super::ode::steps_between(t0, t1, self.max_step);
             self.h = (t1 - t0) / self.n as f64;
             self.t_start = t0;
         } else {
@@ -326,11 +369,32 @@ impl Schedule {
         }
     }
 
+    /// The output interval the next step lies in.
+    fn interval(&self) -> usize {
+        self.k
+    }
+
+    /// The step that began in interval `k` ended early, at `t` (a switch of
+    /// the contact law): the steps go on from `t` at the interval's step
+    /// length, and the last is shortened to land on the interval's end. So
+    /// the steps stay a fixed share of dt everywhere but in the two around
+    /// each switch, which the Richardson pair needs (re-splitting the rest
+    /// of the interval into equal steps made their length depend on where
+    /// the switch fell: an error of first order, not smooth in dt).
+    fn restart(&mut self, k: usize, t: f64) {
+        self.enter(k);
+        self.t_start = t;
+        if k + 1 < self.grid.len() {
+            let span = (self.grid.time(k + 1) - t) / self.h;
+            self.n = (span - self.min_step / self.h).ceil().max(1.0) as u64;
+        }
+    }
+
     /// The next step: its length and the time it ends at (exactly an output
     /// time when it closes an interval).
     fn next(&mut self) -> (f64, f64) {
+        let start = self.t_start + self.j as f64 * self.h;
         self.j += 1;
-        let h = self.h;
         let t = if self.j == self.n {
             let t = self.grid.time(self.k + 1);
             self.enter(self.k + 1);
@@ -338,16 +402,34 @@ impl Schedule {
         } else {
             self.t_start + self.j as f64 * self.h
         };
-        (h, t)
+        (t - start, t)
     }
 }
 
-/// The derivative at `t` of the parabola through three (time, value) points.
-fn parabola_slope(p: [(f64, f64); 3], t: f64) -> f64 {
-    let [(t0, y0), (t1, y1), (t2, y2)] = p;
-    y0 * ((t - t1) + (t - t2)) / ((t0 - t1) * (t0 - t2))
-        + y1 * ((t - t0) + (t - t2)) / ((t1 - t0) * (t1 - t2))
-        + y2 * ((t - t0) + (t - t1)) / ((t2 - t0) * (t2 - t1))
+/// The derivative at `t` of the polynomial through (time, value) points
+/// (distinct times): Σ y_j·ℓ_j'(t) over the Lagrange basis ℓ_j.
+fn lagrange_slope(points: &[(f64, f64)], t: f64) -> f64 {
+    let n = points.len();
+    let mut slope = 0.0;
+    for j in 0..n {
+        let tj = points[j].0;
+        let denominator: f64 = (0..n)
+            .filter(|&m| m != j)
+            .map(|m| tj - points[m].0)
+            .product();
+        // ℓ_j'(t) = Σ_m Π_{l ≠ j, m} (t − t_l) / Π_{l ≠ j} (t_j − t_l)
+        let numerator: f64 = (0..n)
+            .filter(|&m| m != j)
+            .map(|m| {
+                (0..n)
+                    .filter(|&l| l != j && l != m)
+                    .map(|l| t - points[l].0)
+                    .product::<f64>()
+            })
+            .sum();
+        slope += points[j].1 * numerator / denominator;
+    }
+    slope
 }
 
 /// The state at `t` between two step states: cubic Hermite for the
@@ -424,6 +506,95 @@ fn check_explicit_step(
 /// Time resolution of the contact crossing inside a step \[s\].
 const CONTACT_ROOT_TOL_S: f64 = 1e-12;
 
+/// A switch of the contact law closer than this share of a step to the
+/// step's start or end is taken there, not by a step of its own: a step of
+/// a few ulps would make Rapier's spring compliance 1/(k·h²) overflow into
+/// a rigid joint (see `limits`), and misplacing the switch by at most this
+/// share of a step costs less than the step's own error.
+const SWITCH_SNAP: f64 = 1e-3;
+
+/// The shortest step the engine takes after a switch \[s\]: a share
+/// [`SWITCH_SNAP`] of the step, and long enough that every spring keeps
+/// k·(h/substeps)² a hundred times above Rapier's cut-off to rigid.
+fn min_switch_step_s(model: &Model, dt_s: f64, substeps: u32) -> f64 {
+    let k_min = [
+        Some(model.hip_stiffness_n_m_per_rad),
+        Some(model.neck_stiffness_n_m_per_rad),
+        model.base.spring_stiffness_n_per_m(),
+    ]
+    .into_iter()
+    .flatten()
+    .filter(|k| *k > 0.0)
+    .fold(f64::INFINITY, f64::min);
+    let floor =
+        f64::from(substeps) * (100.0 * super::limits::ENGINE_MIN_SPRING_K_H2 / k_min).sqrt();
+    (SWITCH_SNAP * dt_s).max(if floor.is_finite() { floor } else { 0.0 })
+}
+
+/// The first time in `[t0, t1]` at which `f` turns from > 0 to ≤ 0, by
+/// bisection, given f(t0) > 0 ≥ f(t1).
+fn first_root(f: impl Fn(f64) -> f64, t0: f64, t1: f64) -> f64 {
+    let (mut lo, mut hi) = (t0, t1);
+    while hi - lo > CONTACT_ROOT_TOL_S {
+        let mid = 0.5 * (lo + hi);
+        if f(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}
+
+/// Where the contact law switches inside a step, and to what: the first
+/// zero of the current mode's event on the cubic through the gaps and their
+/// rates at both ends (`gap`), the same events the analytic solver locates:
+/// onset (gap = 0), the turn (δ̇ = −ġ = 0), release (δ = 0) or reloading.
+fn switch_in(mode: Mode, gap: &Hermite) -> Option<(f64, Mode)> {
+    let (t0, t1) = (gap.t0, gap.t1);
+    match mode {
+        Mode::Free => (gap.y0 > 0.0 && gap.y1 <= 0.0).then(|| {
+            (
+                first_root(|t| gap.value(t), t0, t1),
+                Mode::Touching(Branch::Loading),
+            )
+        }),
+        Mode::Touching(Branch::Loading) => (gap.d0 < 0.0 && gap.d1 >= 0.0).then(|| {
+            (
+                first_root(|t| -gap.slope(t), t0, t1),
+                Mode::Touching(Branch::Unloading),
+            )
+        }),
+        Mode::Touching(Branch::Unloading) => {
+            let release = (gap.y0 < 0.0 && gap.y1 >= 0.0)
+                .then(|| (first_root(|t| -gap.value(t), t0, t1), Mode::Free));
+            let reload = (gap.d0 > 0.0 && gap.d1 <= 0.0).then(|| {
+                (
+                    first_root(|t| gap.slope(t), t0, t1),
+                    Mode::Touching(Branch::Loading),
+                )
+            });
+            match (release, reload) {
+                (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
+                (a, b) => a.or(b),
+            }
+        }
+    }
+}
+
+/// Step states kept for the differences: two on each side of an output
+/// time, and room for the steps a switch of the law adds.
+const WINDOW: usize = 8;
+
+/// What changes at an event while the law acts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Switch {
+    /// The law's mode.
+    Law(Mode),
+    /// The feature of panel `.0` nearest the head's centre.
+    Feature(usize, Feature),
+}
+
 /// One engine run at one step length.
 struct EngineRun<'m> {
     model: &'m Model,
@@ -433,11 +604,23 @@ struct EngineRun<'m> {
     window: VecDeque<(f64, State)>,
     /// Under a pulse: the prescribed motion's work at each window state.
     works: VecDeque<f64>,
+    /// The smooth piece of the motion the step to each window state was
+    /// in: a new piece begins at every switch of the contact law.
+    pieces: VecDeque<u32>,
+    /// The current piece.
+    piece: u32,
     dynamics: Dynamics,
     dt_s: f64,
     /// The head's gap at the latest step, while watching for contact.
     gap: Option<Gap>,
     contact: Option<ContactEvent>,
+    /// Under a law: the law's mode, switched at its events, where the steps
+    /// land (so each smooth piece of the motion is stepped on its own, and
+    /// the runs at dt and dt/2 extrapolate piece by piece).
+    mode: Mode,
+    /// While touching under a law: the panel and its feature nearest the
+    /// head's centre, whose changes are events too.
+    feature: Option<(usize, Feature)>,
     /// Under a law: (onset, release) of every contact.
     intervals: Vec<(f64, Option<f64>)>,
     stop_at_contact: bool,
@@ -447,24 +630,45 @@ struct EngineRun<'m> {
 }
 
 impl<'m> EngineRun<'m> {
+    /// A run whose steps split each of `settings.dt_s` into `refine`.
     fn new(
         model: &'m Model,
         settings: &EngineSettings,
-        dt_s: f64,
+        refine: u64,
         grid: OutputGrid,
         stop_at_contact: bool,
     ) -> EngineRun<'m> {
+        let dt_s = settings.dt_s / refine as f64;
         let occupant = RapierOccupant::new(model, settings.substeps);
         let state = occupant.state(0.0);
-        let mut window = VecDeque::with_capacity(4);
+        let mut window = VecDeque::with_capacity(WINDOW + 1);
         window.push_back((0.0, state));
+        let gap = model.contact.as_ref().map(|g| head_gap(model, g, &state));
         EngineRun {
             model,
             works: VecDeque::from([0.0]),
+            pieces: VecDeque::from([0]),
+            piece: 0,
             dynamics: model.dynamics(),
-            gap: model.contact.as_ref().map(|g| head_gap(model, g, &state)),
+            // a run that starts touching starts loading (the analytic
+            // solver's limits refuse a start inside a panel)
+            mode: match gap {
+                Some(g) if g.distance_m <= 0.0 => Mode::Touching(Branch::Loading),
+                _ => Mode::Free,
+            },
+            feature: gap.filter(|g| g.distance_m <= 0.0).map(|g| {
+                let geometry = model.contact.as_ref().expect("a gap has panels");
+                let center = model.head_center_rel_m(&state);
+                (g.panel, geometry.panels[g.panel].feature(center))
+            }),
+            gap,
             occupant,
-            schedule: Schedule::new(grid, dt_s),
+            schedule: Schedule::new(
+                grid,
+                settings.dt_s,
+                refine,
+                min_switch_step_s(model, dt_s, settings.substeps),
+            ),
             window,
             dt_s,
             contact: None,
@@ -474,10 +678,14 @@ impl<'m> EngineRun<'m> {
         }
     }
 
-    fn step(&mut self) -> Result<(), SolveError> {
-        let (h, t) = self.schedule.next();
-        let before = *self.window.back().expect("the window is never empty");
-        let force = self.contact_force(before.0, &before.1, h)?;
+    /// Steps the occupant from `before` by `h` under `force`, to time `t`.
+    fn take_step(
+        &mut self,
+        before: (f64, State),
+        h: f64,
+        t: f64,
+        force: Option<PointForce>,
+    ) -> Result<(f64, State), SolveError> {
         self.occupant.set_contact_force(force);
         self.occupant.step(before.0, h);
         let state = self.occupant.state(t);
@@ -488,8 +696,23 @@ impl<'m> EngineRun<'m> {
                 dt_s: self.dt_s,
             });
         }
+        Ok((t, state))
+    }
+
+    fn step(&mut self) -> Result<(), SolveError> {
+        let k = self.schedule.interval();
+        let (h, t) = self.schedule.next();
+        let before = *self.window.back().expect("the window is never empty");
+        let force = self.contact_force(before.0, &before.1, h)?;
+        let law = self.model.contact_law.is_some();
+        let mut after = self.take_step(before, h, t, force)?;
+        let mut piece = self.piece;
+        if law {
+            (after, piece) = self.land_on_switch(before, after, k, force)?;
+        }
         // Under a pulse, the work the prescribed motion did over the step:
         // the mean speed times the occupant's change of momentum along x.
+        let state = after.1;
         let work = *self.works.back().expect("one per window state")
             + if self.occupant.pulse.is_some() {
                 0.5 * (before.1.v1_m_per_s + state.v1_m_per_s)
@@ -497,34 +720,182 @@ impl<'m> EngineRun<'m> {
             } else {
                 0.0
             };
-        if self.window.len() == 3 {
+        if self.window.len() == WINDOW {
             self.window.pop_front();
             self.works.pop_front();
+            self.pieces.pop_front();
         }
-        self.window.push_back((t, state));
+        self.window.push_back(after);
         self.works.push_back(work);
-        self.watch_contact(before, (t, state));
+        self.pieces.push_back(piece);
+        if !law {
+            self.watch_first_contact(before, after);
+        }
         Ok(())
     }
 
+    /// The cubic of the head's gap over a step, from the gaps and their
+    /// rates ġ = n·v at both ends.
+    fn gap_cubic(&self, before: (f64, State), g0: Gap, after: (f64, State), g1: Gap) -> Hermite {
+        let rate =
+            |g: &Gap, s: &State| g.rate_m_per_s(self.model.head_center_velocity_rel_m_per_s(s));
+        Hermite {
+            t0: before.0,
+            t1: after.0,
+            y0: g0.distance_m,
+            y1: g1.distance_m,
+            d0: rate(&g0, &before.1),
+            d1: rate(&g1, &after.1),
+        }
+    }
+
+    /// Under a law, after a step from `before` to `after`: when the law
+    /// switched inside it, the step is taken again from `before`, shorter,
+    /// to end on the switch, and the rest of output interval `k` is stepped
+    /// afresh from there. Returns the state the step ended at and the
+    /// smooth piece the step was in.
+    fn land_on_switch(
+        &mut self,
+        before: (f64, State),
+        after: (f64, State),
+        k: usize,
+        force: Option<PointForce>,
+    ) -> Result<((f64, State), u32), SolveError> {
+        let piece = self.piece;
+        let geometry = self.model.contact.as_ref().expect("a law has panels");
+        let g0 = self.gap.expect("under a law the gap is always tracked");
+        let g1 = head_gap(self.model, geometry, &after.1);
+        self.gap = Some(g1);
+        let cubic = self.gap_cubic(before, g0, after, g1);
+        let law_switch = switch_in(self.mode, &cubic).map(|(t, m)| (t, Switch::Law(m)));
+        let feature_switch = self.feature_switch(before, after);
+        let earliest = match (law_switch, feature_switch) {
+            (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
+            (a, b) => a.or(b),
+        };
+        let Some((t_c, next)) = earliest else {
+            return Ok((after, piece));
+        };
+        let h = after.0 - before.0;
+        let min_step = self.schedule.min_step;
+        if t_c - before.0 <= min_step {
+            // at the step's start: take the whole step again in the new mode
+            self.occupant.restore(&before.1);
+            self.gap = Some(g0);
+            self.switch(before.0, next, &before.1);
+            let force = self.contact_force(before.0, &before.1, h)?;
+            let after = self.take_step(before, h, after.0, force)?;
+            self.gap = Some(head_gap(self.model, geometry, &after.1));
+            return Ok((after, self.piece));
+        }
+        if after.0 - t_c <= min_step {
+            self.switch(after.0, next, &after.1);
+            return Ok((after, piece));
+        }
+        self.occupant.restore(&before.1);
+        let landed = self.take_step(before, t_c - before.0, t_c, force)?;
+        self.schedule.restart(k, t_c);
+        self.gap = Some(head_gap(self.model, geometry, &landed.1));
+        self.switch(t_c, next, &landed.1);
+        Ok((landed, piece))
+    }
+
+    /// Where the feature of the panel nearest the head's centre changes
+    /// inside a step, while touching: the margin of its region on the cubic
+    /// through the centre's positions and velocities at both ends.
+    fn feature_switch(&self, before: (f64, State), after: (f64, State)) -> Option<(f64, Switch)> {
+        let (panel, feature) = self.feature?;
+        let panel_shape = &self.model.contact.as_ref()?.panels[panel];
+        let (c0, c1) = (
+            self.model.head_center_rel_m(&before.1),
+            self.model.head_center_rel_m(&after.1),
+        );
+        let (v0, v1) = (
+            self.model.head_center_velocity_rel_m_per_s(&before.1),
+            self.model.head_center_velocity_rel_m_per_s(&after.1),
+        );
+        let center = |t: f64| -> [f64; 2] {
+            std::array::from_fn(|i| {
+                Hermite {
+                    t0: before.0,
+                    t1: after.0,
+                    y0: c0[i],
+                    y1: c1[i],
+                    d0: v0[i],
+                    d1: v1[i],
+                }
+                .value(t)
+            })
+        };
+        let margin = |t: f64| panel_shape.feature_margin(feature, center(t));
+        if !(margin(before.0).0 > 0.0 && margin(after.0).0 <= 0.0) {
+            return None;
+        }
+        let t = first_root(|t| margin(t).0, before.0, after.0);
+        Some((t, Switch::Feature(panel, margin(t).1)))
+    }
+
+    /// The law switches to `next` at `t` (state `s`), or the feature nearest
+    /// the head does: contacts begin and end here, and the first one is
+    /// reported. Nothing past t_end happened in the run (the steps beyond
+    /// only serve the differences at t_end).
+    fn switch(&mut self, t: f64, next: Switch, s: &State) {
+        self.piece += 1;
+        let next = match next {
+            Switch::Feature(panel, feature) => {
+                self.feature = Some((panel, feature));
+                return;
+            }
+            Switch::Law(mode) => mode,
+        };
+        let before = self.mode;
+        self.mode = next;
+        let geometry = self.model.contact.as_ref().expect("a law has panels");
+        self.feature = match next {
+            Mode::Free => None,
+            Mode::Touching(_) => self.feature.or_else(|| {
+                let g = head_gap(self.model, geometry, s);
+                let center = self.model.head_center_rel_m(s);
+                Some((g.panel, geometry.panels[g.panel].feature(center)))
+            }),
+        };
+        if t > self.schedule.grid.t_end_s() {
+            return;
+        }
+        match (before, next) {
+            (Mode::Free, _) => {
+                self.intervals.push((t, None));
+                if self.contact.is_none() {
+                    self.contact = Some(ContactEvent::at(self.model, geometry, t, s));
+                }
+            }
+            (_, Mode::Free) => {
+                if let Some(last) = self.intervals.last_mut() {
+                    last.1 = Some(t);
+                }
+            }
+            _ => {}
+        }
+    }
+
     /// The contact law's force at the start of a step, from the engine's
-    /// state (explicit: held over the step), as (force, world point); an
-    /// error when the law has stiffened past the explicit step's stability
-    /// limit (a law with an exponent above 1, or friction's slip damping).
+    /// state (explicit: held over the step) on the law's current branch, as
+    /// (force, world point); an error when the law has stiffened past the
+    /// explicit step's stability limit (a law with an exponent above 1, or
+    /// friction's slip damping).
     fn contact_force(&self, t: f64, s: &State, h: f64) -> Result<Option<PointForce>, SolveError> {
-        let (Some(geometry), Some(law), Some(mass)) = (
+        let (Some(geometry), Some(law), Some(mass), Mode::Touching(branch)) = (
             self.model.contact.as_ref(),
             self.model.contact_law.as_ref(),
             self.contact_mass_kg,
+            self.mode,
         ) else {
             return Ok(None);
         };
         // the gap at this state was queried after the step that reached it
         let gap = self.gap.expect("under a law the gap is always tracked");
         let p = penetration_from(self.model, gap, s);
-        let Some(r) = response_by_rate(self.model, geometry, law, s, p) else {
-            return Ok(None);
-        };
+        let r = response_touching(self.model, geometry, law, s, branch, p);
         check_explicit_step(law, mass, r.delta_m, r.force_n, h).map_err(|cause| {
             SolveError::ContactTooStiff {
                 t_s: t,
@@ -539,53 +910,27 @@ impl<'m> EngineRun<'m> {
         Ok(Some((r.force_n, [x + r.point_m[0], r.point_m[1]])))
     }
 
-    /// Checks the head's gap after a step and locates its crossings inside
-    /// the step on the cubic through the gaps and their rates ġ = n·v at
-    /// both ends: the first contact, and under a law every onset and release.
-    fn watch_contact(&mut self, before: (f64, State), after: (f64, State)) {
+    /// Without a law: checks the head's gap after a step and locates the
+    /// first contact inside the step on the gap's cubic.
+    fn watch_first_contact(&mut self, before: (f64, State), after: (f64, State)) {
         let (Some(geometry), Some(g0)) = (&self.model.contact, self.gap) else {
             return;
         };
         let g1 = head_gap(self.model, geometry, &after.1);
         self.gap = Some(g1);
-        let law = self.model.contact_law.is_some();
-        let entering = g0.distance_m > 0.0 && g1.distance_m <= 0.0;
-        let leaving = g0.distance_m <= 0.0 && g1.distance_m > 0.0;
-        if !(entering || (leaving && law)) {
+        if !(g0.distance_m > 0.0 && g1.distance_m <= 0.0) {
             return;
         }
-        let rate =
-            |g: &Gap, s: &State| g.rate_m_per_s(self.model.head_center_velocity_rel_m_per_s(s));
-        let crossing = Hermite {
-            t0: before.0,
-            t1: after.0,
-            y0: g0.distance_m,
-            y1: g1.distance_m,
-            d0: rate(&g0, &before.1),
-            d1: rate(&g1, &after.1),
-        };
-        let t_c = crossing.root(CONTACT_ROOT_TOL_S).unwrap_or(after.0);
-        // The steps past t_end only serve the differences at t_end: nothing
-        // they meet happened in the run.
+        let t_c = self
+            .gap_cubic(before, g0, after, g1)
+            .root(CONTACT_ROOT_TOL_S)
+            .unwrap_or(after.0);
         if t_c > self.schedule.grid.t_end_s() {
             return;
         }
-        if leaving {
-            if let Some(last) = self.intervals.last_mut() {
-                last.1 = Some(t_c);
-            }
-            return;
-        }
-        if law {
-            self.intervals.push((t_c, None));
-        }
-        if self.contact.is_none() {
-            let state = interpolate_state(before, after, t_c);
-            self.contact = Some(ContactEvent::at(self.model, geometry, t_c, &state));
-        }
-        if !law {
-            self.gap = None; // without a law, the first contact only
-        }
+        let state = interpolate_state(before, after, t_c);
+        self.contact = Some(ContactEvent::at(self.model, geometry, t_c, &state));
+        self.gap = None; // the first contact only
     }
 
     /// Whether the run has ended at a contact before `t`.
@@ -593,37 +938,73 @@ impl<'m> EngineRun<'m> {
         self.stop_at_contact && self.contact.as_ref().is_some_and(|c| c.t_s < t)
     }
 
-    /// State and accelerations at output time `t`; `None` when the run
-    /// stopped at a contact before it.
+    /// The stencil of the difference at window state `i`: the states of
+    /// its smooth piece around it, at most two on each side (more on one
+    /// side when the other is short), never across a switch of the contact
+    /// law (where the accelerations jump); `None` while the steps after it
+    /// are still to come.
+    fn stencil(&self, i: usize) -> Option<Vec<usize>> {
+        let piece = self.pieces[i];
+        // States closer than half a step to the one chosen before are
+        // passed over: the short steps that land on switches and output
+        // times carry a local error of their own, which a difference over
+        // a short span would magnify.
+        let least = 0.5 * self.schedule.h;
+        let spaced = |js: &mut dyn Iterator<Item = usize>| {
+            let mut last = self.window[i].0;
+            let mut chosen = Vec::new();
+            for j in js {
+                if (self.window[j].0 - last).abs() >= least {
+                    last = self.window[j].0;
+                    chosen.push(j);
+                }
+            }
+            chosen
+        };
+        let in_piece = (i + 1..self.window.len())
+            .take_while(|&j| self.pieces[j] == piece)
+            .count();
+        let ended = i + 1 + in_piece < self.window.len();
+        let after = spaced(&mut (i + 1..i + 1 + in_piece));
+        // two spaced states after it, or its piece ended, or four steps
+        // taken (so the window always holds the sample's state)
+        if after.len() < 2 && !ended && in_piece < 4 {
+            return None;
+        }
+        let right = after.len().min(2);
+        // state j starts a step of this piece when the state after it does
+        let before = spaced(&mut (0..i).rev().take_while(|&j| self.pieces[j + 1] == piece));
+        let left = before.len().min(4 - right);
+        let mut stencil: Vec<usize> = before[..left].iter().rev().copied().collect();
+        stencil.push(i);
+        stencil.extend(&after[..right]);
+        Some(stencil)
+    }
+
     /// State, accelerations and (under a pulse) the prescribed motion's
     /// work at output time `t`; `None` when the run stopped at a contact
     /// before it.
     fn sample_at(&mut self, t: f64) -> Result<Option<(State, Accelerations, f64)>, SolveError> {
         // Step until `t` is in the window with the neighbours its difference
-        // needs: one step after it, or two after at the very start.
-        loop {
+        // needs: two steps after it, or the end of its smooth piece.
+        let (i, stencil) = loop {
             if self.stopped_before(t) {
                 return Ok(None);
             }
-            let position = self.window.iter().position(|w| w.0 == t);
-            match position {
-                Some(i) if i >= 1 && i + 1 < self.window.len() => break,
-                Some(0) if self.window.len() == 3 => break,
-                _ => self.step()?,
+            let found = self.window.iter().position(|w| w.0 == t);
+            if let Some(i) = found
+                && let Some(stencil) = self.stencil(i)
+            {
+                break (i, stencil);
             }
-        }
-        let i = self
-            .window
-            .iter()
-            .position(|w| w.0 == t)
-            .expect("found above");
-        let points: Vec<(f64, State)> = if i == 0 {
-            self.window.iter().copied().collect()
-        } else {
-            self.window.range(i - 1..=i + 1).copied().collect()
+            self.step()?;
         };
         let slope = |v: fn(&State) -> f64| {
-            parabola_slope([0, 1, 2].map(|j| (points[j].0, v(&points[j].1))), t)
+            let points: Vec<(f64, f64)> = stencil
+                .iter()
+                .map(|&j| (self.window[j].0, v(&self.window[j].1)))
+                .collect();
+            lagrange_slope(&points, t)
         };
         let accelerations = Accelerations {
             // a prescribed a1 is known exactly
@@ -658,10 +1039,10 @@ impl<'m> EngineSolver<'m> {
     ) -> Self {
         EngineSolver {
             model,
-            run: EngineRun::new(model, settings, settings.dt_s, grid, stop_at_contact),
-            half: settings.richardson.then(|| {
-                EngineRun::new(model, settings, 0.5 * settings.dt_s, grid, stop_at_contact)
-            }),
+            run: EngineRun::new(model, settings, 1, grid, stop_at_contact),
+            half: settings
+                .richardson
+                .then(|| EngineRun::new(model, settings, 2, grid, stop_at_contact)),
             contact: None,
         }
     }
@@ -712,8 +1093,22 @@ impl Solver for EngineSolver<'_> {
     }
 
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
-        // (a scenario with a contact law has no Richardson run: validated)
-        self.run.intervals.clone()
+        let Some(half) = &self.half else {
+            return self.run.intervals.clone();
+        };
+        // the runs saw the same contacts (checked at every sample): each
+        // onset and release extrapolates like the states
+        self.run
+            .intervals
+            .iter()
+            .zip(&half.intervals)
+            .map(|(c, f)| {
+                (
+                    extrapolate(c.0, f.0),
+                    c.1.zip(f.1).map(|(c, f)| extrapolate(c, f)),
+                )
+            })
+            .collect()
     }
 
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
@@ -725,6 +1120,32 @@ impl Solver for EngineSolver<'_> {
             }));
         };
         let fine = half.sample_at(t_s)?;
+        // Each switch of the law must be in both runs, a few steps apart (by
+        // the first-order error of their times); a contact one run sees and
+        // the other misses (a graze) cannot be extrapolated. A switch one
+        // run has passed well before `t_s` must be in the other.
+        let switches = |intervals: &[(f64, Option<f64>)]| -> Vec<f64> {
+            intervals
+                .iter()
+                .flat_map(|i| std::iter::once(i.0).chain(i.1))
+                .collect()
+        };
+        let (coarse_switches, fine_switches) =
+            (switches(&self.run.intervals), switches(&half.intervals));
+        let settled = t_s - (100.0 * self.run.dt_s).max(1e-3);
+        let (shorter, longer) = if coarse_switches.len() <= fine_switches.len() {
+            (&coarse_switches, &fine_switches)
+        } else {
+            (&fine_switches, &coarse_switches)
+        };
+        if longer[shorter.len()..].iter().any(|&t| t <= settled) {
+            return Err(SolveError::RichardsonMismatch {
+                t_s,
+                dt_s: self.run.dt_s,
+                coarse: coarse_switches.len(),
+                fine: fine_switches.len(),
+            });
+        }
         self.contact = match (&self.run.contact, &half.contact) {
             (Some(c), Some(f)) if c.panel == f.panel => Some(extrapolate_contact(c, f)),
             (c, f) => f.clone().or_else(|| c.clone()),
@@ -797,24 +1218,90 @@ mod tests {
     }
 
     #[test]
-    fn parabola_slope_is_exact_for_quadratics() {
+    fn lagrange_slope_is_exact_for_polynomials_of_its_degree() {
         let f = |t: f64| 3.0 * t * t - 2.0 * t + 1.0;
         let d = |t: f64| 6.0 * t - 2.0;
         let p = [0.1, 0.13, 0.2].map(|t| (t, f(t)));
         for t in [0.1, 0.13, 0.2] {
-            assert!((parabola_slope(p, t) - d(t)).abs() < 1e-12);
+            assert!((lagrange_slope(&p, t) - d(t)).abs() < 1e-12);
+        }
+        // a quartic on five uneven points, at a node and between nodes
+        let f = |t: f64| t.powi(4) - 2.0 * t.powi(3) + t;
+        let d = |t: f64| 4.0 * t.powi(3) - 6.0 * t * t + 1.0;
+        let p = [0.0, 0.1, 0.25, 0.3, 0.5].map(|t| (t, f(t)));
+        for t in [0.1, 0.25, 0.4] {
+            assert!((lagrange_slope(&p, t) - d(t)).abs() < 1e-12, "{t}");
         }
     }
 
     #[test]
     fn schedule_lands_on_every_output_time_and_runs_past_the_end() {
         let grid = OutputGrid::new(0.0025, 1e-3);
-        let mut s = Schedule::new(grid, 3e-4);
+        let mut s = Schedule::new(grid, 3e-4, 1, 1e-9);
         let times: Vec<f64> = (0..12).map(|_| s.next().1).collect();
         // 1e-3 in 4 steps of 2.5e-4; the last 0.5e-3 in 2 steps; then beyond.
         assert_eq!(times[3], 1e-3);
         assert_eq!(times[7], 2e-3);
         assert_eq!(times[9], 0.0025);
         assert!(times[10] > 0.0025 && times[11] > times[10]);
+    }
+
+    #[test]
+    fn a_restart_at_a_switch_keeps_the_step_and_lands_on_the_output_time() {
+        // 1e-3 s intervals in 4 steps of 2.5e-4; a switch at 0.3e-3
+        let grid = OutputGrid::new(0.003, 1e-3);
+        let mut s = Schedule::new(grid, 2.5e-4, 1, 1e-6);
+        let k = s.interval();
+        assert_eq!(s.next(), (2.5e-4, 2.5e-4));
+        s.restart(k, 3e-4);
+        let steps: Vec<(f64, f64)> = (0..4).map(|_| s.next()).collect();
+        // 3e-4 → 5.5e-4 → 8e-4 → 1e-3 (the last shortened), then on as before
+        for (h, _) in &steps[..2] {
+            assert!((h - 2.5e-4).abs() < 1e-18, "{steps:?}");
+        }
+        assert_eq!(steps[2].1, 1e-3);
+        assert!((steps[2].0 - 2e-4).abs() < 1e-15);
+        assert!((steps[3].0 - 2.5e-4).abs() < 1e-15);
+        // a last piece shorter than the least step joins the step before
+        let mut s = Schedule::new(grid, 2.5e-4, 1, 1e-5);
+        s.restart(0, 2.5e-4 - 5e-6);
+        let steps: Vec<(f64, f64)> = (0..4).map(|_| s.next()).collect();
+        assert_eq!(steps[2].1, 1e-3, "{steps:?}");
+        assert!(steps.iter().all(|(h, _)| *h >= 1e-5));
+        // the fine run of a Richardson pair halves every step of the coarse
+        let mut fine = Schedule::new(OutputGrid::new(0.003, 1e-3), 3e-4, 2, 1e-6);
+        let coarse_steps = crate::solver::ode::steps_between(0.0, 1e-3, 3e-4);
+        let fine_times: Vec<f64> = (0..2 * coarse_steps).map(|_| fine.next().1).collect();
+        assert_eq!(fine_times.len(), 8);
+        assert_eq!(fine_times[7], 1e-3);
+    }
+
+    #[test]
+    fn switches_inside_a_step_are_found_on_the_gaps_cubic() {
+        // g(t) = 1e-3 − 2·t + 40·t² on [0, 1e-3]: it closes, touches at
+        // t = 5e-4 + …, and its rate turns at t = 0.025 (not in the step)
+        let g = |t: f64| 1e-3 - 2.0 * t + 40.0 * t * t;
+        let dg = |t: f64| -2.0 + 80.0 * t;
+        let cubic = |t0: f64, t1: f64| Hermite {
+            t0,
+            t1,
+            y0: g(t0),
+            y1: g(t1),
+            d0: dg(t0),
+            d1: dg(t1),
+        };
+        let (t, next) = switch_in(Mode::Free, &cubic(0.0, 1e-3)).expect("onset");
+        let exact = (2.0 - (4.0f64 - 0.16).sqrt()) / 80.0;
+        assert!((t - exact).abs() < 1e-12, "{t} vs {exact}");
+        assert_eq!(next, Mode::Touching(Branch::Loading));
+        // loading turns to unloading where ġ = 0: t = 0.025
+        let (t, next) = switch_in(Mode::Touching(Branch::Loading), &cubic(0.02, 0.03)).unwrap();
+        assert!((t - 0.025).abs() < 1e-12, "{t}");
+        assert_eq!(next, Mode::Touching(Branch::Unloading));
+        // no switch in a step where the mode's event keeps its sign
+        assert_eq!(
+            switch_in(Mode::Touching(Branch::Loading), &cubic(0.0, 1e-3)),
+            None
+        );
     }
 }

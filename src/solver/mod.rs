@@ -88,6 +88,16 @@ pub enum SolveError {
         cause: String,
         dt_needed_s: f64,
     },
+    /// The two runs of a Richardson pair saw different contacts.
+    #[error(
+        "engine solver: by t = {t_s} s the run at engine.dt_s = {dt_s} s had {coarse} contact onsets and releases and the run at dt/2 had {fine}: a contact one run sees and the other misses (a graze) cannot be extrapolated; lower `engine.dt_s` or set `engine.richardson = false`"
+    )]
+    RichardsonMismatch {
+        t_s: f64,
+        dt_s: f64,
+        coarse: usize,
+        fine: usize,
+    },
 }
 
 /// A time-stepping solver of the occupant model.

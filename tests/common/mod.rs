@@ -13,6 +13,19 @@ pub fn paper_text() -> String {
     std::fs::read_to_string(path).expect("scenarios/paper.toml is readable")
 }
 
+/// `text` with the body of its `[engine]` table replaced by `body`.
+pub fn with_engine(text: &str, body: &str) -> String {
+    const HEADER: &str = "[engine]\n";
+    let start = text
+        .find(HEADER)
+        .expect("the scenario has an [engine] table");
+    let after = start + HEADER.len();
+    let end = text[after..]
+        .find("\n[")
+        .map_or(text.len(), |i| after + i + 1);
+    format!("{}{HEADER}{body}\n{}", &text[..start], &text[end..])
+}
+
 /// `paper_text()` with the line that starts with `key =` replaced by `line`
 /// (or `line` appended to `table` when the key is not there).
 pub fn paper_with(key: &str, line: &str) -> String {

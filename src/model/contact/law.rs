@@ -36,12 +36,33 @@ pub enum Branch {
     Unloading,
 }
 
+/// Whether the head is free or on a branch of the law. Both solvers switch
+/// it at the law's events, located in time: onset (free → loading), the
+/// turn (δ̇ = 0: loading → unloading), reloading (unloading → loading) and
+/// release (δ = 0: unloading → free).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    Free,
+    Touching(Branch),
+}
+
 impl ContactLaw {
     /// The normal force for a penetration and its rate on a branch.
     pub fn normal_force_n(&self, delta_m: f64, delta_rate_m_per_s: f64, branch: Branch) -> f64 {
         if delta_m <= 0.0 {
             return 0.0;
         }
+        self.touching_force_n(delta_m, delta_rate_m_per_s, branch)
+    }
+
+    /// The normal force while the law's mode says the head is touching: as
+    /// [`normal_force_n`](Self::normal_force_n), but a penetration at or
+    /// below 0 counts as 0 rather than as no contact. A solver lands on the
+    /// onset only to within its resolution, just outside as often as just
+    /// inside, and the damping term c·δ̇ acts from the onset on: dropping it
+    /// for the step after a landing just outside lost an impulse c·δ̇·dt.
+    pub fn touching_force_n(&self, delta_m: f64, delta_rate_m_per_s: f64, branch: Branch) -> f64 {
+        let delta_m = delta_m.max(0.0);
         let elastic = self.stiffness_n_per_m * delta_m.powf(self.exponent);
         let f = match branch {
             Branch::Loading => elastic + self.damping_n_s_per_m * delta_rate_m_per_s.max(0.0),
@@ -136,7 +157,28 @@ pub fn response_at(
     if delta <= 0.0 {
         return None;
     }
-    let fn_ = law.normal_force_n(delta, rate, branch);
+    Some(response_touching(
+        model,
+        geometry,
+        law,
+        s,
+        branch,
+        (gap, delta, rate),
+    ))
+}
+
+/// The contact force at a state while the law's mode is touching on
+/// `branch`, whatever the sign of the penetration (see
+/// [`ContactLaw::touching_force_n`]).
+pub fn response_touching(
+    model: &Model,
+    geometry: &ContactGeometry,
+    law: &ContactLaw,
+    s: &State,
+    branch: Branch,
+    (gap, delta, rate): (Gap, f64, f64),
+) -> Response {
+    let fn_ = law.touching_force_n(delta, rate, branch);
     let n = gap.normal;
     let t = [-n[1], n[0]];
     let center = model.head_center_rel_m(s);
@@ -158,7 +200,7 @@ pub fn response_at(
     let l2 = model.torso.length_m;
     let j2 = [l2 * c2, -l2 * s2];
     let j3 = [arm[1], -arm[0]];
-    Some(Response {
+    Response {
         gap,
         delta_m: delta,
         delta_rate_m_per_s: rate,
@@ -169,7 +211,7 @@ pub fn response_at(
             j2[0] * force[0] + j2[1] * force[1],
             j3[0] * force[0] + j3[1] * force[1],
         ],
-    })
+    }
 }
 
 #[cfg(test)]

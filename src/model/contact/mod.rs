@@ -136,6 +136,82 @@ impl Panel {
     pub fn points(&self) -> &[[f64; 2]] {
         &self.points
     }
+
+    /// The feature of the panel nearest a centre outside it.
+    pub fn feature(&self, center: [f64; 2]) -> Feature {
+        let n = self.points.len();
+        let mut best = (f64::INFINITY, Feature::Vertex(0));
+        for i in 0..n {
+            let (a, b) = (self.points[i], self.points[(i + 1) % n]);
+            let e = [b[0] - a[0], b[1] - a[1]];
+            let s = ((center[0] - a[0]) * e[0] + (center[1] - a[1]) * e[1])
+                / (e[0] * e[0] + e[1] * e[1]);
+            let (feature, p) = if s <= 0.0 {
+                (Feature::Vertex(i), a)
+            } else if s >= 1.0 {
+                (Feature::Vertex((i + 1) % n), b)
+            } else {
+                (Feature::Edge(i), [a[0] + s * e[0], a[1] + s * e[1]])
+            };
+            let d = (center[0] - p[0]).hypot(center[1] - p[1]);
+            if d < best.0 {
+                best = (d, feature);
+            }
+        }
+        best.1
+    }
+
+    /// How far `center` lies inside the region of points nearest to
+    /// `feature` \[m\]: > 0 inside, 0 on its border, linear in `center`, so
+    /// a solver can locate the crossing as an event. Returns the margin and
+    /// the feature beyond the border it is nearest.
+    pub fn feature_margin(&self, feature: Feature, center: [f64; 2]) -> (f64, Feature) {
+        let n = self.points.len();
+        let along = |from: [f64; 2], to: [f64; 2]| {
+            // the centre's distance along from → to, from `from`
+            let e = [to[0] - from[0], to[1] - from[1]];
+            ((center[0] - from[0]) * e[0] + (center[1] - from[1]) * e[1]) / e[0].hypot(e[1])
+        };
+        match feature {
+            Feature::Edge(i) => {
+                let (a, b) = (self.points[i], self.points[(i + 1) % n]);
+                let (to_a, to_b) = (along(a, b), along(b, a));
+                if to_a <= to_b {
+                    (to_a, Feature::Vertex(i))
+                } else {
+                    (to_b, Feature::Vertex((i + 1) % n))
+                }
+            }
+            Feature::Vertex(i) => {
+                let v = self.points[i];
+                let (prev, next) = (self.points[(i + n - 1) % n], self.points[(i + 1) % n]);
+                // beyond the end of the edge before it and of the edge after
+                let (past_prev, past_next) = (
+                    along(prev, v) - dist(prev, v),
+                    along(next, v) - dist(next, v),
+                );
+                if past_prev <= past_next {
+                    (past_prev, Feature::Edge((i + n - 1) % n))
+                } else {
+                    (past_next, Feature::Edge(i))
+                }
+            }
+        }
+    }
+}
+
+fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
+    (a[0] - b[0]).hypot(a[1] - b[1])
+}
+
+/// A feature of a panel: edge i runs from point i to point i + 1. Where the
+/// feature nearest the head's centre changes (from a face to a corner, say),
+/// the gap's curvature jumps, and with it the contact force's rate of
+/// turning: the solvers treat it as an event, like the law's switches.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Feature {
+    Edge(usize),
+    Vertex(usize),
 }
 
 /// The head and the panels it may hit.
@@ -285,6 +361,43 @@ mod tests {
     /// The square \[0, 1\] × \[0, 1\].
     fn square() -> Panel {
         Panel::new("sq", &[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]).unwrap()
+    }
+
+    #[test]
+    fn the_nearest_feature_and_the_margin_of_its_region() {
+        // the unit square, counter-clockwise: edge 0 along y = 0, edge 3
+        // along x = 0; vertex 0 at the origin
+        let sq = square();
+        assert_eq!(sq.feature([0.5, -0.3]), Feature::Edge(0));
+        assert_eq!(sq.feature([-0.3, 0.5]), Feature::Edge(3));
+        assert_eq!(sq.feature([-0.2, -0.1]), Feature::Vertex(0));
+        assert_eq!(sq.feature([1.2, 1.1]), Feature::Vertex(2));
+        // below edge 0, 0.2 from its left end: the margin is that distance,
+        // and beyond it lies vertex 0
+        let (m, beyond) = sq.feature_margin(Feature::Edge(0), [0.2, -0.5]);
+        assert!((m - 0.2).abs() < TOL && beyond == Feature::Vertex(0));
+        let (m, beyond) = sq.feature_margin(Feature::Edge(0), [0.9, -0.5]);
+        assert!((m - 0.1).abs() < TOL && beyond == Feature::Vertex(1));
+        // in vertex 0's region the margin is how far past both edges' ends
+        // the centre lies; moving up past y = 0 it enters edge 3's region
+        let (m, beyond) = sq.feature_margin(Feature::Vertex(0), [-0.5, -0.1]);
+        assert!(
+            (m - 0.1).abs() < TOL && beyond == Feature::Edge(3),
+            "{m} {beyond:?}"
+        );
+        let (m, beyond) = sq.feature_margin(Feature::Vertex(0), [-0.1, -0.5]);
+        assert!(
+            (m - 0.1).abs() < TOL && beyond == Feature::Edge(0),
+            "{m} {beyond:?}"
+        );
+        // the margin changes sign exactly where the nearest feature changes
+        for x in [-0.7, -0.4, -0.1] {
+            let centre = |y: f64| [x, y];
+            let (inside, _) = sq.feature_margin(Feature::Edge(3), centre(0.01));
+            let (outside, _) = sq.feature_margin(Feature::Edge(3), centre(-0.01));
+            assert!(inside > 0.0 && outside < 0.0);
+            assert_eq!(sq.feature(centre(-0.01)), Feature::Vertex(0));
+        }
     }
 
     #[test]
