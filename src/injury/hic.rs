@@ -49,46 +49,116 @@ pub fn hics<const M: usize>(
     // HIC² = (ΔV)⁵ / d³ grows with HIC: maximize it with products only
     // (1/d³ tabulated per window length), then take one root at the end.
     let inv_d3: Vec<f64> = (0..=w).map(|k| 1.0 / (k as f64 * dt_s).powi(3)).collect();
-    let mut best = [(0.0f64, 0usize, 0usize); M];
-    // An exact pruning: a window's mean is at most the largest sample in
-    // it, so HIC² from row i is at most (Δ·A_i^2.5)² = Δ²·A_i⁵, with A_i the
-    // largest sample within Δ after i. Rows around the peak go first, so
-    // the best found is large early and most other rows are skipped.
+    let mut best = [(0.0f64, 0usize, 0usize, 0usize); M];
+    // Exact pruning. A window of length d from row i has ΔV ≤ d·A_i (A_i
+    // the largest sample within the width after i) and ΔV ≤ D_i (the
+    // largest rise of v within it), so HIC² = ΔV⁵/d³ ≤ min(d·A_i, D_i)⁵/d³,
+    // whose largest value over d is D_i²·A_i³ (at d = D_i/A_i). A row whose
+    // bound does not beat the best so far is skipped; in a row, only the
+    // lengths where the bound still beats it are scanned: d²·A_i⁵ > best
+    // and D_i⁵/d³ > best. The row of the highest bound goes first, so the
+    // best found is large early and most rows and lengths are skipped. (A margin of
+    // 1e-6 on every bound covers the round-off of ΔV.) The result is the
+    // full search's, window for window.
     let peak_at = (0..n)
         .max_by(|&a, &b| a_g[a].total_cmp(&a_g[b]))
         .unwrap_or(0);
-    let reach = sliding_max(a_g, w);
+    // per width: the largest sample in a[i..=i + width], and the largest
+    // v in v[i + 1..=i + width]
+    let reach: [(Vec<f64>, Vec<f64>); M] = widths.map(|width| {
+        (
+            sliding_max(a_g, width),
+            if width == 0 || n < 2 {
+                Vec::new()
+            } else {
+                sliding_max(&v[1..], width - 1)
+            },
+        )
+    });
+    const MARGIN: f64 = 1e-6;
+    // The full search's order (the rows within a window before the peak,
+    // then the others): of equal windows it reports the first in it.
     let first = peak_at.saturating_sub(w)..(peak_at + 1).min(n);
-    let rest = (0..first.start).chain(first.end..n);
-    for i in first.clone().chain(rest) {
-        let bound_a = reach[i].max(0.0);
-        let base = v[i];
-        let value = |(vj, c): (&f64, &f64)| {
-            let x = (vj - base).max(0.0);
-            let x2 = x * x;
-            x2 * x2 * x * c
-        };
-        for (m, &width) in widths.iter().enumerate() {
-            let span = width as f64 * dt_s;
-            let a2 = bound_a * bound_a;
-            if span * span * a2 * a2 * bound_a <= best[m].0 {
+    let rank = |i: usize| {
+        if first.contains(&i) {
+            i - first.start
+        } else if i < first.start {
+            first.len() + i
+        } else {
+            i
+        }
+    };
+    for (m, &width) in widths.iter().enumerate() {
+        if width == 0 || n < 2 {
+            continue;
+        }
+        let (reach_a, reach_v) = &reach[m];
+        let bounds: Vec<f64> = (0..n - 1)
+            .map(|i| {
+                let a = reach_a[i].max(0.0);
+                let rise = (reach_v[i] - v[i]).max(0.0);
+                rise * rise * a * a * a * (1.0 + MARGIN)
+            })
+            .collect();
+        // the row of the highest bound first, so the best found is near the
+        // answer early and most rows are skipped; then the rest in order
+        let seed = (0..n - 1)
+            .max_by(|&x, &y| bounds[x].total_cmp(&bounds[y]))
+            .unwrap_or(0);
+        for i in std::iter::once(seed).chain(0..n - 1) {
+            let b = best[m].0;
+            // (a NaN bound is never skipped)
+            if bounds[i] <= b {
                 continue;
             }
-            let end = n.min(i + width + 1);
-            let (ends, inv) = (&v[i + 1..end], &inv_d3[1..end - i]);
-            // a branch-free pass for the row's maximum, then its position
-            // only when it beats the best so far
+            let base = v[i];
+            let value = |(vj, c): (&f64, &f64)| {
+                let x = (vj - base).max(0.0);
+                let x2 = x * x;
+                x2 * x2 * x * c
+            };
+            let a = reach_a[i].max(0.0);
+            let rise = (reach_v[i] - base).max(0.0);
+            let longest = n.min(i + width + 1) - i - 1;
+            // the window lengths (in samples) whose bound beats the best
+            let (mut lo, mut hi) = (1, longest);
+            if b > 0.0 {
+                let a5 = a * a * a * a * a;
+                let d_lo = (b / a5).sqrt() / dt_s * (1.0 - MARGIN);
+                if d_lo.is_finite() && d_lo >= 1.0 {
+                    lo = (d_lo.floor() as usize).min(longest);
+                }
+                let r5 = rise * rise * rise * rise * rise;
+                let d_hi = (r5 / b).cbrt() / dt_s * (1.0 + MARGIN);
+                if d_hi.is_finite() && d_hi >= 0.0 {
+                    hi = (d_hi.ceil() as usize).clamp(lo, longest);
+                }
+            }
+            let (ends, inv) = (&v[i + lo..=i + hi], &inv_d3[lo..=hi]);
+            // a branch-free pass for the row's maximum; its position is
+            // found once, in the best row, at the end
             let row_max = ends.iter().zip(inv).map(value).fold(0.0f64, f64::max);
-            if row_max > best[m].0 {
-                let k = ends
-                    .iter()
-                    .zip(inv)
-                    .position(|p| value(p) == row_max)
-                    .expect("the maximum is attained");
-                best[m] = (row_max, i, i + 1 + k);
+            if row_max > b || (row_max == b && b > 0.0 && rank(i) < rank(best[m].1)) {
+                best[m] = (row_max, i, lo, hi);
             }
         }
     }
+    let best = best.map(|(sq, i, lo, hi)| {
+        if sq <= 0.0 {
+            return (sq, 0, 0);
+        }
+        let base = v[i];
+        let k = v[i + lo..=i + hi]
+            .iter()
+            .zip(&inv_d3[lo..=hi])
+            .position(|(vj, c)| {
+                let x = (vj - base).max(0.0);
+                let x2 = x * x;
+                x2 * x2 * x * c == sq
+            })
+            .expect("the maximum is attained");
+        (sq, i, i + lo + k)
+    });
     best.map(|(sq, i, j)| Hic {
         value: sq.sqrt(),
         t1_s: t0_s + i as f64 * dt_s,
@@ -125,8 +195,10 @@ pub fn a3ms_cumulative(dt_s: f64, a_g: &[f64]) -> f64 {
         return 0.0;
     }
     let mut sorted = a_g.to_vec();
-    sorted.sort_by(|a, b| b.total_cmp(a));
-    sorted[k - 1]
+    // the k-th largest (a selection, not a whole sort)
+    *sorted
+        .select_nth_unstable_by(k - 1, |a, b| b.total_cmp(a))
+        .1
 }
 
 /// The largest value.
@@ -269,6 +341,59 @@ mod tests {
             sliding_max(&[1.0, 3.0, 2.0, 0.0, 5.0], 1),
             vec![3.0, 3.0, 2.0, 5.0, 5.0]
         );
+    }
+
+    #[test]
+    fn pruned_rows_and_lengths_find_the_full_searchs_window() {
+        // noisy pulses of every shape (a plain search over every window is
+        // the reference): the pruning is exact, so the same value and window
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut noise = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..40 {
+            let n = 200 + 37 * case;
+            let (width, centre) = (20.0 + 7.0 * case as f64, n as f64 * noise());
+            let a: Vec<f64> = (0..n)
+                .map(|k| {
+                    let x = (k as f64 - centre) / width;
+                    100.0 * (-x * x).exp() + 30.0 * noise() + if case % 3 == 0 { -5.0 } else { 0.0 }
+                })
+                .collect();
+            for window_s in [0.015, 0.036] {
+                let got = hic(0.0, DT, &a, window_s);
+                let mut v = vec![0.0];
+                for k in 1..n {
+                    v.push(v[k - 1] + 0.5 * (a[k - 1] + a[k]) * DT);
+                }
+                let most = ((window_s / DT) * (1.0 + 1e-12)).floor() as usize;
+                let mut full = (0.0f64, 0, 0);
+                for i in 0..n {
+                    for j in i + 1..n.min(i + most + 1) {
+                        let d = (j - i) as f64 * DT;
+                        let x = (v[j] - v[i]).max(0.0);
+                        let sq = x.powi(5) / d.powi(3);
+                        if sq > full.0 {
+                            full = (sq, i, j);
+                        }
+                    }
+                }
+                assert!(
+                    (got.value / full.0.sqrt() - 1.0).abs() < 1e-12,
+                    "case {case}, {window_s} s: {} vs {}",
+                    got.value,
+                    full.0.sqrt()
+                );
+                assert_eq!(
+                    (got.t1_s, got.t2_s),
+                    (full.1 as f64 * DT, full.2 as f64 * DT),
+                    "case {case}, {window_s} s: the window"
+                );
+            }
+        }
     }
 
     #[test]
