@@ -70,8 +70,81 @@ impl Sample {
         }
     }
 
+    /// The first channel in [`Channel::ALL`] order whose value is not
+    /// finite, if any. Checked on the stored numbers first: when every one
+    /// is finite and the head's resultant cannot overflow (each axis below
+    /// 1e300 m/s²), every channel is finite and no channel is computed.
+    pub fn first_non_finite(&self) -> Option<Channel> {
+        let (s, a) = (&self.state, &self.accelerations);
+        let [ax, ay] = self.head_accel_m_per_s2;
+        let stored = [
+            s.x1_m,
+            s.v1_m_per_s,
+            s.theta2_rad,
+            s.theta3_rad,
+            s.omega2_rad_per_s,
+            s.omega3_rad_per_s,
+            a.a1_m_per_s2,
+            a.eps2_rad_per_s2,
+            a.eps3_rad_per_s2,
+            self.v_cg3_rel_m_per_s,
+            self.energy_j,
+            self.penetration_m,
+            self.contact_force_n,
+        ];
+        if stored.iter().all(|v| v.is_finite()) && ax.abs() < 1e300 && ay.abs() < 1e300 {
+            return None;
+        }
+        Channel::ALL
+            .iter()
+            .copied()
+            .find(|c| !self.value(*c).is_finite())
+    }
+
     /// The channel values in [`Channel::ALL`] order.
     pub fn values(&self) -> [f64; Channel::ALL.len()] {
         Channel::ALL.map(|c| self.value(c))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_non_finite_channel_is_the_one_the_channel_list_finds() {
+        // every channel made non-finite in turn, through the field it reads
+        let model = Model::from_scenario(&crate::Scenario::built_in());
+        let clean = Sample::new(&model, 0.0, model.initial, Accelerations::default());
+        assert_eq!(clean.first_non_finite(), None);
+        let mut overflowing = clean;
+        overflowing.head_accel_m_per_s2 = [1.5e308, 1.5e308];
+        let find = |s: &Sample| Channel::ALL.into_iter().find(|c| !s.value(*c).is_finite());
+        assert_eq!(find(&overflowing), Some(Channel::HeadAG));
+        assert_eq!(overflowing.first_non_finite(), Some(Channel::HeadAG));
+        for field in 0..16 {
+            let mut s = clean;
+            let nan = f64::NAN;
+            match field {
+                0 => s.state.x1_m = nan,
+                1 => s.state.v1_m_per_s = nan,
+                2 => s.state.theta2_rad = nan,
+                3 => s.state.theta3_rad = nan,
+                4 => s.state.omega2_rad_per_s = nan,
+                5 => s.state.omega3_rad_per_s = nan,
+                6 => s.accelerations.a1_m_per_s2 = nan,
+                7 => s.accelerations.eps2_rad_per_s2 = nan,
+                8 => s.accelerations.eps3_rad_per_s2 = f64::INFINITY,
+                9 => s.v_cg3_rel_m_per_s = nan,
+                10 => s.energy_j = nan,
+                11 => s.head_accel_m_per_s2[0] = nan,
+                12 => s.head_accel_m_per_s2[1] = f64::NEG_INFINITY,
+                13 => s.penetration_m = nan,
+                14 => s.contact_force_n = nan,
+                _ => s.pulse_work_j = nan, // not a channel
+            }
+            assert_eq!(s.first_non_finite(), find(&s), "field {field}");
+            assert_eq!(s.first_non_finite().is_none(), field == 15, "field {field}");
+        }
     }
 }

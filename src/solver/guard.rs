@@ -101,10 +101,7 @@ impl<'m> Guarded<'m> {
 
     fn judge(&mut self, sample: &Sample) -> Result<(), SolveError> {
         let solver = self.inner.kind();
-        if let Some(channel) = crate::history::Channel::ALL
-            .iter()
-            .find(|c| !sample.value(**c).is_finite())
-        {
+        if let Some(channel) = sample.first_non_finite() {
             return Err(SolveError::NonFiniteChannel {
                 solver,
                 t_s: sample.t_s,
