@@ -30,27 +30,73 @@ pub struct KeyFigures {
     pub rows: u64,
 }
 
+/// What the figures keep of a sample: a channel, with its time and its
+/// sampled derivative (0 where none is sampled). A few numbers, not the
+/// whole sample: the accumulator copies one at every push.
+#[derive(Clone, Copy, Debug, Default)]
+struct Knot {
+    t: f64,
+    y: f64,
+    d: f64,
+}
+
+fn segment(a: &Knot, b: &Knot) -> Hermite {
+    Hermite {
+        t0: a.t,
+        t1: b.t,
+        y0: a.y,
+        y1: b.y,
+        d0: a.d,
+        d1: b.d,
+    }
+}
+
 /// A running maximum that keeps its neighbours for refinement.
 #[derive(Default)]
 struct Peak {
-    before: Option<Sample>,
-    best: Option<Sample>,
-    after: Option<Sample>,
+    before: Option<Knot>,
+    best: Option<Knot>,
+    after: Option<Knot>,
 }
 
 impl Peak {
-    fn offer(&mut self, previous: Option<&Sample>, s: &Sample, value: impl Fn(&Sample) -> f64) {
+    fn offer(&mut self, previous: Option<Knot>, k: Knot) {
         match &self.best {
-            Some(b) if value(s) <= value(b) => {
+            Some(b) if k.y <= b.y => {
                 if self.after.is_none() {
-                    self.after = Some(*s);
+                    self.after = Some(k);
                 }
             }
             _ => {
-                self.before = previous.copied();
-                self.best = Some(*s);
+                self.before = previous;
+                self.best = Some(k);
                 self.after = None;
             }
+        }
+    }
+}
+
+/// What the accumulator keeps of the latest sample.
+#[derive(Clone, Copy, Debug)]
+struct Latest {
+    x1: Knot,
+    v1: Knot,
+    v_cg3: Knot,
+    theta2_rad: f64,
+    theta3_rad: f64,
+    energy_j: f64,
+}
+
+impl Latest {
+    fn of(s: &Sample) -> Latest {
+        let knot = |y, d| Knot { t: s.t_s, y, d };
+        Latest {
+            x1: knot(s.state.x1_m, s.state.v1_m_per_s),
+            v1: knot(s.state.v1_m_per_s, s.accelerations.a1_m_per_s2),
+            v_cg3: knot(s.v_cg3_rel_m_per_s, 0.0),
+            theta2_rad: s.state.theta2_rad,
+            theta3_rad: s.state.theta3_rad,
+            energy_j: s.energy_j,
         }
     }
 }
@@ -58,8 +104,9 @@ impl Peak {
 /// Accumulates [`KeyFigures`] from a stream of samples.
 #[derive(Default)]
 pub struct FigureAccumulator {
-    first: Option<Sample>,
-    last: Option<Sample>,
+    /// v1 and E at the first sample.
+    first: Option<(f64, f64)>,
+    last: Option<Latest>,
     rows: u64,
     x1: Peak,
     v_cg3: Peak,
@@ -70,69 +117,45 @@ pub struct FigureAccumulator {
 /// Time resolution of refined crossings.
 const ROOT_TOL_S: f64 = 1e-12;
 
-fn x1_segment(a: &Sample, b: &Sample) -> Hermite {
-    Hermite {
-        t0: a.t_s,
-        t1: b.t_s,
-        y0: a.state.x1_m,
-        y1: b.state.x1_m,
-        d0: a.state.v1_m_per_s,
-        d1: b.state.v1_m_per_s,
-    }
-}
-
-fn v1_segment(a: &Sample, b: &Sample) -> Hermite {
-    Hermite {
-        t0: a.t_s,
-        t1: b.t_s,
-        y0: a.state.v1_m_per_s,
-        y1: b.state.v1_m_per_s,
-        d0: a.accelerations.a1_m_per_s2,
-        d1: b.accelerations.a1_m_per_s2,
-    }
-}
-
 impl FigureAccumulator {
     pub fn new() -> Self {
         Self::default()
     }
 
     pub fn push(&mut self, s: &Sample) {
-        let first = *self.first.get_or_insert(*s);
+        let (v0, e0) = *self.first.get_or_insert((s.state.v1_m_per_s, s.energy_j));
+        let latest = Latest::of(s);
         if let Some(prev) = &self.last
             && self.t_v1_zero_s.is_none()
         {
-            let v0 = first.state.v1_m_per_s;
-            let (a, b) = (prev.state.v1_m_per_s, s.state.v1_m_per_s);
+            let (a, b) = (prev.v1.y, latest.v1.y);
             if v0 != 0.0 && a.signum() == v0.signum() && (b == 0.0 || b.signum() != v0.signum()) {
-                self.t_v1_zero_s = v1_segment(prev, s).root(ROOT_TOL_S);
+                self.t_v1_zero_s = segment(&prev.v1, &latest.v1).root(ROOT_TOL_S);
             }
         }
         let previous = self.last;
-        self.x1.offer(previous.as_ref(), s, |s| s.state.x1_m);
-        self.v_cg3
-            .offer(previous.as_ref(), s, |s| s.v_cg3_rel_m_per_s);
+        self.x1.offer(previous.map(|p| p.x1), latest.x1);
+        self.v_cg3.offer(previous.map(|p| p.v_cg3), latest.v_cg3);
         self.max_energy_dev_j = self
             .max_energy_dev_j
             // under a pulse, the departure from the balance with the work
             // the prescribed motion did (0 otherwise)
-            .max((s.energy_j - s.pulse_work_j - first.energy_j).abs());
-        self.last = Some(*s);
+            .max((s.energy_j - s.pulse_work_j - e0).abs());
+        self.last = Some(latest);
         self.rows += 1;
     }
 
     /// The figures; `None` before any sample.
     pub fn figures(&self) -> Option<KeyFigures> {
-        let (first, last) = (self.first?, self.last?);
-        let (t_max_x1_s, max_x1_m) = refine_hermite(&self.x1, x1_segment);
+        let ((_, e0), last) = (self.first?, self.last?);
+        let (t_max_x1_s, max_x1_m) = refine_hermite(&self.x1);
         let (t_max_v_cg3_rel_s, max_v_cg3_rel_m_per_s) = refine_parabola(&self.v_cg3);
-        let e0 = first.energy_j;
         Some(KeyFigures {
             max_x1_m,
             t_max_x1_s,
             t_v1_zero_s: self.t_v1_zero_s,
-            theta2_end_rad: last.state.theta2_rad,
-            theta3_end_rad: last.state.theta3_rad,
+            theta2_end_rad: last.theta2_rad,
+            theta3_end_rad: last.theta3_rad,
             max_v_cg3_rel_m_per_s,
             t_max_v_cg3_rel_s,
             energy_initial_j: e0,
@@ -143,15 +166,15 @@ impl FigureAccumulator {
             } else {
                 self.max_energy_dev_j
             },
-            t_end_s: last.t_s,
+            t_end_s: last.x1.t,
             rows: self.rows,
         })
     }
 }
 
-fn refine_hermite(peak: &Peak, segment: fn(&Sample, &Sample) -> Hermite) -> (f64, f64) {
+fn refine_hermite(peak: &Peak) -> (f64, f64) {
     let best = peak.best.expect("a peak exists once a sample was pushed");
-    let mut result = (best.t_s, segment(&best, &best).y0);
+    let mut result = (best.t, best.y);
     for seg in [
         peak.before.map(|b| segment(&b, &best)),
         peak.after.map(|a| segment(&best, &a)),
@@ -170,15 +193,8 @@ fn refine_hermite(peak: &Peak, segment: fn(&Sample, &Sample) -> Hermite) -> (f64
 fn refine_parabola(peak: &Peak) -> (f64, f64) {
     let best = peak.best.expect("a peak exists once a sample was pushed");
     match (peak.before, peak.after) {
-        (Some(b), Some(a)) => parabolic_peak(
-            [b.t_s, best.t_s, a.t_s],
-            [
-                b.v_cg3_rel_m_per_s,
-                best.v_cg3_rel_m_per_s,
-                a.v_cg3_rel_m_per_s,
-            ],
-        ),
-        _ => (best.t_s, best.v_cg3_rel_m_per_s),
+        (Some(b), Some(a)) => parabolic_peak([b.t, best.t, a.t], [b.y, best.y, a.y]),
+        _ => (best.t, best.y),
     }
 }
 
