@@ -189,6 +189,16 @@ impl Model {
         self.head_point_rel_m(s, self.head_center_from_neck_m())
     }
 
+    /// [`head_center_rel_m`](Self::head_center_rel_m) from the state's sines
+    /// and cosines (the same operations, so the same numbers).
+    fn head_center_rel_with(&self, trig: &Trig) -> [f64; 2] {
+        let (l2, d) = (self.torso.length_m, self.head_center_from_neck_m());
+        [
+            l2 * trig.sin2 + d * trig.sin3,
+            l2 * trig.cos2 + d * trig.cos3,
+        ]
+    }
+
     /// The head centre's velocity relative to body 1.
     pub fn head_center_velocity_rel_m_per_s(&self, s: &State) -> [f64; 2] {
         self.head_point_velocity_rel_m_per_s(s, self.head_center_from_neck_m())
@@ -280,7 +290,7 @@ impl Model {
         let (penetration_m, contact_force_n, contact_energy_j) =
             match (&self.contact, &self.contact_law) {
                 (Some(geometry), Some(_))
-                    if geometry.gap_lower_bound_m(self.head_center_rel_m(s)) > 0.0 =>
+                    if geometry.gap_lower_bound_m(self.head_center_rel_with(trig)) > 0.0 =>
                 {
                     (0.0, 0.0, 0.0)
                 }
