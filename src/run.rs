@@ -302,25 +302,7 @@ pub fn simulate_reporting(
     }
     let analytic = result_of(SolverKind::Analytic);
     let engine = result_of(SolverKind::Engine);
-    let comparison = comparison.map(|c| Comparison {
-        channels: c.result(),
-        contact: match (&analytic, &engine) {
-            (Some(a), Some(e)) => a
-                .contact
-                .as_ref()
-                .zip(e.contact.as_ref())
-                .map(|(a, e)| ContactComparison::new(a, e)),
-            _ => None,
-        },
-        injury: match (&analytic, &engine) {
-            (Some(a), Some(e)) => a
-                .injury
-                .as_ref()
-                .zip(e.injury.as_ref())
-                .map(|(a, e)| InjuryComparison::new(a, e)),
-            _ => None,
-        },
-    });
+    let comparison = comparison.map(|c| comparison_of(&c, &analytic, &engine));
     let results = Results {
         analytic,
         engine,
@@ -332,6 +314,54 @@ pub fn simulate_reporting(
         histories,
         heads,
     })
+}
+
+/// The comparison of two solvers' results, from the channels' accumulated
+/// differences.
+fn comparison_of(
+    channels: &ComparisonAccumulator,
+    analytic: &Option<SolverResult>,
+    engine: &Option<SolverResult>,
+) -> Comparison {
+    Comparison {
+        channels: channels.result(),
+        contact: match (analytic, engine) {
+            (Some(a), Some(e)) => a
+                .contact
+                .as_ref()
+                .zip(e.contact.as_ref())
+                .map(|(a, e)| ContactComparison::new(a, e)),
+            _ => None,
+        },
+        injury: match (analytic, engine) {
+            (Some(a), Some(e)) => a
+                .injury
+                .as_ref()
+                .zip(e.injury.as_ref())
+                .map(|(a, e)| InjuryComparison::new(a, e)),
+            _ => None,
+        },
+    }
+}
+
+/// The [`Results`] of both solvers from two separate runs' results and
+/// kept histories ([`Keep::Histories`]), as [`simulate`] builds them when
+/// both run side by side: what [`judge`] needs. A study of the engine's
+/// settings runs the analytic reference once and pairs it with each.
+pub fn pair(analytic: (SolverResult, &[Sample]), engine: (SolverResult, &[Sample])) -> Results {
+    // both histories are prefixes of the one output grid (a run that
+    // stopped at a contact ends early), as the side-by-side run compares
+    let mut channels = ComparisonAccumulator::new();
+    for (a, e) in analytic.1.iter().zip(engine.1) {
+        channels.push(a, e);
+    }
+    let (analytic, engine) = (Some(analytic.0), Some(engine.0));
+    let comparison = Some(comparison_of(&channels, &analytic, &engine));
+    Results {
+        analytic,
+        engine,
+        comparison,
+    }
 }
 
 /// The results of one solver, nothing written.
