@@ -57,9 +57,10 @@ pub fn hics<const M: usize>(
     // bound does not beat the best so far is skipped; in a row, only the
     // lengths where the bound still beats it are scanned: d²·A_i⁵ > best
     // and D_i⁵/d³ > best. The row of the highest bound goes first, so the
-    // best found is large early and most rows and lengths are skipped. (A margin of
-    // 1e-6 on every bound covers the round-off of ΔV.) The result is the
-    // full search's, window for window.
+    // best found is large early and most rows and lengths are skipped. (A
+    // margin of 1e-6 on every bound covers the round-off of ΔV.) The result
+    // is the full search's, window for window: of equal windows, the one
+    // first in its order (`rank`) is kept.
     let peak_at = (0..n)
         .max_by(|&a, &b| a_g[a].total_cmp(&a_g[b]))
         .unwrap_or(0);
