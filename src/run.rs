@@ -12,7 +12,7 @@ use crate::output::{OnError, OutputError};
 use crate::report::summary::{RunSummary, SolverSummary};
 pub use crate::results::{Comparison, Results, SolverResult};
 use crate::scenario::{Scenario, ScenarioError};
-use crate::solver::{AnalyticSolver, EngineSolver, RunError, Solver, SolverKind};
+use crate::solver::{EngineSolver, RunError, Solver, SolverKind};
 use std::path::{Path, PathBuf};
 
 /// Anything that can stop `occupant run`.
@@ -161,9 +161,10 @@ fn make_solver<'m>(
 ) -> Box<dyn Solver + 'm> {
     let (solver, dt_s): (Box<dyn Solver + 'm>, f64) = match kind {
         SolverKind::Analytic => (
-            Box::new(
-                AnalyticSolver::new(model, scenario.analytic.dt_s)
-                    .stop_at_contact(scenario.simulation.stop_at_contact),
+            crate::solver::analytic::solver(
+                model,
+                &scenario.analytic,
+                scenario.simulation.stop_at_contact,
             ),
             scenario.analytic.dt_s,
         ),
@@ -509,7 +510,7 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
         ),
     };
     let mut solver: Box<dyn Solver + '_> = match kind {
-        SolverKind::Analytic => Box::new(AnalyticSolver::new(&model, scenario.analytic.dt_s)),
+        SolverKind::Analytic => crate::solver::analytic::solver(&model, &scenario.analytic, false),
         SolverKind::Engine => Box::new(EngineSolver::new(
             &model,
             &scenario.engine,

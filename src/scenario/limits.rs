@@ -100,6 +100,24 @@ pub(crate) const STEP_S: Range = Range {
     why: "below a nanosecond a step loses its own digits when added to the time",
 };
 
+/// The analytic solver's DOP853 relative tolerance: below 1e-14 the local
+/// error it asks for is under f64's round-off (the steps would shrink
+/// without end); above 1e-2 the result is no longer a solution to judge.
+pub(crate) const RTOL: Range = Range {
+    lo: 1e-14,
+    open_lo: false,
+    hi: 1e-2,
+    why: "below 1e-14 the error asked for is under f64's round-off, and above 1e-2 the result is not worth judging",
+};
+/// DOP853's absolute tolerance, in each state's own unit (m, rad, m/s,
+/// rad/s, J): a floor for components passing through zero.
+pub(crate) const ATOL: Range = Range {
+    lo: 1e-16,
+    open_lo: false,
+    hi: 1.0,
+    why: "an error floor below 1e-16 is under round-off, and above 1 (metre, radian) it is no floor",
+};
+
 /// The head's radius \[m\] and panel coordinates \[m\].
 pub(crate) const HEAD_RADIUS_M: Range = Range {
     lo: 1e-3,

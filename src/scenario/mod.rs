@@ -31,6 +31,17 @@ pub const MAX_ROWS: u64 = 10_000_000;
 /// `scenarios/README.md`: at 1e-4 s the paper run's end angles are within
 /// 1e-9 rad of a 1e-6 s run, and the step divides the default output interval.
 pub const DEFAULT_ANALYTIC_DT_S: f64 = 1e-4;
+/// Default relative tolerance of the analytic solver's DOP853: the angles
+/// of the paper, paper_impact and sled_half_sine runs are then within 5e-11
+/// rad of a converged reference at every output time, 20 times inside the
+/// 1e-9 rad asked (at 1e-10 the paper's θ3 is off by 6.5e-10, too near it);
+/// measured in `tests/dop853_validation.rs`, listed in scenarios/README.md
+/// ("The analytic methods").
+pub const DEFAULT_ANALYTIC_RTOL: f64 = 1e-11;
+/// Default absolute tolerance of DOP853 (in each state's unit: m, rad, m/s,
+/// rad/s, J): an error floor for components near zero, far below the 1e-9
+/// rad the angles are held to.
+pub const DEFAULT_ANALYTIC_ATOL: f64 = 1e-13;
 /// Default sampling of the written histories: 10 kHz, the rate crash data
 /// are compared at (ISO/TS 18571, SAE J211 channel classes).
 pub const DEFAULT_OUTPUT_INTERVAL_S: f64 = 1e-4;
@@ -221,10 +232,46 @@ pub struct Simulation {
     pub stop_at_contact: bool,
 }
 
-/// Settings of the analytic (RK4) solver.
+/// How the analytic solver integrates the equations of motion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AnalyticMethod {
+    /// Classical RK4 at the fixed step `dt_s`.
+    Rk4,
+    /// Adaptive Dormand–Prince 8(5,3) at the tolerances `rtol`, `atol`,
+    /// with dense output.
+    Dop853,
+}
+
+impl AnalyticMethod {
+    /// The name the scenario key `[analytic] method` takes.
+    pub const fn name(self) -> &'static str {
+        match self {
+            AnalyticMethod::Rk4 => "rk4",
+            AnalyticMethod::Dop853 => "dop853",
+        }
+    }
+}
+
+/// Settings of the analytic solver.
 #[derive(Clone, Debug, PartialEq)]
 pub struct AnalyticSettings {
+    /// RK4's step (unused by DOP853, which chooses its own).
     pub dt_s: f64,
+    /// The method the scenario names; `None` when it names none, and the
+    /// command chooses: `occupant run` RK4, `check` and `sweep` DOP853
+    /// (see [`Scenario::preferring_dop853`]).
+    pub method: Option<AnalyticMethod>,
+    /// DOP853's relative tolerance (unused by RK4).
+    pub rtol: f64,
+    /// DOP853's absolute tolerance (unused by RK4).
+    pub atol: f64,
+}
+
+impl AnalyticSettings {
+    /// The method that runs: the scenario's, else RK4.
+    pub fn method(&self) -> AnalyticMethod {
+        self.method.unwrap_or(AnalyticMethod::Rk4)
+    }
 }
 
 /// Settings of the Rapier cross-check.
@@ -262,6 +309,14 @@ impl Scenario {
         let text = String::from_utf8(bytes)
             .map_err(|_| read_error(std::io::Error::other("the file is not UTF-8 text")))?;
         Scenario::parse(&text, path)
+    }
+
+    /// The scenario with the analytic method DOP853 unless it names one:
+    /// what `occupant check` and `occupant sweep` run, where the adaptive
+    /// method's speed is felt most (`occupant run` keeps RK4).
+    pub fn preferring_dop853(mut self) -> Scenario {
+        self.analytic.method.get_or_insert(AnalyticMethod::Dop853);
+        self
     }
 
     /// The paper's scenario, built into the binary.
@@ -445,23 +500,62 @@ impl Scenario {
             stop_at_contact: s.bool_or("stop_at_contact", false)?,
         };
 
-        let analytic = match root.table("analytic", &["dt_s"])? {
-            None => AnalyticSettings {
-                dt_s: DEFAULT_ANALYTIC_DT_S.min(t_end_s),
-            },
+        let default_analytic = AnalyticSettings {
+            dt_s: DEFAULT_ANALYTIC_DT_S.min(t_end_s),
+            method: None,
+            rtol: DEFAULT_ANALYTIC_RTOL,
+            atol: DEFAULT_ANALYTIC_ATOL,
+        };
+        let analytic = match root.table("analytic", &["method", "dt_s", "rtol", "atol"])? {
+            None => default_analytic,
             Some(a) => {
-                let dt_s = a.number_or(
-                    "dt_s",
-                    DEFAULT_ANALYTIC_DT_S.min(t_end_s),
-                    Rule::Range(limits::STEP_S),
-                )?;
+                let method = match a.string("method")? {
+                    None => None,
+                    Some("rk4") => Some(AnalyticMethod::Rk4),
+                    Some("dop853") => Some(AnalyticMethod::Dop853),
+                    Some(_) => {
+                        return Err(a.invalid(
+                            "method",
+                            "must be \"rk4\" (fixed step dt_s) or \"dop853\" (adaptive, tolerances rtol and atol)",
+                        ));
+                    }
+                };
+                // A key the method would ignore is refused, not silently dropped.
+                if method == Some(AnalyticMethod::Dop853) && a.has("dt_s") {
+                    return Err(a.invalid(
+                        "dt_s",
+                        "is RK4's fixed step, and method = \"dop853\" chooses its own steps: remove it and set rtol / atol instead, or use method = \"rk4\"",
+                    ));
+                }
+                for key in ["rtol", "atol"] {
+                    if method != Some(AnalyticMethod::Dop853) && a.has(key) {
+                        return Err(a.invalid(
+                            key,
+                            format!(
+                                "is a tolerance of method = \"dop853\", and the method here is {}: set method = \"dop853\" to use it, or remove it",
+                                if method.is_some() {
+                                    "\"rk4\""
+                                } else {
+                                    "not set (RK4 for `occupant run`)"
+                                }
+                            ),
+                        ));
+                    }
+                }
+                let dt_s =
+                    a.number_or("dt_s", default_analytic.dt_s, Rule::Range(limits::STEP_S))?;
                 if dt_s > t_end_s {
                     return Err(a.invalid(
                         "dt_s",
                         format!("must not exceed simulation.t_end_s = {t_end_s}"),
                     ));
                 }
-                AnalyticSettings { dt_s }
+                AnalyticSettings {
+                    dt_s,
+                    method,
+                    rtol: a.number_or("rtol", DEFAULT_ANALYTIC_RTOL, Rule::Range(limits::RTOL))?,
+                    atol: a.number_or("atol", DEFAULT_ANALYTIC_ATOL, Rule::Range(limits::ATOL))?,
+                }
             }
         };
 

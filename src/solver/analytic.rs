@@ -1,21 +1,43 @@
 //! The analytic solver: the paper's equations of motion integrated by the
-//! fixed-step RK4 of [`ode`](super::ode).
+//! fixed-step RK4 of [`ode`](super::ode) or the adaptive DOP853 of
+//! [`dop853`](super::dop853), through their one [`Integrator`] seam: the
+//! physics below is written once for both.
 //!
-//! **Contact.** With panels, the head's gap is watched at every RK4 step and
+//! **Steps.** RK4 lands its steps on every output time; DOP853 steps past
+//! them and gives the state there by its dense output, so output times
+//! never change its trajectory. Both end a step on every kink of a crash
+//! pulse, so no step straddles one.
+//!
+//! **Contact.** With panels, the head's gap is watched at every step (and,
+//! for DOP853, at every output time and along its dense output at most
+//! [`EVENT_SCAN_S`] apart, so no dip RK4's steps would see is missed), and
 //! its first zero crossing refined along the integrator's own trajectory
 //! (see [`Rk4::advance_watching`]) to 1e-12 s. With a `[contact]` law the
 //! impact is resolved by locating every switch of the law as an event and
 //! restarting the steps there: onset (gap = 0), the turn from loading to
 //! unloading (δ̇ = 0), reloading, and release (δ = 0). Between switches the
 //! force is smooth, so RK4 keeps its fourth order through the impact
-//! (measured in `tests/impact_validation.rs`).
+//! (measured in `tests/impact_validation.rs`), and DOP853 restarts (from
+//! its initial-step heuristic) at each switch.
 
-use super::ode::{AtEvent, OdeFailure, OdeSystem, Rk4};
+use super::dop853::{Dop853, Dop853Settings};
+use super::ode::{AtEvent, Integrator, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
 use crate::history::Sample;
 use crate::model::contact::law::{Branch, ContactLaw, penetration, response};
 use crate::model::contact::{ContactEvent, ContactGeometry};
 use crate::model::{Accelerations, Dynamics, Model, State};
+
+/// DOP853 watches the contact's event function along its dense output at
+/// least this often \[s\]: RK4's default step, so the adaptive steps miss no
+/// dip into a panel that RK4 would see.
+pub const EVENT_SCAN_S: f64 = crate::scenario::DEFAULT_ANALYTIC_DT_S;
+/// DOP853's shortest step \[s\]: the resolution events are located to; a
+/// step below it means the tolerances cannot be met.
+pub const MIN_STEP_S: f64 = super::ode::EVENT_TOL;
+/// DOP853's most steps per run, kept and rejected (a few seconds on one
+/// core; the paper's run takes about 30).
+pub const MAX_DOP853_STEPS: u64 = 10_000_000;
 
 /// Time scale that turns δ̇ into a length, so "δ reaches 0" and "δ̇
 /// reaches 0" can share one event function \[s\].
@@ -81,13 +103,16 @@ impl OdeSystem<N> for Equations<'_> {
     }
 }
 
-/// RK4 on A(q)·q̈ = F(q, q̇) + Q_contact; accelerations in the samples come
-/// from the equations of motion at the sampled state.
-pub struct AnalyticSolver<'m> {
+/// RK4 or DOP853 on A(q)·q̈ = F(q, q̇) + Q_contact; accelerations in the
+/// samples come from the equations of motion at the sampled state.
+pub struct AnalyticSolver<'m, I: Integrator<N> = Rk4<N>> {
     model: &'m Model,
     equations: Equations<'m>,
+    /// RK4's step, for messages.
     dt_s: f64,
-    rk4: Rk4<N>,
+    /// DOP853's (rtol, atol), for messages.
+    tolerances: (f64, f64),
+    integrator: I,
     /// The pulse's kinks still ahead: the steps land on them.
     kinks: Vec<f64>,
     stop_at_contact: bool,
@@ -98,8 +123,64 @@ pub struct AnalyticSolver<'m> {
     stopped: bool,
 }
 
-impl<'m> AnalyticSolver<'m> {
+/// The initial state, work integral 0.
+fn initial(model: &Model) -> [f64; N] {
+    let y = model.initial.to_array();
+    [y[0], y[1], y[2], y[3], y[4], y[5], 0.0]
+}
+
+/// The analytic solver of `settings`' method (which the command has
+/// resolved: an unset method runs RK4).
+pub fn solver<'m>(
+    model: &'m Model,
+    settings: &crate::scenario::AnalyticSettings,
+    stop_at_contact: bool,
+) -> Box<dyn Solver + 'm> {
+    match settings.method() {
+        crate::scenario::AnalyticMethod::Rk4 => {
+            Box::new(AnalyticSolver::new(model, settings.dt_s).stop_at_contact(stop_at_contact))
+        }
+        crate::scenario::AnalyticMethod::Dop853 => Box::new(
+            AnalyticSolver::dop853(model, settings.rtol, settings.atol)
+                .stop_at_contact(stop_at_contact),
+        ),
+    }
+}
+
+impl<'m> AnalyticSolver<'m, Rk4<N>> {
+    /// RK4 at the fixed step `dt_s`.
     pub fn new(model: &'m Model, dt_s: f64) -> Self {
+        Self::with(model, Rk4::new(0.0, initial(model), dt_s), dt_s, (0.0, 0.0))
+    }
+}
+
+impl<'m> AnalyticSolver<'m, Dop853<N>> {
+    /// DOP853 at the tolerances `rtol`, `atol` (each state in its own unit).
+    pub fn dop853(model: &'m Model, rtol: f64, atol: f64) -> Self {
+        let settings = Dop853Settings {
+            rtol,
+            atol,
+            max_step: f64::INFINITY,
+            min_step: MIN_STEP_S,
+            max_steps: MAX_DOP853_STEPS,
+            event_scan: EVENT_SCAN_S,
+        };
+        Self::with(
+            model,
+            Dop853::new(0.0, initial(model), settings),
+            0.0,
+            (rtol, atol),
+        )
+    }
+
+    /// Steps taken so far: (kept, rejected).
+    pub fn step_counts(&self) -> (u64, u64) {
+        self.integrator.step_counts()
+    }
+}
+
+impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
+    fn with(model: &'m Model, integrator: I, dt_s: f64, tolerances: (f64, f64)) -> Self {
         AnalyticSolver {
             model,
             equations: Equations {
@@ -110,10 +191,8 @@ impl<'m> AnalyticSolver<'m> {
                 pulse: model.base.pulse().is_some(),
             },
             dt_s,
-            rk4: {
-                let y = model.initial.to_array();
-                Rk4::new(0.0, [y[0], y[1], y[2], y[3], y[4], y[5], 0.0], dt_s)
-            },
+            tolerances,
+            integrator,
             kinks: model
                 .base
                 .pulse()
@@ -133,7 +212,7 @@ impl<'m> AnalyticSolver<'m> {
     }
 
     pub fn state(&self) -> State {
-        state_of(self.rk4.y())
+        state_of(self.integrator.y())
     }
 
     /// The contact law's current mode.
@@ -174,10 +253,29 @@ impl<'m> AnalyticSolver<'m> {
     }
 
     fn failed(&self) -> impl Fn(OdeFailure) -> SolveError + '_ {
-        |OdeFailure::NonFinite { t }| SolveError::NonFinite {
-            solver: SolverKind::Analytic,
-            t_s: t,
-            dt_s: self.dt_s,
+        |failure| {
+            let (rtol, atol) = self.tolerances;
+            match failure {
+                OdeFailure::NonFinite { t } => SolveError::NonFinite {
+                    solver: SolverKind::Analytic,
+                    t_s: t,
+                    dt_s: self.dt_s,
+                },
+                OdeFailure::StepTooSmall { t, h } => SolveError::Tolerances {
+                    t_s: t,
+                    cause: format!(
+                        "it needed a step of {h:.3e} s, below its smallest ({MIN_STEP_S:e} s)"
+                    ),
+                    rtol,
+                    atol,
+                },
+                OdeFailure::TooManySteps { t, steps } => SolveError::Tolerances {
+                    t_s: t,
+                    cause: format!("it had taken {steps} steps, the most a run may take"),
+                    rtol,
+                    atol,
+                },
+            }
         }
     }
 
@@ -190,29 +288,31 @@ impl<'m> AnalyticSolver<'m> {
                 break;
             }
             self.kinks.pop();
-            if kink > self.rk4.t() && !self.integrate_smoothly_to(kink)? {
+            if kink > self.integrator.t() && !self.integrate_smoothly_to(kink, kink)? {
                 return Ok(false);
             }
         }
-        self.integrate_smoothly_to(t_s)
+        let horizon = self.kinks.last().copied().unwrap_or(f64::INFINITY);
+        self.integrate_smoothly_to(t_s, horizon)
     }
 
-    /// Advances to `t_s` through every contact event on the way; `false`
-    /// when the run stopped at the first contact.
-    fn integrate_smoothly_to(&mut self, t_s: f64) -> Result<bool, SolveError> {
+    /// Advances to `t_s` through every contact event on the way, no step
+    /// passing `horizon` (the next kink); `false` when the run stopped at
+    /// the first contact.
+    fn integrate_smoothly_to(&mut self, t_s: f64, horizon: f64) -> Result<bool, SolveError> {
         let model = self.model;
         let Some(geometry) = model.contact.as_ref() else {
-            self.rk4
-                .advance_to(&self.equations, t_s)
+            self.integrator
+                .advance_within(&self.equations, t_s, horizon)
                 .map_err(self.failed())?;
             return Ok(true);
         };
         let law = model.contact_law.is_some();
-        while self.rk4.t() < t_s {
+        while self.integrator.t() < t_s {
             let watching = law || self.contact.is_none();
             if !watching {
-                self.rk4
-                    .advance_to(&self.equations, t_s)
+                self.integrator
+                    .advance_within(&self.equations, t_s, horizon)
                     .map_err(self.failed())?;
                 break;
             }
@@ -226,8 +326,8 @@ impl<'m> AnalyticSolver<'m> {
                 AtEvent::Continue
             };
             let hit = self
-                .rk4
-                .advance_watching(&self.equations, t_s, Some(event), at_event)
+                .integrator
+                .advance_watching(&self.equations, t_s, horizon, Some(event), at_event)
                 .map_err(self.failed())?;
             let Some(hit) = hit else {
                 break;
@@ -258,7 +358,7 @@ impl<'m> AnalyticSolver<'m> {
     }
 }
 
-impl Solver for AnalyticSolver<'_> {
+impl<I: Integrator<N>> Solver for AnalyticSolver<'_, I> {
     fn kind(&self) -> SolverKind {
         SolverKind::Analytic
     }
@@ -277,22 +377,23 @@ impl Solver for AnalyticSolver<'_> {
         }
         // y' = (q̇, q̈): the sample's accelerations are the equations' own,
         // and the next step reuses them as its first stage.
-        let dydt = self.rk4.derivative(&self.equations);
+        let dydt = self.integrator.derivative(&self.equations);
         let accelerations = Accelerations {
             a1_m_per_s2: dydt[3],
             eps2_rad_per_s2: dydt[4],
             eps3_rad_per_s2: dydt[5],
         };
-        let t = self.rk4.t();
+        let t = self.integrator.t();
         let mut state = self.state();
         if let Some(pulse) = self.model.base.pulse() {
-            // the prescribed motion itself, exactly (RK4 integrates it to
-            // fourth order alongside the angles)
+            // the prescribed motion itself, exactly (the integrator
+            // carries it to its own order alongside the angles)
             state.x1_m = pulse.x1_m(t);
             state.v1_m_per_s = pulse.v1_m_per_s(t);
         }
         Ok(Some(
-            Sample::new(self.model, t, state, accelerations).with_pulse_work(self.rk4.y()[6]),
+            Sample::new(self.model, t, state, accelerations)
+                .with_pulse_work(self.integrator.y()[6]),
         ))
     }
 }

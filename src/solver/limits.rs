@@ -12,7 +12,7 @@ use super::SolverKind;
 use crate::model::contact::gap;
 use crate::model::contact::law::ContactLaw;
 use crate::model::{Model, State};
-use crate::scenario::{Scenario, ScenarioError, number};
+use crate::scenario::{AnalyticMethod, Scenario, ScenarioError, number};
 use nalgebra::{Matrix3, SymmetricEigen};
 
 /// RK4's stability bound on an undamped oscillator is ω·h = 2√2; a step is
@@ -41,6 +41,11 @@ pub fn check(
     initial_gap(scenario, model)?;
     for kind in kinds {
         match kind {
+            // DOP853 chooses its own steps (so no step-stability check
+            // applies, the contact's included) and bounds its work as it runs
+            SolverKind::Analytic if scenario.analytic.method() == AnalyticMethod::Dop853 => {
+                continue;
+            }
             SolverKind::Analytic => {
                 work(scenario, *kind)?;
                 rk4_stability(scenario, model)?;

@@ -2,6 +2,7 @@
 //! output times and hands back [`Sample`]s. They never print or write files.
 
 pub mod analytic;
+pub mod dop853;
 pub mod engine;
 pub mod guard;
 pub mod limits;
@@ -76,6 +77,18 @@ pub enum SolveError {
         bound_j: f64,
         scale_j: f64,
         dt_s: f64,
+    },
+    /// The analytic solver's DOP853 could not meet its tolerances (see
+    /// [`dop853`]): it needed a step below its smallest, or more steps than
+    /// it may take.
+    #[error(
+        "analytic solver (dop853): at t = {t_s} s {cause}, at analytic.rtol = {rtol} and analytic.atol = {atol}: the tolerances cannot be met here; loosen `analytic.rtol` (or `analytic.atol`), or check the scenario for a force far stiffer than the rest, or use method = \"rk4\" with a small `analytic.dt_s`"
+    )]
+    Tolerances {
+        t_s: f64,
+        cause: String,
+        rtol: f64,
+        atol: f64,
     },
     /// The contact law stiffened past the engine's explicit stability limit
     /// at this step (see [`limits`]).

@@ -1,5 +1,7 @@
 //! A fixed-step classical Runge–Kutta (RK4) integrator that knows no physics:
-//! it advances any first-order system y' = f(t, y) of N states.
+//! it advances any first-order system y' = f(t, y) of N states. The
+//! [`Integrator`] trait is the seam it shares with the adaptive
+//! [`Dop853`](super::dop853::Dop853), so a caller is written once for both.
 
 /// A first-order ODE system y' = f(t, y).
 pub trait OdeSystem<const N: usize> {
@@ -11,6 +13,11 @@ pub trait OdeSystem<const N: usize> {
 pub enum OdeFailure {
     /// The state stopped being finite at the end of the step that began at `t`.
     NonFinite { t: f64 },
+    /// An adaptive integrator needed a step below its smallest, `h`, at `t`
+    /// to meet its tolerances.
+    StepTooSmall { t: f64, h: f64 },
+    /// An adaptive integrator took its most steps (`steps`) before `t`.
+    TooManySteps { t: f64, steps: u64 },
 }
 
 fn axpy<const N: usize>(y: &[f64; N], h: f64, k: &[f64; N]) -> [f64; N] {
@@ -62,7 +69,13 @@ pub enum AtEvent {
 
 /// The root in s ∈ (0, h] of g(s), given g(0) > 0 ≥ g(h), by the Illinois
 /// variant of regula falsi (superlinear, and the bracket always holds).
-fn bracketed_root(mut g: impl FnMut(f64) -> f64, g0: f64, h: f64, gh: f64, tol: f64) -> f64 {
+pub(crate) fn bracketed_root(
+    mut g: impl FnMut(f64) -> f64,
+    g0: f64,
+    h: f64,
+    gh: f64,
+    tol: f64,
+) -> f64 {
     let (mut a, mut ga, mut b, mut gb) = (0.0, g0, h, gh);
     let mut side = 0i8;
     for _ in 0..200 {
@@ -89,6 +102,71 @@ fn bracketed_root(mut g: impl FnMut(f64) -> f64, g0: f64, h: f64, gh: f64, tol: 
         }
     }
     b
+}
+
+/// A one-step integrator advancing from its current point (t, y).
+///
+/// `advance_watching(system, t1, horizon, event, at_event)` moves the point
+/// to exactly `t1`; no step ends beyond `horizon` (≥ `t1`: a kink of the
+/// system's right-hand side), and a step that reaches it ends on it. An
+/// integrator with dense output may step past `t1` (up to `horizon`) and
+/// give the point there by interpolation; a fixed-step one lands on `t1`.
+/// The event function g is watched as [`Rk4::advance_watching`] describes:
+/// the first crossing from g > 0 to g ≤ 0, refined to [`EVENT_TOL`] on the
+/// integrator's own trajectory; with [`AtEvent::Stop`] the point becomes
+/// the event and the next step starts there afresh (the system may change).
+pub trait Integrator<const N: usize> {
+    fn t(&self) -> f64;
+    fn y(&self) -> &[f64; N];
+    /// f(t, y) at the current point (computed at most once).
+    fn derivative<S: OdeSystem<N>>(&mut self, system: &S) -> [f64; N];
+    fn advance_watching<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
+        &mut self,
+        system: &S,
+        t1: f64,
+        horizon: f64,
+        event: Option<G>,
+        at_event: AtEvent,
+    ) -> Result<Option<Event<N>>, OdeFailure>;
+    /// [`advance_watching`](Self::advance_watching) with no event.
+    fn advance_within<S: OdeSystem<N>>(
+        &mut self,
+        system: &S,
+        t1: f64,
+        horizon: f64,
+    ) -> Result<(), OdeFailure> {
+        self.advance_watching(
+            system,
+            t1,
+            horizon,
+            None::<fn(f64, &[f64; N]) -> f64>,
+            AtEvent::Continue,
+        )
+        .map(|_| ())
+    }
+}
+
+impl<const N: usize> Integrator<N> for Rk4<N> {
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn y(&self) -> &[f64; N] {
+        &self.y
+    }
+    fn derivative<S: OdeSystem<N>>(&mut self, system: &S) -> [f64; N] {
+        Rk4::derivative(self, system)
+    }
+    /// RK4 lands every step sequence on `t1`, so `horizon` changes nothing.
+    fn advance_watching<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
+        &mut self,
+        system: &S,
+        t1: f64,
+        _horizon: f64,
+        event: Option<G>,
+        at_event: AtEvent,
+    ) -> Result<Option<Event<N>>, OdeFailure> {
+        Rk4::advance_watching(self, system, t1, event, at_event)
+    }
 }
 
 /// Fixed-step RK4 from a current point (t, y), which also keeps f(t, y) once
