@@ -17,8 +17,8 @@
 //! restarting the steps there: onset (gap = 0), the turn from loading to
 //! unloading (δ̇ = 0), reloading, and release (δ = 0). Between switches the
 //! force is smooth, so RK4 keeps its fourth order through the impact
-//! (measured in `tests/impact_validation.rs`), and DOP853 restarts (from
-//! its initial-step heuristic) at each switch.
+//! (measured in `tests/impact_validation.rs`), and DOP853 starts a fresh
+//! step (no stage carried over) at each switch.
 
 use super::dop853::{Dop853, Dop853Settings};
 use super::ode::{AtEvent, Integrator, OdeFailure, OdeSystem, Rk4};

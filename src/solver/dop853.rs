@@ -10,7 +10,8 @@
 //!   when err ≤ 1; the next is h·clamp(0.9·err^(−1/8), 0.333, 6) (never
 //!   larger than a just-rejected step), the standard controller. The first
 //!   step comes from DOP853's `hinit` heuristic (an explicit Euler probe of
-//!   the second derivative), and so does the first after a restart.
+//!   the second derivative); after a restart at an event the controller's
+//!   last proposal is tried first.
 //! - **Dense output**: every kept step carries DOP853's 7th-order
 //!   interpolant (3 extra stages), so the point is moved to any time inside
 //!   the last step without shortening steps: output times never change the
@@ -376,7 +377,8 @@ impl<const N: usize> Dop853<N> {
         self.front_y = hit.y;
         self.front_f = None;
         self.last = None;
-        self.h_next = None;
+        // h_next stays: the controller's proposal beats a fresh `hinit`
+        // here (on paper_impact's four switches, 4 % fewer evaluations)
     }
 }
 
@@ -423,7 +425,10 @@ impl<const N: usize> Integrator<N> for Dop853<N> {
             }
             let b = self.front_t.min(t1);
             if let (Some(g), Some(g0)) = (&event, ga) {
-                let pieces = ((b - a) / self.settings.event_scan).ceil().clamp(1.0, 1e9) as u64;
+                // (a whole number of scans up to round-off is that number)
+                let pieces = ((b - a) / self.settings.event_scan - 1e-9)
+                    .ceil()
+                    .clamp(1.0, 1e9) as u64;
                 let (mut ta, mut g_ta) = (a, g0);
                 for p in 1..=pieces {
                     let tb = if p == pieces {

@@ -1,0 +1,305 @@
+//! Evidence for the analytic solver's DOP853 method (`[analytic] method =
+//! "dop853"`) against references it did not produce: RK4 at a hundredth of
+//! its default step (converged: within 7e-10 rad of DOP853 at rtol 1e-13 on
+//! these scenarios) at every output time, through the contact law's events
+//! and a pulse's kinks; the energy invariant, judged by the run's own guard;
+//! and the refusals of the scenario keys.
+
+mod common;
+
+use assert_cmd::Command;
+use common::paper_text;
+use occupant::Model;
+use occupant::history::{Channel, Sample};
+use occupant::run::solve;
+use occupant::scenario::{AnalyticMethod, Scenario};
+use occupant::solver::{self, SolverKind};
+use std::path::Path;
+
+/// What the default tolerances must meet on the angles, at every output time.
+const ANGLE_TOL_RAD: f64 = 1e-9;
+/// The reference: RK4 at a hundredth of its default step.
+const REFERENCE_DT_S: f64 = 1e-6;
+/// Contact onset and release times against the reference's.
+const EVENT_TOL_S: f64 = 1e-9;
+/// Relative drift of T + V allowed on a conservative run.
+const ENERGY_DRIFT_MAX: f64 = 1e-10;
+
+fn scenario(file: &str) -> Scenario {
+    Scenario::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenarios")
+            .join(file),
+    )
+    .expect("a repository scenario loads")
+}
+
+fn with_method(scenario: &Scenario, method: AnalyticMethod) -> Scenario {
+    let mut s = scenario.clone();
+    s.analytic.method = Some(method);
+    s
+}
+
+/// (onset, release) of each contact.
+type Intervals = Vec<(f64, Option<f64>)>;
+
+/// Every sample of an analytic run (on the grid a run samples at), and the
+/// contact intervals.
+fn run(scenario: &Scenario) -> (Vec<Sample>, Intervals) {
+    let model = Model::from_scenario(scenario);
+    let mut s = solver::analytic::solver(
+        &model,
+        &scenario.analytic,
+        scenario.simulation.stop_at_contact,
+    );
+    let grid = scenario
+        .simulation
+        .sampling_grid(scenario.contact.is_some());
+    let mut out = Vec::new();
+    solver::run(s.as_mut(), &grid, &mut [&mut out]).expect("run succeeds");
+    (out, s.contact_intervals())
+}
+
+/// DOP853 at the default tolerances, and the RK4 reference.
+fn dop853_and_reference(file: &str) -> (Vec<Sample>, Vec<Sample>, [Intervals; 2]) {
+    let s = scenario(file);
+    let (d, di) = run(&with_method(&s, AnalyticMethod::Dop853));
+    let mut r = with_method(&s, AnalyticMethod::Rk4);
+    r.analytic.dt_s = REFERENCE_DT_S;
+    let (rk, ri) = run(&r);
+    (d, rk, [di, ri])
+}
+
+/// The worst |a − b| of `channel` over two histories on the same times, and when.
+fn worst(a: &[Sample], b: &[Sample], channel: Channel) -> (f64, f64) {
+    assert_eq!(a.len(), b.len(), "same number of samples");
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            assert_eq!(x.t_s, y.t_s, "same output times");
+            ((x.value(channel) - y.value(channel)).abs(), x.t_s)
+        })
+        .fold((0.0, 0.0), |w, d| if d.0 > w.0 { d } else { w })
+}
+
+#[track_caller]
+fn assert_angles_match(file: &str, a: &[Sample], reference: &[Sample]) {
+    for channel in [Channel::Theta2, Channel::Theta3] {
+        let (diff, t) = worst(a, reference, channel);
+        assert!(
+            diff <= ANGLE_TOL_RAD,
+            "{file}: {} of DOP853 at the default tolerances differs from RK4 at {REFERENCE_DT_S:e} s by {diff:.3e} rad at t = {t} s (> {ANGLE_TOL_RAD:e})",
+            channel.name()
+        );
+    }
+}
+
+#[test]
+fn val_paper_angles_within_1e9_rad_of_the_converged_reference() {
+    let (d, rk, _) = dop853_and_reference("paper.toml");
+    assert_angles_match("paper", &d, &rk);
+    // the built-in scenario is the same case
+    let (b, _) = run(&with_method(&Scenario::built_in(), AnalyticMethod::Dop853));
+    assert_eq!(
+        worst(&b, &d, Channel::Theta3).0,
+        0.0,
+        "built-in = paper.toml"
+    );
+}
+
+#[test]
+fn val_impact_events_and_angles_match_the_converged_reference() {
+    let (d, rk, [di, ri]) = dop853_and_reference("paper_impact.toml");
+    assert_angles_match("paper_impact", &d, &rk);
+    assert_eq!(di.len(), ri.len(), "as many contacts: {di:?} vs {ri:?}");
+    assert!(!di.is_empty(), "the head hits the panel");
+    for ((onset, release), (r_onset, r_release)) in di.iter().zip(&ri) {
+        assert!(
+            (onset - r_onset).abs() < EVENT_TOL_S,
+            "onset {onset} vs {r_onset}"
+        );
+        let (release, r_release) = (release.expect("released"), r_release.expect("released"));
+        assert!(
+            (release - r_release).abs() < EVENT_TOL_S,
+            "release {release} vs {r_release}"
+        );
+    }
+}
+
+#[test]
+fn val_pulse_angles_match_the_converged_reference_across_its_kinks() {
+    let (d, rk, _) = dop853_and_reference("sled_half_sine.toml");
+    assert_angles_match("sled_half_sine", &d, &rk);
+}
+
+#[test]
+fn val_energy_is_conserved_and_every_guard_passes() {
+    for file in ["no_contact.toml", "paper.toml"] {
+        let s = with_method(&scenario(file), AnalyticMethod::Dop853);
+        let (samples, _) = run(&s);
+        let e0 = samples[0].energy_j;
+        let (drift, t) = samples
+            .iter()
+            .map(|x| ((x.energy_j - e0).abs() / e0.abs(), x.t_s))
+            .fold((0.0, 0.0), |w, d| if d.0 > w.0 { d } else { w });
+        assert!(
+            drift < ENERGY_DRIFT_MAX,
+            "{file}: relative energy drift {drift:.3e} at t = {t} s (> {ENERGY_DRIFT_MAX:e})"
+        );
+    }
+    // the run's own judges: limits, the energy and finiteness guard, contacts
+    for file in [
+        "no_contact.toml",
+        "paper.toml",
+        "paper_impact.toml",
+        "sled_half_sine.toml",
+        "stiff_panel.toml",
+        "two_panels.toml",
+    ] {
+        let s = with_method(&scenario(file), AnalyticMethod::Dop853);
+        if let Err(e) = solve(&s, SolverKind::Analytic) {
+            panic!("{file} with dop853: {e}");
+        }
+    }
+}
+
+#[test]
+fn val_watching_a_panel_without_a_law_leaves_the_trajectory_unchanged() {
+    let paper = with_method(&Scenario::built_in(), AnalyticMethod::Dop853);
+    let mut bare = paper.clone();
+    bare.panels.clear();
+    let (watched, _) = run(&paper);
+    let (plain, _) = run(&bare);
+    assert_eq!(
+        worst(&watched, &plain, Channel::Theta3).0,
+        0.0,
+        "the contact (AtEvent::Continue) must not change the steps"
+    );
+}
+
+#[test]
+fn val_output_times_do_not_change_the_trajectory() {
+    let fine = with_method(&Scenario::built_in(), AnalyticMethod::Dop853);
+    let mut coarse = fine.clone();
+    coarse.simulation.output_interval_s = 1e-2;
+    let (f, _) = run(&fine);
+    let (c, _) = run(&coarse);
+    for sample in &c {
+        let twin = f
+            .iter()
+            .find(|x| (x.t_s - sample.t_s).abs() < 1e-12)
+            .expect("every coarse time is a fine time");
+        // the same steps; the interpolant at the same time up to round-off
+        assert!(
+            (twin.state.theta3_rad - sample.state.theta3_rad).abs() < 1e-14,
+            "t = {}: {} vs {}",
+            sample.t_s,
+            twin.state.theta3_rad,
+            sample.state.theta3_rad
+        );
+    }
+}
+
+/// `text` with `[analytic] dt_s = 1e-4` replaced by `lines`.
+fn analytic(lines: &str) -> String {
+    let text = paper_text();
+    let old = "[analytic]\ndt_s = 1e-4";
+    assert!(text.contains(old), "paper.toml has an [analytic] dt_s line");
+    let end = text.find(old).unwrap() + old.len();
+    let rest = &text[end..];
+    let rest = &rest[rest.find('\n').unwrap_or(rest.len())..];
+    format!(
+        "{}[analytic]\n{lines}{rest}",
+        &text[..text.find(old).unwrap()]
+    )
+}
+
+#[track_caller]
+fn refused(lines: &str, needles: &[&str]) {
+    let err = Scenario::parse(&analytic(lines), Path::new("case.toml"))
+        .expect_err("refused")
+        .to_string();
+    for needle in needles {
+        assert!(err.contains(needle), "the error names {needle:?}: {err}");
+    }
+}
+
+#[test]
+fn keys_read_as_documented() {
+    let s = Scenario::parse(
+        &analytic("method = \"dop853\"\nrtol = 1e-8"),
+        Path::new("a"),
+    )
+    .unwrap();
+    assert_eq!(s.analytic.method, Some(AnalyticMethod::Dop853));
+    assert_eq!((s.analytic.rtol, s.analytic.atol), (1e-8, 1e-13));
+    let s = Scenario::parse(&analytic("method = \"rk4\"\ndt_s = 1e-5"), Path::new("a")).unwrap();
+    assert_eq!(s.analytic.method(), AnalyticMethod::Rk4);
+    assert_eq!(s.analytic.dt_s, 1e-5);
+    // unset: RK4 for `run`, DOP853 for `check` and `sweep`
+    let paper = Scenario::built_in();
+    assert_eq!(paper.analytic.method, None);
+    assert_eq!(paper.analytic.method(), AnalyticMethod::Rk4);
+    assert_eq!(
+        paper.clone().preferring_dop853().analytic.method(),
+        AnalyticMethod::Dop853
+    );
+    let rk4 = Scenario::parse(&analytic("method = \"rk4\""), Path::new("a")).unwrap();
+    assert_eq!(
+        rk4.preferring_dop853().analytic.method(),
+        AnalyticMethod::Rk4,
+        "a method the scenario names is kept"
+    );
+}
+
+#[test]
+fn bad_analytic_method_and_tolerances() {
+    refused(
+        "method = \"euler\"",
+        &[
+            "case.toml",
+            "`analytic.method`",
+            "\"euler\"",
+            "\"rk4\"",
+            "\"dop853\"",
+        ],
+    );
+    refused("method = 4", &["`analytic.method`", "must be a string"]);
+    refused(
+        "method = \"rk4\"\nrtol = 1e-8",
+        &["`analytic.rtol`", "1e-8", "method = \"dop853\""],
+    );
+    refused("atol = 1e-8", &["`analytic.atol`", "not set"]);
+    refused(
+        "method = \"dop853\"\ndt_s = 1e-4",
+        &["`analytic.dt_s`", "chooses its own steps"],
+    );
+    refused(
+        "method = \"dop853\"\nrtol = 1e-20",
+        &["`analytic.rtol`", "1e-20", "round-off"],
+    );
+    refused(
+        "method = \"dop853\"\natol = 2.0",
+        &["`analytic.atol`", "2.0"],
+    );
+    refused("method = \"dop853\"\nrtol = -1e-8", &["`analytic.rtol`"]);
+}
+
+#[test]
+fn bad_method_exits_2_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.toml");
+    std::fs::write(&path, analytic("method = \"rk45\"")).unwrap();
+    let out = Command::cargo_bin("occupant")
+        .unwrap()
+        .args(["run", path.to_str().unwrap(), "--out"])
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("analytic.method") && stderr.contains("case.toml"),
+        "{stderr}"
+    );
+}
