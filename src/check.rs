@@ -109,7 +109,8 @@ pub fn check_exporting(
     let scenarios: Vec<(Scenario, PathBuf)> = files
         .into_iter()
         .map(|f| {
-            let s = Scenario::load(&f)?;
+            // the adaptive analytic method unless the scenario names one
+            let s = Scenario::load(&f)?.preferring_dop853();
             let model = crate::model::Model::from_scenario(&s);
             crate::solver::limits::check(&s, &model, Selection::Both.kinds())?;
             Ok::<_, crate::scenario::ScenarioError>((s, f))

@@ -303,3 +303,20 @@ fn bad_method_exits_2_naming_the_key() {
         "{stderr}"
     );
 }
+
+/// Pins the sweep case where DOP853 first failed: the head (6 kg, 15 m/s)
+/// overlaps the corner of a panel moved 5 cm closer, the contact force's
+/// normal switches faces at once (a jump that is no event), and the steps
+/// must shrink to about 1e-13 s to pass it; a floor of 1e-12 s refused the run.
+#[test]
+fn regress_dop853_steps_over_a_jump_of_the_contact_force() {
+    let mut s = with_method(&scenario("paper_impact.toml"), AnalyticMethod::Dop853);
+    s.simulation.t_end_s = 0.08;
+    s.occupant.head_mass_kg = 6.0;
+    for point in &mut s.panels[0].points_m {
+        point[0] -= 0.05;
+    }
+    if let Err(e) = solve(&s, SolverKind::Analytic) {
+        panic!("the run fails: {e}");
+    }
+}

@@ -5,14 +5,25 @@ use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
 use crate::model::contact::ContactEvent;
 use crate::results::{Comparison, SolverResult};
-use crate::scenario::Scenario;
+use crate::scenario::{AnalyticMethod, Scenario};
 use serde::Serialize;
 use std::path::Path;
 
 /// The figures of one solver and the settings it ran at.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SolverSummary {
-    pub dt_s: f64,
+    /// The analytic solver's method (`rk4` or `dop853`); absent for the
+    /// engine.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub method: Option<&'static str>,
+    /// The fixed step; absent for DOP853, which chose its own.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dt_s: Option<f64>,
+    /// DOP853's tolerances; absent for fixed-step methods.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub substeps: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -30,8 +41,13 @@ pub struct SolverSummary {
 
 impl SolverSummary {
     pub fn analytic(scenario: &Scenario, result: SolverResult) -> SolverSummary {
+        let a = &scenario.analytic;
+        let dop853 = a.method() == AnalyticMethod::Dop853;
         SolverSummary {
-            dt_s: scenario.analytic.dt_s,
+            method: Some(a.method().name()),
+            dt_s: (!dop853).then_some(a.dt_s),
+            rtol: dop853.then_some(a.rtol),
+            atol: dop853.then_some(a.atol),
             substeps: None,
             richardson: None,
             figures: result.figures,
@@ -42,7 +58,10 @@ impl SolverSummary {
 
     pub fn engine(scenario: &Scenario, result: SolverResult) -> SolverSummary {
         SolverSummary {
-            dt_s: scenario.engine.dt_s,
+            method: None,
+            dt_s: Some(scenario.engine.dt_s),
+            rtol: None,
+            atol: None,
             substeps: Some(scenario.engine.substeps),
             richardson: Some(scenario.engine.richardson),
             figures: result.figures,
@@ -319,7 +338,16 @@ pub fn resolved(s: &Scenario) -> serde_json::Value {
             "output_interval_s": s.simulation.output_interval_s,
             "stop_at_contact": s.simulation.stop_at_contact,
         },
-        "analytic": { "dt_s": s.analytic.dt_s },
+        // the method that ran: a scenario that names none runs RK4 under
+        // `occupant run` and DOP853 under `check` and `sweep`
+        "analytic": match s.analytic.method() {
+            AnalyticMethod::Rk4 => json!({ "method": "rk4", "dt_s": s.analytic.dt_s }),
+            AnalyticMethod::Dop853 => json!({
+                "method": "dop853",
+                "rtol": s.analytic.rtol,
+                "atol": s.analytic.atol,
+            }),
+        },
         "engine": {
             "dt_s": s.engine.dt_s,
             "substeps": s.engine.substeps,

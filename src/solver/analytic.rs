@@ -32,9 +32,14 @@ use crate::model::{Accelerations, Dynamics, Model, State};
 /// least this often \[s\]: RK4's default step, so the adaptive steps miss no
 /// dip into a panel that RK4 would see.
 pub const EVENT_SCAN_S: f64 = crate::scenario::DEFAULT_ANALYTIC_DT_S;
-/// DOP853's shortest step \[s\]: the resolution events are located to; a
-/// step below it means the tolerances cannot be met.
-pub const MIN_STEP_S: f64 = super::ode::EVENT_TOL;
+/// DOP853's shortest step \[s\]; needing one below it means the tolerances
+/// cannot be met. Far below any time scale of the model, because the steps
+/// must pass a jump of the contact force that is no event: where the head
+/// overlaps a panel's corner, the deepest-penetration normal can switch from
+/// one face to the other at once, and DOP853 steps over it at about 1e-13 s
+/// (a `paper_impact` sweep case: head 6 kg, 15 m/s, panel 5 cm closer).
+/// At t ≈ 0.1 s, 1e-15 s is still some 70 units of f64's last place.
+pub const MIN_STEP_S: f64 = 1e-15;
 /// DOP853's most steps per run, kept and rejected (a few seconds on one
 /// core; the paper's run takes about 30).
 pub const MAX_DOP853_STEPS: u64 = 10_000_000;

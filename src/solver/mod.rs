@@ -82,7 +82,7 @@ pub enum SolveError {
     /// [`dop853`]): it needed a step below its smallest, or more steps than
     /// it may take.
     #[error(
-        "analytic solver (dop853): at t = {t_s} s {cause}, at analytic.rtol = {rtol} and analytic.atol = {atol}: the tolerances cannot be met here; loosen `analytic.rtol` (or `analytic.atol`), or check the scenario for a force far stiffer than the rest, or use method = \"rk4\" with a small `analytic.dt_s`"
+        "analytic solver (dop853): at t = {t_s} s {cause}, at analytic.rtol = {rtol:e} and analytic.atol = {atol:e}: the tolerances cannot be met here; loosen `analytic.rtol` (or `analytic.atol`), or check the scenario for a force far stiffer than the rest, or use method = \"rk4\" with a small `analytic.dt_s`"
     )]
     Tolerances {
         t_s: f64,
