@@ -126,6 +126,10 @@ pub struct AnalyticSolver<'m, I: Integrator<N> = Rk4<N>> {
     /// while touching.
     intervals: Vec<(f64, Option<f64>)>,
     stopped: bool,
+    /// The event function's value where the last watched advance ended
+    /// (time, mode, value): the next advance starts there, and the gap
+    /// query (a GJK distance) is not repeated for it.
+    event_memo: std::cell::Cell<Option<(f64, Mode, f64)>>,
 }
 
 /// The initial state, work integral 0.
@@ -207,6 +211,7 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             contact: None,
             intervals: Vec::new(),
             stopped: false,
+            event_memo: std::cell::Cell::new(None),
         }
     }
 
@@ -322,7 +327,18 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                 break;
             }
             let mode = self.equations.mode;
-            let event = |_t: f64, y: &[f64; N]| Self::event_value(model, geometry, mode, y);
+            let (t_start, memo) = (self.integrator.t(), &self.event_memo);
+            let event = |t: f64, y: &[f64; N]| match memo.get() {
+                // the same point as where the last advance ended, same mode
+                Some((tm, m, g)) if t == t_start && tm == t && m == mode => g,
+                _ => {
+                    let g = Self::event_value(model, geometry, mode, y);
+                    if t == t_s {
+                        memo.set(Some((t, mode, g)));
+                    }
+                    g
+                }
+            };
             // Without a law, watching must not change the trajectory: go on
             // through the contact on the usual steps.
             let at_event = if law || self.stop_at_contact {
