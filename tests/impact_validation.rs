@@ -176,7 +176,7 @@ fn val_analytic_impact_figures_converge_with_the_step() {
 /// Richardson extrapolation through the impact. The engine's steps land on
 /// every switch (onset, the turn to unloading, release, and the head's
 /// passage from the panel's face to its corner), so each smooth piece
-/// extrapolates: against a converged analytic run (RK4 at 2e-6 s), halving
+/// extrapolates: against a converged analytic run (RK4 at 1e-5 s), halving
 /// the step divides the extrapolated θ3 error by more than first order's 2
 /// (measured 3.6: the steps around each switch leave a second-order
 /// remainder), while the engine alone halves it. At the defaults under a
@@ -186,7 +186,7 @@ fn val_analytic_impact_figures_converge_with_the_step() {
 #[test]
 fn val_richardson_holds_through_the_impact() {
     let mut reference = impact();
-    reference.analytic.dt_s = 2e-6;
+    reference.analytic.dt_s = 1e-5;
     let truth = analytic_samples(&reference);
     let theta3 = |dt: f64, richardson: bool| {
         let mut s = impact();
@@ -225,4 +225,29 @@ fn val_richardson_holds_through_the_impact() {
         a.peak_g
     );
     assert!(fine < 1.9e-5, "θ3 at the defaults {fine:.2e} rad");
+}
+
+/// RK4 keeps its fourth order through the impact: the steps land on the
+/// law's switches and on the head's passage from the panel's rear face to
+/// its lower corner (at 65.76 ms), where the gap's curvature jumps. Before
+/// that was an event, θ3 at 1e-4 s was off by 5.7e-6 rad (second order);
+/// now by 2.7e-9 rad against a 1e-6 s run.
+#[test]
+fn val_rk4_keeps_fourth_order_through_the_panels_corner() {
+    let theta3 = |dt: f64| {
+        let mut s = impact();
+        s.analytic.dt_s = dt;
+        analytic_samples(&s)
+    };
+    let reference = theta3(1e-6);
+    let error = |dt: f64| {
+        common::worst_difference(&reference, &theta3(dt), occupant::history::Channel::Theta3).0
+    };
+    let (coarse, fine) = (error(1e-4), error(5e-5));
+    assert!(coarse < 1e-8, "θ3 at 1e-4 s within {coarse:.2e} rad");
+    assert!(
+        coarse / fine > 12.0,
+        "fourth order: {coarse:.2e} → {fine:.2e} rad, ratio {:.1}",
+        coarse / fine
+    );
 }

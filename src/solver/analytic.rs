@@ -24,8 +24,8 @@ use super::dop853::{Dop853, Dop853Settings};
 use super::ode::{AtEvent, Integrator, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind};
 use crate::history::Sample;
-use crate::model::contact::law::{Branch, ContactLaw, penetration, response};
-use crate::model::contact::{ContactEvent, ContactGeometry};
+use crate::model::contact::law::{Branch, ContactLaw, penetration, response_touching};
+use crate::model::contact::{ContactEvent, ContactGeometry, Feature};
 use crate::model::{Accelerations, Dynamics, Model, State};
 
 /// DOP853 watches the contact's event function along its dense output at
@@ -48,12 +48,11 @@ pub const MAX_DOP853_STEPS: u64 = 10_000_000;
 /// reaches 0" can share one event function \[s\].
 const RATE_SCALE_S: f64 = 1e-3;
 
-/// Whether the head is free or on a branch of the contact law.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Mode {
-    Free,
-    Touching(Branch),
-}
+pub use crate::model::contact::law::Mode;
+
+/// The law's mode and, while touching, the panel and its feature nearest
+/// the head's centre: a change of either is an event.
+type Piece = (Mode, Option<(usize, Feature)>);
 
 /// The model's equations as a first-order system in y = (q, q̇), with the
 /// contact force of the current mode.
@@ -70,7 +69,9 @@ impl Equations<'_> {
     fn accelerations(&self, t: f64, s: &State) -> Accelerations {
         let q = match (self.mode, self.contact) {
             (Mode::Touching(branch), Some((geometry, law))) => {
-                response(self.model, geometry, law, s, branch).map_or([0.0; 3], |r| r.generalized)
+                // by the mode, whatever the sign of δ just after the onset
+                let p = penetration(self.model, geometry, s);
+                response_touching(self.model, geometry, law, s, branch, p).generalized
             }
             _ => [0.0; 3],
         };
@@ -129,7 +130,10 @@ pub struct AnalyticSolver<'m, I: Integrator<N> = Rk4<N>> {
     /// The event function's value where the last watched advance ended
     /// (time, mode, value): the next advance starts there, and the gap
     /// query (a GJK distance) is not repeated for it.
-    event_memo: std::cell::Cell<Option<(f64, Mode, f64)>>,
+    event_memo: std::cell::Cell<Option<(f64, Piece, f64)>>,
+    /// While touching under a law: the panel and its feature nearest the
+    /// head's centre.
+    feature: Option<(usize, Feature)>,
 }
 
 /// The initial state, work integral 0.
@@ -212,6 +216,7 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             intervals: Vec::new(),
             stopped: false,
             event_memo: std::cell::Cell::new(None),
+            feature: None,
         }
     }
 
@@ -232,34 +237,68 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
 
     /// The event function of the current mode: its crossing into ≤ 0 ends
     /// the mode.
-    fn event_value(model: &Model, geometry: &ContactGeometry, mode: Mode, y: &[f64; N]) -> f64 {
+    fn event_value(model: &Model, geometry: &ContactGeometry, piece: Piece, y: &[f64; N]) -> f64 {
         let s = state_of(y);
-        match mode {
-            Mode::Free => geometry.clearance_m(model.head_center_rel_m(&s)),
-            Mode::Touching(Branch::Loading) => penetration(model, geometry, &s).2,
+        let law = match piece.0 {
+            Mode::Free => return geometry.clearance_m(model.head_center_rel_m(&s)),
+            Mode::Touching(Branch::Loading) => penetration(model, geometry, &s).2 * RATE_SCALE_S,
             Mode::Touching(Branch::Unloading) => {
                 // the signed depth −gap, not the clamped δ: past the release
                 // it turns negative, so the root is a real crossing
                 let (gap, _, rate) = penetration(model, geometry, &s);
                 (-gap.distance_m).min(-rate * RATE_SCALE_S)
             }
-        }
+        };
+        law.min(Self::feature_margin(model, geometry, piece.1, &s).0)
     }
 
-    /// What follows an event of the current mode at state `y`.
-    fn next_mode(&self, geometry: &ContactGeometry, y: &[f64; N]) -> Mode {
-        match self.equations.mode {
+    /// How far the head's centre is inside its feature's region, and the
+    /// feature beyond (∞ with no feature).
+    fn feature_margin(
+        model: &Model,
+        geometry: &ContactGeometry,
+        feature: Option<(usize, Feature)>,
+        s: &State,
+    ) -> (f64, Option<(usize, Feature)>) {
+        feature.map_or((f64::INFINITY, None), |(panel, f)| {
+            let (margin, beyond) =
+                geometry.panels[panel].feature_margin(f, model.head_center_rel_m(s));
+            (margin, Some((panel, beyond)))
+        })
+    }
+
+    /// What follows an event of the current mode at state `y`: the law's
+    /// next mode, or the next feature of the panel.
+    fn next_piece(&self, geometry: &ContactGeometry, y: &[f64; N]) -> Piece {
+        let (mode, feature) = (self.equations.mode, self.feature);
+        let s = state_of(y);
+        let (margin, beyond) = Self::feature_margin(self.model, geometry, feature, &s);
+        let law = Self::event_value(self.model, geometry, (mode, None), y);
+        if margin < law {
+            return (mode, beyond); // the head passed to the next feature
+        }
+        let next = match mode {
             Mode::Free => Mode::Touching(Branch::Loading),
             Mode::Touching(Branch::Loading) => Mode::Touching(Branch::Unloading),
             Mode::Touching(Branch::Unloading) => {
-                let (gap, _, rate) = penetration(self.model, geometry, &state_of(y));
+                let (gap, _, rate) = penetration(self.model, geometry, &s);
                 if -gap.distance_m <= -rate * RATE_SCALE_S {
                     Mode::Free // δ reached 0 first: released
                 } else {
                     Mode::Touching(Branch::Loading) // δ̇ turned: reloading
                 }
             }
-        }
+        };
+        let feature = match (mode, next) {
+            (_, Mode::Free) => None,
+            (Mode::Free, _) => {
+                let center = self.model.head_center_rel_m(&s);
+                let gap = geometry.nearest(center);
+                Some((gap.panel, geometry.panels[gap.panel].feature(center)))
+            }
+            _ => feature,
+        };
+        (next, feature)
     }
 
     fn failed(&self) -> impl Fn(OdeFailure) -> SolveError + '_ {
@@ -327,14 +366,15 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                 break;
             }
             let mode = self.equations.mode;
+            let piece = (mode, self.feature);
             let (t_start, memo) = (self.integrator.t(), &self.event_memo);
             let event = |t: f64, y: &[f64; N]| match memo.get() {
-                // the same point as where the last advance ended, same mode
-                Some((tm, m, g)) if t == t_start && tm == t && m == mode => g,
+                // the same point as where the last advance ended, same piece
+                Some((tm, p, g)) if t == t_start && tm == t && p == piece => g,
                 _ => {
-                    let g = Self::event_value(model, geometry, mode, y);
+                    let g = Self::event_value(model, geometry, piece, y);
                     if t == t_s {
-                        memo.set(Some((t, mode, g)));
+                        memo.set(Some((t, piece, g)));
                     }
                     g
                 }
@@ -362,7 +402,8 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                 }
             }
             if law {
-                let next = self.next_mode(geometry, &hit.y);
+                let (next, feature) = self.next_piece(geometry, &hit.y);
+                self.feature = feature;
                 match (mode, next) {
                     (Mode::Free, _) => self.intervals.push((hit.t, None)),
                     (_, Mode::Free) => {
