@@ -35,11 +35,20 @@
 //! generalized coordinates and velocities (rigid-body velocities lag a
 //! substep, rigid-body angles wrap at ±π).
 //!
+//! **Through an impact** the contact force is explicit (computed at each
+//! step's start, held over the step) on the law's current branch. The steps
+//! land on every switch of the law (onset, the turn, reloading, release) and
+//! on the head's passage between features of a panel, where the gap's
+//! curvature jumps: a step that crossed one is taken again from the state
+//! before it, ending on the switch. So each smooth piece of the motion is
+//! stepped on its own, and with `richardson` the runs at dt and dt/2 (whose
+//! steps halve the first run's exactly) extrapolate piece by piece.
+//!
 //! **Accelerations** are not Rapier's (`generalized_acceleration` omits motor
 //! impulses): they are differences of the generalized velocities over the
-//! engine's own steps, the derivative at the sample time of the parabola
-//! through three consecutive steps: central (the step before and after) at
-//! every output time but t = 0, where the two steps after are used.
+//! engine's own steps, the derivative at the sample time of the polynomial
+//! through up to five steps of the same smooth piece around it (two each
+//! side; one-sided at t = 0 and next to a switch of the contact law).
 
 use super::{SolveError, Solver, SolverKind};
 use crate::history::interp::Hermite;

@@ -9,14 +9,13 @@
 //! channel), θ3's largest difference in rad, under a contact law the HIC15
 //! and peak head acceleration relative differences, and whether the whole
 //! check passes. The cost is the wall time of the engine's solve (median of
-//! three, this build), also as a ratio to the default setting (dt 1e-5 s, 4
-//! substeps, no Richardson) of the same scenario.
+//! three, this build), also as a ratio to the old default setting (dt 1e-5
+//! s, 4 substeps, no Richardson) of the same scenario. Each scenario's
+//! default (`EngineSettings::default_for`) is marked.
 //!
 //! The settings are set on the scenario struct, not through TOML, so that a
 //! setting is refused only by the solvers' own limits (`solver::limits`,
-//! recorded with their message) or fails in a solver (recorded too); the
-//! scenario reader's rule against `richardson` with a `[contact]` law is
-//! noted on those rows.
+//! recorded with their message) or fails in a solver (recorded too).
 //!
 //! `cargo bench --bench engine_frontier` writes `scenarios/frontier.csv`
 //! (every setting), `scenarios/frontier.svg` (cost against error, one panel
@@ -39,13 +38,14 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// The engine steps of the grid \[s\].
-const DTS_S: [f64; 6] = [2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6];
+const DTS_S: [f64; 6] = [1e-4, 5e-5, 2.5e-5, 1.25e-5, 1e-5, 5e-6];
 /// The quick subset's steps \[s\].
-const QUICK_DTS_S: [f64; 3] = [1e-4, 1e-5, 5e-6];
+const QUICK_DTS_S: [f64; 3] = [1e-4, 2.5e-5, 1.25e-5];
 const SUBSTEPS: [u32; 4] = [1, 2, 4, 8];
 /// The quick subset's scenarios.
 const QUICK_SCENARIOS: [&str; 2] = ["paper", "paper_impact"];
-/// Today's default `[engine]`: what costs are given relative to.
+/// The old default `[engine]` (before Richardson held through an impact):
+/// what costs are given relative to.
 const DEFAULT: Setting = Setting {
     dt_s: 1e-5,
     substeps: 4,
@@ -111,9 +111,8 @@ struct Row {
     cost_ratio: Option<f64>,
     /// On the scenario's Pareto front of cost and worst error/tolerance.
     pareto: bool,
-    /// `richardson` with a `[contact]` law, which the scenario reader
-    /// refuses today.
-    reader_refuses: bool,
+    /// The scenario's default `[engine]` setting.
+    is_default: bool,
 }
 
 impl Row {
@@ -221,7 +220,15 @@ fn scenario_rows(scenario: &Scenario, file: &Path, dts: &[f64]) -> Vec<Row> {
                 outcome,
                 cost_ratio: None,
                 pareto: false,
-                reader_refuses: setting.richardson && scenario.contact.is_some(),
+                is_default: {
+                    let d = occupant::scenario::EngineSettings::default_for(
+                        scenario.contact.is_some(),
+                        scenario.simulation.t_end_s,
+                    );
+                    setting.dt_s == d.dt_s
+                        && setting.substeps == d.substeps
+                        && setting.richardson == d.richardson
+                },
             };
             eprintln!("{}", progress_line(&row));
             row
@@ -338,7 +345,7 @@ fn one_line(text: &str) -> String {
 
 fn csv_text(rows: &[Row]) -> String {
     let mut out = String::from(
-        "scenario,dt_s,substeps,richardson,status,cost_ms,cost_to_default,worst_channel,worst_error_to_tolerance,theta3_max_abs_rad,hic15_diff_rel,peak_head_accel_diff_rel,check_passes,pareto,scenario_reader_refuses,message\n",
+        "scenario,dt_s,substeps,richardson,status,cost_ms,cost_to_default,worst_channel,worst_error_to_tolerance,theta3_max_abs_rad,hic15_diff_rel,peak_head_accel_diff_rel,check_passes,pareto,is_default,message\n",
     );
     for r in rows {
         let s = &r.setting;
@@ -364,7 +371,7 @@ fn csv_text(rows: &[Row]) -> String {
             opt(m.and_then(|m| m.peak_head_rel), |v| format!("{v:.4e}")),
             m.map_or(String::new(), |m| m.pass.to_string()),
             r.pareto,
-            r.reader_refuses,
+            r.is_default,
         );
     }
     out
@@ -390,7 +397,13 @@ fn table_row(r: &Row, contact_law: bool) -> String {
     let mut line = format!(
         "| {}{} | {} | {} | {:.2} | {} | {} | {:.2e} | {:.1e} |",
         number(s.dt_s),
-        if s == &DEFAULT { " (default)" } else { "" },
+        if r.is_default {
+            " (default)"
+        } else if s == &DEFAULT {
+            " (old default)"
+        } else {
+            ""
+        },
         s.substeps,
         if s.richardson { "yes" } else { "no" },
         m.cost_s * 1e3,
@@ -407,16 +420,7 @@ fn table_row(r: &Row, contact_law: bool) -> String {
             opt(m.peak_head_rel, |v| format!("{v:.1e}"))
         );
     }
-    let _ = writeln!(
-        line,
-        " {}{} |",
-        if m.pass { "passes" } else { "fails" },
-        if r.reader_refuses {
-            " (reader refuses today)"
-        } else {
-            ""
-        }
-    );
+    let _ = writeln!(line, " {} |", if m.pass { "passes" } else { "fails" });
     line
 }
 
@@ -461,7 +465,7 @@ fn section_text(rows: &[Row], dts: &[f64], quick: bool) -> String {
         let mut front: Vec<&Row> = mine
             .iter()
             .copied()
-            .filter(|r| r.pareto || r.setting == DEFAULT)
+            .filter(|r| r.pareto || r.is_default || r.setting == DEFAULT)
             .filter(|r| r.measured().is_some())
             .collect();
         front.sort_by(|a, b| {
@@ -511,7 +515,7 @@ fn target_text(rows: &[Row]) -> String {
         out,
         "### Settings that meet the target on `paper`\n\n\
          The target: with no `[engine]` keys, θ3 within {TARGET_THETA3_RAD:e} rad of the analytic \
-         solver on the paper scenario, at no more than {TARGET_COST_RATIO} × today's default cost. \
+         solver on the paper scenario, at no more than {TARGET_COST_RATIO} × the old default's cost. \
          The settings that meet it there, cheapest first, with the worst error / tolerance over \
          every scenario and how many scenarios' checks pass:\n"
     );
