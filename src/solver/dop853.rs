@@ -477,22 +477,7 @@ impl<const N: usize> Integrator<N> for Dop853<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// y' = y, y(0) = 1: y(t) = eᵗ.
-    struct Growth;
-    impl OdeSystem<1> for Growth {
-        fn derivative(&self, _t: f64, y: &[f64; 1]) -> [f64; 1] {
-            [y[0]]
-        }
-    }
-
-    /// y'' = −y as a first-order system: (cos t, −sin t).
-    struct Oscillator;
-    impl OdeSystem<2> for Oscillator {
-        fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-            [y[1], -y[0]]
-        }
-    }
+    use crate::solver::ode::test_systems::{Growth, Oscillator};
 
     fn tolerances(rtol: f64, atol: f64) -> Dop853Settings {
         Dop853Settings {

@@ -540,19 +540,11 @@ fn min_switch_step_s(model: &Model, dt_s: f64, substeps: u32) -> f64 {
     (SWITCH_SNAP * dt_s).max(if floor.is_finite() { floor } else { 0.0 })
 }
 
-/// The first time in `[t0, t1]` at which `f` turns from > 0 to ≤ 0, by
-/// bisection, given f(t0) > 0 ≥ f(t1).
+/// The time in `[t0, t1]` at which `f` turns from > 0 to ≤ 0, given
+/// f(t0) > 0 ≥ f(t1) (the integrators' bracketed root finder).
 fn first_root(f: impl Fn(f64) -> f64, t0: f64, t1: f64) -> f64 {
-    let (mut lo, mut hi) = (t0, t1);
-    while hi - lo > CONTACT_ROOT_TOL_S {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    hi
+    let g = |s: f64| f(t0 + s);
+    t0 + super::ode::bracketed_root(g, f(t0), t1 - t0, f(t1), CONTACT_ROOT_TOL_S)
 }
 
 /// Where the contact law switches inside a step, and to what: the first

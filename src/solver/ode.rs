@@ -279,12 +279,13 @@ impl<const N: usize> Rk4<N> {
     }
 }
 
+/// Systems with closed-form solutions, for the integrators' tests.
 #[cfg(test)]
-mod tests {
-    use super::*;
+pub(crate) mod test_systems {
+    use super::OdeSystem;
 
-    /// y' = y, y(0) = 1: y(1) = e.
-    struct Growth;
+    /// y' = y, y(0) = 1: y(t) = eᵗ.
+    pub struct Growth;
     impl OdeSystem<1> for Growth {
         fn derivative(&self, _t: f64, y: &[f64; 1]) -> [f64; 1] {
             [y[0]]
@@ -292,12 +293,18 @@ mod tests {
     }
 
     /// y'' = −y as a first-order system: (cos t, −sin t).
-    struct Oscillator;
+    pub struct Oscillator;
     impl OdeSystem<2> for Oscillator {
         fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
             [y[1], -y[0]]
         }
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_systems::{Growth, Oscillator};
+    use super::*;
 
     #[test]
     fn val_exponential_growth_matches_closed_form() {
