@@ -56,7 +56,10 @@ pub const DEFAULT_ENGINE_SUBSTEPS: u32 = 4;
 /// Default Rapier step under a `[contact]` law, with Richardson
 /// extrapolation through the impact: the cheapest on the frontier that
 /// brings `paper_impact`'s HIC15, peak head acceleration and θ3 ten times
-/// closer to the analytic solver than the old default did, at no more cost.
+/// closer to the analytic solver than the old default did. It costs 1.2 to
+/// 1.35 times the old default's wall time (the same instruction count):
+/// `scenarios/README.md`, `[engine]`, has the figures and the cheaper
+/// alternative.
 pub const DEFAULT_ENGINE_IMPACT_DT_S: f64 = 1.25e-5;
 /// Default solver substeps per Rapier step under a law: one substep at a
 /// quarter of the step beats four at the step (the explicit contact force
