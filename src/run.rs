@@ -159,14 +159,14 @@ fn make_solver<'m>(
     scenario: &Scenario,
     grid: OutputGrid,
 ) -> Box<dyn Solver + 'm> {
-    let (solver, dt_s): (Box<dyn Solver + 'm>, f64) = match kind {
+    let (solver, step): (Box<dyn Solver + 'm>, _) = match kind {
         SolverKind::Analytic => (
             crate::solver::analytic::solver(
                 model,
                 &scenario.analytic,
                 scenario.simulation.stop_at_contact,
             ),
-            scenario.analytic.dt_s,
+            crate::solver::analytic::step_advice(&scenario.analytic),
         ),
         SolverKind::Engine => (
             Box::new(EngineSolver::new(
@@ -175,10 +175,10 @@ fn make_solver<'m>(
                 grid,
                 scenario.simulation.stop_at_contact,
             )),
-            scenario.engine.dt_s,
+            crate::solver::StepAdvice::fixed(SolverKind::Engine, scenario.engine.dt_s),
         ),
     };
-    Box::new(crate::solver::guard::Guarded::new(solver, model, dt_s))
+    Box::new(crate::solver::guard::Guarded::new(solver, model, step))
 }
 
 /// Runs the selected solvers side by side over the output grid. With a

@@ -22,7 +22,7 @@
 
 use super::dop853::{Dop853, Dop853Settings};
 use super::ode::{AtEvent, Integrator, OdeFailure, OdeSystem, Rk4};
-use super::{SolveError, Solver, SolverKind};
+use super::{SolveError, Solver, SolverKind, StepAdvice};
 use crate::history::Sample;
 use crate::model::contact::law::{Branch, ContactLaw, penetration, response_touching};
 use crate::model::contact::{ContactEvent, ContactGeometry, Feature};
@@ -140,6 +140,20 @@ pub struct AnalyticSolver<'m, I: Integrator<N> = Rk4<N>> {
 fn initial(model: &Model) -> [f64; N] {
     let y = model.initial.to_array();
     [y[0], y[1], y[2], y[3], y[4], y[5], 0.0]
+}
+
+/// What an error of the analytic solver of `settings` tells the user to
+/// change: RK4's step or DOP853's tolerances.
+pub fn step_advice(settings: &crate::scenario::AnalyticSettings) -> StepAdvice {
+    match settings.method() {
+        crate::scenario::AnalyticMethod::Rk4 => {
+            StepAdvice::fixed(SolverKind::Analytic, settings.dt_s)
+        }
+        crate::scenario::AnalyticMethod::Dop853 => StepAdvice::Tolerances {
+            rtol: settings.rtol,
+            atol: settings.atol,
+        },
+    }
 }
 
 /// The analytic solver of `settings`' method (which the command has
@@ -308,7 +322,11 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                 OdeFailure::NonFinite { t } => SolveError::NonFinite {
                     solver: SolverKind::Analytic,
                     t_s: t,
-                    dt_s: self.dt_s,
+                    step: if self.tolerances == (0.0, 0.0) {
+                        StepAdvice::fixed(SolverKind::Analytic, self.dt_s)
+                    } else {
+                        StepAdvice::Tolerances { rtol, atol }
+                    },
                 },
                 OdeFailure::StepTooSmall { t, h } => SolveError::Tolerances {
                     t_s: t,

@@ -50,7 +50,7 @@
 //! through up to five steps of the same smooth piece around it (two each
 //! side; one-sided at t = 0 and next to a switch of the contact law).
 
-use super::{SolveError, Solver, SolverKind};
+use super::{SolveError, Solver, SolverKind, StepAdvice};
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
 use crate::model::contact::law::{Branch, Mode, penetration_from, response_touching};
@@ -694,7 +694,7 @@ impl<'m> EngineRun<'m> {
             return Err(SolveError::NonFinite {
                 solver: SolverKind::Engine,
                 t_s: before.0,
-                dt_s: self.dt_s,
+                step: StepAdvice::fixed(SolverKind::Engine, self.dt_s),
             });
         }
         Ok((t, state))

@@ -40,7 +40,7 @@
 //! An explicit contact step beyond its stability limit is refused before the
 //! run (`limits`).
 
-use super::{SolveError, Solver, SolverKind};
+use super::{SolveError, Solver, SolverKind, StepAdvice};
 use crate::history::Sample;
 use crate::model::Model;
 use crate::model::contact::ContactEvent;
@@ -59,7 +59,7 @@ pub const ANALYTIC_CONTACT_ENERGY_SHARE: f64 = 1e-3;
 pub struct Guarded<'m> {
     inner: Box<dyn Solver + 'm>,
     model: &'m Model,
-    dt_s: f64,
+    step: StepAdvice,
     /// The bound without the contact's term \[J\].
     base_bound_j: f64,
     /// The contact's term of the bound so far \[J\].
@@ -70,16 +70,20 @@ pub struct Guarded<'m> {
 }
 
 impl<'m> Guarded<'m> {
-    pub fn new(inner: Box<dyn Solver + 'm>, model: &'m Model, dt_s: f64) -> Guarded<'m> {
+    /// `step`: the solver's step (the engine's bound grows with it), or
+    /// DOP853's tolerances; what an error tells the user to change.
+    pub fn new(inner: Box<dyn Solver + 'm>, model: &'m Model, step: StepAdvice) -> Guarded<'m> {
         let scale_j = model.energy_scale_j(&model.initial);
-        let rel = match inner.kind() {
-            SolverKind::Analytic => ANALYTIC_ENERGY_RISE_REL,
-            SolverKind::Engine => ENGINE_ENERGY_RISE_REL_PER_S * dt_s,
+        let rel = match (inner.kind(), step) {
+            (SolverKind::Engine, StepAdvice::Fixed { dt_s, .. }) => {
+                ENGINE_ENERGY_RISE_REL_PER_S * dt_s
+            }
+            _ => ANALYTIC_ENERGY_RISE_REL,
         };
         Guarded {
             inner,
             model,
-            dt_s,
+            step,
             // an absolute floor for a system at rest at zero potential
             base_bound_j: rel * scale_j + 1e-12,
             contact_bound_j: 0.0,
@@ -106,7 +110,7 @@ impl<'m> Guarded<'m> {
                 solver,
                 t_s: sample.t_s,
                 channel: channel.name(),
-                dt_s: self.dt_s,
+                step: self.step,
             });
         }
         self.contact_bound_j = self
@@ -124,7 +128,7 @@ impl<'m> Guarded<'m> {
                 rise_j: e - low,
                 bound_j,
                 scale_j: self.scale_j,
-                dt_s: self.dt_s,
+                step: self.step,
             }),
             Some((low, _)) if e >= low => Ok(()),
             _ => {
@@ -209,7 +213,11 @@ mod tests {
             nan_at,
             k: 0,
         };
-        Guarded::new(Box::new(replay), model, 1e-4)
+        Guarded::new(
+            Box::new(replay),
+            model,
+            StepAdvice::fixed(SolverKind::Analytic, 1e-4),
+        )
     }
 
     fn run(g: &mut Guarded<'_>, n: usize) -> Result<(), SolveError> {
@@ -228,6 +236,28 @@ mod tests {
             None,
         );
         assert!(run(&mut g, 4).is_ok());
+    }
+
+    #[test]
+    fn an_error_of_dop853_names_its_tolerances_not_a_step() {
+        let err = SolveError::EnergyRise {
+            solver: SolverKind::Analytic,
+            since_s: 0.01,
+            t_s: 0.02,
+            rise_j: 1.0,
+            bound_j: 0.1,
+            scale_j: 1e5,
+            step: StepAdvice::Tolerances {
+                rtol: 1e-11,
+                atol: 1e-13,
+            },
+        };
+        let text = err.to_string();
+        assert!(
+            text.contains("try smaller `analytic.rtol` and `analytic.atol`")
+                && !text.contains("dt_s"),
+            "{text}"
+        );
     }
 
     #[test]

@@ -39,35 +39,69 @@ impl SolverKind {
     }
 }
 
+/// What a failed integration should change: a fixed step, or DOP853's
+/// tolerances (which choose its steps).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepAdvice {
+    /// The step `dt_s`, set by the scenario key `key`.
+    Fixed { key: &'static str, dt_s: f64 },
+    /// DOP853's `analytic.rtol` and `analytic.atol`.
+    Tolerances { rtol: f64, atol: f64 },
+}
+
+impl StepAdvice {
+    /// The fixed step of a solver kind's own key.
+    pub fn fixed(kind: SolverKind, dt_s: f64) -> StepAdvice {
+        StepAdvice::Fixed {
+            key: kind.step_key(),
+            dt_s,
+        }
+    }
+}
+
+impl std::fmt::Display for StepAdvice {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StepAdvice::Fixed { key, dt_s } => write!(
+                f,
+                "the step {dt_s} s is too large for this scenario: try a smaller `{key}`"
+            ),
+            StepAdvice::Tolerances { rtol, atol } => write!(
+                f,
+                "DOP853's tolerances (rtol {rtol:e}, atol {atol:e}) are too loose for this scenario: try smaller `analytic.rtol` and `analytic.atol`"
+            ),
+        }
+    }
+}
+
 /// A solver failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
     #[error(
-        "{} solver: the state became non-finite at t = {t_s} s; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
-        .solver.name(), .solver.step_key()
+        "{} solver: the state became non-finite at t = {t_s} s; {step}",
+        .solver.name()
     )]
     NonFinite {
         solver: SolverKind,
         t_s: f64,
-        dt_s: f64,
+        step: StepAdvice,
     },
     #[error(
-        "{} solver: channel `{channel}` became non-finite at t = {t_s} s; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
-        .solver.name(), .solver.step_key()
+        "{} solver: channel `{channel}` became non-finite at t = {t_s} s; {step}",
+        .solver.name()
     )]
     NonFiniteChannel {
         solver: SolverKind,
         t_s: f64,
         channel: &'static str,
-        dt_s: f64,
+        step: StepAdvice,
     },
     /// A passive system gained energy beyond the solver's error bound
     /// (see [`guard`]).
     #[error(
-        "{} solver: the energy rose by {rise_j:.4e} J from t = {since_s} s to t = {t_s} s, more than the {bound_j:.3e} J its integration error may add ({}, S = {scale_j:.6e} J the energy scale at t = 0): a passive occupant cannot gain energy, so the result is wrong; the step {dt_s} s is too large for this scenario: try a smaller `{}`",
+        "{} solver: the energy rose by {rise_j:.4e} J from t = {since_s} s to t = {t_s} s, more than the {bound_j:.3e} J its integration error may add ({}, S = {scale_j:.6e} J the energy scale at t = 0): a passive occupant cannot gain energy, so the result is wrong; {step}",
         .solver.name(),
-        guard::bound_text(*.solver),
-        .solver.step_key()
+        guard::bound_text(*.solver)
     )]
     EnergyRise {
         solver: SolverKind,
@@ -76,7 +110,7 @@ pub enum SolveError {
         rise_j: f64,
         bound_j: f64,
         scale_j: f64,
-        dt_s: f64,
+        step: StepAdvice,
     },
     /// The analytic solver's DOP853 could not meet its tolerances (see
     /// [`dop853`]): it needed a step below its smallest, or more steps than
