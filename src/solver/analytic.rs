@@ -291,25 +291,15 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
         if margin < law {
             return (mode, beyond); // the head passed to the next feature
         }
-        let next = match mode {
-            Mode::Free => Mode::Touching(Branch::Loading),
-            Mode::Touching(Branch::Loading) => Mode::Touching(Branch::Unloading),
-            Mode::Touching(Branch::Unloading) => {
-                let (gap, _, rate) = penetration(self.model, geometry, &s);
-                if -gap.distance_m <= -rate * RATE_SCALE_S {
-                    Mode::Free // δ reached 0 first: released
-                } else {
-                    Mode::Touching(Branch::Loading) // δ̇ turned: reloading
-                }
-            }
+        // from unloading: released when δ reached 0 before δ̇ turned
+        let released = mode == Mode::Touching(Branch::Unloading) && {
+            let (gap, _, rate) = penetration(self.model, geometry, &s);
+            -gap.distance_m <= -rate * RATE_SCALE_S
         };
+        let next = mode.after_event(released);
         let feature = match (mode, next) {
             (_, Mode::Free) => None,
-            (Mode::Free, _) => {
-                let center = self.model.head_center_rel_m(&s);
-                let gap = geometry.nearest(center);
-                Some((gap.panel, geometry.panels[gap.panel].feature(center)))
-            }
+            (Mode::Free, _) => Some(geometry.nearest_feature(self.model.head_center_rel_m(&s))),
             _ => feature,
         };
         (next, feature)

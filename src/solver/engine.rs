@@ -170,7 +170,6 @@ impl RapierOccupant {
         let links = handles.map(|h| link_of(&world, h));
         let slide_link = slide.map(|h| link_of(&world, h));
 
-        let init = &model.initial;
         let (mb, _) = world
             .multibody_joints
             .get_mut(handles[0])
@@ -183,28 +182,7 @@ impl RapierOccupant {
         let slide = slide_link.map(|l| (l, dof(l)));
         debug_assert_eq!(mb.ndofs(), 2 + usize::from(slide.is_some()));
         mb.damping_mut().fill(0.0);
-        let [_, q_hip, q_neck] = to_joints(init.x1_m, init.theta2_rad, init.theta3_rad);
-        let [v_slide, w_hip, w_neck] = to_joints(
-            init.v1_m_per_s,
-            init.omega2_rad_per_s,
-            init.omega3_rad_per_s,
-        );
-        let mut displacement = vec![0.0; mb.ndofs()];
-        displacement[dofs[0]] = q_hip;
-        displacement[dofs[1]] = q_neck;
-        if let Some((_, d)) = slide {
-            displacement[d] = init.x1_m;
-        }
-        mb.apply_displacements(&displacement);
-        mb.forward_kinematics(&world.bodies, false);
-        mb.update_rigid_bodies(&mut world.bodies, true);
-        let mut velocity = mb.generalized_velocity_mut();
-        velocity[dofs[0]] = w_hip;
-        velocity[dofs[1]] = w_neck;
-        if let Some((_, d)) = slide {
-            velocity[d] = v_slide;
-        }
-        RapierOccupant {
+        let mut occupant = RapierOccupant {
             world,
             handle: handles[0],
             links,
@@ -213,7 +191,10 @@ impl RapierOccupant {
             bodies: (b1, [b2, b3]),
             pulse: model.base.pulse().cloned(),
             gravity_m_per_s2: model.gravity_m_per_s2,
-        }
+        };
+        // from joint coordinates all 0 to the initial state
+        occupant.restore(&model.initial);
+        occupant
     }
 
     /// One Rapier step of length `h` from time `t0`.
@@ -228,7 +209,8 @@ impl RapierOccupant {
         self.world.step();
     }
 
-    /// Puts the occupant back at state `s`, to take a step again: sets the
+    /// Puts the occupant at state `s` (at the start, or back to take a step
+    /// again): sets the
     /// multibody's generalized coordinates and velocities (all the state a
     /// step changes: the world has no colliders, its bodies never sleep,
     /// and multibody joint constraints start each step from zero impulses)
@@ -553,33 +535,35 @@ fn first_root(f: impl Fn(f64) -> f64, t0: f64, t1: f64) -> f64 {
 /// onset (gap = 0), the turn (δ̇ = −ġ = 0), release (δ = 0) or reloading.
 fn switch_in(mode: Mode, gap: &Hermite) -> Option<(f64, Mode)> {
     let (t0, t1) = (gap.t0, gap.t1);
+    let at = |t: f64, released: bool| (t, mode.after_event(released));
     match mode {
-        Mode::Free => (gap.y0 > 0.0 && gap.y1 <= 0.0).then(|| {
-            (
-                first_root(|t| gap.value(t), t0, t1),
-                Mode::Touching(Branch::Loading),
-            )
-        }),
-        Mode::Touching(Branch::Loading) => (gap.d0 < 0.0 && gap.d1 >= 0.0).then(|| {
-            (
-                first_root(|t| -gap.slope(t), t0, t1),
-                Mode::Touching(Branch::Unloading),
-            )
-        }),
+        Mode::Free => {
+            (gap.y0 > 0.0 && gap.y1 <= 0.0).then(|| at(first_root(|t| gap.value(t), t0, t1), false))
+        }
+        Mode::Touching(Branch::Loading) => (gap.d0 < 0.0 && gap.d1 >= 0.0)
+            .then(|| at(first_root(|t| -gap.slope(t), t0, t1), false)),
         Mode::Touching(Branch::Unloading) => {
             let release = (gap.y0 < 0.0 && gap.y1 >= 0.0)
-                .then(|| (first_root(|t| -gap.value(t), t0, t1), Mode::Free));
-            let reload = (gap.d0 > 0.0 && gap.d1 <= 0.0).then(|| {
-                (
-                    first_root(|t| gap.slope(t), t0, t1),
-                    Mode::Touching(Branch::Loading),
-                )
-            });
-            match (release, reload) {
-                (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
-                (a, b) => a.or(b),
-            }
+                .then(|| at(first_root(|t| -gap.value(t), t0, t1), true));
+            let reload = (gap.d0 > 0.0 && gap.d1 <= 0.0)
+                .then(|| at(first_root(|t| gap.slope(t), t0, t1), false));
+            earliest(release, reload)
         }
+    }
+}
+
+/// The times of the onsets and releases in `intervals`, in order.
+fn switch_times(intervals: &[(f64, Option<f64>)]) -> impl Iterator<Item = f64> + '_ {
+    intervals
+        .iter()
+        .flat_map(|i| std::iter::once(i.0).chain(i.1))
+}
+
+/// The earlier of two possible events.
+fn earliest<T>(a: Option<(f64, T)>, b: Option<(f64, T)>) -> Option<(f64, T)> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
+        (a, b) => a.or(b),
     }
 }
 
@@ -657,10 +641,9 @@ impl<'m> EngineRun<'m> {
                 Some(g) if g.distance_m <= 0.0 => Mode::Touching(Branch::Loading),
                 _ => Mode::Free,
             },
-            feature: gap.filter(|g| g.distance_m <= 0.0).map(|g| {
-                let geometry = model.contact.as_ref().expect("a gap has panels");
-                let center = model.head_center_rel_m(&state);
-                (g.panel, geometry.panels[g.panel].feature(center))
+            feature: gap.filter(|g| g.distance_m <= 0.0).and_then(|_| {
+                let geometry = model.contact.as_ref()?;
+                Some(geometry.nearest_feature(model.head_center_rel_m(&state)))
             }),
             gap,
             occupant,
@@ -770,11 +753,7 @@ impl<'m> EngineRun<'m> {
         let cubic = self.gap_cubic(before, g0, after, g1);
         let law_switch = switch_in(self.mode, &cubic).map(|(t, m)| (t, Switch::Law(m)));
         let feature_switch = self.feature_switch(before, after);
-        let earliest = match (law_switch, feature_switch) {
-            (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
-            (a, b) => a.or(b),
-        };
-        let Some((t_c, next)) = earliest else {
+        let Some((t_c, next)) = earliest(law_switch, feature_switch) else {
             return Ok((after, piece));
         };
         let h = after.0 - before.0;
@@ -854,11 +833,9 @@ impl<'m> EngineRun<'m> {
         let geometry = self.model.contact.as_ref().expect("a law has panels");
         self.feature = match next {
             Mode::Free => None,
-            Mode::Touching(_) => self.feature.or_else(|| {
-                let g = head_gap(self.model, geometry, s);
-                let center = self.model.head_center_rel_m(s);
-                Some((g.panel, geometry.panels[g.panel].feature(center)))
-            }),
+            Mode::Touching(_) => self
+                .feature
+                .or_else(|| Some(geometry.nearest_feature(self.model.head_center_rel_m(s)))),
         };
         if t > self.schedule.grid.t_end_s() {
             return;
@@ -1125,26 +1102,26 @@ impl Solver for EngineSolver<'_> {
         // the first-order error of their times); a contact one run sees and
         // the other misses (a graze) cannot be extrapolated. A switch one
         // run has passed well before `t_s` must be in the other.
-        let switches = |intervals: &[(f64, Option<f64>)]| -> Vec<f64> {
-            intervals
-                .iter()
-                .flat_map(|i| std::iter::once(i.0).chain(i.1))
-                .collect()
-        };
-        let (coarse_switches, fine_switches) =
-            (switches(&self.run.intervals), switches(&half.intervals));
+        let (of_coarse, of_fine) = (&self.run.intervals, &half.intervals);
+        let (n_coarse, n_fine) = (
+            switch_times(of_coarse).count(),
+            switch_times(of_fine).count(),
+        );
         let settled = t_s - (100.0 * self.run.dt_s).max(1e-3);
-        let (shorter, longer) = if coarse_switches.len() <= fine_switches.len() {
-            (&coarse_switches, &fine_switches)
+        let longer = if n_coarse <= n_fine {
+            of_fine
         } else {
-            (&fine_switches, &coarse_switches)
+            of_coarse
         };
-        if longer[shorter.len()..].iter().any(|&t| t <= settled) {
+        if switch_times(longer)
+            .skip(n_coarse.min(n_fine))
+            .any(|t| t <= settled)
+        {
             return Err(SolveError::RichardsonMismatch {
                 t_s,
                 dt_s: self.run.dt_s,
-                coarse: coarse_switches.len(),
-                fine: fine_switches.len(),
+                coarse: n_coarse,
+                fine: n_fine,
             });
         }
         self.contact = match (&self.run.contact, &half.contact) {

@@ -46,6 +46,19 @@ pub enum Mode {
     Touching(Branch),
 }
 
+impl Mode {
+    /// The mode after this one's event; `released` tells, while unloading,
+    /// whether δ reached 0 (the release) rather than δ̇ (reloading).
+    pub fn after_event(self, released: bool) -> Mode {
+        match self {
+            Mode::Free => Mode::Touching(Branch::Loading),
+            Mode::Touching(Branch::Loading) => Mode::Touching(Branch::Unloading),
+            Mode::Touching(Branch::Unloading) if released => Mode::Free,
+            Mode::Touching(Branch::Unloading) => Mode::Touching(Branch::Loading),
+        }
+    }
+}
+
 impl ContactLaw {
     /// The normal force for a penetration and its rate on a branch.
     pub fn normal_force_n(&self, delta_m: f64, delta_rate_m_per_s: f64, branch: Branch) -> f64 {

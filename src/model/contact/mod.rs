@@ -288,6 +288,13 @@ impl ContactGeometry {
         }
     }
 
+    /// The panel nearest a centre and its feature nearest it: where a
+    /// contact begins.
+    pub fn nearest_feature(&self, center: [f64; 2]) -> (usize, Feature) {
+        let panel = self.nearest(center).panel;
+        (panel, self.panels[panel].feature(center))
+    }
+
     /// The smallest gap over all panels (the first panel on ties).
     pub fn nearest(&self, center: [f64; 2]) -> Gap {
         self.panels
