@@ -20,6 +20,7 @@ pub mod compare;
 pub mod compare_csv;
 pub mod history;
 pub mod injury;
+pub mod io;
 pub mod model;
 pub mod output;
 pub mod report;

@@ -211,7 +211,7 @@ pub fn read_csv_timed(path: &Path, time: &CsvTime) -> Result<CsvSeries, CsvError
         file: path.to_owned(),
         kind,
     };
-    let file = std::fs::File::open(path).map_err(|e| error(CsvErrorKind::Io(e)))?;
+    let file = crate::io::open_regular(path).map_err(|e| error(CsvErrorKind::Io(e)))?;
     let meta = file.metadata().map_err(|e| error(CsvErrorKind::Io(e)))?;
     if meta.is_file() && meta.len() > MAX_CSV_BYTES {
         return Err(error(CsvErrorKind::TooLarge {

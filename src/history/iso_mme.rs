@@ -300,7 +300,7 @@ impl Dataset {
 
     /// Reads one file of the dataset as text, within the dataset's bound.
     fn read_text(&mut self, path: &Path) -> Result<String, MmeError> {
-        let file = std::fs::File::open(path).map_err(|e| err(path, MmeErrorKind::Io(e)))?;
+        let file = crate::io::open_regular(path).map_err(|e| err(path, MmeErrorKind::Io(e)))?;
         let room = MAX_DATASET_BYTES.saturating_sub(self.read);
         let mut bytes = Vec::new();
         file.take(room + 1)

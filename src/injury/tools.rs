@@ -406,7 +406,7 @@ pub fn filter_dataset(
         c.into_iter().collect::<String>()
     };
     let read = |p: &Path| {
-        std::fs::read_to_string(p).map_err(|e| MmeError {
+        crate::io::read_capped_text(p, iso_mme::MAX_DATASET_BYTES).map_err(|e| MmeError {
             file: p.to_owned(),
             kind: MmeErrorKind::Io(e),
         })

@@ -247,7 +247,9 @@ impl ScenarioFile {
                     .display()
                     .to_string(),
             ),
-            sha256: std::fs::read(source).ok().map(|b| sha256_hex(&b)),
+            sha256: crate::io::read_capped(source, crate::scenario::limits::MAX_SCENARIO_BYTES)
+                .ok()
+                .map(|b| sha256_hex(&b)),
         }
     }
 }

@@ -15,7 +15,6 @@ pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
 
 use crate::history::Channel;
 use reader::{Rule, Section};
-use std::io::Read;
 use std::path::Path;
 
 /// The paper's case, compiled into the binary from `scenarios/paper.toml`.
@@ -325,22 +324,10 @@ impl Scenario {
             file: path.to_owned(),
             source,
         };
-        // Read at most one byte past the cap, so `/dev/zero` or a huge file
-        // cannot grow memory without bound.
-        let mut bytes = Vec::new();
-        std::fs::File::open(path)
-            .map_err(read_error)?
-            .take(limits::MAX_SCENARIO_BYTES + 1)
-            .read_to_end(&mut bytes)
-            .map_err(read_error)?;
-        if bytes.len() as u64 > limits::MAX_SCENARIO_BYTES {
-            return Err(read_error(std::io::Error::other(format!(
-                "the file is larger than {} bytes, the most a scenario may be",
-                limits::MAX_SCENARIO_BYTES
-            ))));
-        }
-        let text = String::from_utf8(bytes)
-            .map_err(|_| read_error(std::io::Error::other("the file is not UTF-8 text")))?;
+        // A regular file only (a FIFO or device is refused, not waited on),
+        // at most the cap, so `/dev/zero` or a huge file cannot grow memory.
+        let text =
+            crate::io::read_capped_text(path, limits::MAX_SCENARIO_BYTES).map_err(read_error)?;
         Scenario::parse(&text, path)
     }
 

@@ -6,7 +6,6 @@
 use super::SweepError;
 use super::design::{Design, Range, Spacing, range_values};
 use crate::scenario::number;
-use std::io::Read;
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
@@ -127,18 +126,9 @@ fn line_column(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// Reads a text file of at most `cap` bytes (so `/dev/zero` cannot grow
-/// memory without bound).
+/// memory without bound), a regular file only.
 pub(crate) fn read_capped(path: &Path, cap: u64) -> Result<String, std::io::Error> {
-    let mut bytes = Vec::new();
-    std::fs::File::open(path)?
-        .take(cap + 1)
-        .read_to_end(&mut bytes)?;
-    if bytes.len() as u64 > cap {
-        return Err(std::io::Error::other(format!(
-            "the file is larger than {cap} bytes, the most allowed"
-        )));
-    }
-    String::from_utf8(bytes).map_err(|_| std::io::Error::other("the file is not UTF-8 text"))
+    crate::io::read_capped_text(path, cap)
 }
 
 impl SweepFile {

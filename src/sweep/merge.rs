@@ -44,7 +44,7 @@ struct Part {
 
 fn read_part(folder: &Path) -> Result<Part, SweepError> {
     let path = folder.join(SUMMARY_FILE);
-    let text = std::fs::read_to_string(&path).map_err(|e| {
+    let text = crate::io::read_capped_text(&path, crate::io::MAX_SUMMARY_BYTES).map_err(|e| {
         refuse(
             folder,
             format!(
@@ -148,7 +148,7 @@ struct Lines {
 impl Lines {
     fn open(folder: &Path) -> Result<Lines, SweepError> {
         let path = folder.join(RUNS_FILE);
-        let file = std::fs::File::open(&path)
+        let file = crate::io::open_regular(&path)
             .map_err(|e| refuse(&path, format!("cannot read it: {e}")))?;
         Ok(Lines {
             path,

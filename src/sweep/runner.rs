@@ -210,12 +210,12 @@ fn kept_rows(
 ) -> Result<Option<(Tally, u64)>, SweepError> {
     let runs_path = folder.join(RUNS_FILE);
     let summary_path = folder.join(SUMMARY_FILE);
-    let file = match std::fs::File::open(&runs_path) {
+    let file = match crate::io::open_regular(&runs_path) {
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(OutputError::new(&runs_path, e).into()),
         Ok(f) => f,
     };
-    let previous: SweepSummary = std::fs::read_to_string(&summary_path)
+    let previous: SweepSummary = crate::io::read_capped_text(&summary_path, crate::io::MAX_SUMMARY_BYTES)
         .ok()
         .and_then(|t| serde_json::from_str(&t).ok())
         .ok_or_else(|| {

@@ -1,0 +1,143 @@
+//! The tool's file-system gates for what it reads.
+//!
+//! Every file the tool reads is untrusted (see `SECURITY.md`): a scenario,
+//! a pulse table, a dataset's header and channel files, a sweep file, a
+//! sweep part's `runs.csv` and `summary.json`. Each is opened here, by
+//! [`open_regular`], so that a FIFO with no writer cannot hang a command, a
+//! device cannot stream without end, and a directory or a symlink loop is
+//! refused with its kind named rather than read.
+
+use std::fs::File;
+use std::io::Read;
+use std::path::Path;
+
+/// The most a `summary.json` the tool reads back (a sweep part's, at a
+/// merge or a resume) may hold: far above what a sweep writes.
+pub const MAX_SUMMARY_BYTES: u64 = 64 << 20;
+
+/// Opens `path` for reading if, and only if, it is a regular file (a
+/// symlink to one is followed). Never blocks: the open is non-blocking, so
+/// a FIFO with no writer is seen for what it is instead of waiting for one.
+///
+/// A FIFO, socket, device or directory gives an
+/// [`std::io::ErrorKind::InvalidInput`] error that names its kind.
+pub fn open_regular(path: &Path) -> std::io::Result<File> {
+    let file = open_nonblocking(path)?;
+    let kind = file.metadata()?.file_type();
+    if kind.is_file() {
+        return Ok(file);
+    }
+    Err(std::io::Error::new(
+        std::io::ErrorKind::InvalidInput,
+        format!(
+            "it is {}, not a regular file: only regular files are read",
+            describe(&kind)
+        ),
+    ))
+}
+
+#[cfg(unix)]
+fn open_nonblocking(path: &Path) -> std::io::Result<File> {
+    use std::os::unix::fs::OpenOptionsExt as _;
+    // O_NONBLOCK makes opening a FIFO return at once; on a regular file it
+    // changes nothing (reads of regular files never block in that sense).
+    std::fs::OpenOptions::new()
+        .read(true)
+        .custom_flags(libc::O_NONBLOCK)
+        .open(path)
+}
+
+#[cfg(not(unix))]
+fn open_nonblocking(path: &Path) -> std::io::Result<File> {
+    File::open(path)
+}
+
+/// What a file that is not regular is, in words for an error message.
+fn describe(kind: &std::fs::FileType) -> &'static str {
+    if kind.is_dir() {
+        return "a directory";
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if kind.is_fifo() {
+            return "a FIFO (named pipe)";
+        }
+        if kind.is_socket() {
+            return "a socket";
+        }
+        if kind.is_char_device() {
+            return "a character device";
+        }
+        if kind.is_block_device() {
+            return "a block device";
+        }
+    }
+    "not a regular file"
+}
+
+/// Reads a regular file of at most `cap` bytes whole. A larger file is
+/// refused by its size before anything is read (a sparse 10 GB file costs
+/// nothing), and the read itself stops one byte past the cap in case the
+/// file grows meanwhile.
+pub fn read_capped(path: &Path, cap: u64) -> std::io::Result<Vec<u8>> {
+    let file = open_regular(path)?;
+    let too_large = || {
+        std::io::Error::other(format!(
+            "the file is larger than {cap} bytes, the most allowed"
+        ))
+    };
+    if file.metadata()?.len() > cap {
+        return Err(too_large());
+    }
+    let mut bytes = Vec::new();
+    file.take(cap + 1).read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > cap {
+        return Err(too_large());
+    }
+    Ok(bytes)
+}
+
+/// [`read_capped`] as UTF-8 text.
+pub fn read_capped_text(path: &Path, cap: u64) -> std::io::Result<String> {
+    String::from_utf8(read_capped(path, cap)?)
+        .map_err(|_| std::io::Error::other("the file is not UTF-8 text"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regular_files_open_and_others_are_named() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("a.txt");
+        std::fs::write(&file, "x").unwrap();
+        assert!(open_regular(&file).is_ok());
+        let e = open_regular(dir.path()).unwrap_err();
+        assert_eq!(e.kind(), std::io::ErrorKind::InvalidInput);
+        assert!(e.to_string().contains("a directory"), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_fifo_with_no_writer_is_refused_at_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("p");
+        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        let e = open_regular(&fifo).unwrap_err();
+        assert!(e.to_string().contains("FIFO"), "{e}");
+        assert!(read_capped(Path::new("/dev/zero"), 10).is_err());
+    }
+
+    #[test]
+    fn the_cap_is_judged_by_size_first() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("big");
+        let f = File::create(&file).unwrap();
+        f.set_len(10 * 1024 * 1024 * 1024).unwrap(); // sparse 10 GiB
+        let e = read_capped(&file, 1 << 20).unwrap_err();
+        assert!(e.to_string().contains("larger than"), "{e}");
+    }
+}
