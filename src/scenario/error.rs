@@ -38,6 +38,17 @@ pub enum ScenarioError {
         value: String,
         rule: String,
     },
+    /// [`Invalid`](Self::Invalid) at the value's place in the file (a
+    /// panel's name).
+    #[error("{file}:{line}:{column}: `{key}` = {value}: {rule}")]
+    InvalidAt {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        key: String,
+        value: String,
+        rule: String,
+    },
 }
 
 /// The most characters of a value or rule an error message quotes: a

@@ -358,7 +358,7 @@ impl Scenario {
                 message: e.message().trim().to_owned(),
             }
         })?;
-        Scenario::from_table(&table, file)
+        Scenario::from_table(&table, file).map_err(|e| at_panel_name(e, text))
     }
 
     fn from_table(table: &toml::Table, file: &Path) -> Result<Scenario, ScenarioError> {
@@ -612,14 +612,8 @@ impl Scenario {
         }
         for p in panel_tables {
             let name = p.require_string("name", "the panel's name, unique in the scenario")?;
-            if name.trim().is_empty() || name.chars().count() > limits::MAX_NAME_CHARS {
-                return Err(p.invalid(
-                    "name",
-                    format!(
-                        "must be 1 to {} characters, not all blank",
-                        limits::MAX_NAME_CHARS
-                    ),
-                ));
+            if !is_panel_name(name) {
+                return Err(p.invalid("name", PANEL_NAME_RULE));
             }
             if panels.iter().any(|q| q.name == name) {
                 return Err(p.invalid("name", "another panel has this name: names must be unique"));
@@ -854,6 +848,70 @@ impl Simulation {
     /// [`samples_per_output`](Self::samples_per_output).
     pub fn sampling_grid(&self, contact_law: bool) -> crate::history::OutputGrid {
         self.grid().refined(self.samples_per_output(contact_law))
+    }
+}
+
+/// The rule of a panel's name: it goes into `runs.csv` cells, reports and
+/// messages, so it holds only what a name needs (as a scenario's name).
+const PANEL_NAME_RULE: &str = "must be 1 to 64 characters, not all blank, only ASCII letters, digits, space, '-', '_' and '.' (the name goes into runs.csv, reports and messages)";
+
+const _: () = assert!(limits::MAX_NAME_CHARS == 64, "PANEL_NAME_RULE quotes it");
+
+fn is_panel_name(name: &str) -> bool {
+    !name.trim().is_empty()
+        && name.chars().count() <= limits::MAX_NAME_CHARS
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, ' ' | '-' | '_' | '.'))
+}
+
+/// A refused panel name, placed at its line and column in `text` (the
+/// error unchanged when its place cannot be found).
+fn at_panel_name(e: ScenarioError, text: &str) -> ScenarioError {
+    let ScenarioError::Invalid {
+        file,
+        key,
+        value,
+        rule,
+    } = e
+    else {
+        return e;
+    };
+    let index = key
+        .strip_prefix("panel[")
+        .and_then(|k| k.strip_suffix("].name"))
+        .and_then(|i| i.parse::<usize>().ok());
+    #[derive(serde::Deserialize)]
+    struct Panels {
+        #[serde(default)]
+        panel: Vec<PanelName>,
+    }
+    #[derive(serde::Deserialize)]
+    struct PanelName {
+        name: Option<toml::Spanned<toml::Value>>,
+    }
+    let span = index.filter(|_| rule == PANEL_NAME_RULE).and_then(|i| {
+        let panels: Panels = toml::from_str(text).ok()?;
+        Some(panels.panel.get(i)?.name.as_ref()?.span())
+    });
+    match span {
+        Some(span) => {
+            let (line, column) = line_column(text, span.start);
+            ScenarioError::InvalidAt {
+                file,
+                line,
+                column,
+                key,
+                value,
+                rule,
+            }
+        }
+        None => ScenarioError::Invalid {
+            file,
+            key,
+            value,
+            rule,
+        },
     }
 }
 
