@@ -25,6 +25,11 @@ pub fn open_regular(path: &Path) -> std::io::Result<File> {
     let file = open_nonblocking(path)?;
     let kind = file.metadata()?.file_type();
     if kind.is_file() {
+        OPENED.with(|o| {
+            if let Some(list) = o.borrow_mut().as_mut() {
+                list.push(path.to_owned());
+            }
+        });
         return Ok(file);
     }
     Err(std::io::Error::new(
@@ -50,6 +55,31 @@ fn open_nonblocking(path: &Path) -> std::io::Result<File> {
 #[cfg(not(unix))]
 fn open_nonblocking(path: &Path) -> std::io::Result<File> {
     File::open(path)
+}
+
+thread_local! {
+    /// The files [`open_regular`] opened on this thread inside
+    /// [`recording_opens`]; `None` outside it.
+    static OPENED: std::cell::RefCell<Option<Vec<std::path::PathBuf>>> =
+        const { std::cell::RefCell::new(None) };
+}
+
+/// Runs `f` and lists the regular files it opened through this module on
+/// this thread, in order (a sweep's fingerprint covers every file its base
+/// scenario reads: the scenario, a pulse table, a dataset's files).
+pub fn recording_opens<T>(f: impl FnOnce() -> T) -> (T, Vec<std::path::PathBuf>) {
+    let outer = OPENED.with(|o| o.borrow_mut().replace(Vec::new()));
+    let value = f();
+    let opened = OPENED.with(|o| {
+        let mut o = o.borrow_mut();
+        let inner = std::mem::replace(&mut *o, outer).unwrap_or_default();
+        // an enclosing recording sees these files too
+        if let Some(list) = o.as_mut() {
+            list.extend(inner.iter().cloned());
+        }
+        inner
+    });
+    (value, opened)
 }
 
 /// What a file that is not regular is, in words for an error message.

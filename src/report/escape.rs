@@ -62,13 +62,19 @@ fn tag(name: &str) -> u32 {
 /// A stem never holds a path separator, never starts with a dot, and is
 /// never empty: a file named after it stays in the folder it is written to.
 pub fn file_stems<S: AsRef<str>>(names: &[S]) -> Vec<String> {
+    file_stems_within(names, MAX_STEM)
+}
+
+/// [`file_stems`] with stems of at most `max` bytes before the tag (a
+/// sweep's figure names two parameter keys).
+pub fn file_stems_within<S: AsRef<str>>(names: &[S], max: usize) -> Vec<String> {
     let mut taken: Vec<String> = Vec::with_capacity(names.len());
     let mut stems = Vec::with_capacity(names.len());
     for name in names {
         let name = name.as_ref();
         let plain = |c: char| c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '.');
         let kept = !name.is_empty()
-            && name.len() <= MAX_STEM
+            && name.len() <= max
             && !name.starts_with('.')
             && name.chars().all(plain);
         let base = if kept {
@@ -85,7 +91,7 @@ pub fn file_stems<S: AsRef<str>>(names: &[S]) -> Vec<String> {
                 }
             }
             let mut s = s.trim_matches('_').to_owned();
-            s.truncate(MAX_STEM);
+            s.truncate(max);
             if s.is_empty() {
                 s.push_str("channel");
             }

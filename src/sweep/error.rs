@@ -84,6 +84,10 @@ pub enum SweepError {
     /// `merge` on parts that do not make one sweep.
     #[error("{path}: cannot merge: {message}")]
     Merge { path: PathBuf, message: String },
+    /// An input of the sweep that cannot be fingerprinted, or changed
+    /// while the sweep ran.
+    #[error("{file}: {message}")]
+    Changed { file: PathBuf, message: String },
     #[error(transparent)]
     Output(#[from] OutputError),
 }
@@ -100,7 +104,8 @@ impl SweepError {
             | SweepError::Parameter { file, .. }
             | SweepError::Base { file, .. }
             | SweepError::Value { file, .. }
-            | SweepError::Combination { file, .. } => file,
+            | SweepError::Combination { file, .. }
+            | SweepError::Changed { file, .. } => file,
             SweepError::Resume { path, .. } | SweepError::Merge { path, .. } => path,
             SweepError::Output(e) => &e.path,
         }

@@ -21,6 +21,43 @@ pub const MAX_SWEEP_BYTES: u64 = 16 << 20;
 /// The longest sweep name: it names the output folder.
 pub const MAX_NAME_CHARS: usize = 64;
 
+/// The longest parameter key: it names a column of `runs.csv` and figure
+/// files (a panel's name is at most 64 characters).
+pub const MAX_KEY_CHARS: usize = 128;
+
+/// The rule of a sweep's name, which names its output folder.
+pub fn name_rule(name: &str) -> Result<(), String> {
+    if name.is_empty()
+        || name.chars().count() > MAX_NAME_CHARS
+        || !name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+    {
+        return Err(format!(
+            "must be 1 to {MAX_NAME_CHARS} characters, only letters, digits, '-' and '_' (it names the output folder)"
+        ));
+    }
+    Ok(())
+}
+
+/// The rule of a parameter's key as text (whether the scenario knows it is
+/// the scenario's to say): it heads a column of `runs.csv` and names figure
+/// files, so it holds what a dotted path of keys and panel names needs, and
+/// begins with a letter.
+pub fn key_rule(key: &str) -> Result<(), String> {
+    let plain = |c: char| c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-' | ' ');
+    if key.chars().count() > MAX_KEY_CHARS
+        || !key.starts_with(|c: char| c.is_ascii_alphabetic())
+        || !key.chars().all(plain)
+    {
+        return Err(format!(
+            "`key` = {}: must be 1 to {MAX_KEY_CHARS} characters, beginning with a letter, only ASCII letters, digits, '.', '_', '-' and space: a scenario key by its dotted path, e.g. \"occupant.head_mass_kg\", or `panel.<name>.dx_m`",
+            quoted(&format!("{key:?}"))
+        ));
+    }
+    Ok(())
+}
+
 /// Which solvers every run uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Solvers {
@@ -30,6 +67,13 @@ pub enum Solvers {
 }
 
 impl Solvers {
+    /// The solvers by their name in files.
+    pub fn named(name: &str) -> Option<Solvers> {
+        [Solvers::Analytic, Solvers::Engine, Solvers::Both]
+            .into_iter()
+            .find(|s| s.name() == name)
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Solvers::Analytic => "analytic",
@@ -229,19 +273,8 @@ impl Reader<'_> {
             "name",
             "the sweep's name, which names its output folder",
         )?;
-        if name.is_empty()
-            || name.chars().count() > MAX_NAME_CHARS
-            || !name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
-        {
-            return Err(self.invalid(
-                "name",
-                &table["name"],
-                format!(
-                    "must be 1 to {MAX_NAME_CHARS} characters, only letters, digits, '-' and '_' (it names the output folder)"
-                ),
-            ));
+        if let Err(rule) = name_rule(name) {
+            return Err(self.invalid("name", &table["name"], rule));
         }
         let base = self.required_string(
             table,
@@ -399,7 +432,9 @@ impl Reader<'_> {
 
     fn parameter(&self, index: usize, t: &Table, lhs: bool) -> Result<Parameter, SweepError> {
         let key_name = match t.get("key") {
-            Some(Value::String(s)) if !s.trim().is_empty() => s.clone(),
+            Some(Value::String(s)) if key_rule(s).is_ok() => s.clone(),
+            // a key refused by its rule is shown escaped (no line break)
+            Some(Value::String(s)) if !s.trim().is_empty() => quoted(&format!("{s:?}")),
             _ => "?".to_owned(),
         };
         let fail = |rule: String| SweepError::Parameter {
@@ -411,7 +446,7 @@ impl Reader<'_> {
         let prefix = format!("parameter[{index}].");
         self.check_keys(t, &prefix, &PARAMETER_KEYS)?;
         match t.get("key") {
-            Some(Value::String(s)) if !s.trim().is_empty() => {}
+            Some(Value::String(s)) if !s.trim().is_empty() => key_rule(s).map_err(&fail)?,
             Some(v) => {
                 return Err(fail(format!(
                     "`key` = {}: must be a scenario key by its dotted path, e.g. \"occupant.head_mass_kg\"",

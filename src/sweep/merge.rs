@@ -1,17 +1,24 @@
 //! `occupant merge`: shards' folders back into the one sweep they split.
 //!
 //! The parts must be complete, belong to one sweep (the same fingerprint:
-//! the same sweep file, base scenario and tool), and be shards 1/N to N/N,
-//! each once. Their rows interleave by run index (run i is shard
-//! (i mod N) + 1's), and each row is copied byte for byte; the summary and
-//! the report are then made exactly as an unsharded sweep makes them, so
-//! only the summary's `timing` differs from the unsharded run.
+//! the same build of the tool, the same bytes of every file the sweep
+//! reads, the same settings), and be shards 1/N to N/N, each once. Every
+//! part is untrusted: its `summary.json` is checked against the sweep
+//! file's rules (the name, the keys, the design) before anything is
+//! written, and its `runs.csv` is read by CSV records; each row must be the
+//! run its place says with the design's values for that run, exactly as
+//! written. Their rows interleave by run index (run i is shard
+//! (i mod N) + 1's) and are written as the sweep writes them; the summary
+//! and the report are then made exactly as an unsharded sweep makes them,
+//! so only the summary's `timing` differs from the unsharded run.
 
-use super::rows::{ERROR, OK};
+use super::design::{Design, Range, Spacing};
+use super::file::{self, Solvers};
+use super::rows::{self, ERROR, OK, RowReader};
 use super::summary::{SweepSummary, Timing};
 use super::{REPORT_FILE, RUNS_FILE, SUMMARY_FILE, Shard, SweepError};
-use crate::output::{AtomicFile, OutputError, write_atomic};
-use std::io::{BufRead, Write};
+use crate::output::{AtomicFile, Lock, OutputError, write_atomic};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -40,6 +47,8 @@ struct Part {
     folder: PathBuf,
     summary: SweepSummary,
     shard: Shard,
+    /// The design its summary describes.
+    design: Design,
 }
 
 fn read_part(folder: &Path) -> Result<Part, SweepError> {
@@ -54,10 +63,33 @@ fn read_part(folder: &Path) -> Result<Part, SweepError> {
     })?;
     let summary: SweepSummary = serde_json::from_str(&text)
         .map_err(|e| refuse(&path, format!("not a sweep's summary: {e}")))?;
-    let shard = summary.shard.map_or(Shard::WHOLE, |s| Shard {
-        index: s.index,
-        count: s.count,
-    });
+    let shard = match summary.shard {
+        None => Shard::WHOLE,
+        Some(s) if s.index >= 1 && s.index <= s.count => Shard {
+            index: s.index,
+            count: s.count,
+        },
+        Some(s) => {
+            return Err(refuse(
+                &path,
+                format!(
+                    "`shard` = {}/{}: a shard is K/N with 1 ≤ K ≤ N",
+                    s.index, s.count
+                ),
+            ));
+        }
+    };
+    let design = design_of(&summary).map_err(|rule| refuse(&path, rule))?;
+    if summary.runs != design.len() {
+        return Err(refuse(
+            &path,
+            format!(
+                "`runs` = {}: the design holds {} runs",
+                summary.runs,
+                design.len()
+            ),
+        ));
+    }
     if !summary.complete {
         return Err(refuse(
             folder,
@@ -72,7 +104,129 @@ fn read_part(folder: &Path) -> Result<Part, SweepError> {
         folder: folder.to_owned(),
         summary,
         shard,
+        design,
     })
+}
+
+/// The design a part's summary describes, checked by the sweep file's
+/// rules (a summary is data: its name becomes a folder, its keys columns
+/// and file names, its counts loops); the rule broken otherwise.
+fn design_of(s: &SweepSummary) -> Result<Design, String> {
+    file::name_rule(&s.sweep).map_err(|rule| format!("`sweep` = {:?}: {rule}", s.sweep))?;
+    if Solvers::named(&s.solvers).is_none() {
+        return Err(format!(
+            "`solvers` = {:?}: must be \"analytic\", \"engine\" or \"both\"",
+            s.solvers
+        ));
+    }
+    if s.parameters.is_empty() || s.parameters.len() > file::MAX_PARAMETERS {
+        return Err(format!(
+            "{} parameters: a sweep has 1 to {}",
+            s.parameters.len(),
+            file::MAX_PARAMETERS
+        ));
+    }
+    for (i, p) in s.parameters.iter().enumerate() {
+        file::key_rule(&p.key).map_err(|rule| format!("parameters[{i}]: {rule}"))?;
+        if s.parameters[..i].iter().any(|q| q.key == p.key) {
+            return Err(format!(
+                "parameters[{i}]: `key` = {:?} is given twice",
+                p.key
+            ));
+        }
+    }
+    let finite = |i: usize, what: &str, x: f64| {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(format!("parameters[{i}].{what} = {x}: must be finite"))
+        }
+    };
+    match s.design.as_str() {
+        "grid" => {
+            if s.samples.is_some() || s.seed.is_some() {
+                return Err("`samples` and `seed` apply to a latin_hypercube only".to_owned());
+            }
+            let mut values = Vec::new();
+            for (i, p) in s.parameters.iter().enumerate() {
+                let v = p.values.as_ref().ok_or_else(|| {
+                    format!(
+                        "parameters[{i}] (`{}`): a grid parameter lists its `values`",
+                        p.key
+                    )
+                })?;
+                if v.is_empty() || v.len() as u64 > file::MAX_VALUES {
+                    return Err(format!(
+                        "parameters[{i}] (`{}`): {} values, a grid parameter has 1 to {}",
+                        p.key,
+                        v.len(),
+                        file::MAX_VALUES
+                    ));
+                }
+                for x in v {
+                    finite(i, "values", *x)?;
+                }
+                values.push(v.clone());
+            }
+            let runs = values
+                .iter()
+                .try_fold(1u64, |n, v| n.checked_mul(v.len() as u64))
+                .filter(|n| *n <= file::MAX_RUNS);
+            if runs.is_none() {
+                return Err(format!(
+                    "the grid holds more than {} runs, the most a sweep may hold",
+                    file::MAX_RUNS
+                ));
+            }
+            Ok(Design::Grid { values })
+        }
+        "latin_hypercube" => {
+            let samples = s
+                .samples
+                .filter(|n| (1..=file::MAX_RUNS).contains(n))
+                .ok_or_else(|| {
+                    format!(
+                        "`samples`: a latin_hypercube has 1 to {} samples",
+                        file::MAX_RUNS
+                    )
+                })?;
+            let seed = s.seed.ok_or("`seed`: a latin_hypercube has its seed")?;
+            let mut ranges = Vec::new();
+            for (i, p) in s.parameters.iter().enumerate() {
+                let (Some(from), Some(to)) = (p.from, p.to) else {
+                    return Err(format!(
+                        "parameters[{i}] (`{}`): a latin_hypercube parameter has `from` and `to`",
+                        p.key
+                    ));
+                };
+                let (from, to) = (finite(i, "from", from)?, finite(i, "to", to)?);
+                let spacing = match p.spacing.as_deref() {
+                    Some("linear") => Spacing::Linear,
+                    Some("log") if from > 0.0 && to > 0.0 => Spacing::Log,
+                    other => {
+                        return Err(format!(
+                            "parameters[{i}].spacing = {other:?}: must be \"linear\", or \"log\" with both ends > 0"
+                        ));
+                    }
+                };
+                if from == to {
+                    return Err(format!(
+                        "parameters[{i}] (`{}`): `from` = `to`: a range has two different ends",
+                        p.key
+                    ));
+                }
+                ranges.push(Range { from, to, spacing });
+            }
+            Ok(Design::LatinHypercube {
+                samples,
+                seed,
+                ranges,
+            })
+        }
+        other => Err(format!(
+            "`design` = {other:?}: must be \"grid\" or \"latin_hypercube\""
+        )),
+    }
 }
 
 /// Checks that `parts` are the shards of one sweep, each once, and puts
@@ -81,15 +235,33 @@ fn arrange(mut parts: Vec<Part>) -> Result<Vec<Part>, SweepError> {
     let first = &parts[0];
     for p in &parts[1..] {
         if p.summary.fingerprint != first.summary.fingerprint {
+            let what = super::fingerprint::difference(
+                (&p.summary.build, &p.summary.inputs),
+                (&first.summary.build, &first.summary.inputs),
+            )
+            .unwrap_or_else(|| "the sweep file's settings differ".to_owned());
             return Err(refuse(
                 &p.folder,
                 format!(
-                    "it belongs to another sweep than {} (sweep {:?}, fingerprint {}, against {:?}, {}): every part must come from the same sweep file, base scenario and tool",
+                    "it belongs to another sweep than {} (sweep {:?}, fingerprint {}, against {:?}, {}): {what} (this part's first); every part must come from the same sweep file, inputs and build of the tool",
                     first.folder.display(),
                     p.summary.sweep,
                     p.summary.fingerprint,
                     first.summary.sweep,
                     first.summary.fingerprint
+                ),
+            ));
+        }
+        if p.summary.inputs != first.summary.inputs
+            || p.summary.build != first.summary.build
+            || p.design != first.design
+        {
+            // the same fingerprint, yet a summary that says otherwise
+            return Err(refuse(
+                &p.folder,
+                format!(
+                    "its summary's inputs, build or design differ from {}'s under the same fingerprint: the summary was edited",
+                    first.folder.display()
                 ),
             ));
         }
@@ -138,36 +310,30 @@ fn arrange(mut parts: Vec<Part>) -> Result<Vec<Part>, SweepError> {
     Ok(parts)
 }
 
-/// A part's `runs.csv`, read line by line.
-struct Lines {
+/// A part's `runs.csv`, read by CSV records.
+struct Rows {
     path: PathBuf,
-    reader: std::io::BufReader<std::fs::File>,
-    line: Vec<u8>,
+    reader: RowReader,
 }
 
-impl Lines {
-    fn open(folder: &Path) -> Result<Lines, SweepError> {
+impl Rows {
+    fn open(folder: &Path) -> Result<Rows, SweepError> {
         let path = folder.join(RUNS_FILE);
-        let file = crate::io::open_regular(&path)
-            .map_err(|e| refuse(&path, format!("cannot read it: {e}")))?;
-        Ok(Lines {
-            path,
-            reader: std::io::BufReader::new(file),
-            line: Vec::new(),
-        })
+        let reader =
+            RowReader::open(&path).map_err(|e| refuse(&path, format!("cannot read it: {e}")))?;
+        if reader.cut > 0 {
+            return Err(refuse(&path, "its last row is cut short"));
+        }
+        Ok(Rows { path, reader })
     }
 
-    /// The next whole line, newline included; `None` at the end.
-    fn next(&mut self) -> Result<Option<&[u8]>, SweepError> {
-        self.line.clear();
+    /// The next record; `None` at the end.
+    fn next(&mut self, what: &str) -> Result<Option<&csv::StringRecord>, SweepError> {
+        let path = &self.path;
         self.reader
-            .read_until(b'\n', &mut self.line)
-            .map_err(|e| refuse(&self.path, format!("cannot read it: {e}")))?;
-        match self.line.last() {
-            None => Ok(None),
-            Some(b'\n') => Ok(Some(&self.line)),
-            Some(_) => Err(refuse(&self.path, "its last row is cut short")),
-        }
+            .next()
+            .map(|r| r.map(|(record, _)| record))
+            .map_err(|why| refuse(path, format!("{what}: {why}")))
     }
 }
 
@@ -200,32 +366,36 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         }
     }
     let folder = out_dir.join(&base.sweep);
+    std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
+    // one writer of the merged folder at a time, as for a sweep
+    let _lock = Lock::acquire(&out_dir.join(format!(".{}.lock", base.sweep)), &folder)?;
     std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
     let target = folder.join(RUNS_FILE);
     let mut out = AtomicFile::create(&target)?;
-    let mut lines: Vec<Lines> = parts
+    let mut lines: Vec<Rows> = parts
         .iter()
-        .map(|p| Lines::open(&p.folder))
+        .map(|p| Rows::open(&p.folder))
         .collect::<Result<_, _>>()?;
     let params = base.parameters.len();
-    let mut header: Option<Vec<u8>> = None;
+    let keys: Vec<String> = base.parameters.iter().map(|p| p.key.clone()).collect();
+    let solvers = Solvers::named(&base.solvers).expect("checked in design_of");
+    let header = rows::header(&keys, solvers);
+    let columns = header.len();
     for l in &mut lines {
         let path = l.path.clone();
         let h = l
-            .next()?
-            .ok_or_else(|| refuse(&path, "it is empty"))?
-            .to_vec();
-        match &header {
-            None => header = Some(h),
-            Some(first) if *first != h => {
-                return Err(refuse(&path, "its columns differ from the other parts'"));
-            }
-            Some(_) => {}
+            .next("its header")?
+            .ok_or_else(|| refuse(&path, "it is empty"))?;
+        if h.iter().ne(header.iter().map(String::as_str)) {
+            return Err(refuse(
+                &path,
+                "its columns are not those its summary's parameters and solvers give",
+            ));
         }
     }
-    let header = header.expect("at least one part");
-    out.write_all(&header)
+    out.write_all(&rows::csv_line(&header))
         .map_err(|e| OutputError::new(&target, e))?;
+    let design = &parts[0].design;
     let n = parts.len() as u64;
     let (mut ok, mut error) = (0u64, 0u64);
     for index in 0..total {
@@ -233,44 +403,53 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         let l = &mut lines[part];
         let path = l.path.clone();
         let shard = parts[part].shard;
-        let line = l.next()?.ok_or_else(|| {
+        let record = l.next(&format!("the row of run {index}"))?.ok_or_else(|| {
             refuse(
                 &path,
                 format!("shard {shard} ends before run {index}: the part is missing runs"),
             )
         })?;
-        let record = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .from_reader(line)
-            .into_records()
-            .next()
-            .and_then(Result::ok)
-            .ok_or_else(|| refuse(&path, format!("the row of run {index} is not a CSV row")))?;
-        if record.get(0) != Some(index.to_string().as_str()) {
+        let row = |why: String| refuse(&path, format!("the row of run {index}: {why}"));
+        if record.len() != columns {
+            return Err(row(format!(
+                "{} fields, the header has {columns}",
+                record.len()
+            )));
+        }
+        if &record[0] != index.to_string().as_str() {
             return Err(refuse(
                 &path,
                 format!(
                     "shard {shard} has run {} where run {index} belongs",
-                    record.get(0).unwrap_or("")
+                    &record[0]
                 ),
             ));
         }
-        match record.get(1 + params) {
-            Some(OK) => ok += 1,
-            Some(ERROR) => error += 1,
-            other => {
-                return Err(refuse(
-                    &path,
-                    format!("run {index}: status {other:?} is neither ok nor error"),
-                ));
+        // the values the design gives this run, exactly as the sweep
+        // writes them
+        for (p, v) in design.point(index).iter().enumerate() {
+            let want = rows::format_number(*v);
+            if record[1 + p] != *want {
+                return Err(row(format!(
+                    "`{}` = {} where the design's run {index} has {want}",
+                    keys[p],
+                    &record[1 + p]
+                )));
             }
         }
-        out.write_all(line)
+        match &record[1 + params] {
+            OK => ok += 1,
+            ERROR => error += 1,
+            other => {
+                return Err(row(format!("status {other:?} is neither ok nor error")));
+            }
+        }
+        out.write_all(&rows::csv_line(record))
             .map_err(|e| OutputError::new(&target, e))?;
     }
     for (l, p) in lines.iter_mut().zip(&parts) {
         let path = l.path.clone();
-        if l.next()?.is_some() {
+        if l.next("a row after the last run")?.is_some() {
             return Err(refuse(
                 &path,
                 format!("shard {} holds more rows than its runs", p.shard),

@@ -15,6 +15,7 @@
 pub mod design;
 mod error;
 pub mod file;
+pub mod fingerprint;
 pub mod merge;
 pub mod report;
 pub mod rows;
@@ -24,6 +25,7 @@ pub mod vary;
 
 pub use error::SweepError;
 pub use file::{Solvers, SweepFile};
+pub use fingerprint::Fingerprint;
 pub use runner::{Options, Progress, SweepOutcome, sweep};
 
 use crate::run::{self, Keep, Selection};
@@ -115,8 +117,8 @@ pub struct Sweep {
     pub base: Base,
     /// Per parameter, where its value goes.
     pub targets: Vec<Target>,
-    /// See [`summary::SweepSummary::fingerprint`].
-    pub fingerprint: String,
+    /// What tells this sweep from another: see [`Fingerprint`].
+    pub fingerprint: Fingerprint,
 }
 
 impl Sweep {
@@ -125,11 +127,17 @@ impl Sweep {
     /// a range's two ends), so a value a rule refuses is named with its
     /// parameter. Combinations are checked by [`validate`](Self::validate).
     pub fn load(path: &Path) -> Result<Sweep, SweepError> {
-        let file = SweepFile::load(path)?;
-        let base = Base::load(&file.base_path).map_err(|source| SweepError::Base {
-            file: path.to_owned(),
-            source: Box::new(source),
-        })?;
+        // every file read from here on (the sweep file, the base scenario,
+        // its pulse table or dataset) is one the runs depend on
+        let (loaded, opened) = crate::io::recording_opens(|| {
+            let file = SweepFile::load(path)?;
+            let base = Base::load(&file.base_path).map_err(|source| SweepError::Base {
+                file: path.to_owned(),
+                source: Box::new(source),
+            })?;
+            Ok::<_, SweepError>((file, base))
+        });
+        let (file, base) = loaded?;
         let mut targets = Vec::new();
         for (index, p) in file.parameters.iter().enumerate() {
             let target =
@@ -159,13 +167,33 @@ impl Sweep {
                 }
             }
         }
-        let fingerprint = fingerprint(&file, &base);
+        let fingerprint = fingerprint_of(&file, &base, opened)?;
         Ok(Sweep {
             file,
             base,
             targets,
             fingerprint,
         })
+    }
+
+    /// Checks that every input still has the bytes the fingerprint covers
+    /// (each run reads its pulse table again): a file edited while the
+    /// sweep ran is named, and the rows cannot be told to come from one
+    /// input.
+    pub fn inputs_unchanged(&self) -> Result<(), SweepError> {
+        for (input, path) in self.fingerprint.inputs.iter().zip(&self.fingerprint.paths) {
+            let now = fingerprint::sha256_file(path).map_err(|e| e.to_string());
+            if now.as_deref() != Ok(input.sha256.as_str()) {
+                return Err(SweepError::Changed {
+                    file: path.clone(),
+                    message: match now {
+                        Err(e) => format!("cannot read it again: {e}"),
+                        Ok(_) => "its bytes changed while the sweep ran".to_owned(),
+                    },
+                });
+            }
+        }
+        Ok(())
     }
 
     /// Runs in the whole design.
@@ -298,11 +326,45 @@ pub fn outcome_of(scenario: &Scenario, solvers: Solvers) -> Outcome {
     result.unwrap_or_else(|e| Outcome::Error(one_line(&e)))
 }
 
-/// What tells two sweeps apart: the tool, every setting of the sweep file
-/// that changes a row (values to the bit), and the base scenario's TOML.
-fn fingerprint(file: &SweepFile, base: &Base) -> String {
+/// The fingerprint of a sweep: the build, the bytes of every file in
+/// `opened` (read while loading, in that order), every setting of the
+/// sweep file that changes a row (values to the bit), and the base
+/// scenario's TOML; SHA-256 over all of it.
+fn fingerprint_of(
+    file: &SweepFile,
+    base: &Base,
+    opened: Vec<std::path::PathBuf>,
+) -> Result<Fingerprint, SweepError> {
+    let build = fingerprint::build().map_err(|message| SweepError::Changed {
+        file: std::path::PathBuf::from("the executable"),
+        message,
+    })?;
+    let root = file.path.parent().unwrap_or_else(|| Path::new(""));
+    let mut paths: Vec<std::path::PathBuf> = Vec::new();
+    for p in opened {
+        if !paths.contains(&p) {
+            paths.push(p);
+        }
+    }
+    let inputs = paths
+        .iter()
+        .map(|p| {
+            let sha256 = fingerprint::sha256_file(p).map_err(|e| SweepError::Changed {
+                file: p.clone(),
+                message: format!("cannot read it again to fingerprint the sweep: {e}"),
+            })?;
+            Ok(fingerprint::Input {
+                file: fingerprint::input_name(p, root),
+                sha256,
+            })
+        })
+        .collect::<Result<Vec<_>, SweepError>>()?;
     let mut s = String::new();
     let _ = writeln!(s, "occupant {}", env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(s, "build {build}");
+    for input in &inputs {
+        let _ = writeln!(s, "input {} {}", input.sha256, input.file);
+    }
     let _ = writeln!(
         s,
         "{}\n{}\n{}",
@@ -339,7 +401,12 @@ fn fingerprint(file: &SweepFile, base: &Base) -> String {
         }
     }
     s.push_str(&base.canonical);
-    format!("{:016x}", summary::fnv1a64(s.as_bytes()))
+    Ok(Fingerprint {
+        value: fingerprint::sha256_hex(s.as_bytes()),
+        build,
+        inputs,
+        paths,
+    })
 }
 
 #[cfg(test)]

@@ -272,7 +272,7 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
             let title = format!("{} against {key}", column.name);
             let svg = xy_figure(&title, key, &column.name, &points, one_parameter_grid)
                 .map_err(|e| figure_error(&dir, &title, e))?;
-            svgs.push((file_name(&format!("{}_vs_{key}", column.name)), svg));
+            svgs.push((format!("{}_vs_{key}", column.name), svg));
         }
     }
     if let Some(values) = &grid {
@@ -289,11 +289,17 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
                 h,
             )
             .map_err(|e| figure_error(&dir, &title, e))?;
-            svgs.push((
-                file_name(&format!("heat_{name}_{}_x_{}", keys[h.a], keys[h.b])),
-                svg,
-            ));
+            svgs.push((format!("heat_{name}_{}_x_{}", keys[h.a], keys[h.b]), svg));
         }
+    }
+    // one file per figure, whatever the keys: `panel.a b.dx_m` and
+    // `panel.a_b.dx_m` must not share one (stems as the channels' are)
+    let stems = crate::report::escape::file_stems_within(
+        &svgs.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(),
+        MAX_FIGURE_STEM,
+    );
+    for ((name, _), stem) in svgs.iter_mut().zip(stems) {
+        *name = format!("{stem}.svg");
     }
     let sensitivity = sensitivity(&keys, &columns, &g.sample);
     let html = html(summary, &g, &keys, &columns, &sensitivity, &svgs);
@@ -328,21 +334,10 @@ fn clear_figures(dir: &Path) -> Result<(), SweepError> {
     Ok(())
 }
 
-/// A file name from a figure and parameter keys: letters, digits, '.', '-'
-/// and '_' kept, anything else '_'.
-fn file_name(stem: &str) -> String {
-    let clean: String = stem
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || matches!(c, '.' | '-' | '_') {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    format!("{clean}.svg")
-}
+/// The longest figure file stem kept whole \[bytes\]: a heat map's name
+/// holds a figure and two keys of up to 128 characters; far below the 255
+/// bytes of a file name.
+const MAX_FIGURE_STEM: usize = 200;
 
 /// Ranks from 1, ties at their mean rank.
 pub fn ranks(values: &[f64]) -> Vec<f64> {

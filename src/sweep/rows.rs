@@ -173,7 +173,7 @@ pub fn row(index: u64, values: &[f64], solvers: Solvers, outcome: &Outcome) -> R
             fields.push(match r.map(|r| f.of(r)) {
                 None | Some(Cell::Empty) => String::new(),
                 Some(Cell::Number(x)) => format_number(x),
-                Some(Cell::Text(s)) => s.to_owned(),
+                Some(Cell::Text(s)) => text_cell(s),
             });
         }
     };
@@ -195,11 +195,12 @@ pub fn row(index: u64, values: &[f64], solvers: Solvers, outcome: &Outcome) -> R
             (true, None)
         }
         Outcome::Error(message) => {
+            let message = text_cell(message);
             fields.push(ERROR.to_owned());
             fields.push(message.clone());
             let empty = header(&[], solvers).len() - 3;
             fields.extend(std::iter::repeat_n(String::new(), empty));
-            (false, Some(message.clone()))
+            (false, Some(message))
         }
     };
     Row {
@@ -207,6 +208,131 @@ pub fn row(index: u64, values: &[f64], solvers: Solvers, outcome: &Outcome) -> R
         ok,
         message,
         line: csv_line(&fields),
+    }
+}
+
+/// Text from data (a panel's name, a run's message) as a cell of
+/// `runs.csv`: one line, no control character, and never read as a formula
+/// by a spreadsheet: a leading `=`, `+`, `-` or `@` gets a `'` before it
+/// (OWASP's CSV-injection rule).
+pub fn text_cell(text: &str) -> String {
+    let mut cell: String = text
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if cell.starts_with(['=', '+', '-', '@']) {
+        cell.insert(0, '\'');
+    }
+    cell
+}
+
+/// The longest line of a `runs.csv` read back \[bytes\]: a row the tool
+/// writes is a few kilobytes at most (its fields hold no line break), so a
+/// longer line is not one of its rows, and reading it stops there instead
+/// of holding it in memory.
+pub const MAX_ROW_BYTES: u64 = 1 << 20;
+
+/// `runs.csv` read back record by record with the `csv` crate (never by
+/// lines). Only the bytes up to the file's last newline are read: what
+/// follows is a row cut short by a kill. No field of a row the tool writes
+/// holds a line break, so a record that does is refused.
+pub struct RowReader {
+    reader: csv::Reader<LineBound<std::io::Take<std::fs::File>>>,
+    record: csv::StringRecord,
+    /// The bytes after the last newline (a row cut short), if any.
+    pub cut: u64,
+}
+
+impl RowReader {
+    pub fn open(path: &std::path::Path) -> std::io::Result<RowReader> {
+        use std::io::{Read as _, Seek as _, SeekFrom};
+        let mut file = crate::io::open_regular(path)?;
+        let len = file.metadata()?.len();
+        // the end of the last whole line, looked for within one row's
+        // length of the end
+        let mut whole = None;
+        let mut end = len;
+        let mut buffer = vec![0u8; 1 << 16];
+        while end > 0 && len - end <= MAX_ROW_BYTES {
+            let start = end.saturating_sub(buffer.len() as u64);
+            let n = (end - start) as usize;
+            file.seek(SeekFrom::Start(start))?;
+            file.read_exact(&mut buffer[..n])?;
+            if let Some(i) = buffer[..n].iter().rposition(|b| *b == b'\n') {
+                whole = Some(start + i as u64 + 1);
+                break;
+            }
+            end = start;
+        }
+        let whole = match whole {
+            Some(w) => w,
+            None if len <= MAX_ROW_BYTES => 0,
+            None => {
+                return Err(std::io::Error::other(format!(
+                    "its last {MAX_ROW_BYTES} bytes hold no line end: it is not a runs.csv the tool wrote"
+                )));
+            }
+        };
+        file.seek(SeekFrom::Start(0))?;
+        let reader = csv::ReaderBuilder::new()
+            .has_headers(false)
+            .flexible(true)
+            .terminator(csv::Terminator::Any(b'\n'))
+            .from_reader(LineBound {
+                inner: file.take(whole),
+                line: 0,
+            });
+        Ok(RowReader {
+            reader,
+            record: csv::StringRecord::new(),
+            cut: len - whole,
+        })
+    }
+
+    /// The next record (the header first) and the byte offset just past
+    /// it; `None` at the end of the whole lines. The error says why the
+    /// record is not one of the tool's.
+    pub fn next(&mut self) -> Result<Option<(&csv::StringRecord, u64)>, String> {
+        match self.reader.read_record(&mut self.record) {
+            Err(e) => Err(match e.kind() {
+                csv::ErrorKind::Io(io) => io.to_string(),
+                _ => format!("not a CSV record of the tool's: {e}"),
+            }),
+            Ok(false) => Ok(None),
+            Ok(true) => {
+                if let Some(i) = self.record.iter().position(|f| f.contains(['\n', '\r'])) {
+                    return Err(format!(
+                        "field {} holds a line break, which no row the tool writes does",
+                        i + 1
+                    ));
+                }
+                Ok(Some((&self.record, self.reader.position().byte())))
+            }
+        }
+    }
+}
+
+/// A reader that refuses a line longer than [`MAX_ROW_BYTES`], so that a
+/// hostile `runs.csv` (one quoted field of gigabytes) cannot grow the CSV
+/// reader's record without bound.
+struct LineBound<R> {
+    inner: R,
+    /// Bytes since the last newline.
+    line: u64,
+}
+
+impl<R: std::io::Read> std::io::Read for LineBound<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for b in &buf[..n] {
+            self.line = if *b == b'\n' { 0 } else { self.line + 1 };
+        }
+        if self.line > MAX_ROW_BYTES {
+            return Err(std::io::Error::other(format!(
+                "a line longer than {MAX_ROW_BYTES} bytes: no row the tool writes is"
+            )));
+        }
+        Ok(n)
     }
 }
 

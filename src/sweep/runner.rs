@@ -9,12 +9,12 @@
 //! runs, the rows waiting for their turn stay bounded, and no run's history
 //! outlives its run.
 
-use super::rows::{self, OK};
+use super::rows::{self, OK, RowReader};
 use super::summary::{ShardSummary, SweepSummary, Timing};
 use super::{RUNS_FILE, SUMMARY_FILE, Shard, Sweep, SweepError};
-use crate::output::{OutputError, write_atomic};
+use crate::output::{Lock, OutputError, write_atomic};
 use std::collections::BTreeMap;
-use std::io::{BufRead, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Condvar, Mutex};
@@ -106,10 +106,27 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
         .map_err(|e| OutputError::new(&options.out, std::io::Error::other(e)))?;
     let jobs = pool.current_num_threads();
     let shard = options.shard;
+    let folder = options.out.join(&sweep.file.name);
+    // The folder is written by one process at a time: it holds the lock
+    // `<out>/.<name>.lock` (as `run` and `check` lock theirs) from before
+    // the first row is read or written to the end. Into an existing
+    // `<out>` the lock is taken first, so a second sweep is refused at
+    // once, not after validating every run; into a new one nothing is
+    // written before the validation.
+    let lock_file = options.out.join(format!(".{}.lock", sweep.file.name));
+    let mut lock = if options.out.is_dir() {
+        Some(Lock::acquire(&lock_file, &folder)?)
+    } else {
+        None
+    };
     // every run of this folder is validated before the first one runs
     pool.install(|| sweep.validate(shard))?;
     let total = shard.len_of(sweep.len());
-    let folder = options.out.join(&sweep.file.name);
+    std::fs::create_dir_all(&options.out).map_err(|e| OutputError::new(&options.out, e))?;
+    if lock.is_none() {
+        lock = Some(Lock::acquire(&lock_file, &folder)?);
+    }
+    let _lock = lock;
     std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
     let runs_path = folder.join(RUNS_FILE);
     let summary_path = folder.join(SUMMARY_FILE);
@@ -151,6 +168,10 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
     )?;
     file.sync_all()
         .map_err(|e| OutputError::new(&runs_path, e))?;
+    // every run read its inputs again (a pulse table): they must still be
+    // the bytes the fingerprint covers, or the rows may mix two inputs and
+    // the folder stays incomplete (`--resume` then names the file)
+    sweep.inputs_unchanged()?;
     let running_s = running.elapsed().as_secs_f64();
     let runs_run = tally.rows - start;
 
@@ -224,12 +245,18 @@ fn kept_rows(
                 "missing or unreadable, so the rows of runs.csv cannot be told to belong to this sweep: run without --resume to start again",
             )
         })?;
-    if previous.fingerprint != sweep.fingerprint {
+    if previous.fingerprint != sweep.fingerprint.value {
+        let fp = &sweep.fingerprint;
+        let what = super::fingerprint::difference(
+            (&previous.build, &previous.inputs),
+            (&fp.build, &fp.inputs),
+        )
+        .unwrap_or_else(|| "the sweep file's settings differ".to_owned());
         return Err(resume_error(
             &summary_path,
             format!(
-                "the folder holds another sweep (fingerprint {}, this sweep's {}): the sweep file, its base scenario or the tool changed; run without --resume to start again, or into another --out",
-                previous.fingerprint, sweep.fingerprint
+                "the folder holds another sweep (fingerprint {}, this sweep's {}): {what} (the folder's first, this sweep's second); run without --resume to start again, or into another --out",
+                previous.fingerprint, fp.value
             ),
         ));
     }
@@ -255,58 +282,52 @@ fn kept_rows(
     let total = shard.len_of(sweep.len());
     let params = sweep.file.parameters.len();
     let columns = sweep.header().len();
-    let mut reader = std::io::BufReader::new(file);
-    let mut line = Vec::new();
-    let mut offset = 0u64;
-    let read = |reader: &mut std::io::BufReader<std::fs::File>, line: &mut Vec<u8>| {
-        line.clear();
-        reader
-            .read_until(b'\n', line)
-            .map_err(|e| SweepError::Output(OutputError::new(&runs_path, e)))
+    drop(file);
+    let mut reader = RowReader::open(&runs_path)
+        .map_err(|e| resume_error(&runs_path, format!("cannot read it: {e}")))?;
+    let at_row = |position: u64, why: String| {
+        resume_error(
+            &runs_path,
+            format!(
+                "row {position} (line {}): {why}; run without --resume to start again",
+                position + 2
+            ),
+        )
     };
-    read(&mut reader, &mut line)?;
-    if line.last() != Some(&b'\n') {
+    let header_fields = match reader.next() {
+        Err(why) => {
+            return Err(resume_error(
+                &runs_path,
+                format!("its header: {why}; run without --resume to start again"),
+            ));
+        }
         // killed before the header was whole: nothing to keep
-        return Ok(None);
-    }
-    if line != header {
+        Ok(None) => return Ok(None),
+        Ok(Some((record, end))) => (record.iter().map(str::to_owned).collect::<Vec<_>>(), end),
+    };
+    let (found, mut offset) = header_fields;
+    if rows::csv_line(&found) != header {
         return Err(resume_error(
             &runs_path,
             "its header is not this sweep's columns: run without --resume to start again",
         ));
     }
-    offset += line.len() as u64;
     let mut tally = Tally::default();
     loop {
-        read(&mut reader, &mut line)?;
-        if line.last() != Some(&b'\n') {
-            // the end, or a row cut by the kill: dropped
-            break;
-        }
         let position = tally.rows;
-        let index = shard.run_index(position);
-        let bad = |why: String| {
-            resume_error(
-                &runs_path,
-                format!(
-                    "row {} (line {}): {why}; run without --resume to start again",
-                    position,
-                    position + 2
-                ),
-            )
+        let (record, end) = match reader.next() {
+            Err(why) => return Err(at_row(position, why)),
+            // the end; a row cut by the kill after it is dropped
+            Ok(None) => break,
+            Ok(Some(r)) => r,
         };
+        let index = shard.run_index(position);
+        let bad = |why: String| at_row(position, why);
         if position >= total {
             return Err(bad(format!(
                 "more rows than the {total} runs of the folder"
             )));
         }
-        let record = csv::ReaderBuilder::new()
-            .has_headers(false)
-            .from_reader(line.as_slice())
-            .into_records()
-            .next()
-            .and_then(Result::ok)
-            .ok_or_else(|| bad("not a CSV row".to_owned()))?;
         if record.len() != columns {
             return Err(bad(format!(
                 "{} fields, the header has {columns}",
@@ -333,7 +354,7 @@ fn kept_rows(
             return Err(bad(format!("status {status:?} is neither ok nor error")));
         }
         tally.count(index, status == OK, Some(message));
-        offset += line.len() as u64;
+        offset = end;
     }
     Ok(Some((tally, offset)))
 }

@@ -4,6 +4,7 @@
 
 use super::design::Design;
 use super::file::{SweepFile, Values};
+use super::fingerprint::{Fingerprint, Input};
 use serde::{Deserialize, Serialize};
 
 /// One parameter as the summary shows it.
@@ -52,9 +53,16 @@ pub struct Timing {
 pub struct SweepSummary {
     pub sweep: String,
     pub tool: String,
-    /// A hash of the sweep's definition and its base scenario: parts with
-    /// the same fingerprint belong to the same sweep.
+    /// SHA-256 of the build, the bytes of every file the sweep reads
+    /// (`inputs`) and the sweep's settings: parts with the same fingerprint
+    /// belong to the same sweep.
     pub fingerprint: String,
+    /// SHA-256 of the executable that ran the sweep.
+    #[serde(default)]
+    pub build: String,
+    /// Every file the sweep and its runs read, with its SHA-256.
+    #[serde(default)]
+    pub inputs: Vec<Input>,
     /// The base scenario as the sweep file names it.
     pub base: String,
     pub solvers: String,
@@ -80,7 +88,7 @@ pub struct SweepSummary {
 
 impl SweepSummary {
     /// The summary of `file`'s sweep with no run counted yet.
-    pub fn of(file: &SweepFile, fingerprint: &str) -> SweepSummary {
+    pub fn of(file: &SweepFile, fingerprint: &Fingerprint) -> SweepSummary {
         let parameters = file
             .parameters
             .iter()
@@ -117,7 +125,9 @@ impl SweepSummary {
         SweepSummary {
             sweep: file.name.clone(),
             tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
-            fingerprint: fingerprint.to_owned(),
+            fingerprint: fingerprint.value.clone(),
+            build: fingerprint.build.clone(),
+            inputs: fingerprint.inputs.clone(),
             base: file.base.clone(),
             solvers: file.solvers.name().to_owned(),
             design: file.design.name().to_owned(),
@@ -146,12 +156,4 @@ impl SweepSummary {
         s.push('\n');
         s
     }
-}
-
-/// FNV-1a, 64 bits: a hash that is the same on every machine and version
-/// of Rust (std's hasher promises neither), for telling sweeps apart.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(*b)).wrapping_mul(0x0000_0100_0000_01b3)
-    })
 }
