@@ -178,7 +178,7 @@ fn rule_of(e: &ScenarioError) -> String {
         ScenarioError::Syntax { message, .. } => format!("syntax: {}", strip(message)),
         ScenarioError::UnknownKey { key, .. } => format!("unknown key in [{}]", table(key)),
         ScenarioError::Missing { key, .. } => format!("missing {}", strip(key)),
-        ScenarioError::Invalid { key, rule, .. } => {
+        ScenarioError::Invalid { key, rule, .. } | ScenarioError::InvalidAt { key, rule, .. } => {
             format!("{}: {}", strip(key), strip(rule))
         }
     }
