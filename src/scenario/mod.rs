@@ -928,6 +928,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn regress_panel_name_is_refused_at_its_line_and_column() {
+        let text = include_str!("../../scenarios/paper_impact.toml")
+            .replace("name = \"instrument_panel\"", "name =   \"=HYPERLINK(1)\"");
+        let line = text.lines().position(|l| l.contains("HYPERLINK")).unwrap() + 1;
+        let e = Scenario::parse(&text, Path::new("s.toml")).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.starts_with(&format!(
+                "s.toml:{line}:10: `panel[0].name` = \"=HYPERLINK(1)\": must be"
+            )),
+            "{m}"
+        );
+        for good in ["instrument panel", "ip-2_b.3"] {
+            assert!(is_panel_name(good), "{good}");
+        }
+        for bad in ["", "  ", "a\nb", "a,b", "=x", "ü", &"n".repeat(65)] {
+            assert!(!is_panel_name(bad), "{bad:?}");
+        }
+    }
+
+    #[test]
     fn built_in_scenario_is_the_papers_case() {
         let s = Scenario::built_in();
         assert_eq!(s.name, "paper");

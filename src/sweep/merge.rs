@@ -331,7 +331,7 @@ impl Rows {
     fn next(&mut self, what: &str) -> Result<Option<&csv::StringRecord>, SweepError> {
         let path = &self.path;
         self.reader
-            .next()
+            .next_record()
             .map(|r| r.map(|(record, _)| record))
             .map_err(|why| refuse(path, format!("{what}: {why}")))
     }

@@ -292,7 +292,7 @@ impl RowReader {
     /// The next record (the header first) and the byte offset just past
     /// it; `None` at the end of the whole lines. The error says why the
     /// record is not one of the tool's.
-    pub fn next(&mut self) -> Result<Option<(&csv::StringRecord, u64)>, String> {
+    pub fn next_record(&mut self) -> Result<Option<(&csv::StringRecord, u64)>, String> {
         match self.reader.read_record(&mut self.record) {
             Err(e) => Err(match e.kind() {
                 csv::ErrorKind::Io(io) => io.to_string(),
@@ -324,10 +324,12 @@ struct LineBound<R> {
 impl<R: std::io::Read> std::io::Read for LineBound<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
         let n = self.inner.read(buf)?;
+        let mut longest = self.line;
         for b in &buf[..n] {
             self.line = if *b == b'\n' { 0 } else { self.line + 1 };
+            longest = longest.max(self.line);
         }
-        if self.line > MAX_ROW_BYTES {
+        if longest > MAX_ROW_BYTES {
             return Err(std::io::Error::other(format!(
                 "a line longer than {MAX_ROW_BYTES} bytes: no row the tool writes is"
             )));
@@ -347,4 +349,53 @@ where
         .from_writer(Vec::new());
     w.write_record(fields).expect("writing to memory");
     w.into_inner().expect("writing to memory")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn regress_text_cells_never_begin_with_a_formula_sign() {
+        for (text, cell) in [
+            ("=HYPERLINK(\"x\")", "'=HYPERLINK(\"x\")"),
+            ("+1", "'+1"),
+            ("-2+3", "'-2+3"),
+            ("@SUM(A1)", "'@SUM(A1)"),
+            ("a\tb\u{7}c", "a b c"),
+            ("base.toml: rule", "base.toml: rule"),
+        ] {
+            assert_eq!(text_cell(text), cell, "{text:?}");
+        }
+    }
+
+    #[test]
+    fn row_reader_reads_records_drops_a_cut_row_and_refuses_a_line_break() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("runs.csv");
+        // a quoted comma is one field; the last row was cut by a kill
+        std::fs::write(&path, "run,message\n0,\"a, b\"\n1,cut sho").unwrap();
+        let mut r = RowReader::open(&path).unwrap();
+        assert_eq!(r.cut, 9);
+        let (h, end) = r.next_record().unwrap().unwrap();
+        assert_eq!((h.len(), end), (2, 12));
+        let (row, end) = r.next_record().unwrap().unwrap();
+        assert_eq!((&row[1], end), ("a, b", 21));
+        assert!(
+            r.next_record().unwrap().is_none(),
+            "the cut row is not read"
+        );
+        std::fs::write(&path, "run,message\n0,\"a\nb\"\n").unwrap();
+        let mut r = RowReader::open(&path).unwrap();
+        r.next_record().unwrap();
+        let e = r.next_record().unwrap_err();
+        assert!(e.contains("field 2 holds a line break"), "{e}");
+        // a line longer than any row, read no further than the bound
+        let long = format!("run\n\"{}\"\n", "x".repeat(MAX_ROW_BYTES as usize + 10));
+        std::fs::write(&path, long).unwrap();
+        let mut r = RowReader::open(&path).unwrap();
+        r.next_record().unwrap();
+        let e = r.next_record().map(|_| ()).unwrap_err();
+        assert!(e.contains("a line longer than"), "{e}");
+    }
 }

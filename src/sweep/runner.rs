@@ -294,7 +294,7 @@ fn kept_rows(
             ),
         )
     };
-    let header_fields = match reader.next() {
+    let header_fields = match reader.next_record() {
         Err(why) => {
             return Err(resume_error(
                 &runs_path,
@@ -315,7 +315,7 @@ fn kept_rows(
     let mut tally = Tally::default();
     loop {
         let position = tally.rows;
-        let (record, end) = match reader.next() {
+        let (record, end) = match reader.next_record() {
             Err(why) => return Err(at_row(position, why)),
             // the end; a row cut by the kill after it is dropped
             Ok(None) => break,
