@@ -525,8 +525,8 @@ fn regress_merge_refuses_swapped_parameter_values() {
     );
     assert_nothing_written_outside(&before, &tree(dir.path()), &["merged"]);
     assert!(
-        !dir.path().join("merged/grid/runs.csv").exists(),
-        "nothing merged"
+        !dir.path().join("merged/grid").exists(),
+        "no merged folder left behind"
     );
 }
 
@@ -681,6 +681,10 @@ fn regress_resume_and_merge_refuse_a_runs_csv_with_a_line_break_in_a_field() {
         &["a/grid/runs.csv", "row 0 (line 2)", "holds a line break"],
     );
     assert_nothing_written_outside(&before, &tree(dir.path()), &["merged"]);
+    assert!(
+        !dir.path().join("merged/grid").exists(),
+        "no merged folder left behind"
+    );
 }
 
 #[test]
@@ -711,4 +715,45 @@ fn regress_a_giant_last_line_of_runs_csv_is_refused_in_bounded_memory() {
     );
     assert_exit(&o, 2);
     assert_names(&o, &["a/grid/runs.csv", "hold no line end"]);
+}
+
+#[test]
+fn regress_a_pulse_table_edited_while_the_sweep_runs_stops_it_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = with_pulse_table(dir.path());
+    std::fs::write(dir.path().join("base.toml"), base).unwrap();
+    let sweep = LONG.replace("samples = 50000", "samples = 3000");
+    std::fs::write(dir.path().join("sweep.toml"), sweep).unwrap();
+    let args = ["sweep", "sweep.toml", "--out", "out", "--jobs", "1"];
+    let first = spawn(&binary(), dir.path(), &args);
+    let runs = dir.path().join("out/long/runs.csv");
+    let started = Instant::now();
+    while std::fs::read(&runs).map_or(0, |b| b.iter().filter(|c| **c == b'\n').count()) < 3
+        && started.elapsed() < TIME_BOUND
+    {
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    edit_pulse(dir.path());
+    let at_edit = std::fs::read(&runs)
+        .unwrap()
+        .iter()
+        .filter(|c| **c == b'\n')
+        .count();
+    let o = finish(first, "the sweep");
+    assert!(
+        at_edit < 3001,
+        "the edit came after the last run ({at_edit} lines): make it longer"
+    );
+    assert_exit(&o, 2);
+    assert_names(&o, &["pulse.csv", "its bytes changed while the sweep ran"]);
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("out/long/summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["complete"], false, "the folder is left incomplete");
+    let o = occupant_in(
+        dir.path(),
+        &["sweep", "sweep.toml", "--out", "out", "--resume"],
+    );
+    assert_exit(&o, 2);
+    assert_names(&o, &["cannot resume", "the file `pulse.csv` differs"]);
 }

@@ -369,94 +369,110 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
     std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
     // one writer of the merged folder at a time, as for a sweep
     let _lock = Lock::acquire(&out_dir.join(format!(".{}.lock", base.sweep)), &folder)?;
+    // a refused part leaves no folder of its own behind: the rows are
+    // checked while they are copied, into a temporary
+    let created = !folder.exists();
     std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
-    let target = folder.join(RUNS_FILE);
-    let mut out = AtomicFile::create(&target)?;
-    let mut lines: Vec<Rows> = parts
-        .iter()
-        .map(|p| Rows::open(&p.folder))
-        .collect::<Result<_, _>>()?;
-    let params = base.parameters.len();
-    let keys: Vec<String> = base.parameters.iter().map(|p| p.key.clone()).collect();
-    let solvers = Solvers::named(&base.solvers).expect("checked in design_of");
-    let header = rows::header(&keys, solvers);
-    let columns = header.len();
-    for l in &mut lines {
-        let path = l.path.clone();
-        let h = l
-            .next("its header")?
-            .ok_or_else(|| refuse(&path, "it is empty"))?;
-        if h.iter().ne(header.iter().map(String::as_str)) {
-            return Err(refuse(
-                &path,
-                "its columns are not those its summary's parameters and solvers give",
-            ));
+    let merged = (|| -> Result<(u64, u64), SweepError> {
+        let target = folder.join(RUNS_FILE);
+        let mut out = AtomicFile::create(&target)?;
+        let mut lines: Vec<Rows> = parts
+            .iter()
+            .map(|p| Rows::open(&p.folder))
+            .collect::<Result<_, _>>()?;
+        let params = base.parameters.len();
+        let keys: Vec<String> = base.parameters.iter().map(|p| p.key.clone()).collect();
+        let solvers = Solvers::named(&base.solvers).expect("checked in design_of");
+        let header = rows::header(&keys, solvers);
+        let columns = header.len();
+        for l in &mut lines {
+            let path = l.path.clone();
+            let h = l
+                .next("its header")?
+                .ok_or_else(|| refuse(&path, "it is empty"))?;
+            if h.iter().ne(header.iter().map(String::as_str)) {
+                return Err(refuse(
+                    &path,
+                    "its columns are not those its summary's parameters and solvers give",
+                ));
+            }
         }
-    }
-    out.write_all(&rows::csv_line(&header))
-        .map_err(|e| OutputError::new(&target, e))?;
-    let design = &parts[0].design;
-    let n = parts.len() as u64;
-    let (mut ok, mut error) = (0u64, 0u64);
-    for index in 0..total {
-        let part = (index % n) as usize;
-        let l = &mut lines[part];
-        let path = l.path.clone();
-        let shard = parts[part].shard;
-        let record = l.next(&format!("the row of run {index}"))?.ok_or_else(|| {
-            refuse(
-                &path,
-                format!("shard {shard} ends before run {index}: the part is missing runs"),
-            )
-        })?;
-        let row = |why: String| refuse(&path, format!("the row of run {index}: {why}"));
-        if record.len() != columns {
-            return Err(row(format!(
-                "{} fields, the header has {columns}",
-                record.len()
-            )));
-        }
-        if &record[0] != index.to_string().as_str() {
-            return Err(refuse(
-                &path,
-                format!(
-                    "shard {shard} has run {} where run {index} belongs",
-                    &record[0]
-                ),
-            ));
-        }
-        // the values the design gives this run, exactly as the sweep
-        // writes them
-        for (p, v) in design.point(index).iter().enumerate() {
-            let want = rows::format_number(*v);
-            if record[1 + p] != *want {
+        out.write_all(&rows::csv_line(&header))
+            .map_err(|e| OutputError::new(&target, e))?;
+        let design = &parts[0].design;
+        let n = parts.len() as u64;
+        let (mut ok, mut error) = (0u64, 0u64);
+        for index in 0..total {
+            let part = (index % n) as usize;
+            let l = &mut lines[part];
+            let path = l.path.clone();
+            let shard = parts[part].shard;
+            let record = l.next(&format!("the row of run {index}"))?.ok_or_else(|| {
+                refuse(
+                    &path,
+                    format!("shard {shard} ends before run {index}: the part is missing runs"),
+                )
+            })?;
+            let row = |why: String| refuse(&path, format!("the row of run {index}: {why}"));
+            if record.len() != columns {
                 return Err(row(format!(
-                    "`{}` = {} where the design's run {index} has {want}",
-                    keys[p],
-                    &record[1 + p]
+                    "{} fields, the header has {columns}",
+                    record.len()
                 )));
             }
+            if &record[0] != index.to_string().as_str() {
+                return Err(refuse(
+                    &path,
+                    format!(
+                        "shard {shard} has run {} where run {index} belongs",
+                        &record[0]
+                    ),
+                ));
+            }
+            // the values the design gives this run, exactly as the sweep
+            // writes them
+            for (p, v) in design.point(index).iter().enumerate() {
+                let want = rows::format_number(*v);
+                if record[1 + p] != *want {
+                    return Err(row(format!(
+                        "`{}` = {} where the design's run {index} has {want}",
+                        keys[p],
+                        &record[1 + p]
+                    )));
+                }
+            }
+            match &record[1 + params] {
+                OK => ok += 1,
+                ERROR => error += 1,
+                other => {
+                    return Err(row(format!("status {other:?} is neither ok nor error")));
+                }
+            }
+            out.write_all(&rows::csv_line(record))
+                .map_err(|e| OutputError::new(&target, e))?;
         }
-        match &record[1 + params] {
-            OK => ok += 1,
-            ERROR => error += 1,
-            other => {
-                return Err(row(format!("status {other:?} is neither ok nor error")));
+        for (l, p) in lines.iter_mut().zip(&parts) {
+            let path = l.path.clone();
+            if l.next("a row after the last run")?.is_some() {
+                return Err(refuse(
+                    &path,
+                    format!("shard {} holds more rows than its runs", p.shard),
+                ));
             }
         }
-        out.write_all(&rows::csv_line(record))
-            .map_err(|e| OutputError::new(&target, e))?;
-    }
-    for (l, p) in lines.iter_mut().zip(&parts) {
-        let path = l.path.clone();
-        if l.next("a row after the last run")?.is_some() {
-            return Err(refuse(
-                &path,
-                format!("shard {} holds more rows than its runs", p.shard),
-            ));
+        out.commit()?;
+        Ok((ok, error))
+    })();
+    let (ok, error) = match merged {
+        Ok(counts) => counts,
+        Err(e) => {
+            if created {
+                // empty, as the temporary is gone: removes nothing else
+                let _ = std::fs::remove_dir(&folder);
+            }
+            return Err(e);
         }
-    }
-    out.commit()?;
+    };
 
     let timings: Vec<Timing> = parts.iter().map(|p| p.summary.timing.clone()).collect();
     let most = |f: fn(&Timing) -> f64| timings.iter().map(f).fold(0.0, f64::max);
