@@ -8,7 +8,7 @@
 //! invalid input (a scenario file, the paths) stops a check before it runs.
 
 use crate::history::{Channel, Sample};
-use crate::output::{Lock, OnError, OutputError, write_atomic};
+use crate::output::{Command, Lock, OnError, OutputError, Owner, write_atomic};
 use crate::report::plots;
 pub use crate::results::CheckOutcome;
 use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase};
@@ -128,7 +128,13 @@ pub fn check_exporting(
             ));
         }
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
+    // The folder must be new, empty or an earlier check's, and hold no input.
+    let inputs: Vec<&Path> = paths
+        .iter()
+        .map(PathBuf::as_path)
+        .chain(scenarios.iter().map(|(_, f)| f.as_path()))
+        .collect();
+    crate::output::prepare_folder(out_dir, &Owner::new(Command::Check, &inputs))?;
     let _lock = Lock::acquire(&out_dir.join(CHECK_LOCK), out_dir)?;
     crate::output::remove_stale_temporaries(out_dir, None);
     crate::report::check::remove_reports(out_dir)?;
@@ -207,7 +213,9 @@ fn judge_scenario(
     iso_mme: bool,
 ) -> Result<JudgedCase, Error> {
     let folder = out_dir.join(&scenario.name);
-    crate::output::replace_folder(&folder, on_error, |folder| {
+    let inputs = [source];
+    let owner = Owner::new(Command::Check, &inputs);
+    crate::output::replace_folder(&folder, &owner, on_error, |folder| {
         let (_, results, histories) = run::write_run(
             scenario,
             source,

@@ -13,7 +13,8 @@ use std::path::PathBuf;
 /// Exit status: 0 success (for `check` and `compare`: every case within its
 /// tolerances), 1 some case out of tolerance (`check`, `compare`), 2 error
 /// (bad input, failed run, unwritable output, a folder another process is
-/// writing; for `check`: any case that errored).
+/// writing, an output folder occupant did not write or another command
+/// wrote; for `check`: any case that errored).
 #[derive(Debug, Parser)]
 #[command(name = "occupant", version, about, long_about)]
 pub struct Cli {
@@ -45,7 +46,9 @@ pub enum Command {
         /// Scenario file (TOML; keys in scenarios/README.md). Without it, the
         /// built-in paper scenario (scenarios/paper.toml) runs.
         scenario: Option<PathBuf>,
-        /// Output directory; the run writes into DIR/<scenario name>/.
+        /// Output directory; the run writes into DIR/<scenario name>/ (a
+        /// folder `run` wrote before, or new or empty: see "Output folders"
+        /// in README.md).
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
         /// Which solvers to run; `both` also compares them.
@@ -77,8 +80,8 @@ pub enum Command {
         /// Scenario files, or folders of *.toml files.
         #[arg(value_name = "PATHS", default_value = "scenarios")]
         paths: Vec<PathBuf>,
-        /// Output directory.
-        #[arg(long, value_name = "DIR", default_value = "out")]
+        /// Output directory: new, empty, or one `check` wrote before.
+        #[arg(long, value_name = "DIR", default_value = "out/check")]
         out: PathBuf,
         /// Scenarios run at a time; default: one per core. The outputs are
         /// the same bytes for any N.
@@ -127,8 +130,8 @@ pub enum Command {
         channels: Vec<String>,
         #[command(flatten)]
         time: TimeArgs,
-        /// Output directory.
-        #[arg(long, value_name = "DIR", default_value = "out")]
+        /// Output directory: new, empty, or one `compare` wrote before.
+        #[arg(long, value_name = "DIR", default_value = "out/compare")]
         out: PathBuf,
         /// Judge NAME, a compared channel, by its max |difference| in its own
         /// unit (repeatable, once per channel). No channel has an absolute
@@ -221,7 +224,7 @@ pub enum Command {
         channels: Vec<String>,
         /// The output CSV (written under a temporary name, then renamed);
         /// `-` writes it to stdout; for a dataset, the output dataset's folder
-        /// (replaced whole).
+        /// (replaced whole: new, empty, or one `filter` wrote before).
         #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
         output: PathBuf,
     },
@@ -239,8 +242,9 @@ pub enum Command {
     Sweep {
         /// The sweep file (TOML; keys in README.md, "Parameter studies").
         sweep: PathBuf,
-        /// Output directory; the sweep writes into DIR/<sweep name>/.
-        #[arg(long, value_name = "DIR", default_value = "out")]
+        /// Output directory; the sweep writes into DIR/<sweep name>/ (new,
+        /// empty, or one `sweep` or `merge` wrote before).
+        #[arg(long, value_name = "DIR", default_value = "out/sweep")]
         out: PathBuf,
         /// Worker threads (default: every core). runs.csv is the same for any.
         #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(1..=4096))]
@@ -262,8 +266,9 @@ pub enum Command {
         /// Each shard's output folder, DIR/<name>/ (any order).
         #[arg(value_name = "PART_DIR", required = true)]
         parts: Vec<PathBuf>,
-        /// Output directory; the merge writes into DIR/<sweep name>/.
-        #[arg(long, value_name = "DIR", default_value = "out")]
+        /// Output directory; the merge writes into DIR/<sweep name>/ (new,
+        /// empty, or one `sweep` or `merge` wrote before; none of the parts).
+        #[arg(long, value_name = "DIR", default_value = "out/sweep")]
         out: PathBuf,
     },
 }

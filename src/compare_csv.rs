@@ -19,7 +19,7 @@ use crate::compare::{SeriesComparison, iso18571_applies};
 use crate::history::{
     Channel, CsvError, CsvSeries, CsvTime, ReadError, ReadOptions, Unit, read_series,
 };
-use crate::output::{OutputError, write_atomic};
+use crate::output::{Command, OutputError, Owner, write_atomic};
 use crate::report::{escape, plots};
 use crate::results::{COMPARE_TITLE, CaseOutcome, CheckReport, JudgedCase};
 use crate::scenario::Tolerances;
@@ -292,10 +292,16 @@ pub fn compare_files(
     // Everything is known: now write. The figures' folder is replaced as a
     // whole, and the reports as a set, so nothing of an earlier comparison
     // survives beside this one.
+    // The folder must be new, empty or an earlier comparison's, and hold
+    // neither file compared.
+    let inputs = [reference, candidate];
+    let owner = Owner::new(Command::Compare, &inputs);
+    crate::output::prepare_folder(out_dir, &owner)?;
     crate::report::check::remove_reports(out_dir)?;
     let files: Vec<String> = stems.iter().map(|s| format!("{s}.svg")).collect();
     crate::output::replace_folder(
         &folder,
+        &owner,
         crate::output::OnError::KeepOld,
         |tmp| -> Result<(), OutputError> {
             for (one, file) in computed.iter().zip(&files) {

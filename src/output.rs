@@ -28,6 +28,15 @@
 //!   folders) in `<out>`. Any later run or check into the same `<out>`
 //!   removes those whose `<pid>` is not a live process; a live process's
 //!   are left alone, and so is anything not named that way.
+//! - **Ownership**: every output folder holds a marker, [`MARKER_FILE`]
+//!   (`.occupant-output`), naming the command that wrote it. A folder is
+//!   written, replaced or cleared only if it is new, empty, or marked by the
+//!   same command (or, for sweep folders, by `sweep` or `merge`, which write
+//!   the same kind of folder); a non-empty folder without the marker, or
+//!   marked by another command, is refused with the command named. A folder
+//!   that is, or holds, one of the command's inputs is refused too
+//!   ([`claim`]). So the tool never replaces or deletes what it did not
+//!   write, and one command never replaces what another wrote.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -384,6 +393,217 @@ pub fn remove_stale_temporaries(dir: &Path, base: Option<&str>) -> Vec<PathBuf> 
     stale
 }
 
+/// The marker file of an output folder: the name of the command that wrote
+/// it, on one line.
+pub const MARKER_FILE: &str = ".occupant-output";
+
+/// The most a marker file may hold (it holds one command name).
+const MAX_MARKER_BYTES: u64 = 256;
+
+/// The command that writes an output folder, as its marker records it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Command {
+    Run,
+    Check,
+    Compare,
+    Filter,
+    Sweep,
+    Merge,
+}
+
+impl Command {
+    pub const ALL: [Command; 6] = [
+        Command::Run,
+        Command::Check,
+        Command::Compare,
+        Command::Filter,
+        Command::Sweep,
+        Command::Merge,
+    ];
+
+    /// The command's name, as typed and as the marker holds it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Command::Run => "run",
+            Command::Check => "check",
+            Command::Compare => "compare",
+            Command::Filter => "filter",
+            Command::Sweep => "sweep",
+            Command::Merge => "merge",
+        }
+    }
+
+    fn parse(text: &str) -> Option<Command> {
+        Command::ALL.into_iter().find(|c| c.name() == text.trim())
+    }
+
+    /// Whether this command may write into a folder `earlier` wrote: the
+    /// same command, or `sweep` and `merge`, whose folders are one format
+    /// (`--resume` of a merged sweep, a merge over an unsharded sweep).
+    fn may_follow(self, earlier: Command) -> bool {
+        let sweep_folder = |c| matches!(c, Command::Sweep | Command::Merge);
+        self == earlier || (sweep_folder(self) && sweep_folder(earlier))
+    }
+}
+
+/// Who writes an output folder: the command, and the files and folders it
+/// reads (which the folder must neither be nor hold).
+#[derive(Clone, Copy, Debug)]
+pub struct Owner<'a> {
+    pub command: Command,
+    pub inputs: &'a [&'a Path],
+}
+
+impl<'a> Owner<'a> {
+    pub fn new(command: Command, inputs: &'a [&'a Path]) -> Owner<'a> {
+        Owner { command, inputs }
+    }
+}
+
+fn refused(folder: &Path, rule: String) -> OutputError {
+    OutputError::new(
+        folder,
+        std::io::Error::new(std::io::ErrorKind::PermissionDenied, rule),
+    )
+}
+
+/// The absolute, symlink-free form of `path`, which need not exist: its
+/// deepest existing ancestor resolved, the rest appended.
+fn resolved(path: &Path) -> PathBuf {
+    let absolute = if path.is_absolute() {
+        path.to_owned()
+    } else {
+        std::env::current_dir().unwrap_or_default().join(path)
+    };
+    let mut rest = Vec::new();
+    let mut at = absolute.as_path();
+    loop {
+        if let Ok(real) = at.canonicalize() {
+            return rest.into_iter().rev().fold(real, |p, c| p.join(c));
+        }
+        match (at.parent(), at.file_name()) {
+            (Some(parent), Some(name)) => {
+                rest.push(name.to_owned());
+                at = parent;
+            }
+            _ => return absolute,
+        }
+    }
+}
+
+/// How a folder is written: replaced whole ([`replace_folder`]: its own
+/// entry is swapped, so a symbolic link there is refused rather than
+/// replaced), or written into where it is (a check's, a comparison's or a
+/// sweep's folder: a symbolic link to a folder is followed).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Claim {
+    Replace,
+    InPlace,
+}
+
+/// The ownership rule (see the module documentation): `Ok` when `owner`
+/// may write `folder`, else the refusal, naming the folder and the rule.
+pub fn claim(folder: &Path, owner: &Owner<'_>, how: Claim) -> Result<(), OutputError> {
+    let command = owner.command.name();
+    let here = resolved(folder);
+    for input in owner.inputs {
+        let input_real = resolved(input);
+        if input_real.starts_with(&here) {
+            let what = if input_real == here { "is" } else { "holds" };
+            return Err(refused(
+                folder,
+                format!(
+                    "it {what} the input {}: occupant {command} never writes into, replaces or deletes a folder holding one of its inputs; choose another output folder",
+                    input.display()
+                ),
+            ));
+        }
+    }
+    let meta = match std::fs::symlink_metadata(folder) {
+        Ok(m) => m,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(OutputError::new(folder, e)),
+    };
+    let meta = if meta.file_type().is_symlink() {
+        if how == Claim::Replace {
+            return Err(refused(
+                folder,
+                "it is a symbolic link: occupant replaces only folders it wrote, never a link; remove it or choose another output folder".to_owned(),
+            ));
+        }
+        std::fs::metadata(folder).map_err(|e| OutputError::new(folder, e))?
+    } else {
+        meta
+    };
+    if !meta.is_dir() {
+        return Err(refused(
+            folder,
+            format!(
+                "it exists and is not a folder: occupant {command} writes a folder there and replaces nothing it did not write; choose another output folder"
+            ),
+        ));
+    }
+    let mut entries = std::fs::read_dir(folder).map_err(|e| OutputError::new(folder, e))?;
+    if entries.next().is_none() {
+        return Ok(());
+    }
+    let marker = folder.join(MARKER_FILE);
+    let written_by = match crate::io::read_capped_text(&marker, MAX_MARKER_BYTES) {
+        Ok(text) => Command::parse(&text).ok_or_else(|| {
+            refused(
+                folder,
+                format!(
+                    "its marker {MARKER_FILE} names no occupant command ({:?}): occupant replaces or deletes only folders it wrote; choose another output folder",
+                    text.trim().chars().take(40).collect::<String>()
+                ),
+            )
+        })?,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            return Err(refused(
+                folder,
+                format!(
+                    "it is not empty and holds no {MARKER_FILE} marker, so occupant did not write it: occupant {command} replaces or deletes only folders it wrote; choose a new or empty folder"
+                ),
+            ));
+        }
+        Err(e) => {
+            return Err(refused(
+                folder,
+                format!(
+                    "its marker {MARKER_FILE} cannot be read ({e}): occupant replaces or deletes only folders it wrote; choose another output folder"
+                ),
+            ));
+        }
+    };
+    if !owner.command.may_follow(written_by) {
+        return Err(refused(
+            folder,
+            format!(
+                "it was written by `occupant {}` (its {MARKER_FILE} says so): one command never replaces what another wrote; give `occupant {command}` another output folder",
+                written_by.name()
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Writes the marker of `owner` into `folder`.
+fn mark(folder: &Path, owner: &Owner<'_>) -> Result<(), OutputError> {
+    write_atomic(
+        &folder.join(MARKER_FILE),
+        format!("{}\n", owner.command.name()).as_bytes(),
+    )
+}
+
+/// Makes `folder` ready to be written where it is (the folder of a check,
+/// a comparison, a sweep, a merge): refused by the ownership rule
+/// ([`claim`]), else created if missing and marked as `owner`'s.
+pub fn prepare_folder(folder: &Path, owner: &Owner<'_>) -> Result<(), OutputError> {
+    claim(folder, owner, Claim::InPlace)?;
+    std::fs::create_dir_all(folder).map_err(|e| OutputError::new(folder, e))?;
+    mark(folder, owner)
+}
+
 /// What [`replace_folder`] does with the old folder when the work fails.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OnError {
@@ -416,9 +636,12 @@ impl Drop for TempFolder {
 /// folder takes the place of the old one (see the module documentation).
 /// Holds `.<name>.lock` beside the folder throughout, and first removes
 /// stale temporaries of the same name. When `work` fails, its folder is
-/// removed and the old one kept or removed as `on_error` says.
+/// removed and the old one kept or removed as `on_error` says. The old
+/// folder must be `owner`'s ([`claim`]), checked under the lock; the new
+/// one is marked as `owner`'s before `work` starts.
 pub fn replace_folder<T, E: From<OutputError>>(
     folder: &Path,
+    owner: &Owner<'_>,
     on_error: OnError,
     work: impl FnOnce(&Path) -> Result<T, E>,
 ) -> Result<T, E> {
@@ -434,6 +657,7 @@ pub fn replace_folder<T, E: From<OutputError>>(
     };
     std::fs::create_dir_all(parent).map_err(|e| OutputError::new(parent, e))?;
     let _lock = Lock::acquire(&parent.join(format!(".{name}.lock")), folder)?;
+    claim(folder, owner, Claim::Replace)?;
     remove_stale_temporaries(parent, Some(name));
     let mut temp = TempFolder {
         path: temporary_beside(folder, "tmp"),
@@ -442,6 +666,7 @@ pub fn replace_folder<T, E: From<OutputError>>(
     // A leftover of this very process (an earlier call that panicked).
     remove_path(&temp.path).map_err(|e| OutputError::new(&temp.path, e))?;
     std::fs::create_dir(&temp.path).map_err(|e| OutputError::new(&temp.path, e))?;
+    mark(&temp.path, owner)?;
     match work(&temp.path) {
         Ok(value) => {
             sync_folder(&temp.path);
@@ -549,6 +774,11 @@ fn exchange_unsupported(e: &std::io::Error) -> bool {
 mod tests {
     use super::*;
 
+    const RUN: Owner<'static> = Owner {
+        command: Command::Run,
+        inputs: &[],
+    };
+
     fn names(dir: &Path) -> Vec<String> {
         let mut n: Vec<String> = std::fs::read_dir(dir)
             .unwrap()
@@ -612,12 +842,12 @@ mod tests {
     fn a_failed_build_keeps_the_old_folder_whole() {
         let dir = tempfile::tempdir().unwrap();
         let folder = dir.path().join("case");
-        replace_folder::<_, OutputError>(&folder, OnError::KeepOld, |f| {
+        replace_folder::<_, OutputError>(&folder, &RUN, OnError::KeepOld, |f| {
             write_atomic(&f.join("a.csv"), b"old a")?;
             write_atomic(&f.join("summary.json"), b"old summary")
         })
         .unwrap();
-        let result = replace_folder::<(), OutputError>(&folder, OnError::KeepOld, |f| {
+        let result = replace_folder::<(), OutputError>(&folder, &RUN, OnError::KeepOld, |f| {
             write_atomic(&f.join("a.csv"), b"new a")?;
             Err(OutputError::new(
                 &f.join("summary.json"),
@@ -626,10 +856,10 @@ mod tests {
         });
         assert!(result.is_err());
         assert_eq!(std::fs::read(folder.join("a.csv")).unwrap(), b"old a");
-        assert_eq!(names(&folder), ["a.csv", "summary.json"]);
+        assert_eq!(names(&folder), [MARKER_FILE, "a.csv", "summary.json"]);
         assert_eq!(names(dir.path()), [".case.lock", "case"], "no temporary");
         // with RemoveOld the old folder goes too
-        let result = replace_folder::<(), OutputError>(&folder, OnError::RemoveOld, |f| {
+        let result = replace_folder::<(), OutputError>(&folder, &RUN, OnError::RemoveOld, |f| {
             Err(OutputError::new(f, std::io::Error::other("diverged")))
         });
         assert!(result.is_err());
@@ -641,12 +871,13 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let folder = dir.path().join("case");
         std::fs::create_dir(&folder).unwrap();
+        std::fs::write(folder.join(MARKER_FILE), "run\n").unwrap();
         std::fs::write(folder.join("stale.svg"), "old").unwrap();
-        replace_folder::<_, OutputError>(&folder, OnError::KeepOld, |f| {
+        replace_folder::<_, OutputError>(&folder, &RUN, OnError::KeepOld, |f| {
             write_atomic(&f.join("new.csv"), b"new")
         })
         .unwrap();
-        assert_eq!(names(&folder), ["new.csv"]);
+        assert_eq!(names(&folder), [MARKER_FILE, "new.csv"]);
         assert_eq!(names(dir.path()), [".case.lock", "case"]);
     }
 

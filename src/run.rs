@@ -408,7 +408,9 @@ pub fn run_scenario(
     } else {
         Keep::Figures
     };
-    in_folder(&folder, |folder| {
+    let inputs = [source];
+    let owner = crate::output::Owner::new(crate::output::Command::Run, &inputs);
+    in_folder(&folder, &owner, |folder| {
         let (summary, results, histories) =
             write_run(scenario, source, folder, selection, keep, iso_mme, progress)?;
         let verdict = match histories.as_slice() {
@@ -560,10 +562,12 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
 /// Replaces `folder` as a whole by what `work` writes into the (empty,
 /// temporary) folder it is given; a failure leaves the old folder as it was
 /// and no trace of the new one. Refused while another process writes the
-/// same folder. See [`crate::output::replace_folder`].
+/// same folder, and when the folder is not `owner`'s to replace. See
+/// [`crate::output::replace_folder`].
 pub fn in_folder<T>(
     folder: &Path,
+    owner: &crate::output::Owner<'_>,
     work: impl FnOnce(&Path) -> Result<T, Error>,
 ) -> Result<T, Error> {
-    crate::output::replace_folder(folder, OnError::KeepOld, work)
+    crate::output::replace_folder(folder, owner, OnError::KeepOld, work)
 }

@@ -454,8 +454,12 @@ pub fn filter_dataset(
             .set("Channel frequency class", &format!("{}", cfc.class()));
         files.push((relative(&file), iso_mme::channel_text(&raw.header, &y)));
     }
+    // `out` must be new, empty or an earlier filter's output, and neither
+    // be nor hold the dataset read.
+    let inputs = [path, dataset.mme.as_path()];
     crate::output::replace_folder(
         out,
+        &crate::output::Owner::new(crate::output::Command::Filter, &inputs),
         crate::output::OnError::KeepOld,
         |tmp| -> Result<(), OutputError> {
             for (name, text) in &files {

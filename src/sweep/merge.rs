@@ -200,7 +200,12 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         }
     }
     let folder = out_dir.join(&base.sweep);
-    std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
+    // new, empty or a sweep's (or merge's) folder, and none of the parts
+    let inputs: Vec<&Path> = parts.iter().map(|p| p.folder.as_path()).collect();
+    crate::output::prepare_folder(
+        &folder,
+        &crate::output::Owner::new(crate::output::Command::Merge, &inputs),
+    )?;
     let target = folder.join(RUNS_FILE);
     let mut out = AtomicFile::create(&target)?;
     let mut lines: Vec<Lines> = parts

@@ -110,7 +110,12 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
     pool.install(|| sweep.validate(shard))?;
     let total = shard.len_of(sweep.len());
     let folder = options.out.join(&sweep.file.name);
-    std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
+    // new, empty or a sweep's (or merge's) folder, holding no input
+    let inputs = [options.sweep.as_path()];
+    crate::output::prepare_folder(
+        &folder,
+        &crate::output::Owner::new(crate::output::Command::Sweep, &inputs),
+    )?;
     let runs_path = folder.join(RUNS_FILE);
     let summary_path = folder.join(SUMMARY_FILE);
     let header = rows::csv_line(sweep.header());
