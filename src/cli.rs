@@ -243,7 +243,7 @@ pub enum Command {
         /// The sweep file (TOML; keys in README.md, "Parameter studies").
         sweep: PathBuf,
         /// Output directory; the sweep writes into DIR/<sweep name>/ (new,
-        /// empty, or one `sweep` or `merge` wrote before).
+        /// empty, or a sweep folder: one `sweep` or `merge` wrote).
         #[arg(long, value_name = "DIR", default_value = "out/sweep")]
         out: PathBuf,
         /// Worker threads (default: every core). runs.csv is the same for any.
@@ -267,7 +267,8 @@ pub enum Command {
         #[arg(value_name = "PART_DIR", required = true)]
         parts: Vec<PathBuf>,
         /// Output directory; the merge writes into DIR/<sweep name>/ (new,
-        /// empty, or one `sweep` or `merge` wrote before; none of the parts).
+        /// empty, or a sweep folder: one `sweep` or `merge` wrote; none of
+        /// the parts).
         #[arg(long, value_name = "DIR", default_value = "out/sweep")]
         out: PathBuf,
     },

@@ -31,8 +31,9 @@
 //! - **Ownership**: every output folder holds a marker, [`MARKER_FILE`]
 //!   (`.occupant-output`), naming the command that wrote it. A folder is
 //!   written, replaced or cleared only if it is new, empty, or marked by the
-//!   same command (or, for sweep folders, by `sweep` or `merge`, which write
-//!   the same kind of folder); a non-empty folder without the marker, or
+//!   same command (a sweep folder is marked `sweep` whether `sweep` or
+//!   `merge` wrote it: they are one format, the same bytes); a non-empty
+//!   folder without the marker, or
 //!   marked by another command, is refused with the command named. A folder
 //!   that is, or holds, one of the command's inputs is refused too
 //!   ([`claim`]). So the tool never replaces or deletes what it did not
@@ -407,18 +408,17 @@ pub enum Command {
     Check,
     Compare,
     Filter,
+    /// `sweep`, and `merge`, which writes the same folder.
     Sweep,
-    Merge,
 }
 
 impl Command {
-    pub const ALL: [Command; 6] = [
+    pub const ALL: [Command; 5] = [
         Command::Run,
         Command::Check,
         Command::Compare,
         Command::Filter,
         Command::Sweep,
-        Command::Merge,
     ];
 
     /// The command's name, as typed and as the marker holds it.
@@ -429,20 +429,11 @@ impl Command {
             Command::Compare => "compare",
             Command::Filter => "filter",
             Command::Sweep => "sweep",
-            Command::Merge => "merge",
         }
     }
 
     fn parse(text: &str) -> Option<Command> {
         Command::ALL.into_iter().find(|c| c.name() == text.trim())
-    }
-
-    /// Whether this command may write into a folder `earlier` wrote: the
-    /// same command, or `sweep` and `merge`, whose folders are one format
-    /// (`--resume` of a merged sweep, a merge over an unsharded sweep).
-    fn may_follow(self, earlier: Command) -> bool {
-        let sweep_folder = |c| matches!(c, Command::Sweep | Command::Merge);
-        self == earlier || (sweep_folder(self) && sweep_folder(earlier))
     }
 }
 
@@ -575,7 +566,7 @@ pub fn claim(folder: &Path, owner: &Owner<'_>, how: Claim) -> Result<(), OutputE
             ));
         }
     };
-    if !owner.command.may_follow(written_by) {
+    if owner.command != written_by {
         return Err(refused(
             folder,
             format!(

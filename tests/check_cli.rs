@@ -325,6 +325,10 @@ fn regress_reports_show_only_the_figures_this_check_wrote() {
     let dir = scenarios(&[("paper.toml", paper_text())]);
     let folder = dir.path().join("out/paper");
     std::fs::create_dir_all(&folder).unwrap();
+    // an earlier check's folders (marked as such), with strays in them
+    for marked in [dir.path().join("out"), folder.clone()] {
+        std::fs::write(marked.join(".occupant-output"), "check\n").unwrap();
+    }
     for stray in ["head_acceleration.svg", "theta2_rad.svg", "zz_my_notes.svg"] {
         std::fs::write(folder.join(stray), "<svg><circle r=\"1\"/></svg>").unwrap();
     }

@@ -70,7 +70,8 @@ fn run_built_in() -> (TempDir, PathBuf, std::process::Output) {
 }
 
 /// What a run of both solvers writes, sorted.
-const ALL_OUTPUTS: [&str; 5] = [
+const ALL_OUTPUTS: [&str; 6] = [
+    ".occupant-output",
     "analytic.csv",
     "comparison.csv",
     "engine.csv",
@@ -768,10 +769,12 @@ fn contents(dir: &Path) -> Vec<(String, Vec<u8>)> {
     out
 }
 
-/// Regression: `run` into a folder that `check` wrote left its 24 figures
-/// (and any other file of an earlier run) beside the new CSVs.
+/// Regression: `run` into a folder that `check` wrote replaced it (first
+/// with its 24 figures left beside the new CSVs). Since issue 21 a folder
+/// one command wrote is refused by another, naming the command, and left
+/// as it was.
 #[test]
-fn regress_run_into_a_check_folder_leaves_only_its_own_files() {
+fn regress_run_into_a_check_folder_is_refused_naming_check() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("o");
     let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
@@ -785,15 +788,18 @@ fn regress_run_into_a_check_folder_leaves_only_its_own_files() {
         .env_remove("GITHUB_STEP_SUMMARY")
         .assert()
         .code(0);
-    assert!(
-        file_names(&out.join("paper")).len() > 20,
-        "check wrote its figures"
-    );
-    occupant()
+    let before = file_names(&out.join("paper"));
+    assert!(before.len() > 20, "check wrote its figures");
+    let refused = occupant()
         .args(["run", "--out", out.to_str().unwrap()])
         .assert()
-        .success();
-    assert_eq!(file_names(&out.join("paper")), ALL_OUTPUTS);
+        .code(2);
+    let stderr = String::from_utf8_lossy(&refused.get_output().stderr).into_owned();
+    assert!(
+        stderr.contains("paper") && stderr.contains("`occupant check`"),
+        "names the folder and the command that wrote it: {stderr}"
+    );
+    assert_eq!(file_names(&out.join("paper")), before, "left as it was");
 }
 
 /// Regression: files were renamed into place one at a time, so a full disk

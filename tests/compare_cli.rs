@@ -279,8 +279,9 @@ fn regress_endless_or_huge_inputs_fail_fast() {
     ];
     for run in &runs {
         assert_eq!(run.status.code(), Some(2), "{}", stderr(run));
+        // a device is refused for what it is, before a byte is read
         assert!(
-            stderr(run).contains("/dev/zero: byte 0 is NUL: a CSV history is text"),
+            stderr(run).contains("/dev/zero: cannot read: it is a character device, not a regular file"),
             "{}",
             stderr(run)
         );
@@ -307,7 +308,8 @@ fn regress_endless_or_huge_inputs_fail_fast() {
 }
 
 /// Item 1: a FIFO that never ends stops at the bound, having held no more
-/// than the bound in memory.
+/// than the bound in memory. Since issue 19 it stops before: a FIFO is not
+/// a regular file, and is refused when opened (without blocking).
 #[cfg(unix)]
 #[test]
 fn regress_a_fifo_that_never_ends_stops_at_the_bound() {
@@ -335,10 +337,19 @@ fn regress_a_fifo_that_never_ends_stops_at_the_bound() {
         .unwrap();
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     assert!(
-        stderr(&run).contains("more than the 67108864 bytes a history may have were read"),
+        stderr(&run).contains("it is a FIFO (named pipe), not a regular file"),
         "{}",
         stderr(&run)
     );
+    // the writer may still wait for a reader: give it one, then hang up
+    {
+        use std::os::unix::fs::OpenOptionsExt as _;
+        let _reader = std::fs::OpenOptions::new()
+            .read(true)
+            .custom_flags(libc::O_NONBLOCK)
+            .open(&fifo)
+            .unwrap();
+    }
     writer.join().unwrap();
 }
 
@@ -527,6 +538,7 @@ fn regress_hostile_channel_names_stay_inside_the_output_folder() {
         .unwrap()
         .flatten()
         .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n != ".occupant-output")
         .collect();
     assert_eq!(figures.len(), names.len(), "one figure each: {figures:?}");
     assert!(figures.contains(&"plain.svg".to_owned()));

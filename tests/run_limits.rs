@@ -564,7 +564,7 @@ fn bad_inputs_are_blamed_on_their_own_key() {
 }
 
 /// Pins: `run /dev/zero` grew without limit. Now a scenario is read up to
-/// 1 MiB.
+/// 1 MiB, and only from a regular file (a device is refused unread).
 #[test]
 fn bad_unbounded_scenario_input_is_refused() {
     let dir = tempfile::tempdir().unwrap();
@@ -576,7 +576,10 @@ fn bad_unbounded_scenario_input_is_refused() {
         .unwrap();
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert_eq!(result.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("larger than 1048576 bytes"), "{stderr}");
+    assert!(
+        stderr.contains("/dev/zero") && stderr.contains("a character device, not a regular file"),
+        "{stderr}"
+    );
 }
 
 /// Pins: `stop_at_contact = true` with a `[contact]` law was accepted; the

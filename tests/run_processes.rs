@@ -129,6 +129,7 @@ fn regress_killed_runs_leave_temporaries_that_the_next_run_removes() {
     assert_eq!(
         names(&out.join("paper")),
         [
+            ".occupant-output",
             "analytic.csv",
             "comparison.csv",
             "engine.csv",
@@ -155,7 +156,11 @@ fn assert_consistent(folder: &Path, round: usize) {
     if !summary["comparison"].is_null() {
         expected.push("comparison.csv".to_owned());
     }
-    expected.extend(["poses.svg".to_owned(), "summary.json".to_owned()]);
+    expected.extend([
+        ".occupant-output".to_owned(),
+        "poses.svg".to_owned(),
+        "summary.json".to_owned(),
+    ]);
     expected.sort();
     assert_eq!(names(folder), expected, "round {round}: a mixed folder");
     let rows = |f: &str| {

@@ -200,11 +200,12 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         }
     }
     let folder = out_dir.join(&base.sweep);
-    // new, empty or a sweep's (or merge's) folder, and none of the parts
+    // new, empty or a sweep folder (a sweep's or a merge's: one format,
+    // one marker), and none of the parts
     let inputs: Vec<&Path> = parts.iter().map(|p| p.folder.as_path()).collect();
     crate::output::prepare_folder(
         &folder,
-        &crate::output::Owner::new(crate::output::Command::Merge, &inputs),
+        &crate::output::Owner::new(crate::output::Command::Sweep, &inputs),
     )?;
     let target = folder.join(RUNS_FILE);
     let mut out = AtomicFile::create(&target)?;
