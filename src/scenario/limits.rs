@@ -183,6 +183,13 @@ pub(crate) const PULSE_DURATION_S: Range = Range {
     hi: 10.0,
     why: "a crash pulse lasts tens of milliseconds",
 };
+/// The most rows of a `table` pulse a run keeps (those up to
+/// `simulation.t_end_s`, and the first past it): every row is a corner of
+/// a1 the solvers step onto, and each costs some hundred bytes in the
+/// model, so a table finer than this is refused rather than held. 10 s at
+/// 10 kHz, 1 s at 100 kHz: ample for a crash pulse, which CFC 60 limits to
+/// 100 Hz.
+pub const MAX_PULSE_TABLE_ROWS: usize = 100_000;
 pub(crate) const PULSE_PART_S: Range = Range {
     lo: 0.0,
     open_lo: false,

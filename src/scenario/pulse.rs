@@ -137,19 +137,27 @@ pub(super) fn parse(root: &Section<'_>) -> Result<Option<PulseShape>, ScenarioEr
                 fall_s,
             }
         }
-        _ => read_table(&p)?,
+        _ => read_table(&p, t_end_of(root))?,
     }))
 }
 
 /// A `table` pulse: the CSV named by `file` (relative to the scenario
 /// file), its `column` (default `a1_m_per_s2`) in `unit`, filtered by `cfc`
 /// first if asked.
-fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
+fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> {
     let name = p.require_string(
         "file",
         "the table's CSV file, relative to the scenario file",
     )?;
-    let dataset = crate::history::iso_mme::is_dataset(std::path::Path::new(name));
+    // Relative to the scenario file, both to decide what it is (a dataset's
+    // folder, a .mme file, a CSV) and to read it: deciding from the
+    // current folder read a CSV where a dataset folder was named.
+    let path = p
+        .file()
+        .parent()
+        .unwrap_or(std::path::Path::new("."))
+        .join(name);
+    let dataset = crate::history::iso_mme::is_dataset(&path);
     let column = p.string("column")?.unwrap_or(if dataset {
         "10VEHC0000CGACX0"
     } else {
@@ -181,11 +189,6 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
         ),
         Some(_) => return Err(p.invalid("cfc", CFC_RULE)),
     };
-    let path = p
-        .file()
-        .parent()
-        .unwrap_or(std::path::Path::new("."))
-        .join(name);
     let table_error = |message: String| p.invalid("file", format!("{}: {message}", path.display()));
     let series = if dataset {
         let series = crate::history::iso_mme::read_dataset(&path, &[column.to_owned()])
@@ -230,7 +233,39 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
             ),
         ));
     }
-    Ok(PulseShape::Table {
-        samples: series.times.iter().copied().zip(values).collect(),
-    })
+    let samples = rows_the_run_uses(&series.times, &values, t_end);
+    if samples.len() > limits::MAX_PULSE_TABLE_ROWS {
+        let span = samples.last().map_or(0.0, |s| s.0) - t0;
+        return Err(table_error(format!(
+            "{} rows up to simulation.t_end_s (one every {:.3e} s on average), more than the {} a run keeps: every row is a corner the solvers step onto; resample the table coarser (10 kHz is ample for a crash pulse) or shorten simulation.t_end_s",
+            samples.len(),
+            span / (samples.len() - 1) as f64,
+            limits::MAX_PULSE_TABLE_ROWS
+        )));
+    }
+    Ok(PulseShape::Table { samples })
+}
+
+/// The run's end as the scenario gives it, for the rows a table needs; the
+/// largest allowed when absent or not a number (`[simulation]`'s own
+/// reading reports that).
+fn t_end_of(root: &Section<'_>) -> f64 {
+    root.value("simulation")
+        .and_then(|s| s.get("t_end_s"))
+        .and_then(|t| t.as_float().or_else(|| t.as_integer().map(|i| i as f64)))
+        .filter(|t| t.is_finite() && *t > 0.0)
+        .map_or(limits::T_END_S.hi, |t| t.min(limits::T_END_S.hi))
+}
+
+/// The rows of a table a run up to `t_end` uses: those up to `t_end`, and
+/// the first past it (a1 is interpolated up to `t_end`); the rest are
+/// dropped as they are read.
+fn rows_the_run_uses(times: &[f64], values: &[f64], t_end: f64) -> Vec<(f64, f64)> {
+    let past = times.partition_point(|t| *t < t_end);
+    let kept = (past + 1).min(times.len());
+    times[..kept]
+        .iter()
+        .copied()
+        .zip(values[..kept].iter().copied())
+        .collect()
 }
