@@ -113,6 +113,9 @@ pub fn check_exporting(
             let s = Scenario::load(&f)?.preferring_dop853();
             let model = crate::model::Model::from_scenario(&s);
             crate::solver::limits::check(&s, &model, Selection::Both.kinds())?;
+            if iso_mme {
+                crate::report::iso_mme::check_export_size(&s)?;
+            }
             Ok::<_, crate::scenario::ScenarioError>((s, f))
         })
         .collect::<Result<_, _>>()?;

@@ -400,6 +400,9 @@ pub fn run_scenario(
     // created (simulate checks again, for every other caller).
     let model = Model::from_scenario(scenario);
     crate::solver::limits::check(scenario, &model, selection.kinds())?;
+    if iso_mme {
+        crate::report::iso_mme::check_export_size(scenario)?;
+    }
     crate::output::remove_stale_temporaries(out_dir, None);
     // Both solvers: the histories are kept for the verdict `check` would
     // give (printed, never the exit status).

@@ -20,7 +20,7 @@
 
 use super::csv_read::CsvSeries;
 use super::unit::Unit;
-use crate::output::{OutputError, write_atomic};
+use crate::output::{AtomicFile, OutputError};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
@@ -628,9 +628,26 @@ pub fn channel_text(header: &Header, values: &[f64]) -> String {
 
 /// The files of `test`, as (path relative to the dataset folder, text).
 pub fn dataset_files(test: &MmeTest) -> Vec<(PathBuf, String)> {
+    dataset_parts(test)
+        .into_iter()
+        .map(|(path, header, values)| {
+            let mut text = header;
+            for v in values {
+                text.push_str(&number_text(*v));
+                text.push('\n');
+            }
+            (path, text)
+        })
+        .collect()
+}
+
+/// The files of `test`, as (path relative to the dataset folder, header
+/// text, the values that follow it, one a line).
+fn dataset_parts(test: &MmeTest) -> Vec<(PathBuf, String, &[f64])> {
     let mut files = vec![(
         PathBuf::from(format!("{}.mme", test.name)),
         test.header.text(),
+        &[][..],
     )];
     let mut chn = Header::default();
     chn.set("Instrumentation standard", "SAE J211 / ISO 6487");
@@ -642,7 +659,11 @@ pub fn dataset_files(test: &MmeTest) -> Vec<(PathBuf, String)> {
         );
     }
     let folder = Path::new(CHANNEL_FOLDER);
-    files.push((folder.join(format!("{}.chn", test.name)), chn.text()));
+    files.push((
+        folder.join(format!("{}.chn", test.name)),
+        chn.text(),
+        &[][..],
+    ));
     for (i, c) in test.channels.iter().enumerate() {
         let mut h = Header::default();
         for (name, value) in [
@@ -676,20 +697,41 @@ pub fn dataset_files(test: &MmeTest) -> Vec<(PathBuf, String)> {
         }
         files.push((
             folder.join(format!("{}.{:03}", test.name, i + 1)),
-            channel_text(&h, &c.values),
+            h.text(),
+            &c.values[..],
         ));
     }
     files
 }
 
-/// Writes `test` into the folder `dir` (created), each file written whole.
+/// Writes `test` into the folder `dir` (created), each file written whole
+/// (under a temporary name, then renamed). A channel's values are streamed
+/// into its file as they are formatted, never held as text.
 pub fn write_dataset(dir: &Path, test: &MmeTest) -> Result<(), OutputError> {
+    use std::io::Write as _;
     let channel_dir = dir.join(CHANNEL_FOLDER);
     std::fs::create_dir_all(&channel_dir).map_err(|e| OutputError::new(&channel_dir, e))?;
-    for (path, text) in dataset_files(test) {
-        write_atomic(&dir.join(path), text.as_bytes())?;
+    for (path, header, values) in dataset_parts(test) {
+        let target = dir.join(path);
+        let mut file = AtomicFile::create(&target)?;
+        let written = file.write_all(header.as_bytes()).and_then(|()| {
+            values
+                .iter()
+                .try_for_each(|v| writeln!(file, "{}", NumberText(*v)))
+        });
+        written.map_err(|e| OutputError::new(&target, e))?;
+        file.commit()?;
     }
     Ok(())
+}
+
+/// [`number_text`] without a string of its own.
+struct NumberText(f64);
+
+impl std::fmt::Display for NumberText {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:e}", self.0)
+    }
 }
 
 /// The filter-class letter of a CFC class (ISO-MME code's last character).

@@ -31,6 +31,47 @@ use crate::history::iso_mme::{Header, MmeChannel, MmeTest};
 use crate::history::{Channel, Sample, Unit};
 use crate::injury::FilteredHead;
 use crate::injury::hic::G;
+use crate::scenario::{Scenario, ScenarioError};
+
+/// The most samples a channel of the export may hold, judged before the
+/// run: 50 s at the 10 kHz of the filtered head channels (a crash lasts
+/// about 0.1 s). About 12 MB of text per channel, 17 channels.
+pub const MAX_EXPORT_SAMPLES: u64 = 500_000;
+
+/// Refuses, before anything runs, a scenario whose export would exceed
+/// [`MAX_EXPORT_SAMPLES`] in a channel: the filtered head channels on the
+/// 10 kHz grid over `t_end_s`, the others at `output_interval_s`. Before:
+/// `t_end_s = 9999` wrote 1e8 samples a channel, and held them, until the
+/// process was killed at 7.6 GB.
+pub fn check_export_size(scenario: &Scenario) -> Result<(), ScenarioError> {
+    let sim = &scenario.simulation;
+    let at_output = (sim.t_end_s / sim.output_interval_s + 1e-9).floor() + 1.0;
+    let at_10khz = (sim.t_end_s / 1e-4 + 1e-9).floor() + 1.0;
+    let (samples, key, grid) = if at_10khz >= at_output {
+        (at_10khz, "simulation.t_end_s", "the CFC 1000 head channels, on the 10 kHz grid over t_end_s")
+    } else {
+        (at_output, "simulation.output_interval_s", "the channels sampled at output_interval_s over t_end_s")
+    };
+    if samples <= MAX_EXPORT_SAMPLES as f64 {
+        return Ok(());
+    }
+    let value = if key == "simulation.t_end_s" {
+        sim.t_end_s
+    } else {
+        sim.output_interval_s
+    };
+    Err(ScenarioError::Invalid {
+        file: scenario.file.clone(),
+        key: key.to_owned(),
+        value: crate::scenario::number(value),
+        rule: format!(
+            "with --iso-mme the export would hold {samples:.3e} samples in a channel ({grid}; t_end_s = {}, output_interval_s = {}), more than the {MAX_EXPORT_SAMPLES} allowed (about {:.0} MB of text a channel): shorten simulation.t_end_s, raise simulation.output_interval_s, or run without --iso-mme",
+            crate::scenario::number(sim.t_end_s),
+            crate::scenario::number(sim.output_interval_s),
+            samples * 24.0 / 1e6
+        ),
+    })
+}
 
 /// What a dataset's test header says of the run.
 pub struct RunInfo<'a> {
@@ -38,6 +79,23 @@ pub struct RunInfo<'a> {
     pub source: &'a str,
     pub solver: &'a str,
     pub output_interval_s: f64,
+}
+
+/// A text for a header line: every control character (a newline, a
+/// carriage return, a tab, an escape, …) written as a visible escape
+/// (`\n`, `\u{1b}`), so that no text from outside (the scenario file's
+/// path) can end its line and start another: a header line is one
+/// `name :value` line, whatever the value.
+pub fn header_value(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
 }
 
 /// The samples on the uniform grid t0 + k·dt (a last sample at a t_end off
@@ -221,12 +279,12 @@ pub fn run_dataset(info: &RunInfo<'_>, history: &[Sample], head: &FilteredHead) 
         ("Number of test objects", "1".to_owned()),
         ("Name of test object 1", "NOVALUE".to_owned()),
     ] {
-        header.set(name, &value);
+        header.set(name, &header_value(&value));
     }
     MmeTest {
         name: info.scenario.to_owned(),
         header,
-        data_source: format!("simulation ({tool}, {} solver)", info.solver),
+        data_source: header_value(&format!("simulation ({tool}, {} solver)", info.solver)),
         channels,
     }
 }
