@@ -294,8 +294,7 @@ fn filter_to_stdout(
     channels: &[String],
 ) -> Result<(), Box<dyn std::error::Error>> {
     use std::io::Write as _;
-    let dir = std::env::temp_dir().join(format!(".occupant-filter.{}.tmp", std::process::id()));
-    std::fs::create_dir_all(&dir)?;
+    let dir = private_temporary_folder()?;
     let staged = dir.join("filtered.csv");
     let result = occupant::injury::tools::filter_csv(file, time, cfc, channels, &staged)
         .map_err(Box::<dyn std::error::Error>::from)
@@ -306,6 +305,26 @@ fn filter_to_stdout(
     stdout.write_all(&bytes)?;
     stdout.flush()?;
     Ok(())
+}
+
+/// A new folder of this process under the system's temporary folder,
+/// created exclusively (never one that already exists, nor a link someone
+/// else left under the name: `mkdir` refuses both).
+fn private_temporary_folder() -> std::io::Result<PathBuf> {
+    let base = std::env::temp_dir();
+    let pid = std::process::id();
+    for n in 0..100 {
+        let dir = base.join(format!(".occupant-filter.{pid}.{n}.tmp"));
+        match std::fs::create_dir(&dir) {
+            Ok(()) => return Ok(dir),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Err(std::io::Error::other(format!(
+        "{}: no new private folder could be made for `filter -o -`",
+        base.display()
+    )))
 }
 
 /// The sweep's progress bar on stderr, with the rate and the time left;

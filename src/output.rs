@@ -496,20 +496,7 @@ pub enum Claim {
 /// may write `folder`, else the refusal, naming the folder and the rule.
 pub fn claim(folder: &Path, owner: &Owner<'_>, how: Claim) -> Result<(), OutputError> {
     let command = owner.command.name();
-    let here = resolved(folder);
-    for input in owner.inputs {
-        let input_real = resolved(input);
-        if input_real.starts_with(&here) {
-            let what = if input_real == here { "is" } else { "holds" };
-            return Err(refused(
-                folder,
-                format!(
-                    "it {what} the input {}: occupant {command} never writes into, replaces or deletes a folder holding one of its inputs; choose another output folder",
-                    input.display()
-                ),
-            ));
-        }
-    }
+    not_an_input(folder, owner)?;
     let meta = match std::fs::symlink_metadata(folder) {
         Ok(m) => m,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
@@ -574,6 +561,27 @@ pub fn claim(folder: &Path, owner: &Owner<'_>, how: Claim) -> Result<(), OutputE
                 written_by.name()
             ),
         ));
+    }
+    Ok(())
+}
+
+/// Refuses an output `target` (a file or a folder) that is, or holds, one
+/// of `owner`'s inputs (symbolic links resolved).
+pub fn not_an_input(target: &Path, owner: &Owner<'_>) -> Result<(), OutputError> {
+    let here = resolved(target);
+    for input in owner.inputs {
+        let input_real = resolved(input);
+        if input_real.starts_with(&here) {
+            let what = if input_real == here { "is" } else { "holds" };
+            return Err(refused(
+                target,
+                format!(
+                    "it {what} the input {}: occupant {} never writes over, replaces or deletes one of its inputs; choose another output",
+                    input.display(),
+                    owner.command.name()
+                ),
+            ));
+        }
     }
     Ok(())
 }

@@ -378,6 +378,12 @@ pub fn filter_csv(
     let bytes = writer
         .into_inner()
         .map_err(|e| OutputError::new(out, e.into_error()))?;
+    // never over the file read
+    let inputs = [path];
+    crate::output::not_an_input(
+        out,
+        &crate::output::Owner::new(crate::output::Command::Filter, &inputs),
+    )?;
     write_atomic(out, &bytes)?;
     Ok(())
 }
