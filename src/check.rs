@@ -50,7 +50,15 @@ pub fn scenario_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
         } else if path.is_file() {
             files.push(path.clone());
         } else {
-            return Err(input_error(path, "no such file or folder"));
+            // what it is, when it is something (a FIFO, a device, a loop of
+            // links): the gate that reads every input says it
+            let why = match crate::io::open_regular(path) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    format!("cannot read it: {e}")
+                }
+                _ => "no such file or folder".to_owned(),
+            };
+            return Err(input_error(path, why));
         }
     }
     // One file named twice (a folder and a file in it, `./a.toml` and

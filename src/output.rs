@@ -654,6 +654,9 @@ pub fn replace_folder<T, E: From<OutputError>>(
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
+    // Judged first without the lock, so that a refused folder gets no lock
+    // file beside it; then again under the lock, which decides.
+    claim(folder, owner, Claim::Replace)?;
     std::fs::create_dir_all(parent).map_err(|e| OutputError::new(parent, e))?;
     let _lock = Lock::acquire(&parent.join(format!(".{name}.lock")), folder)?;
     claim(folder, owner, Claim::Replace)?;

@@ -469,6 +469,20 @@ pub fn filter_dataset(
         crate::output::OnError::KeepOld,
         |tmp| -> Result<(), OutputError> {
             for (name, text) in &files {
+                // a name from the dataset's channel list never leaves the
+                // output folder, whatever the reader let through
+                let plain = name
+                    .components()
+                    .all(|c| matches!(c, std::path::Component::Normal(_)));
+                if !plain {
+                    return Err(OutputError::new(
+                        name,
+                        std::io::Error::new(
+                            std::io::ErrorKind::InvalidInput,
+                            "this file of the dataset would be written outside the output folder (its name, from the dataset, holds `..` or a root): refused",
+                        ),
+                    ));
+                }
                 let target = tmp.join(name);
                 if let Some(parent) = target.parent() {
                     std::fs::create_dir_all(parent).map_err(|e| OutputError::new(parent, e))?;
