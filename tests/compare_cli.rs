@@ -281,7 +281,8 @@ fn regress_endless_or_huge_inputs_fail_fast() {
         assert_eq!(run.status.code(), Some(2), "{}", stderr(run));
         // a device is refused for what it is, before a byte is read
         assert!(
-            stderr(run).contains("/dev/zero: cannot read: it is a character device, not a regular file"),
+            stderr(run)
+                .contains("/dev/zero: cannot read: it is a character device, not a regular file"),
             "{}",
             stderr(run)
         );

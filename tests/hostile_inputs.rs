@@ -49,9 +49,9 @@ fn occupant(cwd: &Path, args: &[&std::ffi::OsStr]) -> Output {
     }
     let mut cmd = assert_cmd::Command::from_std(std_cmd);
     cmd.timeout(TIME_BOUND);
-    let output = cmd.output().unwrap_or_else(|e| {
-        panic!("occupant {args:?}: did not end within {TIME_BOUND:?} ({e})")
-    });
+    let output = cmd
+        .output()
+        .unwrap_or_else(|e| panic!("occupant {args:?}: did not end within {TIME_BOUND:?} ({e})"));
     assert!(
         output.status.code().is_some(),
         "occupant {args:?}: killed by a signal (the time or memory bound?): {output:?}"
@@ -273,11 +273,22 @@ fn regress_a_folder_one_command_wrote_is_refused_by_another() {
         ]
         .concat(),
     );
-    assert_refused(&o, &["x", "`occupant check`", "one command never replaces what another wrote"]);
+    assert_refused(
+        &o,
+        &[
+            "x",
+            "`occupant check`",
+            "one command never replaces what another wrote",
+        ],
+    );
     // run into the check's folder: its case folder is check's
     let o = run_args(
         dir.path(),
-        &[os(&["run", "s.toml", "--solver", "analytic", "--out"]), vec![x.clone().into_os_string()]].concat(),
+        &[
+            os(&["run", "s.toml", "--solver", "analytic", "--out"]),
+            vec![x.clone().into_os_string()],
+        ]
+        .concat(),
     );
     assert_refused(&o, &["x/s", "`occupant check`"]);
     assert_eq!(snapshot(&x), before, "check's folder as it was");
@@ -296,10 +307,18 @@ fn regress_a_folder_one_command_wrote_is_refused_by_another() {
     let report = std::fs::read(c.join("report.md")).unwrap();
     let o = run_args(
         dir.path(),
-        &[os(&["check", "s.toml", "--out"]), vec![c.clone().into_os_string()]].concat(),
+        &[
+            os(&["check", "s.toml", "--out"]),
+            vec![c.clone().into_os_string()],
+        ]
+        .concat(),
     );
     assert_refused(&o, &["`occupant compare`"]);
-    assert_eq!(std::fs::read(c.join("report.md")).unwrap(), report, "compare's report kept");
+    assert_eq!(
+        std::fs::read(c.join("report.md")).unwrap(),
+        report,
+        "compare's report kept"
+    );
 }
 
 /// Issue 21: `check` → out/check, `compare` → out/compare, a sweep →
@@ -318,7 +337,13 @@ fn regress_per_command_default_output_folders() {
     let check_report = std::fs::read(dir.path().join("out/check/report.md")).unwrap();
     let o = run_args(
         dir.path(),
-        &os(&["compare", "out/s/analytic.csv", "out/check/s/engine.csv", "--channel", "x1_m"]),
+        &os(&[
+            "compare",
+            "out/s/analytic.csv",
+            "out/check/s/engine.csv",
+            "--channel",
+            "x1_m",
+        ]),
     );
     assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
     assert_eq!(marker_of(&dir.path().join("out/compare")), "compare");
@@ -347,16 +372,31 @@ fn regress_output_folder_holding_an_input_is_refused() {
     std::fs::write(case.join(MARKER), "run\n").unwrap();
     short_scenario(&case.join("s.toml"), "s");
     let before = snapshot(dir.path());
-    let o = run_args(dir.path(), &os(&["run", "s/s.toml", "--solver", "analytic", "--out", "."]));
+    let o = run_args(
+        dir.path(),
+        &os(&["run", "s/s.toml", "--solver", "analytic", "--out", "."]),
+    );
     assert_refused(&o, &["holds the input", "s/s.toml"]);
     // filter of a CSV onto itself
-    let o = run_args(dir.path(), &os(&["run", "s/s.toml", "--solver", "analytic", "--out", "o"]));
+    let o = run_args(
+        dir.path(),
+        &os(&["run", "s/s.toml", "--solver", "analytic", "--out", "o"]),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let csv = dir.path().join("o/s/analytic.csv");
     let bytes = std::fs::read(&csv).unwrap();
     let o = run_args(
         dir.path(),
-        &os(&["filter", "o/s/analytic.csv", "--cfc", "60", "--channel", "x1_m", "-o", "./o/s/analytic.csv"]),
+        &os(&[
+            "filter",
+            "o/s/analytic.csv",
+            "--cfc",
+            "60",
+            "--channel",
+            "x1_m",
+            "-o",
+            "./o/s/analytic.csv",
+        ]),
     );
     assert_refused(&o, &["is the input"]);
     assert_eq!(std::fs::read(&csv).unwrap(), bytes);
@@ -385,7 +425,10 @@ fn regress_output_folder_that_is_a_symlink_is_not_replaced() {
     std::fs::create_dir(dir.path().join("o")).unwrap();
     std::os::unix::fs::symlink(&target, dir.path().join("o/s")).unwrap();
     let before = snapshot(dir.path());
-    let o = run_args(dir.path(), &os(&["run", "s.toml", "--solver", "analytic", "--out", "o"]));
+    let o = run_args(
+        dir.path(),
+        &os(&["run", "s.toml", "--solver", "analytic", "--out", "o"]),
+    );
     assert_refused(&o, &["o/s", "symbolic link"]);
     assert_eq!(snapshot(dir.path()), before);
 }
@@ -405,7 +448,15 @@ fn regress_iso_mme_header_control_characters_in_the_scenario_file_name() {
     short_scenario(&dir.path().join(file), "s");
     let o = run_args(
         dir.path(),
-        &os(&["run", file, "--solver", "analytic", "--iso-mme", "--out", "o"]),
+        &os(&[
+            "run",
+            file,
+            "--solver",
+            "analytic",
+            "--iso-mme",
+            "--out",
+            "o",
+        ]),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let ds = dir.path().join("o/s/iso-mme/analytic");
@@ -420,11 +471,15 @@ fn regress_iso_mme_header_control_characters_in_the_scenario_file_name() {
         .lines()
         .find(|l| l.starts_with("Scenario file"))
         .expect("a Scenario file line");
-    assert!(source.ends_with(r"a\nName of channel 099 :X.toml"), "{source}");
+    assert!(
+        source.ends_with(r"a\nName of channel 099 :X.toml"),
+        "{source}"
+    );
     for entry in std::fs::read_dir(ds.join("Channel")).unwrap().flatten() {
         let text = std::fs::read_to_string(entry.path()).unwrap();
         assert!(
-            text.lines().all(|l| !l.contains('\r') && !l.contains('\u{1b}')),
+            text.lines()
+                .all(|l| !l.contains('\r') && !l.contains('\u{1b}')),
             "{}",
             entry.path().display()
         );
@@ -432,7 +487,13 @@ fn regress_iso_mme_header_control_characters_in_the_scenario_file_name() {
     // the dataset reads back whole: its channel list is the export's
     let o = run_args(
         dir.path(),
-        &os(&["hic", "o/s/iso-mme/analytic", "--channel", "11HEAD000000ACR0", "--json"]),
+        &os(&[
+            "hic",
+            "o/s/iso-mme/analytic",
+            "--channel",
+            "11HEAD000000ACR0",
+            "--json",
+        ]),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // a name with a control character is refused, naming the key
@@ -440,7 +501,10 @@ fn regress_iso_mme_header_control_characters_in_the_scenario_file_name() {
         .unwrap()
         .replace("name = \"s\"", "name = \"s\\u001b[2J\"");
     std::fs::write(dir.path().join("bad.toml"), text).unwrap();
-    let o = run_args(dir.path(), &os(&["run", "bad.toml", "--iso-mme", "--out", "o2"]));
+    let o = run_args(
+        dir.path(),
+        &os(&["run", "bad.toml", "--iso-mme", "--out", "o2"]),
+    );
     assert_refused(&o, &["bad.toml", "`name`"]);
     assert!(!dir.path().join("o2").exists());
 }
@@ -464,15 +528,32 @@ fn regress_iso_mme_export_is_bounded_before_the_run() {
     std::fs::write(dir.path().join("long.toml"), text).unwrap();
     let o = run_args(
         dir.path(),
-        &os(&["run", "long.toml", "--solver", "analytic", "--iso-mme", "--out", "o"]),
+        &os(&[
+            "run",
+            "long.toml",
+            "--solver",
+            "analytic",
+            "--iso-mme",
+            "--out",
+            "o",
+        ]),
     );
     assert_refused(
         &o,
-        &["long.toml", "`simulation.t_end_s`", "--iso-mme", "500000", "samples"],
+        &[
+            "long.toml",
+            "`simulation.t_end_s`",
+            "--iso-mme",
+            "500000",
+            "samples",
+        ],
     );
     assert!(!dir.path().join("o/paper").exists(), "nothing written");
     // check --iso-mme refuses it before any case runs
-    let o = run_args(dir.path(), &os(&["check", "long.toml", "--iso-mme", "--out", "c"]));
+    let o = run_args(
+        dir.path(),
+        &os(&["check", "long.toml", "--iso-mme", "--out", "c"]),
+    );
     assert_refused(&o, &["long.toml", "`simulation.t_end_s`"]);
     assert!(!dir.path().join("c").exists(), "nothing written");
 }
@@ -499,10 +580,19 @@ fn regress_pulse_table_memory_is_bounded() {
         .replace("cfc = 60\n", "");
     std::fs::write(dir.path().join("s.toml"), scenario).unwrap();
     for solver in ["analytic", "engine"] {
-        let o = run_args(dir.path(), &os(&["run", "s.toml", "--solver", solver, "--out", "o"]));
+        let o = run_args(
+            dir.path(),
+            &os(&["run", "s.toml", "--solver", solver, "--out", "o"]),
+        );
         assert_refused(
             &o,
-            &["s.toml", "`pulse.file`", "fine.csv", "200001 rows up to simulation.t_end_s", "100000"],
+            &[
+                "s.toml",
+                "`pulse.file`",
+                "fine.csv",
+                "200001 rows up to simulation.t_end_s",
+                "100000",
+            ],
         );
     }
     assert!(!dir.path().join("o/pulse_table").exists());
@@ -513,7 +603,10 @@ fn regress_pulse_table_memory_is_bounded() {
         writeln!(f, "{:.5},-100", f64::from(k) * 1e-4).unwrap();
     }
     drop(f);
-    let o = run_args(dir.path(), &os(&["run", "s.toml", "--solver", "analytic", "--out", "o"]));
+    let o = run_args(
+        dir.path(),
+        &os(&["run", "s.toml", "--solver", "analytic", "--out", "o"]),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
 
@@ -537,7 +630,14 @@ fn regress_pulse_dataset_folder_is_decided_relative_to_the_scenario() {
     std::fs::create_dir(&elsewhere).unwrap();
     let o = run_args(
         &elsewhere,
-        &os(&["run", "../scenarios/s.toml", "--solver", "analytic", "--out", "o"]),
+        &os(&[
+            "run",
+            "../scenarios/s.toml",
+            "--solver",
+            "analytic",
+            "--out",
+            "o",
+        ]),
     );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     // the prescribed a1 is the dataset's vehicle channel: the same at t = 0
@@ -561,7 +661,10 @@ fn regress_special_files_are_refused_by_every_reader() {
     symlink_loop(&d.join("loop.csv"));
     std::fs::create_dir(d.join("folder.csv")).unwrap();
     short_scenario(&d.join("good.toml"), "good");
-    let o = run_args(d, &os(&["run", "good.toml", "--solver", "analytic", "--out", "o"]));
+    let o = run_args(
+        d,
+        &os(&["run", "good.toml", "--solver", "analytic", "--out", "o"]),
+    );
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let good_csv = "o/good/analytic.csv";
     let cases: Vec<(Vec<&str>, &str, &str)> = vec![
@@ -571,16 +674,66 @@ fn regress_special_files_are_refused_by_every_reader() {
         (vec!["check", "fifo.toml"], "fifo.toml", "FIFO"),
         (vec!["sweep", "fifo.toml"], "fifo.toml", "FIFO"),
         (vec!["sweep", "loop.toml"], "loop.toml", "symbolic links"),
-        (vec!["hic", "fifo.csv", "--channel", "a"], "fifo.csv", "FIFO"),
-        (vec!["hic", "/dev/zero", "--channel", "a"], "/dev/zero", "character device"),
-        (vec!["hic", "loop.csv", "--channel", "a"], "loop.csv", "symbolic links"),
-        (vec!["hic", "folder.csv", "--channel", "a"], "folder.csv", ""),
+        (
+            vec!["hic", "fifo.csv", "--channel", "a"],
+            "fifo.csv",
+            "FIFO",
+        ),
+        (
+            vec!["hic", "/dev/zero", "--channel", "a"],
+            "/dev/zero",
+            "character device",
+        ),
+        (
+            vec!["hic", "loop.csv", "--channel", "a"],
+            "loop.csv",
+            "symbolic links",
+        ),
+        (
+            vec!["hic", "folder.csv", "--channel", "a"],
+            "folder.csv",
+            "",
+        ),
         (vec!["hic", "-", "--channel", "a"], "-", ""),
         (vec!["compare", good_csv, "fifo.csv"], "fifo.csv", "FIFO"),
-        (vec!["compare", "/dev/urandom", good_csv], "/dev/urandom", "character device"),
-        (vec!["compare", good_csv, "loop.csv"], "loop.csv", "symbolic links"),
-        (vec!["filter", "fifo.csv", "--cfc", "60", "--channel", "a", "-o", "f.csv"], "fifo.csv", "FIFO"),
-        (vec!["filter", "loop.csv", "--cfc", "60", "--channel", "a", "-o", "-"], "loop.csv", "symbolic links"),
+        (
+            vec!["compare", "/dev/urandom", good_csv],
+            "/dev/urandom",
+            "character device",
+        ),
+        (
+            vec!["compare", good_csv, "loop.csv"],
+            "loop.csv",
+            "symbolic links",
+        ),
+        (
+            vec![
+                "filter",
+                "fifo.csv",
+                "--cfc",
+                "60",
+                "--channel",
+                "a",
+                "-o",
+                "f.csv",
+            ],
+            "fifo.csv",
+            "FIFO",
+        ),
+        (
+            vec![
+                "filter",
+                "loop.csv",
+                "--cfc",
+                "60",
+                "--channel",
+                "a",
+                "-o",
+                "-",
+            ],
+            "loop.csv",
+            "symbolic links",
+        ),
         (vec!["merge", "fifo.csv", "--out", "m"], "fifo.csv", ""),
     ];
     for (args, file, kind) in &cases {
@@ -591,7 +744,10 @@ fn regress_special_files_are_refused_by_every_reader() {
         }
         let o = run_args(d, &os(&full));
         assert_refused(&o, &[file, kind]);
-        assert!(o.stdout.is_empty() || args[0] != "filter", "{args:?}: nothing on stdout");
+        assert!(
+            o.stdout.is_empty() || args[0] != "filter",
+            "{args:?}: nothing on stdout"
+        );
         assert_eq!(snapshot(d), before, "{args:?}: nothing written");
     }
 }
@@ -620,12 +776,32 @@ fn regress_special_files_inside_scenarios_and_datasets() {
     mkfifo(&channel);
     let o = run_args(d, &os(&["hic", "ds", "--channel", "11HEAD000000ACX0"]));
     assert_refused(&o, &["paper.001", "FIFO"]);
-    let o = run_args(d, &os(&["compare", "ds", "ds", "--channel", "11HEAD000000ACX0", "--out", "c"]));
+    let o = run_args(
+        d,
+        &os(&[
+            "compare",
+            "ds",
+            "ds",
+            "--channel",
+            "11HEAD000000ACX0",
+            "--out",
+            "c",
+        ]),
+    );
     assert_refused(&o, &["paper.001", "FIFO"]);
     assert!(!d.join("c").exists());
     let o = run_args(
         d,
-        &os(&["filter", "ds", "--cfc", "60", "--channel", "11HEAD000000ACX0", "-o", "f"]),
+        &os(&[
+            "filter",
+            "ds",
+            "--cfc",
+            "60",
+            "--channel",
+            "11HEAD000000ACX0",
+            "-o",
+            "f",
+        ]),
     );
     assert_refused(&o, &["paper.001", "FIFO"]);
     assert!(!d.join("f").exists());
@@ -644,10 +820,7 @@ fn regress_sparse_10_gb_files_are_refused_by_size() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let sparse = |p: &Path| {
-        std::fs::File::create(p)
-            .unwrap()
-            .set_len(10 << 30)
-            .unwrap();
+        std::fs::File::create(p).unwrap().set_len(10 << 30).unwrap();
     };
     sparse(&d.join("big.toml"));
     sparse(&d.join("big.csv"));
@@ -731,15 +904,30 @@ fn regress_path_components_from_data_stay_inside() {
     let untouched = std::fs::read(&victim).unwrap();
     std::fs::create_dir(work.join("ds/Channel/paper.x")).unwrap();
     let chn = work.join("ds/Channel/paper.chn");
-    let text = std::fs::read_to_string(&chn)
-        .unwrap()
-        .replacen("Name of channel 002", "Name of channel x/../../../victim.txt", 1);
+    let text = std::fs::read_to_string(&chn).unwrap().replacen(
+        "Name of channel 002",
+        "Name of channel x/../../../victim.txt",
+        1,
+    );
     std::fs::write(&chn, text).unwrap();
     let o = run_args(
         &work,
-        &os(&["filter", "ds", "--cfc", "60", "--channel", "11HEAD000000ACX0", "-o", "f"]),
+        &os(&[
+            "filter",
+            "ds",
+            "--cfc",
+            "60",
+            "--channel",
+            "11HEAD000000ACX0",
+            "-o",
+            "f",
+        ]),
     );
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert_eq!(std::fs::read(&victim).unwrap(), untouched, "victim.txt untouched");
+    assert_eq!(
+        std::fs::read(&victim).unwrap(),
+        untouched,
+        "victim.txt untouched"
+    );
     assert!(!work.join("f").exists(), "no half-written output");
 }

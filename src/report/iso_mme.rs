@@ -48,9 +48,17 @@ pub fn check_export_size(scenario: &Scenario) -> Result<(), ScenarioError> {
     let at_output = (sim.t_end_s / sim.output_interval_s + 1e-9).floor() + 1.0;
     let at_10khz = (sim.t_end_s / 1e-4 + 1e-9).floor() + 1.0;
     let (samples, key, grid) = if at_10khz >= at_output {
-        (at_10khz, "simulation.t_end_s", "the CFC 1000 head channels, on the 10 kHz grid over t_end_s")
+        (
+            at_10khz,
+            "simulation.t_end_s",
+            "the CFC 1000 head channels, on the 10 kHz grid over t_end_s",
+        )
     } else {
-        (at_output, "simulation.output_interval_s", "the channels sampled at output_interval_s over t_end_s")
+        (
+            at_output,
+            "simulation.output_interval_s",
+            "the channels sampled at output_interval_s over t_end_s",
+        )
     };
     if samples <= MAX_EXPORT_SAMPLES as f64 {
         return Ok(());
