@@ -362,6 +362,71 @@ fn regress_per_command_default_output_folders() {
     assert_eq!(marker_of(&dir.path().join("out/sweep/tiny")), "sweep");
 }
 
+/// `sweep` and `merge` obey the same rules: a sweep into a folder the tool
+/// did not write, or that `check` wrote, is refused; a merge into one of
+/// its parts, or into a folder another command wrote, is refused; a merge
+/// into a new folder is marked `sweep`, like the unsharded sweep's.
+#[test]
+fn regress_sweep_and_merge_obey_the_output_folder_rules() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    short_scenario(&d.join("s.toml"), "s");
+    std::fs::write(
+        d.join("tiny.toml"),
+        "name = \"tiny\"\nbase = \"s.toml\"\nsolvers = \"analytic\"\n\n[[parameter]]\nkey = \"occupant.head_mass_kg\"\nvalues = [5.0, 5.5]\n",
+    )
+    .unwrap();
+    // a folder the tool did not write, where the sweep's folder would be
+    std::fs::create_dir_all(d.join("mine/tiny")).unwrap();
+    std::fs::write(d.join("mine/tiny/runs.csv"), "my own table").unwrap();
+    let before = snapshot(d);
+    let o = run_args(d, &os(&["sweep", "tiny.toml", "--out", "mine"]));
+    assert_refused(&o, &["mine/tiny", "holds no .occupant-output marker"]);
+    assert_eq!(snapshot(d), before, "nothing written or deleted");
+    // the parts
+    for k in ["1/2", "2/2"] {
+        let out = format!("part{}", &k[..1]);
+        let o = run_args(
+            d,
+            &os(&[
+                "sweep",
+                "tiny.toml",
+                "--jobs",
+                "1",
+                "--shard",
+                k,
+                "--out",
+                &out,
+            ]),
+        );
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+        assert_eq!(marker_of(&d.join(&out).join("tiny")), "sweep");
+    }
+    // a merge into one of its parts
+    let before = snapshot(d);
+    let o = run_args(
+        d,
+        &os(&["merge", "part1/tiny", "part2/tiny", "--out", "part1"]),
+    );
+    assert_refused(&o, &["part1/tiny", "is the input"]);
+    assert_eq!(snapshot(d), before, "the parts as they were");
+    // a merge into a folder check wrote
+    let o = run_args(d, &os(&["check", "s.toml", "--jobs", "1", "--out", "c"]));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::rename(d.join("c/s"), d.join("c/tiny")).unwrap();
+    let before = snapshot(d);
+    let o = run_args(d, &os(&["merge", "part1/tiny", "part2/tiny", "--out", "c"]));
+    assert_refused(&o, &["c/tiny", "`occupant check`"]);
+    assert_eq!(snapshot(d), before);
+    // a new folder: merged, marked as a sweep folder
+    let o = run_args(
+        d,
+        &os(&["merge", "part1/tiny", "part2/tiny", "--out", "merged"]),
+    );
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+    assert_eq!(marker_of(&d.join("merged/tiny")), "sweep");
+}
+
 /// A folder that is, or holds, an input is never the output: `run --out .`
 /// of a scenario in `./<name>/` would have swapped the scenario away.
 #[test]
