@@ -309,13 +309,17 @@ fn filter_to_stdout(
 
 /// A new folder of this process under the system's temporary folder,
 /// created exclusively (never one that already exists, nor a link someone
-/// else left under the name: `mkdir` refuses both).
+/// else left under the name: `mkdir` refuses both), readable by its owner
+/// only.
 fn private_temporary_folder() -> std::io::Result<PathBuf> {
     let base = std::env::temp_dir();
     let pid = std::process::id();
     for n in 0..100 {
         let dir = base.join(format!(".occupant-filter.{pid}.{n}.tmp"));
-        match std::fs::create_dir(&dir) {
+        let mut builder = std::fs::DirBuilder::new();
+        #[cfg(unix)]
+        std::os::unix::fs::DirBuilderExt::mode(&mut builder, 0o700);
+        match builder.create(&dir) {
             Ok(()) => return Ok(dir),
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
             Err(e) => return Err(e),

@@ -28,7 +28,13 @@ fn repo() -> PathBuf {
 
 /// Runs `occupant ARGS` in `cwd` within the time and memory bounds.
 fn occupant(cwd: &Path, args: &[&std::ffi::OsStr]) -> Output {
+    occupant_with(cwd, args, &[])
+}
+
+/// [`occupant`] with environment variables set.
+fn occupant_with(cwd: &Path, args: &[&std::ffi::OsStr], env: &[(&str, &Path)]) -> Output {
     let mut std_cmd = std::process::Command::new(assert_cmd::cargo::cargo_bin("occupant"));
+    std_cmd.envs(env.iter().map(|(k, v)| (*k, v.as_os_str())));
     std_cmd
         .args(args)
         .current_dir(cwd)
@@ -360,6 +366,58 @@ fn regress_per_command_default_output_folders() {
     let o = run_args(dir.path(), &os(&["sweep", "tiny.toml", "--jobs", "1"]));
     assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
     assert_eq!(marker_of(&dir.path().join("out/sweep/tiny")), "sweep");
+}
+
+/// `filter -o -` stages the CSV in a private folder of its own under
+/// `$TMPDIR` (created exclusively, owner only) and leaves nothing there; a
+/// file or link already there under another name is untouched.
+#[test]
+fn regress_filter_to_stdout_leaves_nothing_in_the_temporary_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let tmp = d.join("tmp");
+    std::fs::create_dir(&tmp).unwrap();
+    std::fs::write(tmp.join(".occupant-filter.1.0.tmp"), "someone else's").unwrap();
+    short_scenario(&d.join("s.toml"), "s");
+    let o = run_args(
+        d,
+        &os(&["run", "s.toml", "--solver", "analytic", "--out", "o"]),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let before = snapshot(&tmp);
+    let args = os(&[
+        "filter",
+        "o/s/analytic.csv",
+        "--cfc",
+        "60",
+        "--channel",
+        "x1_m",
+        "-o",
+        "-",
+    ]);
+    let refs: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+    let o = occupant_with(d, &refs, &[("TMPDIR", &tmp)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = String::from_utf8(o.stdout).unwrap();
+    assert!(out.starts_with("t_s,x1_m,"), "the CSV on stdout");
+    assert_eq!(out.lines().count(), 102, "a header and 101 rows");
+    assert_eq!(snapshot(&tmp), before, "nothing left in $TMPDIR");
+    // an error: nothing on stdout, nothing left
+    let args = os(&[
+        "filter",
+        "o/s/analytic.csv",
+        "--cfc",
+        "60",
+        "--channel",
+        "nope",
+        "-o",
+        "-",
+    ]);
+    let refs: Vec<&std::ffi::OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+    let o = occupant_with(d, &refs, &[("TMPDIR", &tmp)]);
+    assert_refused(&o, &["nope"]);
+    assert!(o.stdout.is_empty());
+    assert_eq!(snapshot(&tmp), before);
 }
 
 /// `sweep` and `merge` obey the same rules: a sweep into a folder the tool
