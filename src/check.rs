@@ -8,7 +8,7 @@
 //! invalid input (a scenario file, the paths) stops a check before it runs.
 
 use crate::history::{Channel, Sample};
-use crate::output::{Lock, OnError, OutputError, write_atomic};
+use crate::output::{Command, Lock, OnError, OutputError, Owner, write_atomic};
 use crate::report::plots;
 pub use crate::results::CheckOutcome;
 use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase};
@@ -50,7 +50,15 @@ pub fn scenario_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
         } else if path.is_file() {
             files.push(path.clone());
         } else {
-            return Err(input_error(path, "no such file or folder"));
+            // what it is, when it is something (a FIFO, a device, a loop of
+            // links): the gate that reads every input says it
+            let why = match crate::io::open_regular(path) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                    format!("cannot read it: {e}")
+                }
+                _ => "no such file or folder".to_owned(),
+            };
+            return Err(input_error(path, why));
         }
     }
     // One file named twice (a folder and a file in it, `./a.toml` and
@@ -113,6 +121,9 @@ pub fn check_exporting(
             let s = Scenario::load(&f)?.preferring_dop853();
             let model = crate::model::Model::from_scenario(&s);
             crate::solver::limits::check(&s, &model, Selection::Both.kinds())?;
+            if iso_mme {
+                crate::report::iso_mme::check_export_size(&s)?;
+            }
             Ok::<_, crate::scenario::ScenarioError>((s, f))
         })
         .collect::<Result<_, _>>()?;
@@ -128,7 +139,13 @@ pub fn check_exporting(
             ));
         }
     }
-    std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
+    // The folder must be new, empty or an earlier check's, and hold no input.
+    let inputs: Vec<&Path> = paths
+        .iter()
+        .map(PathBuf::as_path)
+        .chain(scenarios.iter().map(|(_, f)| f.as_path()))
+        .collect();
+    crate::output::prepare_folder(out_dir, &Owner::new(Command::Check, &inputs))?;
     let _lock = Lock::acquire(&out_dir.join(CHECK_LOCK), out_dir)?;
     crate::output::remove_stale_temporaries(out_dir, None);
     crate::report::check::remove_reports(out_dir)?;
@@ -207,7 +224,9 @@ fn judge_scenario(
     iso_mme: bool,
 ) -> Result<JudgedCase, Error> {
     let folder = out_dir.join(&scenario.name);
-    crate::output::replace_folder(&folder, on_error, |folder| {
+    let inputs = [source];
+    let owner = Owner::new(Command::Check, &inputs);
+    crate::output::replace_folder(&folder, &owner, on_error, |folder| {
         let (_, results, histories) = run::write_run(
             scenario,
             source,

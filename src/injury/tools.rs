@@ -378,6 +378,12 @@ pub fn filter_csv(
     let bytes = writer
         .into_inner()
         .map_err(|e| OutputError::new(out, e.into_error()))?;
+    // never over the file read
+    let inputs = [path];
+    crate::output::not_an_input(
+        out,
+        &crate::output::Owner::new(crate::output::Command::Filter, &inputs),
+    )?;
     write_atomic(out, &bytes)?;
     Ok(())
 }
@@ -454,11 +460,29 @@ pub fn filter_dataset(
             .set("Channel frequency class", &format!("{}", cfc.class()));
         files.push((relative(&file), iso_mme::channel_text(&raw.header, &y)));
     }
+    // `out` must be new, empty or an earlier filter's output, and neither
+    // be nor hold the dataset read.
+    let inputs = [path, dataset.mme.as_path()];
     crate::output::replace_folder(
         out,
+        &crate::output::Owner::new(crate::output::Command::Filter, &inputs),
         crate::output::OnError::KeepOld,
         |tmp| -> Result<(), OutputError> {
             for (name, text) in &files {
+                // a name from the dataset's channel list never leaves the
+                // output folder, whatever the reader let through
+                let plain = name
+                    .components()
+                    .all(|c| matches!(c, std::path::Component::Normal(_)));
+                if !plain {
+                    return Err(OutputError::new(
+                        name,
+                        std::io::Error::new(
+                            std::io::ErrorKind::InvalidInput,
+                            "this file of the dataset would be written outside the output folder (its name, from the dataset, holds `..` or a root): refused",
+                        ),
+                    ));
+                }
                 let target = tmp.join(name);
                 if let Some(parent) = target.parent() {
                     std::fs::create_dir_all(parent).map_err(|e| OutputError::new(parent, e))?;

@@ -372,7 +372,13 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
     // a refused part leaves no folder of its own behind: the rows are
     // checked while they are copied, into a temporary
     let created = !folder.exists();
-    std::fs::create_dir_all(&folder).map_err(|e| OutputError::new(&folder, e))?;
+    // new, empty or a sweep folder (a sweep's or a merge's: one format,
+    // one marker), and none of the parts; judged under the lock
+    let inputs: Vec<&Path> = parts.iter().map(|p| p.folder.as_path()).collect();
+    crate::output::prepare_folder(
+        &folder,
+        &crate::output::Owner::new(crate::output::Command::Sweep, &inputs),
+    )?;
     let merged = (|| -> Result<(u64, u64), SweepError> {
         let target = folder.join(RUNS_FILE);
         let mut out = AtomicFile::create(&target)?;
@@ -467,7 +473,9 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         Ok(counts) => counts,
         Err(e) => {
             if created {
-                // empty, as the temporary is gone: removes nothing else
+                // only the marker, as the temporary is gone: removes
+                // nothing else
+                let _ = std::fs::remove_file(folder.join(crate::output::MARKER_FILE));
                 let _ = std::fs::remove_dir(&folder);
             }
             return Err(e);
