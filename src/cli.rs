@@ -7,8 +7,10 @@ use std::num::NonZeroUsize;
 use std::path::PathBuf;
 
 /// Unbelted car occupant in a frontal impact: the planar three-body model of
-/// "Study of the occupant's kinematics during the frontal impact", solved by
-/// RK4 on its Lagrange equations.
+/// "Study of the occupant's kinematics during the frontal impact", solved on
+/// its Lagrange equations by RK4 or DOP853 and cross-checked in the Rapier
+/// physics engine; with HIC, SAE J211 filtering and ISO/TS 18571 comparison
+/// of CSVs and ISO-MME datasets.
 ///
 /// Exit status: 0 success (for `check` and `compare`: every case within its
 /// tolerances), 1 some case out of tolerance (`check`, `compare`), 2 error
@@ -89,10 +91,11 @@ pub enum Command {
         #[arg(long)]
         iso_mme: bool,
     },
-    /// Compare two time-history CSVs that have a t_s column (a test against
-    /// the model, two codes, two versions): per channel the differences and
-    /// the ISO/TS 18571 rating, the candidate resampled linearly onto the
-    /// reference's times.
+    /// Compare two time histories, each a CSV with a t_s column or an
+    /// ISO-MME dataset (a test against the model, two codes, two versions):
+    /// per channel the differences and the ISO/TS 18571 rating, the
+    /// candidate resampled linearly onto the reference's times, in the
+    /// reference channel's unit as its file states it.
     ///
     /// The candidate must cover the reference's span to within one reference
     /// sample interval at each end, or the comparison fails (--allow-partial
@@ -121,8 +124,11 @@ pub enum Command {
         /// Channels (column names, or a dataset's channel codes) to compare,
         /// each once; REF_NAME=CAND_NAME compares two differently named
         /// channels (e.g. 11HEAD0000H3ACRA=head_a_g), the candidate
-        /// converted into the reference's unit when both are known; default:
-        /// every column both files have.
+        /// converted into the reference's unit when both are known;
+        /// REF_NAME=-CAND_NAME negates the candidate (e.g.
+        /// theta3_rad=-11HEAD000000ANY0: our export's J211 sign undone);
+        /// default: every channel both files have (a dataset's time
+        /// channels, dimension TI, excepted).
         #[arg(long = "channel", value_name = "NAME")]
         channels: Vec<String>,
         #[command(flatten)]
@@ -130,11 +136,13 @@ pub enum Command {
         /// Output directory.
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
-        /// Judge NAME, a compared channel, by its max |difference| in its own
-        /// unit (repeatable, once per channel). No channel has an absolute
-        /// bound unless given here.
-        #[arg(long = "max-abs", value_name = "NAME=VALUE", value_parser = parse_max_abs)]
-        max_abs: Vec<(String, f64)>,
+        /// Judge NAME, a compared channel, by its max |difference|: VALUE in
+        /// the reference channel's unit as its file states it, or in the
+        /// unit written after the number (=2g, =19.6m/s**2), converted
+        /// (repeatable, once per channel). No channel has an absolute bound
+        /// unless given here.
+        #[arg(long = "max-abs", value_name = "NAME=VALUE[UNIT]", value_parser = parse_max_abs)]
+        max_abs: Vec<occupant::compare_csv::MaxAbs>,
         /// Every other channel: max |difference| / max |reference| at most this.
         #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_MAX_REL_TO_PEAK, value_parser = parse_positive)]
         max_rel_to_peak: f64,
@@ -147,14 +155,23 @@ pub enum Command {
         allow_partial: bool,
     },
     /// HIC15 and HIC36 (exact, over every sub-window up to 15 / 36 ms, with
-    /// their windows), the cumulative 3 ms acceleration and the peak, of one
-    /// acceleration channel of a uniformly sampled CSV with a t_s column.
+    /// their windows), the cumulative 3 ms acceleration and the peak, of the
+    /// head acceleration in a uniformly sampled CSV with a t_s column or an
+    /// ISO-MME dataset: one resultant channel, or two or three axes
+    /// (--channel X --channel Y [--channel Z]: each axis filtered, then the
+    /// resultant, as FMVSS 208 asks).
     ///
-    /// The channel's unit: --unit when given; otherwise its name's suffix
+    /// A CSV channel's unit: --unit when given; otherwise its name's suffix
     /// (`_g`: g, `_m_per_s2`: m/s²); otherwise g, with a warning. A --unit
-    /// that contradicts the suffix is an error. HIC is defined on the
-    /// resultant magnitude: a channel with negative values is warned about
-    /// on stderr.
+    /// that contradicts the suffix, or a dataset channel's unit, is an
+    /// error. Filtering (default): a channel already at CFC 1000 (a
+    /// dataset's letter A or class 1000) is not filtered again, an
+    /// unfiltered one (every CSV column, letter 0 or P) is filtered at CFC
+    /// 1000, one at another class is refused (--cfc none forces it, with a
+    /// warning); the output says which. Our own CSV's head_a_g (the
+    /// resultant of unfiltered axes) is computed from its axes, as `run`
+    /// does. HIC is defined on the resultant magnitude: one channel with
+    /// negative values is warned about on stderr.
     ///
     /// Files as for `compare` (at most 64 MiB, finite numbers only), sampled
     /// uniformly between 1 kHz and 1 MHz. Values whose HIC overflows a
@@ -164,34 +181,39 @@ pub enum Command {
     Hic {
         /// The CSV file, or an ISO-MME dataset (a .mme file or its folder).
         file: PathBuf,
-        /// The acceleration channel (a resultant, for the regulations' HIC);
-        /// in a dataset, its channel code (e.g. 11HEAD000000ACRA).
-        #[arg(long, value_name = "NAME")]
-        channel: String,
-        /// The channel's unit; default: the column name's suffix, else g. Not
-        /// taken with a dataset, whose channel carries its unit.
+        /// The acceleration channel (a resultant, for the regulations' HIC),
+        /// or repeated, two or three axes; in a dataset, channel codes (e.g.
+        /// 11HEAD000000ACRA).
+        #[arg(long = "channel", value_name = "NAME", required = true)]
+        channels: Vec<String>,
+        /// The channel's unit; default: the column name's suffix, else g.
+        /// With a dataset, whose channel carries its unit, it may only agree.
         #[arg(long, value_enum)]
         unit: Option<UnitChoice>,
         #[command(flatten)]
         time: TimeArgs,
-        /// SAE J211 filter applied first (the regulations use CFC 1000 on
-        /// each axis before the resultant), or none.
+        /// SAE J211 filter applied first to every channel, whatever class it
+        /// states (a warning when it states one), or none; default: by the
+        /// channel's class, as above.
         #[arg(
             long,
             value_name = "CLASS",
-            default_value = "1000",
             value_parser = clap::builder::PossibleValuesParser::new(["1000", "600", "180", "60", "none"])
                 .map(|s| parse_cfc(&s).expect("one of the possible values"))
         )]
-        cfc: CfcOrNone,
+        cfc: Option<CfcOrNone>,
         /// Print one JSON object: hic15, hic15_t1_s, hic15_t2_s, hic36,
-        /// hic36_t1_s, hic36_t2_s, a3ms_g, peak_g.
+        /// hic36_t1_s, hic36_t2_s, a3ms_g, peak_g, channels, computed_from,
+        /// filtering (per channel: stated, applied, reason) and note.
         #[arg(long)]
         json: bool,
     },
     /// Apply the SAE J211 / ISO 6487 channel filter (zero-phase 2-pole
     /// Butterworth, forward and backward) to channels of a uniformly sampled
-    /// CSV; every other column is copied as it is.
+    /// CSV (every other column copied as it is) or of an ISO-MME dataset
+    /// (written as a dataset, the folder OUT: the filtered channels
+    /// rewritten in their files' own format, every other file byte for
+    /// byte).
     ///
     /// Files as for `compare` (at most 64 MiB, finite numbers only; a NaN is
     /// refused, not spread by the filter), sampled uniformly between 1 kHz
@@ -219,10 +241,10 @@ pub enum Command {
         /// --channel b`), each once, at least one.
         #[arg(long = "channel", value_name = "NAME", required = true)]
         channels: Vec<String>,
-        /// The output CSV (written under a temporary name, then renamed);
-        /// `-` writes it to stdout; for a dataset, the output dataset's folder
-        /// (replaced whole).
-        #[arg(short = 'o', long = "output", value_name = "OUT.csv")]
+        /// The output: for a CSV, a CSV (written under a temporary name, then
+        /// renamed; `-` writes it to stdout); for a dataset, the output
+        /// dataset's folder (replaced whole).
+        #[arg(short = 'o', long = "output", value_name = "OUT")]
         output: PathBuf,
     },
     /// Run a parameter study: every run of a design of experiments over a
@@ -351,16 +373,13 @@ fn parse_unit_interval(s: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_max_abs(s: &str) -> Result<(String, f64), String> {
-    let (name, value) = s
-        .split_once('=')
-        .ok_or_else(|| format!("{s:?} must be NAME=VALUE, e.g. theta2_rad=2e-4"))?;
-    Ok((name.trim().to_owned(), parse_positive(value.trim())?))
+fn parse_max_abs(s: &str) -> Result<occupant::compare_csv::MaxAbs, String> {
+    occupant::compare_csv::MaxAbs::parse(s)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum SolverChoice {
-    /// RK4 on the paper's equations of motion
+    /// the paper's equations of motion, by RK4 or DOP853 (`[analytic] method`)
     Analytic,
     /// Rapier multibody (rigid bodies, prismatic and revolute joints with springs)
     Engine,

@@ -16,8 +16,9 @@ use crate::compare::coverage::{Coverage, CoverageError};
 use crate::compare::iso18571::{self, RatingError};
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{SeriesComparison, iso18571_applies};
+use crate::history::iso_mme::{self, Dataset};
 use crate::history::{
-    Channel, CsvError, CsvSeries, CsvTime, ReadError, ReadOptions, Unit, read_series,
+    Channel, CsvError, CsvTime, History, ReadError, ReadOptions, Unit, read_history,
 };
 use crate::output::{OutputError, write_atomic};
 use crate::report::{escape, plots};
@@ -46,9 +47,28 @@ pub enum CompareError {
         candidate: PathBuf,
         reference_channel: String,
         candidate_channel: String,
-        reference_unit: &'static str,
-        candidate_unit: &'static str,
+        reference_unit: String,
+        candidate_unit: String,
     },
+    #[error(
+        "{}: channel `{channel}`: unit {unit:?} is not one the reader knows ({}), and the other file's channel is in {other:?}: the values cannot be brought to one unit",
+        file.display(), iso_mme::KNOWN_UNITS
+    )]
+    UnknownUnit {
+        file: PathBuf,
+        channel: String,
+        unit: String,
+        other: String,
+    },
+    #[error("--max-abs {name}={value}{unit}: {why}")]
+    MaxAbsUnit {
+        name: String,
+        value: f64,
+        unit: &'static str,
+        why: String,
+    },
+    #[error(transparent)]
+    Mme(#[from] crate::history::MmeError),
     #[error("{}: {source}", candidate.display())]
     Coverage {
         candidate: PathBuf,
@@ -92,78 +112,187 @@ pub enum CompareError {
     Figure { path: PathBuf, message: String },
 }
 
-/// A `--channel` value: `NAME` (the same in both files) or
-/// `REF_NAME=CAND_NAME`, as (reference's, candidate's).
-fn pair(channel: &str) -> (String, String) {
+/// A `--channel` value: `NAME` (the same in both files),
+/// `REF_NAME=CAND_NAME`, or `REF_NAME=-CAND_NAME` (the candidate negated:
+/// a J211 export's sign undone), as (reference's, candidate's, negated).
+fn pair(channel: &str) -> Pair {
     match channel.split_once('=') {
-        Some((r, c)) => (r.trim().to_owned(), c.trim().to_owned()),
-        None => (channel.to_owned(), channel.to_owned()),
+        Some((r, c)) => {
+            let c = c.trim();
+            let (c, negated) = match c.strip_prefix('-') {
+                Some(rest) => (rest.trim(), true),
+                None => (c, false),
+            };
+            Pair {
+                reference: r.trim().to_owned(),
+                candidate: c.to_owned(),
+                negated,
+            }
+        }
+        None => Pair {
+            reference: channel.to_owned(),
+            candidate: channel.to_owned(),
+            negated: false,
+        },
     }
 }
 
-/// The channels to compare as (reference's name, candidate's name): those
-/// named (each once, in both files), or every column both files have, in
-/// the reference's order.
-fn channel_names(
-    channels: &[String],
-    r: &CsvSeries,
-    c: &CsvSeries,
-) -> Result<Vec<(String, String)>, CompareError> {
-    if channels.is_empty() {
-        let names: Vec<String> = r
-            .names()
-            .filter(|n| c.names().any(|m| m == *n))
-            .map(str::to_owned)
-            .collect();
-        if names.is_empty() {
-            let list = |s: &CsvSeries| s.names().collect::<Vec<_>>().join(", ");
-            return Err(CompareError::NoCommonChannel {
-                reference: r.file.clone(),
-                candidate: c.file.clone(),
-                reference_names: list(r),
-                candidate_names: list(c),
-            });
+/// One channel to compare: its name in each file, and whether the
+/// candidate is negated.
+#[derive(Clone, Debug, PartialEq)]
+struct Pair {
+    reference: String,
+    candidate: String,
+    negated: bool,
+}
+
+/// `--max-abs NAME=VALUE[UNIT]`: a bound on the max |difference| of a
+/// compared channel, in the reference channel's unit as its file states
+/// it, or in `unit` when one follows the number (`=2g`, `=19.6m/s**2`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MaxAbs {
+    pub name: String,
+    pub value: f64,
+    pub unit: Option<Unit>,
+}
+
+impl MaxAbs {
+    /// Parses `NAME=VALUE[UNIT]`: VALUE a finite number > 0, UNIT one of
+    /// the spellings [`Unit::from_mme`] knows.
+    pub fn parse(s: &str) -> Result<MaxAbs, String> {
+        let (name, value) = s.split_once('=').ok_or_else(|| {
+            format!("{s:?} must be NAME=VALUE or NAME=VALUE UNIT, e.g. theta2_rad=2e-4 or 11HEAD0000H3ACRA=2g")
+        })?;
+        let value = value.trim();
+        // the longest leading part that is a number; the rest the unit
+        let split = (1..=value.len())
+            .rev()
+            .filter(|&i| value.is_char_boundary(i))
+            .find(|&i| value[..i].parse::<f64>().is_ok())
+            .ok_or_else(|| format!("{value:?} must begin with a finite number > 0"))?;
+        let number: f64 = value[..split].parse().expect("found above");
+        // `2e` followed by a unit letter: the parse above took `2` only
+        if !(number.is_finite() && number > 0.0) {
+            return Err(format!("{value:?} must be a finite number > 0"));
         }
-        return Ok(names.into_iter().map(|n| (n.clone(), n)).collect());
+        let rest = value[split..].trim();
+        let unit = if rest.is_empty() {
+            None
+        } else {
+            Some(Unit::from_mme(rest).ok_or_else(|| {
+                format!(
+                    "{rest:?} after the number is not a unit the tool knows ({})",
+                    iso_mme::KNOWN_UNITS
+                )
+            })?)
+        };
+        Ok(MaxAbs {
+            name: name.trim().to_owned(),
+            value: number,
+            unit,
+        })
     }
-    let pairs: Vec<(String, String)> = channels.iter().map(|c| pair(c)).collect();
-    for (rn, cn) in &pairs {
-        r.column(rn)?;
-        c.column(cn)?;
+}
+
+/// The names of the channels of a file, without reading its values for a
+/// dataset (every channel but the time channels), or from the CSV read.
+fn listed_names(path: &Path, csv: &Option<History>) -> Result<Vec<String>, CompareError> {
+    match csv {
+        Some(h) => Ok(h.series.names().map(str::to_owned).collect()),
+        None => Ok(Dataset::open(path)?.data_codes()),
     }
-    Ok(pairs)
 }
 
 /// The factor that brings the candidate's channel into the reference's
-/// unit (1 when either unit is unknown or they agree).
+/// unit: by their units when both are known; 1 when one states none (a
+/// CSV column without a unit suffix) or both write the same unknown unit.
 fn unit_factor(
+    reference: &Path,
     candidate: &Path,
-    r: &CsvSeries,
-    c: &CsvSeries,
-    (rn, cn): &(String, String),
+    r: &History,
+    c: &History,
+    pair: &Pair,
 ) -> Result<f64, CompareError> {
-    match (r.unit_of(rn), c.unit_of(cn)) {
-        (Some(ru), Some(cu)) => cu.factor_to(ru).ok_or(CompareError::UnitMismatch {
-            candidate: candidate.to_owned(),
-            reference_channel: rn.clone(),
-            candidate_channel: cn.clone(),
-            reference_unit: ru.mme(),
-            candidate_unit: cu.mme(),
+    let (rn, cn) = (&pair.reference, &pair.candidate);
+    let sign = if pair.negated { -1.0 } else { 1.0 };
+    let (rt, ct) = (r.unit_text(rn), c.unit_text(cn));
+    match (r.series.unit_of(rn), c.series.unit_of(cn)) {
+        (Some(ru), Some(cu)) => {
+            cu.factor_to(ru)
+                .map(|f| f * sign)
+                .ok_or(CompareError::UnitMismatch {
+                    candidate: candidate.to_owned(),
+                    reference_channel: rn.clone(),
+                    candidate_channel: cn.clone(),
+                    reference_unit: rt.to_owned(),
+                    candidate_unit: ct.to_owned(),
+                })
+        }
+        _ if rt.is_empty() || ct.is_empty() || rt == ct => Ok(sign),
+        (None, _) => Err(CompareError::UnknownUnit {
+            file: reference.to_owned(),
+            channel: rn.clone(),
+            unit: rt.to_owned(),
+            other: ct.to_owned(),
         }),
-        _ => Ok(1.0),
+        (_, None) => Err(CompareError::UnknownUnit {
+            file: candidate.to_owned(),
+            channel: cn.clone(),
+            unit: ct.to_owned(),
+            other: rt.to_owned(),
+        }),
     }
 }
 
+/// The bounds in the reference channels' units.
+fn bounds_in_reference_units(
+    bounds: &[MaxAbs],
+    r: &History,
+) -> Result<Vec<(String, f64)>, CompareError> {
+    bounds
+        .iter()
+        .map(|b| {
+            let Some(unit) = b.unit else {
+                return Ok((b.name.clone(), b.value));
+            };
+            let error = |why: String| CompareError::MaxAbsUnit {
+                name: b.name.clone(),
+                value: b.value,
+                unit: unit.mme(),
+                why,
+            };
+            let stated = r.unit_text(&b.name);
+            match r.series.unit_of(&b.name) {
+                Some(ru) => unit
+                    .factor_to(ru)
+                    .map(|f| (b.name.clone(), b.value * f))
+                    .ok_or_else(|| {
+                        error(format!(
+                            "the reference channel is in {stated}, which {} does not measure",
+                            unit.mme()
+                        ))
+                    }),
+                None if stated.is_empty() => Err(error(
+                    "the reference channel states no unit: write the bound in its values' unit, without a unit".into(),
+                )),
+                None => Err(error(format!(
+                    "the reference channel's unit {stated:?} is not one the tool knows: write the bound in it, without a unit"
+                ))),
+            }
+        })
+        .collect()
+}
+
 /// Flags that contradict themselves, found before any file is read.
-fn check_flags(channels: &[String], criteria: &Tolerances) -> Result<(), CompareError> {
+fn check_flags(channels: &[String], bounds: &[MaxAbs]) -> Result<(), CompareError> {
     for (i, name) in channels.iter().enumerate() {
         if channels[..i].contains(name) {
             return Err(CompareError::RepeatedChannel(name.clone()));
         }
     }
-    for (i, (name, _)) in criteria.max_abs.iter().enumerate() {
-        if criteria.max_abs[..i].iter().any(|(n, _)| n == name) {
-            return Err(CompareError::RepeatedMaxAbs(name.clone()));
+    for (i, b) in bounds.iter().enumerate() {
+        if bounds[..i].iter().any(|o| o.name == b.name) {
+            return Err(CompareError::RepeatedMaxAbs(b.name.clone()));
         }
     }
     Ok(())
@@ -176,49 +305,99 @@ struct Compared {
 }
 
 /// Compares `candidate` against `reference` (see the module), judged by
-/// `criteria` (its `max_abs` names compared channels only, its
-/// `allow_partial` turns a partial span into a note), and writes the
-/// figures under `out_dir/compare/` and the reports in `out_dir`.
+/// `criteria` (its `allow_partial` turns a partial span into a note) with
+/// the absolute bounds `max_abs` (compared channels only; each in the
+/// reference channel's unit, or its own, converted; `criteria.max_abs` is
+/// not used), and writes the figures under `out_dir/compare/` and the
+/// reports in `out_dir`.
 ///
 /// Either file may be a CSV (its time column `time`) or an ISO-MME dataset
-/// (a `.mme` file or its folder, its channels named by code). A channel
-/// `REF_NAME=CAND_NAME` compares two differently named channels, under the
-/// reference's name; when both units are known (a dataset's, a CSV name's
-/// suffix) the candidate is converted into the reference's unit.
+/// (a `.mme` file or its folder, its channels named by code). Values are
+/// compared in the reference channel's unit as its file states it (a
+/// dataset's `Unit` line, a CSV name's suffix): the reports and figures
+/// show it. A channel `REF_NAME=CAND_NAME` compares two differently named
+/// channels, under the reference's name, `REF_NAME=-CAND_NAME` the
+/// candidate negated; when both units are known the candidate is converted
+/// into the reference's. Without `channels`, every channel both files
+/// hold, the time channels of a dataset (dimension `TI`) excepted.
 pub fn compare_files(
     reference: &Path,
     candidate: &Path,
     time: &CsvTime,
     channels: &[String],
+    max_abs: &[MaxAbs],
     criteria: &Tolerances,
     out_dir: &Path,
 ) -> Result<CheckReport, CompareError> {
-    check_flags(channels, criteria)?;
-    let pairs: Vec<(String, String)> = channels.iter().map(|c| pair(c)).collect();
+    check_flags(channels, max_abs)?;
     let options = |names: Vec<String>| ReadOptions {
         time: time.clone(),
         channels: names,
     };
-    let r = read_series(
+    // a CSV is read whole once; a dataset's channels as they are needed
+    let csv = |path: &Path| -> Result<Option<History>, CompareError> {
+        if iso_mme::is_dataset(path) {
+            Ok(None)
+        } else {
+            Ok(Some(read_history(path, &options(Vec::new()))?))
+        }
+    };
+    let (r_csv, c_csv) = (csv(reference)?, csv(candidate)?);
+    let pairs: Vec<Pair> = if channels.is_empty() {
+        let r_names = listed_names(reference, &r_csv)?;
+        let c_names = listed_names(candidate, &c_csv)?;
+        let common: Vec<Pair> = r_names
+            .iter()
+            .filter(|n| c_names.contains(n))
+            .map(|n| pair(n))
+            .collect();
+        if common.is_empty() {
+            return Err(CompareError::NoCommonChannel {
+                reference: reference.to_owned(),
+                candidate: candidate.to_owned(),
+                reference_names: r_names.join(", "),
+                candidate_names: c_names.join(", "),
+            });
+        }
+        common
+    } else {
+        channels.iter().map(|c| pair(c)).collect()
+    };
+    let read = |path: &Path, csv: Option<History>, names: Vec<String>| match csv {
+        Some(h) => Ok::<History, CompareError>(h),
+        None => Ok(read_history(path, &options(names))?),
+    };
+    let r = read(
         reference,
-        &options(pairs.iter().map(|p| p.0.clone()).collect()),
+        r_csv,
+        pairs.iter().map(|p| p.reference.clone()).collect(),
     )?;
-    let c = read_series(
+    let c = read(
         candidate,
-        &options(pairs.iter().map(|p| p.1.clone()).collect()),
+        c_csv,
+        pairs.iter().map(|p| p.candidate.clone()).collect(),
     )?;
-    let pairs = channel_names(channels, &r, &c)?;
+    for p in &pairs {
+        r.series.column(&p.reference)?;
+        c.series.column(&p.candidate)?;
+    }
     let mut factors = Vec::with_capacity(pairs.len());
     for p in &pairs {
-        factors.push(unit_factor(candidate, &r, &c, p)?);
+        factors.push(unit_factor(reference, candidate, &r, &c, p)?);
     }
-    let names: Vec<String> = pairs.iter().map(|p| p.0.clone()).collect();
-    if let Some((name, _)) = criteria.max_abs.iter().find(|(n, _)| !names.contains(n)) {
+    let names: Vec<String> = pairs.iter().map(|p| p.reference.clone()).collect();
+    if let Some(b) = max_abs.iter().find(|b| !names.contains(&b.name)) {
         return Err(CompareError::MaxAbsNotCompared {
-            name: name.clone(),
+            name: b.name.clone(),
             compared: names.join(", "),
         });
     }
+    let criteria = Tolerances {
+        max_abs: bounds_in_reference_units(max_abs, &r)?,
+        ..criteria.clone()
+    };
+    let (r_units, r_dataset) = (&r, r.dataset);
+    let (r, c) = (&r.series, &c.series);
     let coverage =
         Coverage::judge(&r.times, &c.times, criteria.allow_partial).map_err(|source| {
             CompareError::Coverage {
@@ -238,7 +417,8 @@ pub fn compare_files(
     let stems = escape::file_stems(&names);
     let folder = out_dir.join(CASE);
     let mut computed = Vec::with_capacity(names.len());
-    for (((channel, cand_name), stem), factor) in pairs.iter().zip(&stems).zip(&factors) {
+    for ((pair, stem), factor) in pairs.iter().zip(&stems).zip(&factors) {
+        let (channel, cand_name) = (&pair.reference, &pair.candidate);
         let rv = &r.column(channel)?[coverage.rows.clone()];
         let scaled: Vec<f64>;
         let cand_values = if *factor == 1.0 {
@@ -267,10 +447,10 @@ pub fn compare_files(
         for ((t, a), b) in times.iter().zip(rv).zip(&cv) {
             series.push(*t, *a, *b);
         }
-        let unit = Channel::from_name(channel)
-            .map(|c| c.unit())
-            .or_else(|| r.unit_of(channel).map(Unit::mme))
-            .unwrap_or("");
+        let unit = match Channel::from_name(channel) {
+            Some(ours) if !r_dataset => ours.unit(),
+            _ => r_units.unit_text(channel),
+        };
         let rating = if iso18571_applies(channel) {
             iso18571::rate_sampled(times, rv, &cv).map_err(|source| CompareError::Rating {
                 candidate: candidate.to_owned(),
@@ -280,12 +460,16 @@ pub fn compare_files(
             None
         };
         let verdict = criteria.judge(series.result(channel, unit), rating);
-        let svg = plots::pair_figure(channel, times, rv, &cv).map_err(|message| {
-            CompareError::Figure {
+        let label = if unit.is_empty() {
+            channel.clone()
+        } else {
+            format!("{channel} [{unit}]")
+        };
+        let svg =
+            plots::pair_figure(&label, times, rv, &cv).map_err(|message| CompareError::Figure {
                 path: folder.join(format!("{stem}.svg")),
                 message,
-            }
-        })?;
+            })?;
         computed.push(Compared { verdict, svg });
     }
 

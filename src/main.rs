@@ -102,7 +102,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             // the flags alone: no default absolute bound for another file's
             // channels
             let criteria = occupant::scenario::Tolerances {
-                max_abs,
+                max_abs: Vec::new(),
                 max_rel_to_peak,
                 iso18571_min,
                 allow_partial,
@@ -113,6 +113,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 &candidate,
                 &time.csv_time(),
                 &channels,
+                &max_abs,
                 &criteria,
                 &out,
             )?;
@@ -134,33 +135,35 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
         }
         Command::Hic {
             file,
-            channel,
+            channels,
             unit,
             time,
             cfc,
             json,
         } => {
+            use occupant::injury::tools::HicFilter;
             let unit = unit.map(|u| match u {
                 UnitChoice::G => AccelUnit::G,
                 UnitChoice::MPerS2 => AccelUnit::MPerS2,
             });
-            let report = occupant::injury::tools::hic_of_csv(
-                &file,
-                &time.csv_time(),
-                &channel,
-                unit,
-                cfc.0,
-            )?;
+            let choice = match cfc {
+                None => HicFilter::Auto,
+                Some(cli::CfcOrNone(None)) => HicFilter::Off,
+                Some(cli::CfcOrNone(Some(c))) => HicFilter::Apply(c),
+            };
+            let report =
+                occupant::injury::tools::hic_of(&file, &time.csv_time(), &channels, unit, choice)?;
             for warning in &report.warnings {
                 eprintln!("warning: {warning}");
             }
             if json {
                 println!(
                     "{}",
-                    serde_json::to_string(&report.figures).expect("figures serialize")
+                    serde_json::to_string(&report.json()).expect("figures serialize")
                 );
             } else {
                 print!("{}", table::head_figures(&report.figures));
+                print!("{}", report.explanation());
             }
             Ok(Status::Pass)
         }

@@ -2,6 +2,8 @@
 //! `compare` read them back, a pulse table comes from one, and every rule
 //! of the reader is refused with exit 2 naming the file and the rule.
 
+mod lab_fixtures;
+
 use assert_cmd::Command;
 use occupant::history::iso_mme::{Header, MmeChannel, MmeTest, read_dataset, write_dataset};
 use occupant::history::{Unit, read_csv};
@@ -412,4 +414,342 @@ fn check_with_iso_mme_writes_a_dataset_per_case_and_solver() {
             set.times.len()
         );
     }
+}
+
+// ---- issue 21: datasets as labs write them (tests/fixtures/lab) ----
+
+/// `occupant ARGS`: (exit code, stdout, stderr).
+fn run_tool(args: &[&str]) -> (Option<i32>, String, String) {
+    let out = occupant().args(args).output().unwrap();
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+#[ignore = "writes tests/fixtures/lab: run to regenerate the fixtures"]
+fn regenerate_lab_fixtures() {
+    let root = lab_fixtures::fixtures();
+    let _ = std::fs::remove_dir_all(&root);
+    for (p, bytes) in lab_fixtures::all_files() {
+        let target = root.join(p);
+        std::fs::create_dir_all(target.parent().unwrap()).unwrap();
+        std::fs::write(target, bytes).unwrap();
+    }
+}
+
+#[test]
+fn regress_lab_fixtures_are_what_the_generator_writes() {
+    for (p, bytes) in lab_fixtures::all_files() {
+        let committed = std::fs::read(lab_fixtures::fixtures().join(&p))
+            .unwrap_or_else(|e| panic!("{}: {e} (regenerate the fixtures)", p.display()));
+        assert!(
+            committed == bytes,
+            "{}: differs from the generator's",
+            p.display()
+        );
+    }
+    // the ways of writing the fixtures claim, there
+    let f = |p: &str| std::fs::read(lab_fixtures::fixtures().join(p)).unwrap();
+    assert!(f("LAB01/LAB01.mme").starts_with(b"\xEF\xBB\xBF"));
+    assert!(
+        f("LAB01/Channel/LAB01.002")
+            .windows(2)
+            .any(|w| w == b"\r\n")
+    );
+    assert!(!f("LAB01/Channel/LAB01.004").contains(&b'\r'));
+    assert!(std::str::from_utf8(&f("LAB01/Channel/LAB01.003")).is_err());
+    assert!(f("LAB01/Channel/LAB01.chn").contains(&b'\t'));
+}
+
+#[test]
+fn regress_encodings_utf8_bom_or_windows_1252_and_unused_channels_do_not_fail() {
+    use occupant::history::iso_mme::{Dataset, Encoding};
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let mut set = Dataset::open(&ds).unwrap();
+    // the windows-1252 chest channel reads, its name and unit as written
+    let (_, text, raw) = set.raw_channel("11CHST0000H3DSXC").unwrap();
+    assert_eq!(text.encoding, Encoding::Windows1252);
+    assert_eq!(
+        raw.header.get("Name of the channel"),
+        Some("Brustkorb Eindrückung X (µm)")
+    );
+    let chest = set.stated("11CHST0000H3DSXC").unwrap();
+    assert_eq!(chest.unit_text, "µm");
+    assert_eq!(chest.unit, Some(Unit::Um));
+    assert_eq!(chest.values.len(), lab_fixtures::N);
+    // a BOM is not part of the first name
+    let (_, text, raw) = set.raw_channel("11HEAD0000H3ACZP").unwrap();
+    assert!(text.bom);
+    assert_eq!(raw.header.lines[0].0, "Name of the channel");
+    // the test header (BOM, CRLF, `ö`) is read; the NOVALUE samples of the
+    // neck channel and the chest's encoding stop no command on other ones
+    let out = dir.path().join("filtered");
+    let (code, _, err) = run_tool(&[
+        "filter",
+        s(&ds),
+        "--cfc",
+        "1000",
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, _, err) = run_tool(&["hic", s(&ds), "--channel", "11HEAD0000H3ACRA", "--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    // the neck channel itself, used, is refused with its line
+    let (code, _, err) = run_tool(&["hic", s(&ds), "--channel", "11NECKUP00H3FOXB"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("LAB01.006") && err.contains("NOVALUE"),
+        "{err}"
+    );
+}
+
+#[test]
+fn regress_units_know_the_iso_13499_and_export_spellings() {
+    for (text, unit) in [
+        ("µm", Unit::Um),
+        ("μm", Unit::Um),
+        ("um", Unit::Um),
+        ("mm", Unit::Mm),
+        ("m", Unit::M),
+        ("g", Unit::G),
+        ("G", Unit::G),
+        ("m/s**2", Unit::MPerS2),
+        ("m/s^2", Unit::MPerS2),
+        ("N", Unit::N),
+        ("kN", Unit::KN),
+        ("Nm", Unit::Nm),
+        ("N*m", Unit::Nm),
+        ("N.m", Unit::Nm),
+        ("deg", Unit::Deg),
+        ("rad", Unit::Rad),
+        ("deg/s", Unit::DegPerS),
+        ("rad/s", Unit::RadPerS),
+        ("km/h", Unit::KmPerH),
+        ("m/s", Unit::MPerS),
+        ("s", Unit::S),
+        ("ms", Unit::Ms),
+        ("kg", Unit::Kg),
+    ] {
+        assert_eq!(Unit::from_mme(text), Some(unit), "{text}");
+    }
+    // SI factors against their definitions
+    assert_eq!(Unit::Um.factor_to(Unit::Mm), Some(1e-3));
+    assert_eq!(Unit::KmPerH.factor_to(Unit::MPerS), Some(1.0 / 3.6));
+    assert_eq!(Unit::Nm.factor_to(Unit::KN), None);
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    // µm read by compare (the chest, same in both)
+    let lab02 = lab_fixtures::copy("LAB02", dir.path());
+    let (code, _, err) = run_tool(&[
+        "compare",
+        s(&ds),
+        s(&lab02),
+        "--channel",
+        "11CHST0000H3DSXC",
+        "--out",
+        s(&dir.path().join("c")),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    // an unknown unit: refused only where needed, naming channel and unit
+    replace_in(&ds.join("Channel/LAB01.007"), ":g\r\n", ":furlong\r\n");
+    let (code, _, err) = run_tool(&[
+        "filter",
+        s(&ds),
+        "--cfc",
+        "180",
+        "--channel",
+        "11HEAD0000H3ACYC",
+        "-o",
+        s(&dir.path().join("f")),
+    ]);
+    assert_eq!(code, Some(0), "filter needs no unit: {err}");
+    let (code, _, err) = run_tool(&[
+        "hic",
+        s(&ds),
+        "--channel",
+        "11HEAD0000H3ACYC",
+        "--cfc",
+        "none",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("11HEAD0000H3ACYC") && err.contains("\"furlong\""),
+        "{err}"
+    );
+}
+
+#[test]
+fn regress_explicit_and_implicit_time_axes_on_one_grid_are_one() {
+    use occupant::history::{ReadOptions, read_history};
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    // .002 refers to the time channel, .004 is implicit: one axis
+    let codes = vec!["11HEAD0000H3ACXP".to_owned(), "11HEAD0000H3ACZP".to_owned()];
+    let h = read_history(
+        &ds,
+        &ReadOptions {
+            channels: codes.clone(),
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(h.series.times.len(), lab_fixtures::N);
+    for (k, t) in h.series.times.iter().enumerate() {
+        let implicit = lab_fixtures::T0_S + k as f64 * lab_fixtures::DT_S;
+        assert!(
+            (t - implicit).abs() <= 1e-6 * lab_fixtures::DT_S,
+            "sample {k}"
+        );
+    }
+    let lab02 = lab_fixtures::copy("LAB02", dir.path());
+    let (code, _, err) = run_tool(&[
+        "compare",
+        s(&ds),
+        s(&lab02),
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "--channel",
+        "11HEAD0000H3ACZP",
+        "--max-abs",
+        "11HEAD0000H3ACXP=2",
+        "--max-abs",
+        "11HEAD0000H3ACZP=2",
+        "--out",
+        s(&dir.path().join("c")),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    // a grid one sample off is another axis
+    replace_in(
+        &ds.join("Channel/LAB01.004"),
+        "Time of first sample        :-0.0005",
+        "Time of first sample        :-0.0004",
+    );
+    let e = read_history(
+        &ds,
+        &ReadOptions {
+            channels: codes,
+            ..Default::default()
+        },
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("different time axes"), "{e}");
+}
+
+/// LAB01 with its channel list's line for `.005` replaced by `line`.
+fn with_list_line(dir: &Path, line: &str) -> PathBuf {
+    let ds = lab_fixtures::copy("LAB01", dir);
+    let chn = ds.join("Channel/LAB01.chn");
+    let text = std::fs::read_to_string(&chn).unwrap();
+    let text: String = text
+        .split_inclusive('\n')
+        .map(|l| {
+            if l.starts_with("Name of channel 005") {
+                format!("{line}\r\n")
+            } else {
+                l.to_owned()
+            }
+        })
+        .collect();
+    std::fs::write(&chn, text).unwrap();
+    ds
+}
+
+#[test]
+fn regress_filter_channel_number_path_traversal() {
+    let dir = tempfile::tempdir().unwrap();
+    let victim = dir.path().join("victim.txt");
+    std::fs::write(&victim, "keep me").unwrap();
+    for number in ["x/../../../victim.txt", "05", "0005", "000", "1e2", "٠٠٥"] {
+        let work = tempfile::tempdir_in(dir.path()).unwrap();
+        let ds = with_list_line(
+            work.path(),
+            &format!("Name of channel {number}\t:11HEAD0000H3ACRA / other"),
+        );
+        // the dataset supplies a file where the traversal would land
+        std::fs::create_dir_all(ds.join("Channel/LAB01.x")).unwrap();
+        for args in [
+            vec![
+                "filter",
+                s(&ds),
+                "--cfc",
+                "60",
+                "--channel",
+                "11HEAD0000H3ACRA",
+                "-o",
+            ],
+            vec!["hic", s(&ds), "--channel", "11HEAD0000H3ACRA"],
+        ] {
+            let out = work.path().join("out");
+            let mut args = args.clone();
+            if args[0] == "filter" {
+                args.push(s(&out));
+            }
+            let (code, _, err) = run_tool(&args);
+            assert_eq!(code, Some(2), "{number}: {err}");
+            assert!(
+                err.contains("LAB01.chn")
+                    && err.contains("line 7")
+                    && err.contains("not three digits"),
+                "{number}: {err}"
+            );
+        }
+    }
+    assert_eq!(std::fs::read_to_string(&victim).unwrap(), "keep me");
+}
+
+#[test]
+fn regress_channel_code_listed_twice() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = with_list_line(
+        dir.path(),
+        "Name of channel 005\t\t:11HEAD0000H3ACXP / Head acceleration X again",
+    );
+    let (code, _, err) = run_tool(&["hic", s(&ds), "--channel", "11HEAD0000H3ACXP"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("`11HEAD0000H3ACXP`") && err.contains("line 7") && err.contains("line 4"),
+        "{err}"
+    );
+}
+
+#[test]
+fn regress_implicit_time_axis_that_does_not_increase() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let ch = ds.join("Channel/LAB01.005");
+    replace_in(
+        &ch,
+        "Time of first sample        :-0.0005",
+        "Time of first sample        :1e12",
+    );
+    replace_in(
+        &ch,
+        "Sampling interval           :0.0001",
+        "Sampling interval           :1e-5",
+    );
+    let (code, _, err) = run_tool(&[
+        "hic",
+        s(&ds),
+        "--channel",
+        "11HEAD0000H3ACRA",
+        "--cfc",
+        "none",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("LAB01.005") && err.contains("does not strictly increase"),
+        "{err}"
+    );
 }

@@ -1,22 +1,36 @@
 //! ISO/TS 13499 (ISO-MME 1.6) datasets: the writer of our exports and the
 //! strict reader that turns a dataset into the same [`CsvSeries`] a CSV
-//! gives (times in s, values converted to SI, each column's unit known).
+//! gives (times in s, each column's unit known).
 //!
 //! Layout: `<dir>/<test>.mme` (the test header), `<dir>/Channel/<test>.chn`
 //! (the channel list: `Name of channel 001 :<code> / <name>`, …) and
 //! `<dir>/Channel/<test>.001`, `.002`, … (one channel each: `Name :value`
 //! header lines, the name padded to column 29, then one value per line).
 //!
+//! Files as labs write them are read: UTF-8 with or without a byte-order
+//! mark, or, where a file is not valid UTF-8, windows-1252 (which covers
+//! ISO-8859-1's printable range; as pyisomme reads them); CRLF or LF line
+//! ends; names padded by spaces or tabs; empty and `NOVALUE` header values.
+//! [`TextFile`] keeps how a file was written, so `filter` rewrites a
+//! channel in its own encoding, line ends and number style.
+//!
 //! What the reader refuses (each a [`MmeErrorKind`] naming the file, the
-//! channel and the rule): more than [`MAX_DATASET_BYTES`] read in all; a
-//! folder without exactly one `.mme` file; no channel list; a channel not
-//! in the list; a `NOVALUE` sample, or one that is not a finite number; a
-//! unit it does not know ([`Unit::from_mme`]); a count of values that
+//! channel or line, and the rule): more than [`MAX_DATASET_BYTES`] read in
+//! all; a NUL byte; a folder without exactly one `.mme` file; no channel
+//! list; in the list, a channel number that is not three digits `001`…`999`
+//! (it names the channel's file), a number or a code listed twice; a
+//! channel not in the list. Of a channel a command uses: a `NOVALUE`
+//! sample, or one that is not a finite number; a count of values that
 //! disagrees with `Number of samples`; an implicit time axis without
-//! `Time of first sample` and a positive `Sampling interval`; an explicit
-//! one whose `Reference channel name` cannot be resolved to a time channel
-//! of the dataset in s or ms, as long as the channel, strictly increasing;
-//! channels read together on different time axes.
+//! `Time of first sample` and a positive `Sampling interval`, or whose
+//! times t0 + k·dt do not strictly increase; an explicit one whose
+//! `Reference channel name` cannot be resolved to a time channel of the
+//! dataset in s or ms, as long as the channel, strictly increasing;
+//! channels read together on different time axes (two axes are one when
+//! every time agrees within [`SAME_AXIS_FRACTION`] of the sampling
+//! interval). A unit the reader does not know ([`Unit::from_mme`]) is
+//! refused only by what needs it (a conversion, a comparison with another
+//! unit), naming the channel and the unit.
 
 use super::csv_read::CsvSeries;
 use super::unit::Unit;
@@ -30,6 +44,12 @@ pub const MAX_DATASET_BYTES: u64 = super::MAX_CSV_BYTES;
 
 /// The folder of a dataset's channel files.
 pub const CHANNEL_FOLDER: &str = "Channel";
+
+/// Two time axes are one when every time agrees within this fraction of
+/// the sampling interval: an explicit time channel written in decimal and
+/// an implicit t0 + k·dt on the same grid differ by rounding only (1e-6
+/// of 0.1 ms is 0.1 ns), while a grid shifted by a sample differs by 1.
+pub const SAME_AXIS_FRACTION: f64 = 1e-6;
 
 /// A dataset that cannot be used: the file, and the rule it breaks.
 #[derive(Debug, thiserror::Error)]
@@ -48,8 +68,8 @@ pub enum MmeErrorKind {
         "more than the {limit} bytes a dataset may have (all its files together): not a time history?"
     )]
     TooLarge { limit: u64 },
-    #[error("not UTF-8 text (or holds a NUL byte): an ISO-MME file is text")]
-    NotText,
+    #[error("byte {offset} is NUL: an ISO-MME file is text")]
+    NotText { offset: usize },
     #[error("the folder holds {found} `.mme` files: a dataset folder holds exactly one")]
     MmeFiles { found: usize },
     #[error("no channel list `{CHANNEL_FOLDER}/<test>.chn` beside the `.mme` file")]
@@ -58,6 +78,26 @@ pub enum MmeErrorKind {
         "`Number of channels` says {declared}, the list names {found}: the list must name every channel"
     )]
     ChannelCount { declared: usize, found: usize },
+    #[error(
+        "line {line}: channel number {number:?} is not three digits 001…999: the number names the channel's file `<test>.NNN`"
+    )]
+    BadChannelNumber { line: usize, number: String },
+    #[error(
+        "line {second}: channel number {number} is also on line {first}: each channel has its own number"
+    )]
+    DuplicateNumber {
+        number: String,
+        first: usize,
+        second: usize,
+    },
+    #[error(
+        "line {second}: channel code `{code}` is also listed on line {first}: each code names one channel"
+    )]
+    DuplicateCode {
+        code: String,
+        first: usize,
+        second: usize,
+    },
     #[error("no channel `{code}` in the dataset (it has: {available})")]
     NoChannel { code: String, available: String },
     #[error("channel `{code}`, line {line}: NOVALUE: a missing sample cannot be used")]
@@ -69,9 +109,13 @@ pub enum MmeErrorKind {
         value: String,
     },
     #[error(
-        "channel `{code}`: unit {unit:?} is not one the reader knows (g, m/s**2, m, mm, m/s, km/h, rad, deg, rad/s, deg/s, N, kN, Nm, s, ms, J)"
+        "channel `{code}`: unit {unit:?} is not one the reader knows ({KNOWN_UNITS}), and {why}"
     )]
-    UnknownUnit { code: String, unit: String },
+    UnknownUnit {
+        code: String,
+        unit: String,
+        why: &'static str,
+    },
     #[error("channel `{code}`: no `{field}` line: {why}")]
     MissingField {
         code: String,
@@ -100,12 +144,30 @@ pub enum MmeErrorKind {
         why: String,
     },
     #[error(
-        "channels `{first}` and `{other}` have different time axes: channels read together must share one"
+        "channel `{code}`: the implicit time axis does not strictly increase: sample {sample} is at {value:e} s, the one before at {previous:e} s (`Time of first sample` {t0:e} s and `Sampling interval` {dt:e} s cannot be told apart in 64-bit floats): times must strictly increase"
     )]
-    DifferentTimeAxes { first: String, other: String },
+    TimeNotIncreasing {
+        code: String,
+        sample: usize,
+        value: f64,
+        previous: f64,
+        t0: f64,
+        dt: f64,
+    },
+    #[error(
+        "channels `{first}` and `{other}` have different time axes ({detail}): channels read together must share one"
+    )]
+    DifferentTimeAxes {
+        first: String,
+        other: String,
+        detail: String,
+    },
     #[error("channel `{code}`: {found} samples, fewer than the 2 a history needs")]
     TooFewSamples { code: String, found: usize },
 }
+
+/// The unit spellings [`Unit::from_mme`] knows, for messages.
+pub const KNOWN_UNITS: &str = "g, G, m/s**2, m/s^2, m, mm, µm, um, cm, m/s, km/h, rad, deg, rad/s, deg/s, rad/s**2, N, kN, Nm, N*m, N.m, kNm, s, ms, µs, J, kg";
 
 impl MmeErrorKind {
     /// The rule broken, without the values.
@@ -113,10 +175,13 @@ impl MmeErrorKind {
         match self {
             MmeErrorKind::Io(_) => "io",
             MmeErrorKind::TooLarge { .. } => "too large",
-            MmeErrorKind::NotText => "not text",
+            MmeErrorKind::NotText { .. } => "not text",
             MmeErrorKind::MmeFiles { .. } => "not one .mme file",
             MmeErrorKind::NoChannelList => "no channel list",
             MmeErrorKind::ChannelCount { .. } => "channel count",
+            MmeErrorKind::BadChannelNumber { .. } => "bad channel number",
+            MmeErrorKind::DuplicateNumber { .. } => "duplicate channel number",
+            MmeErrorKind::DuplicateCode { .. } => "duplicate channel code",
             MmeErrorKind::NoChannel { .. } => "no such channel",
             MmeErrorKind::NoValue { .. } => "NOVALUE sample",
             MmeErrorKind::NotANumber { .. } => "not a number",
@@ -125,6 +190,7 @@ impl MmeErrorKind {
             MmeErrorKind::BadField { .. } => "bad field",
             MmeErrorKind::CountMismatch { .. } => "count mismatch",
             MmeErrorKind::UnresolvedTimeChannel { .. } => "unresolved time channel",
+            MmeErrorKind::TimeNotIncreasing { .. } => "time does not increase",
             MmeErrorKind::DifferentTimeAxes { .. } => "different time axes",
             MmeErrorKind::TooFewSamples { .. } => "too few samples",
         }
@@ -149,6 +215,79 @@ fn mme_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
     Ok(found)
 }
 
+/// The text encoding a file was read in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Encoding {
+    Utf8,
+    /// Read as windows-1252 because it was not valid UTF-8.
+    Windows1252,
+}
+
+/// windows-1252's bytes 0x80–0x9F; the five it leaves undefined map to the
+/// C1 control of the same number, as the WHATWG decoder does.
+const CP1252_80_9F: [char; 32] = [
+    '€', '\u{81}', '‚', 'ƒ', '„', '…', '†', '‡', 'ˆ', '‰', 'Š', '‹', 'Œ', '\u{8D}', 'Ž', '\u{8F}',
+    '\u{90}', '‘', '’', '“', '”', '•', '–', '—', '˜', '™', 'š', '›', 'œ', '\u{9D}', 'ž', 'Ÿ',
+];
+
+/// A file of a dataset as read: its bytes, its text, and how it was
+/// written (a byte-order mark, the encoding, the line ends).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TextFile {
+    pub bytes: Vec<u8>,
+    /// Without the byte-order mark.
+    pub text: String,
+    pub bom: bool,
+    pub encoding: Encoding,
+    /// The first line ends in CR LF.
+    pub crlf: bool,
+}
+
+impl TextFile {
+    /// Decodes `bytes`: UTF-8 (a byte-order mark dropped) or, where it is
+    /// not valid UTF-8, windows-1252. A NUL byte is not text.
+    pub fn decode(bytes: Vec<u8>) -> Result<TextFile, MmeErrorKind> {
+        if let Some(offset) = bytes.iter().position(|&b| b == 0) {
+            return Err(MmeErrorKind::NotText { offset });
+        }
+        let (bom, body) = match bytes.strip_prefix(b"\xEF\xBB\xBF") {
+            Some(rest) => (true, rest),
+            None => (false, &bytes[..]),
+        };
+        let (text, encoding) = match std::str::from_utf8(body) {
+            Ok(t) => (t.to_owned(), Encoding::Utf8),
+            Err(_) => (
+                body.iter()
+                    .map(|&b| match b {
+                        0x80..=0x9F => CP1252_80_9F[usize::from(b - 0x80)],
+                        _ => char::from(b),
+                    })
+                    .collect(),
+                Encoding::Windows1252,
+            ),
+        };
+        let crlf = text
+            .find('\n')
+            .is_some_and(|i| i > 0 && text.as_bytes()[i - 1] == b'\r');
+        Ok(TextFile {
+            bytes,
+            text,
+            bom,
+            encoding,
+            crlf,
+        })
+    }
+
+    /// The file's lines as raw bytes, each with its line end, in order
+    /// (the first without the byte-order mark).
+    pub fn raw_lines(&self) -> Vec<&[u8]> {
+        let start = if self.bom { 3 } else { 0 };
+        self.bytes[start..]
+            .split_inclusive(|&b| b == b'\n')
+            .collect()
+    }
+}
+
 /// `Name<padding>:value` lines, in file order.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Header {
@@ -162,6 +301,12 @@ impl Header {
             .iter()
             .find(|(n, _)| n == name)
             .map(|(_, v)| v.as_str())
+    }
+
+    /// The value of `name`, unless empty or `NOVALUE`.
+    pub fn stated(&self, name: &str) -> Option<&str> {
+        self.get(name)
+            .filter(|v| !v.is_empty() && !v.eq_ignore_ascii_case("NOVALUE"))
     }
 
     /// Replaces the value of `name` (or adds the line).
@@ -189,16 +334,19 @@ fn parse_header_line(line: &str) -> Option<(String, String)> {
     (!name.is_empty()).then(|| (name.to_owned(), value.trim().to_owned()))
 }
 
-/// One channel file: its header, and its value lines (trimmed, with their
-/// 1-based line numbers), trailing blank lines dropped.
+/// One channel file: its header (with each line's 1-based number), and
+/// its value lines (trimmed, with their 1-based line numbers), trailing
+/// blank lines dropped.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChannelFile {
     pub header: Header,
+    pub header_line_numbers: Vec<usize>,
     pub values: Vec<(usize, String)>,
 }
 
 fn parse_channel_file(text: &str) -> ChannelFile {
     let mut header = Header::default();
+    let mut header_line_numbers = Vec::new();
     let mut values = Vec::new();
     let mut in_header = true;
     for (i, raw) in text.lines().enumerate() {
@@ -206,6 +354,7 @@ fn parse_channel_file(text: &str) -> ChannelFile {
         if in_header {
             if let Some(pair) = parse_header_line(line) {
                 header.lines.push(pair);
+                header_line_numbers.push(i + 1);
                 continue;
             }
             in_header = false;
@@ -215,7 +364,118 @@ fn parse_channel_file(text: &str) -> ChannelFile {
     while values.last().is_some_and(|(_, v)| v.is_empty()) {
         values.pop();
     }
-    ChannelFile { header, values }
+    ChannelFile {
+        header,
+        header_line_numbers,
+        values,
+    }
+}
+
+/// The filter class a channel states: by its code's last character (`0`,
+/// `P`: unfiltered; `A`…`D`: CFC 1000, 600, 180, 60) and its `Channel
+/// frequency class` line (empty, `NOVALUE` or `0`: none stated).
+#[derive(Clone, Debug, PartialEq)]
+pub enum StatedClass {
+    /// Neither says it is filtered.
+    Unfiltered,
+    /// Filtered at this CFC class, by the letter, the header or both.
+    Cfc(u32),
+    /// What the two say cannot be taken as a class: a letter such as `X`
+    /// (calculated) or `S`, a class that is not a CFC, or the letter and
+    /// the header disagreeing.
+    Other(String),
+}
+
+impl StatedClass {
+    /// The class of the channel `code` with header `header`.
+    pub fn of(code: &str, header: &Header) -> StatedClass {
+        let letter = code.chars().last();
+        let by_letter = match letter {
+            Some('0' | 'P' | 'p') | None => None,
+            Some('A' | 'a') => Some(Ok(1000)),
+            Some('B' | 'b') => Some(Ok(600)),
+            Some('C' | 'c') => Some(Ok(180)),
+            Some('D' | 'd') => Some(Ok(60)),
+            Some(other) => Some(Err(other)),
+        };
+        let by_header = header
+            .stated("Channel frequency class")
+            .filter(|v| v.trim() != "0")
+            .map(|v| match v.trim().parse::<f64>() {
+                Ok(x) if [1000.0, 600.0, 180.0, 60.0].contains(&x) => Ok(x as u32),
+                _ => Err(v.to_owned()),
+            });
+        match (by_letter, by_header) {
+            (None, None) => StatedClass::Unfiltered,
+            (Some(Ok(a)), None) | (None, Some(Ok(a))) => StatedClass::Cfc(a),
+            (Some(Ok(a)), Some(Ok(b))) if a == b => StatedClass::Cfc(a),
+            (Some(Ok(a)), Some(Ok(b))) => StatedClass::Other(format!(
+                "its code's letter says CFC {a}, its `Channel frequency class` {b}"
+            )),
+            (Some(Err(l)), _) => StatedClass::Other(format!(
+                "its code's filter letter `{l}` is not a CFC class (A 1000, B 600, C 180, D 60; 0 or P unfiltered)"
+            )),
+            (_, Some(Err(v))) => StatedClass::Other(format!(
+                "its `Channel frequency class` {v:?} is not a CFC class (1000, 600, 180, 60)"
+            )),
+        }
+    }
+}
+
+/// One channel of a dataset as its file states it: the times \[s\], the
+/// values in the file's own unit, that unit (`None` when the reader does
+/// not know the spelling `unit_text`) and the filter class.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StatedChannel {
+    pub code: String,
+    pub file: PathBuf,
+    pub times: Vec<f64>,
+    pub values: Vec<f64>,
+    pub unit_text: String,
+    pub unit: Option<Unit>,
+    pub class: StatedClass,
+}
+
+/// Channels read together: one time axis, each channel as stated.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StatedSeries {
+    /// The `.mme` file.
+    pub file: PathBuf,
+    pub times: Vec<f64>,
+    pub channels: Vec<StatedChannel>,
+}
+
+impl StatedSeries {
+    /// As a [`CsvSeries`] in the files' own units (`units`: `None` for a
+    /// spelling the reader does not know).
+    pub fn series(&self) -> CsvSeries {
+        CsvSeries {
+            file: self.file.clone(),
+            times: self.times.clone(),
+            columns: self
+                .channels
+                .iter()
+                .map(|c| (c.code.clone(), c.values.clone()))
+                .collect(),
+            units: self.channels.iter().map(|c| c.unit).collect(),
+        }
+    }
+
+    /// The channel `code`, if read.
+    pub fn channel(&self, code: &str) -> Option<&StatedChannel> {
+        self.channels.iter().find(|c| c.code == code)
+    }
+}
+
+/// One entry of the channel list.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ListedChannel {
+    pub code: String,
+    pub name: String,
+    /// `Channel/<test>.NNN`.
+    pub file: PathBuf,
+    /// Its line in the `.chn` file.
+    pub line: usize,
 }
 
 /// A dataset opened: where its files are, and its channel list.
@@ -225,8 +485,8 @@ pub struct Dataset {
     pub mme: PathBuf,
     /// The `.chn` file.
     pub chn: PathBuf,
-    /// (code, name, file) per channel, in list order.
-    pub channels: Vec<(String, String, PathBuf)>,
+    /// The channels, in list order.
+    pub channels: Vec<ListedChannel>,
     read: u64,
 }
 
@@ -235,6 +495,18 @@ fn err(file: &Path, kind: MmeErrorKind) -> MmeError {
         file: file.to_owned(),
         kind,
     }
+}
+
+/// Whether a channel code names a time channel (dimension `TI`, the code's
+/// characters 13–14).
+pub fn is_time_code(code: &str) -> bool {
+    code.get(12..14)
+        .is_some_and(|d| d.eq_ignore_ascii_case("TI"))
+}
+
+/// A channel number of the list: exactly three ASCII digits, not `000`.
+fn valid_number(number: &str) -> bool {
+    number.len() == 3 && number.bytes().all(|b| b.is_ascii_digit()) && number != "000"
 }
 
 impl Dataset {
@@ -257,30 +529,67 @@ impl Dataset {
             read: 0,
         };
         // the test header must be there and text
-        dataset.read_text(&mme)?;
+        dataset.read_file(&mme)?;
         let stem = mme.file_stem().unwrap_or_default().to_owned();
         let folder = mme.parent().unwrap_or(Path::new(".")).join(CHANNEL_FOLDER);
         let chn = folder.join(Path::new(&stem).with_extension("chn"));
         if !chn.is_file() {
             return Err(err(&mme, MmeErrorKind::NoChannelList));
         }
-        let text = dataset.read_text(&chn)?;
+        let text = dataset.read_file(&chn)?.text;
         let mut declared = None;
-        for line in text.lines() {
+        let mut numbers: Vec<(String, usize)> = Vec::new();
+        for (i, line) in text.lines().enumerate() {
             let Some((name, value)) = parse_header_line(line) else {
                 continue;
             };
+            let line = i + 1;
             if name == "Number of channels" {
                 declared = value.parse::<usize>().ok();
-            } else if let Some(number) = name.strip_prefix("Name of channel ") {
+            } else if let Some(number) = name.strip_prefix("Name of channel") {
+                let number = number.trim();
+                if !valid_number(number) {
+                    return Err(err(
+                        &chn,
+                        MmeErrorKind::BadChannelNumber {
+                            line,
+                            number: number.to_owned(),
+                        },
+                    ));
+                }
+                if let Some((_, first)) = numbers.iter().find(|(n, _)| n == number) {
+                    return Err(err(
+                        &chn,
+                        MmeErrorKind::DuplicateNumber {
+                            number: number.to_owned(),
+                            first: *first,
+                            second: line,
+                        },
+                    ));
+                }
+                numbers.push((number.to_owned(), line));
                 let (code, label) = match value.split_once('/') {
                     Some((c, l)) => (c.trim(), l.trim()),
                     None => (value.trim(), ""),
                 };
-                let file = folder.join(format!("{}.{}", stem.to_string_lossy(), number.trim()));
-                dataset
-                    .channels
-                    .push((code.to_owned(), label.to_owned(), file));
+                if let Some(first) = dataset.channels.iter().find(|c| c.code == code) {
+                    return Err(err(
+                        &chn,
+                        MmeErrorKind::DuplicateCode {
+                            code: code.to_owned(),
+                            first: first.line,
+                            second: line,
+                        },
+                    ));
+                }
+                // three digits: the file stays in the channel folder
+                let file = folder.join(format!("{}.{number}", stem.to_string_lossy()));
+                dataset.channels.push(ListedChannel {
+                    code: code.to_owned(),
+                    name: label.to_owned(),
+                    file,
+                    line,
+                });
             }
         }
         if let Some(declared) = declared
@@ -298,8 +607,18 @@ impl Dataset {
         Ok(dataset)
     }
 
-    /// Reads one file of the dataset as text, within the dataset's bound.
-    fn read_text(&mut self, path: &Path) -> Result<String, MmeError> {
+    /// The codes of the channels that are not time channels
+    /// ([`is_time_code`]), in list order.
+    pub fn data_codes(&self) -> Vec<String> {
+        self.channels
+            .iter()
+            .filter(|c| !is_time_code(&c.code))
+            .map(|c| c.code.clone())
+            .collect()
+    }
+
+    /// Reads one file of the dataset, within the dataset's bound.
+    pub fn read_file(&mut self, path: &Path) -> Result<TextFile, MmeError> {
         let file = crate::io::open_regular(path).map_err(|e| err(path, MmeErrorKind::Io(e)))?;
         let room = MAX_DATASET_BYTES.saturating_sub(self.read);
         let mut bytes = Vec::new();
@@ -315,18 +634,14 @@ impl Dataset {
                 },
             ));
         }
-        if bytes.contains(&0) {
-            return Err(err(path, MmeErrorKind::NotText));
-        }
-        String::from_utf8(bytes).map_err(|_| err(path, MmeErrorKind::NotText))
+        TextFile::decode(bytes).map_err(|kind| err(path, kind))
     }
 
-    /// The file of the channel `code`; the error lists the codes there are.
-    pub fn channel_file(&self, code: &str) -> Result<&Path, MmeError> {
+    /// The entry of the channel `code`; the error lists the codes there are.
+    pub fn listed(&self, code: &str) -> Result<&ListedChannel, MmeError> {
         self.channels
             .iter()
-            .find(|(c, _, _)| c == code)
-            .map(|(_, _, f)| f.as_path())
+            .find(|c| c.code == code)
             .ok_or_else(|| {
                 err(
                     &self.chn,
@@ -335,7 +650,7 @@ impl Dataset {
                         available: self
                             .channels
                             .iter()
-                            .map(|(c, _, _)| c.as_str())
+                            .map(|c| c.code.as_str())
                             .collect::<Vec<_>>()
                             .join(", "),
                     },
@@ -343,17 +658,48 @@ impl Dataset {
             })
     }
 
-    /// The raw channel file of `code`, parsed but not checked.
-    pub fn raw_channel(&mut self, code: &str) -> Result<(PathBuf, ChannelFile), MmeError> {
-        let path = self.channel_file(code)?.to_owned();
-        let text = self.read_text(&path)?;
-        Ok((path, parse_channel_file(&text)))
+    /// The file of the channel `code`; the error lists the codes there are.
+    pub fn channel_file(&self, code: &str) -> Result<&Path, MmeError> {
+        Ok(self.listed(code)?.file.as_path())
     }
 
-    /// The channel `code`: its times \[s\], its values converted to SI, and
-    /// that SI unit.
-    pub fn channel(&mut self, code: &str) -> Result<(Vec<f64>, Vec<f64>, Unit), MmeError> {
-        let (path, file) = self.raw_channel(code)?;
+    /// The raw channel file of `code`, decoded and parsed but not checked.
+    pub fn raw_channel(
+        &mut self,
+        code: &str,
+    ) -> Result<(PathBuf, TextFile, ChannelFile), MmeError> {
+        let path = self.channel_file(code)?.to_owned();
+        let text = self.read_file(&path)?;
+        let parsed = parse_channel_file(&text.text);
+        Ok((path, text, parsed))
+    }
+
+    /// Checks the channel `code` as a file to copy: text, every value a
+    /// finite number or `NOVALUE`, as many as `Number of samples` says.
+    /// Its unit and time axis are not needed to copy it.
+    pub fn check_copied(&mut self, code: &str) -> Result<TextFile, MmeError> {
+        let (path, text, file) = self.raw_channel(code)?;
+        let e = |kind| err(&path, kind);
+        for (line, v) in &file.values {
+            if v.eq_ignore_ascii_case("NOVALUE") {
+                continue;
+            }
+            if !v.parse::<f64>().is_ok_and(f64::is_finite) {
+                return Err(e(MmeErrorKind::NotANumber {
+                    code: code.to_owned(),
+                    line: *line,
+                    value: v.clone(),
+                }));
+            }
+        }
+        declared_count(code, &file, &path)?;
+        Ok(text)
+    }
+
+    /// The channel `code` as its file states it: times \[s\], the values
+    /// in the file's unit, the unit (known or not) and the filter class.
+    pub fn stated(&mut self, code: &str) -> Result<StatedChannel, MmeError> {
+        let (path, _, file) = self.raw_channel(code)?;
         let e = |kind| err(&path, kind);
         let unit_text = file.header.get("Unit").ok_or_else(|| {
             e(MmeErrorKind::MissingField {
@@ -362,28 +708,8 @@ impl Dataset {
                 why: "every channel needs its unit",
             })
         })?;
-        let unit = Unit::from_mme(unit_text).ok_or_else(|| {
-            e(MmeErrorKind::UnknownUnit {
-                code: code.to_owned(),
-                unit: unit_text.to_owned(),
-            })
-        })?;
         let raw = values(code, &file).map_err(e)?;
-        let declared = file.header.get("Number of samples").ok_or_else(|| {
-            e(MmeErrorKind::MissingField {
-                code: code.to_owned(),
-                field: "Number of samples",
-                why: "the count the values are checked against",
-            })
-        })?;
-        let declared: usize = declared.parse().map_err(|_| {
-            e(MmeErrorKind::BadField {
-                code: code.to_owned(),
-                field: "Number of samples",
-                value: declared.to_owned(),
-                what: "a whole number",
-            })
-        })?;
+        let declared = declared_count(code, &file, &path)?;
         if declared != raw.len() {
             return Err(e(MmeErrorKind::CountMismatch {
                 code: code.to_owned(),
@@ -398,8 +724,37 @@ impl Dataset {
             }));
         }
         let times = self.time_axis(code, &path, &file.header, raw.len())?;
+        Ok(StatedChannel {
+            code: code.to_owned(),
+            file: path.clone(),
+            times,
+            values: raw,
+            unit_text: unit_text.to_owned(),
+            unit: Unit::from_mme(unit_text),
+            class: StatedClass::of(code, &file.header),
+        })
+    }
+
+    /// The channel `code`: its times \[s\], its values converted to SI, and
+    /// that SI unit (an unknown unit is an error here: SI needs it).
+    pub fn channel(&mut self, code: &str) -> Result<(Vec<f64>, Vec<f64>, Unit), MmeError> {
+        let c = self.stated(code)?;
+        let unit = c.unit.ok_or_else(|| {
+            err(
+                &c.file,
+                MmeErrorKind::UnknownUnit {
+                    code: code.to_owned(),
+                    unit: c.unit_text.clone(),
+                    why: "its values must be converted to SI",
+                },
+            )
+        })?;
         let factor = unit.to_si();
-        Ok((times, raw.iter().map(|v| v * factor).collect(), unit.si()))
+        Ok((
+            c.times,
+            c.values.iter().map(|v| v * factor).collect(),
+            unit.si(),
+        ))
     }
 
     fn time_axis(
@@ -430,10 +785,13 @@ impl Dataset {
                     })
                 })
         };
-        match header.get("Reference channel").map(str::to_ascii_lowercase) {
-            Some(r) if r == "explicit" => {
+        let reference_kind = header
+            .stated("Reference channel")
+            .map(str::to_ascii_lowercase);
+        match reference_kind.as_deref() {
+            Some("explicit") => {
                 let reference = header
-                    .get("Reference channel name")
+                    .stated("Reference channel name")
                     .unwrap_or("")
                     .to_owned();
                 let unresolved = |why: String| {
@@ -443,21 +801,20 @@ impl Dataset {
                         why,
                     })
                 };
-                if reference.is_empty() || reference == "NOVALUE" {
+                if reference.is_empty() {
                     return Err(unresolved("no `Reference channel name`".into()));
                 }
                 if reference == code {
                     return Err(unresolved("it names the channel itself".into()));
                 }
-                let (tpath, tfile) = self
+                let (tpath, _, tfile) = self
                     .raw_channel(&reference)
                     .map_err(|x| unresolved(x.to_string()))?;
                 let to_s = match tfile.header.get("Unit").and_then(Unit::from_mme) {
-                    Some(Unit::S) => 1.0,
-                    Some(Unit::Ms) => 1e-3,
+                    Some(u) if u.si() == Unit::S => u.to_si(),
                     _ => {
                         return Err(unresolved(format!(
-                            "{}: its unit is not s or ms",
+                            "{}: its unit is not s, ms or µs",
                             tpath.display()
                         )));
                     }
@@ -471,44 +828,126 @@ impl Dataset {
                 }
                 Ok(t.iter().map(|v| v * to_s).collect())
             }
-            None => implicit(number, n, &|dt| {
-                e(MmeErrorKind::BadField {
-                    code: code.to_owned(),
-                    field: "Sampling interval",
-                    value: dt.to_string(),
-                    what: "a positive number of seconds",
-                })
-            }),
-            Some(r) if r == "implicit" => implicit(number, n, &|dt| {
-                e(MmeErrorKind::BadField {
-                    code: code.to_owned(),
-                    field: "Sampling interval",
-                    value: dt.to_string(),
-                    what: "a positive number of seconds",
-                })
-            }),
+            None | Some("implicit") => {
+                let t0 = number("Time of first sample")?;
+                let dt = number("Sampling interval")?;
+                if dt <= 0.0 {
+                    return Err(e(MmeErrorKind::BadField {
+                        code: code.to_owned(),
+                        field: "Sampling interval",
+                        value: dt.to_string(),
+                        what: "a positive number of seconds",
+                    }));
+                }
+                let times: Vec<f64> = (0..n).map(|k| t0 + k as f64 * dt).collect();
+                if let Some(k) = times.windows(2).position(|w| !(w[1] > w[0])) {
+                    return Err(e(MmeErrorKind::TimeNotIncreasing {
+                        code: code.to_owned(),
+                        sample: k + 2,
+                        value: times[k + 1],
+                        previous: times[k],
+                        t0,
+                        dt,
+                    }));
+                }
+                Ok(times)
+            }
             Some(r) => Err(e(MmeErrorKind::BadField {
                 code: code.to_owned(),
                 field: "Reference channel",
-                value: r,
+                value: r.to_owned(),
                 what: "`implicit` or `explicit`",
             })),
         }
     }
+
+    /// The channels `codes` read together, on one time axis (see
+    /// [`same_axis`]).
+    pub fn read_stated(&mut self, codes: &[String]) -> Result<StatedSeries, MmeError> {
+        let mut channels: Vec<StatedChannel> = Vec::with_capacity(codes.len());
+        for code in codes {
+            let c = self.stated(code)?;
+            if let Some(first) = channels.first()
+                && let Err(detail) = same_axis(&first.times, &c.times)
+            {
+                return Err(err(
+                    &self.mme,
+                    MmeErrorKind::DifferentTimeAxes {
+                        first: first.code.clone(),
+                        other: code.clone(),
+                        detail,
+                    },
+                ));
+            }
+            channels.push(c);
+        }
+        let Some(first) = channels.first() else {
+            return Err(err(
+                &self.chn,
+                MmeErrorKind::NoChannel {
+                    code: "(any)".into(),
+                    available: String::new(),
+                },
+            ));
+        };
+        Ok(StatedSeries {
+            file: self.mme.clone(),
+            times: first.times.clone(),
+            channels,
+        })
+    }
 }
 
-/// t0 + k·dt from `Time of first sample` and `Sampling interval`.
-fn implicit(
-    number: impl Fn(&'static str) -> Result<f64, MmeError>,
-    n: usize,
-    not_positive: &dyn Fn(f64) -> MmeError,
-) -> Result<Vec<f64>, MmeError> {
-    let t0 = number("Time of first sample")?;
-    let dt = number("Sampling interval")?;
-    if dt <= 0.0 {
-        return Err(not_positive(dt));
+/// `Number of samples` of a channel file, a whole number.
+fn declared_count(code: &str, file: &ChannelFile, path: &Path) -> Result<usize, MmeError> {
+    let e = |kind| err(path, kind);
+    let declared = file.header.get("Number of samples").ok_or_else(|| {
+        e(MmeErrorKind::MissingField {
+            code: code.to_owned(),
+            field: "Number of samples",
+            why: "the count the values are checked against",
+        })
+    })?;
+    let n: usize = declared.parse().map_err(|_| {
+        e(MmeErrorKind::BadField {
+            code: code.to_owned(),
+            field: "Number of samples",
+            value: declared.to_owned(),
+            what: "a whole number",
+        })
+    })?;
+    if n != file.values.len() {
+        return Err(e(MmeErrorKind::CountMismatch {
+            code: code.to_owned(),
+            declared: n,
+            found: file.values.len(),
+        }));
     }
-    Ok((0..n).map(|k| t0 + k as f64 * dt).collect())
+    Ok(n)
+}
+
+/// Whether two time axes are one: as many times, each pair within
+/// [`SAME_AXIS_FRACTION`] of the sampling interval; else what differs.
+pub fn same_axis(a: &[f64], b: &[f64]) -> Result<(), String> {
+    if a.len() != b.len() {
+        return Err(format!("{} samples against {}", a.len(), b.len()));
+    }
+    let n = a.len();
+    let dt = if n > 1 {
+        (a[n - 1] - a[0]) / (n - 1) as f64
+    } else {
+        0.0
+    };
+    let bound = SAME_AXIS_FRACTION * dt;
+    match a.iter().zip(b).position(|(x, y)| !((x - y).abs() <= bound)) {
+        None => Ok(()),
+        Some(k) => Err(format!(
+            "sample {}: {:e} s against {:e} s, more than {SAME_AXIS_FRACTION:e} of the {dt:e} s interval apart",
+            k + 1,
+            a[k],
+            b[k]
+        )),
+    }
 }
 
 /// The values of a channel file, every one a finite number.
@@ -534,12 +973,13 @@ fn values(code: &str, file: &ChannelFile) -> Result<Vec<f64>, MmeErrorKind> {
         .collect()
 }
 
-/// Reads the channels `codes` of the dataset `path` names (every channel
-/// on the first channel's time axis when `codes` is empty) as a series:
-/// times in s, values in SI, the columns named by their codes.
+/// Reads the channels `codes` of the dataset `path` names (when `codes` is
+/// empty, every channel but the time channels that is on the first one's
+/// time axis) as a series: times in s, values in SI, the columns named by
+/// their codes.
 pub fn read_dataset(path: &Path, codes: &[String]) -> Result<CsvSeries, MmeError> {
     let mut dataset = Dataset::open(path)?;
-    let all: Vec<String> = dataset.channels.iter().map(|c| c.0.clone()).collect();
+    let all = dataset.data_codes();
     let wanted: &[String] = if codes.is_empty() { &all } else { codes };
     let mut times: Option<(String, Vec<f64>)> = None;
     let mut columns = Vec::new();
@@ -548,19 +988,21 @@ pub fn read_dataset(path: &Path, codes: &[String]) -> Result<CsvSeries, MmeError
         let (t, v, unit) = dataset.channel(code)?;
         match &times {
             None => times = Some((code.clone(), t)),
-            Some((first, t0)) if *t0 != t => {
-                if codes.is_empty() {
-                    continue;
+            Some((first, t0)) => {
+                if let Err(detail) = same_axis(t0, &t) {
+                    if codes.is_empty() {
+                        continue;
+                    }
+                    return Err(err(
+                        &dataset.mme,
+                        MmeErrorKind::DifferentTimeAxes {
+                            first: first.clone(),
+                            other: code.clone(),
+                            detail,
+                        },
+                    ));
                 }
-                return Err(err(
-                    &dataset.mme,
-                    MmeErrorKind::DifferentTimeAxes {
-                        first: first.clone(),
-                        other: code.clone(),
-                    },
-                ));
             }
-            Some(_) => {}
         }
         columns.push((code.clone(), v));
         units.push(Some(unit));

@@ -9,6 +9,9 @@ pub enum Unit {
     MPerS2,
     M,
     Mm,
+    /// micrometre (µm; `um` in ASCII-only files)
+    Um,
+    Cm,
     MPerS,
     KmPerH,
     Rad,
@@ -21,36 +24,48 @@ pub enum Unit {
     Nm,
     S,
     Ms,
+    /// microsecond (µs, `us`)
+    Us,
     J,
+    Kg,
+    KNm,
 }
 
 /// Standard gravity \[m/s²\].
 const G0: f64 = 9.80665;
 
 impl Unit {
-    /// The unit of an ISO-MME `Unit` line, in the spellings found in real
-    /// files (`m/s**2`, `m/s^2`, `m/s2`, `m/s²`, `G`, `mm`, `deg`, …);
-    /// `None` for any other.
+    /// The unit of an ISO-MME `Unit` line, in the spellings of ISO/TS
+    /// 13499 and of real exports (`m/s**2`, `m/s^2`, `m/s2`, `m/s²`, `g`,
+    /// `G`, `µm`, `um`, `mm`, `deg`, `N*m`, `N.m`, …; the micro sign as
+    /// U+00B5 or the Greek U+03BC); `None` for any other. Whitespace
+    /// around and inside (`N m`, `m / s`) is not significant.
     pub fn from_mme(text: &str) -> Option<Unit> {
-        let t = text.trim();
-        Some(match t {
-            "g" | "G" | "gn" => Unit::G,
-            "m/s**2" | "m/s^2" | "m/s2" | "m/s²" | "m/(s*s)" | "m/s/s" => Unit::MPerS2,
+        let t: String = text.split_whitespace().collect();
+        Some(match t.as_str() {
+            "g" | "G" | "gn" | "g0" | "gₙ" => Unit::G,
+            "m/s**2" | "m/s^2" | "m/s2" | "m/s²" | "m/(s*s)" | "m/s/s" | "m*s**-2" | "m*s^-2"
+            | "ms-2" | "m.s-2" => Unit::MPerS2,
             "m" => Unit::M,
             "mm" => Unit::Mm,
-            "m/s" => Unit::MPerS,
-            "km/h" => Unit::KmPerH,
+            "µm" | "μm" | "um" => Unit::Um,
+            "cm" => Unit::Cm,
+            "m/s" | "m*s**-1" | "m*s^-1" | "ms-1" | "m.s-1" => Unit::MPerS,
+            "km/h" | "kph" | "kmh" | "km/hr" => Unit::KmPerH,
             "rad" => Unit::Rad,
-            "deg" | "°" | "degree" | "degrees" => Unit::Deg,
+            "deg" | "°" | "degree" | "degrees" | "Deg" | "DEG" => Unit::Deg,
             "rad/s" => Unit::RadPerS,
-            "deg/s" | "°/s" => Unit::DegPerS,
+            "deg/s" | "°/s" | "Deg/s" | "DEG/S" => Unit::DegPerS,
             "rad/s**2" | "rad/s^2" | "rad/s2" | "rad/s²" => Unit::RadPerS2,
             "N" => Unit::N,
-            "kN" => Unit::KN,
-            "Nm" | "N*m" | "N.m" => Unit::Nm,
-            "s" => Unit::S,
-            "ms" => Unit::Ms,
+            "kN" | "KN" => Unit::KN,
+            "Nm" | "N*m" | "N.m" | "N·m" | "N-m" => Unit::Nm,
+            "kNm" | "kN*m" | "kN.m" | "kN·m" => Unit::KNm,
+            "s" | "sec" => Unit::S,
+            "ms" | "msec" => Unit::Ms,
+            "µs" | "μs" | "us" => Unit::Us,
             "J" => Unit::J,
+            "kg" => Unit::Kg,
             _ => return None,
         })
     }
@@ -85,6 +100,8 @@ impl Unit {
             Unit::MPerS2 => "m/s**2",
             Unit::M => "m",
             Unit::Mm => "mm",
+            Unit::Um => "µm",
+            Unit::Cm => "cm",
             Unit::MPerS => "m/s",
             Unit::KmPerH => "km/h",
             Unit::Rad => "rad",
@@ -97,7 +114,10 @@ impl Unit {
             Unit::Nm => "Nm",
             Unit::S => "s",
             Unit::Ms => "ms",
+            Unit::Us => "µs",
             Unit::J => "J",
+            Unit::Kg => "kg",
+            Unit::KNm => "kNm",
         }
     }
 
@@ -106,6 +126,9 @@ impl Unit {
         match self {
             Unit::G => G0,
             Unit::Mm | Unit::Ms => 1e-3,
+            Unit::Um | Unit::Us => 1e-6,
+            Unit::Cm => 1e-2,
+            Unit::KNm => 1e3,
             Unit::KmPerH => 1.0 / 3.6,
             Unit::Deg | Unit::DegPerS => std::f64::consts::PI / 180.0,
             Unit::KN => 1e3,
@@ -117,7 +140,9 @@ impl Unit {
     pub fn si(self) -> Unit {
         match self {
             Unit::G => Unit::MPerS2,
-            Unit::Mm => Unit::M,
+            Unit::Mm | Unit::Um | Unit::Cm => Unit::M,
+            Unit::KNm => Unit::Nm,
+            Unit::Us => Unit::S,
             Unit::KmPerH => Unit::MPerS,
             Unit::Deg => Unit::Rad,
             Unit::DegPerS => Unit::RadPerS,
