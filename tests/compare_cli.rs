@@ -3,6 +3,8 @@
 //! error), what the reports hold, and one regression test per bug fixed
 //! in the comparison gate, headed by what it pins.
 
+mod lab_fixtures;
+
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -649,6 +651,171 @@ fn compare_help_states_the_exit_codes() {
         help.contains("Exit status: 0 every channel within tolerance, 1 some channel")
             && help.contains("2 error")
             && help.contains("--allow-partial"),
+        "{help}"
+    );
+}
+
+// ---- issue 21: the user's own data ----
+
+fn summary(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&text(dir.join("cmp/summary.json"))).unwrap()
+}
+
+fn compared_channels(dir: &Path) -> Vec<(String, String)> {
+    summary(dir)["cases"][0]["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| {
+            (
+                c["channel"].as_str().unwrap().to_owned(),
+                c["unit"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn regress_compare_datasets_without_channel_compares_the_channels_both_hold() {
+    let dir = tempfile::tempdir().unwrap();
+    let lab01 = lab_fixtures::copy("LAB01", dir.path());
+    let lab02 = lab_fixtures::copy("LAB02", dir.path());
+    let o = compare(dir.path(), &lab01, &lab02, &[]);
+    // the head channels differ by 1 g: out of the default relative bound
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // LAB01's neck and head Y channels are not in LAB02; the time channel
+    // (dimension TI) is no data
+    let names: Vec<String> = compared_channels(dir.path())
+        .into_iter()
+        .map(|c| c.0)
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "11HEAD0000H3ACXP",
+            "11CHST0000H3DSXC",
+            "11HEAD0000H3ACZP",
+            "11HEAD0000H3ACRA"
+        ]
+    );
+}
+
+#[test]
+fn regress_max_abs_tolerance_in_the_reference_channels_unit() {
+    let dir = tempfile::tempdir().unwrap();
+    let lab01 = lab_fixtures::copy("LAB01", dir.path());
+    let lab02 = lab_fixtures::copy("LAB02", dir.path());
+    let code = "11HEAD0000H3ACXP";
+    // LAB02's head X is LAB01's + 1 g: max |difference| 1 g
+    for (bound, expected) in [
+        ("2", Some(0)),
+        ("0.5", Some(1)),
+        ("2g", Some(0)),
+        ("19.6m/s**2", Some(0)),
+        ("9m/s**2", Some(1)),
+        ("2mm", Some(2)),
+        ("2furlong", Some(2)),
+    ] {
+        let o = compare(
+            dir.path(),
+            &lab01,
+            &lab02,
+            &["--channel", code, "--max-abs", &format!("{code}={bound}")],
+        );
+        assert_eq!(o.status.code(), expected, "={bound}: {}", stderr(&o));
+        if expected == Some(2) {
+            assert!(stderr(&o).contains(bound), "={bound}: {}", stderr(&o));
+            continue;
+        }
+        let s = summary(dir.path());
+        let ch = &s["cases"][0]["channels"][0];
+        assert_eq!(ch["unit"], "g", "={bound}: the file's unit is reported");
+        assert!(
+            (ch["max_abs_diff"].as_f64().unwrap() - 1.0).abs() < 1e-9,
+            "={bound}: the difference in g: {}",
+            ch["max_abs_diff"]
+        );
+        let tolerance = ch["tolerance"].as_f64().unwrap();
+        let in_g = match bound {
+            "19.6m/s**2" => 19.6 / 9.80665,
+            "9m/s**2" => 9.0 / 9.80665,
+            b => b.trim_end_matches('g').parse().unwrap(),
+        };
+        assert!((tolerance - in_g).abs() < 1e-12, "={bound}: {tolerance}");
+        if expected == Some(1) {
+            assert!(
+                stdout(&o).contains(" g > tolerance"),
+                "the verdict in g: {}",
+                stdout(&o)
+            );
+        }
+        let md = text(dir.path().join("cmp/report.md"));
+        assert!(md.contains("| g |") || md.contains(" g"), "{md}");
+        let svg = text(dir.path().join(format!("cmp/compare/{code}.svg")));
+        assert!(svg.contains(&format!("{code} [g]")), "the figure's label");
+    }
+}
+
+#[test]
+fn regress_j211_sign_of_own_export_candidate_negated() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    occupant()
+        .args([
+            "run",
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("scenarios/paper_impact.toml")
+                .to_str()
+                .unwrap(),
+        ])
+        .args([
+            "--out",
+            out.to_str().unwrap(),
+            "--iso-mme",
+            "--solver",
+            "engine",
+        ])
+        .assert()
+        .success();
+    let folder = out.join("paper_impact");
+    let csv = folder.join("engine.csv");
+    let ds = folder.join("iso-mme/engine");
+    // the export's θ3 is −theta3_rad (J211: rotations about +Y, the
+    // occupant's right): negated, it is the CSV's to the digits written
+    let o = compare(
+        dir.path(),
+        &csv,
+        &ds,
+        &["--channel", "theta3_rad=-11HEAD000000ANY0"],
+    );
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let ch = &summary(dir.path())["cases"][0]["channels"][0];
+    let rating = ch["iso18571"]["overall"].as_f64().unwrap();
+    assert!(rating > 1.0 - 1e-12, "identical curves rate 1: {rating}");
+    assert!(ch["max_abs_diff"].as_f64().unwrap() <= 1e-12, "{ch}");
+    // unnegated it fails, as the issue found
+    let o = compare(
+        dir.path(),
+        &csv,
+        &ds,
+        &["--channel", "theta3_rad=11HEAD000000ANY0"],
+    );
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    // the README's table says which channels change sign
+    let readme = text(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"));
+    assert!(
+        readme.contains("theta3_rad=-11HEAD000000ANY0"),
+        "README shows the negated comparison"
+    );
+}
+
+#[test]
+fn regress_compare_help_says_it_takes_datasets() {
+    let o = occupant().args(["compare", "--help"]).output().unwrap();
+    let help = stdout(&o);
+    assert!(help.contains("ISO-MME dataset"), "{help}");
+    assert!(
+        help.contains("=-CAND_NAME") && help.contains("=2g"),
         "{help}"
     );
 }

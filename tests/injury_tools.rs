@@ -2,6 +2,8 @@
 //! the note's HIC test pulses, J211 filtering against the library's filter,
 //! and input validation that names the row or the key.
 
+mod lab_fixtures;
+
 use assert_cmd::Command;
 use occupant::injury::cfc::{Cfc, filter};
 use std::path::{Path, PathBuf};
@@ -478,4 +480,366 @@ fn help_lists_the_classes_and_the_exit_codes() {
         filter.contains("Exit status: 0 success, 2 error"),
         "{filter}"
     );
+}
+
+// ---- issue 21 (the user's own data) and issue 20 (hic of axes) ----
+
+fn p(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+/// `occupant hic ARGS --json`, which must succeed: the JSON and stderr.
+fn hic_of(args: &[&str]) -> (serde_json::Value, String) {
+    let (code, out, err) = run(&[&["hic"], args, &["--json"]].concat());
+    assert_eq!(code, Some(0), "hic {args:?}: {err}");
+    (serde_json::from_str(&out).unwrap(), err)
+}
+
+fn f(j: &serde_json::Value, key: &str) -> f64 {
+    j[key].as_f64().unwrap_or_else(|| panic!("{key} in {j}"))
+}
+
+/// Chou & Nyquist: a half-sine A·sin(πt/T) has HIC36 = 0.4146·A^2.5·T.
+fn half_sine_hic36(peak_g: f64, duration_s: f64) -> f64 {
+    0.4146 * peak_g.powf(2.5) * duration_s
+}
+
+#[test]
+fn regress_hic_does_not_filter_a_cfc_1000_channel_again() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    // letter A and class 1000: used as it is
+    let (auto, _) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACRA"]);
+    let (none, _) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACRA", "--cfc", "none"]);
+    for key in ["hic15", "hic36", "a3ms_g", "peak_g"] {
+        assert_eq!(f(&auto, key), f(&none, key), "{key}: not filtered again");
+    }
+    assert_eq!(auto["filtering"][0]["stated"], "CFC 1000");
+    assert_eq!(auto["filtering"][0]["applied"], "none");
+    let expected = half_sine_hic36(lab_fixtures::PEAK_G, lab_fixtures::PULSE_S);
+    assert!(
+        (f(&auto, "hic36") - expected).abs() <= HIC_REL_TOL * expected,
+        "HIC36 {} against Chou & Nyquist's {expected}",
+        f(&auto, "hic36")
+    );
+    // filtering it again moves the figures: what the default did before
+    let (again, err) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACRA", "--cfc", "1000"]);
+    assert!(err.contains("at CFC 1000 already"), "{err}");
+    assert_ne!(f(&again, "a3ms_g"), f(&auto, "a3ms_g"));
+    // unfiltered (P): filtered at CFC 1000, the output says so
+    let (raw, _) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACXP"]);
+    assert_eq!(raw["filtering"][0]["stated"], "unfiltered");
+    assert_eq!(raw["filtering"][0]["applied"], "CFC 1000");
+    let (code, out, _) = run(&["hic", p(&ds), "--channel", "11HEAD0000H3ACXP"]);
+    assert_eq!(code, Some(0));
+    assert!(out.contains("filter applied: CFC 1000"), "{out}");
+    // another class: refused with the reason, forced by --cfc none
+    let (code, _, err) = run(&["hic", p(&ds), "--channel", "11HEAD0000H3ACYC"]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("CFC 180, not CFC 1000") && err.contains("--cfc none"),
+        "{err}"
+    );
+    let (_, err) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACYC", "--cfc", "none"]);
+    assert!(
+        err.contains("warning:") && err.contains("(CFC 180)"),
+        "{err}"
+    );
+    // a CSV column states no class: filtered at CFC 1000
+    let csv = write_channel(dir.path(), "a.csv", &half_sine(80.0, 0.030, 0.020), 1e-4);
+    let (j, _) = hic_of(&[p(&csv), "--channel", "a"]);
+    assert_eq!(j["filtering"][0]["applied"], "CFC 1000");
+}
+
+#[test]
+fn regress_hic_unit_agreeing_with_the_dataset_is_accepted() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let (with, _) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACRA", "--unit", "g"]);
+    let (without, _) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACRA"]);
+    assert_eq!(f(&with, "hic36"), f(&without, "hic36"));
+    let (code, _, err) = run(&[
+        "hic",
+        p(&ds),
+        "--channel",
+        "11HEAD0000H3ACRA",
+        "--unit",
+        "m_per_s2",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("contradicts") && err.contains("\"g\""),
+        "{err}"
+    );
+}
+
+#[test]
+fn regress_filter_checks_the_channels_it_copies() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let neck = ds.join("Channel/LAB01.006");
+    let text = std::fs::read_to_string(&neck).unwrap();
+    // the first value line after the header: a number made text
+    let broken = text.replacen("\r\n0.000\r\n", "\r\n0.0x0\r\n", 1);
+    assert_ne!(broken, text);
+    std::fs::write(&neck, broken).unwrap();
+    let out = dir.path().join("out");
+    let (code, _, err) = run(&[
+        "filter",
+        p(&ds),
+        "--cfc",
+        "1000",
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "-o",
+        p(&out),
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(
+        err.contains("LAB01.006") && err.contains("\"0.0x0\"") && err.contains("line 17"),
+        "{err}"
+    );
+    assert!(!out.exists(), "nothing written");
+}
+
+#[test]
+fn regress_filter_on_a_dataset_keeps_its_format() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let out = dir.path().join("out");
+    let (code, _, err) = run(&[
+        "filter",
+        p(&ds),
+        "--cfc",
+        "1000",
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "--channel",
+        "11HEAD0000H3ACZP",
+        "-o",
+        p(&out),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let read = |root: &Path, f: &str| std::fs::read(root.join(f)).unwrap();
+    // every other file byte for byte (the windows-1252 chest, the BOM test
+    // header, the NOVALUE neck)
+    for f in [
+        "LAB01.mme",
+        "Channel/LAB01.001",
+        "Channel/LAB01.003",
+        "Channel/LAB01.005",
+        "Channel/LAB01.006",
+        "Channel/LAB01.007",
+    ] {
+        assert!(read(&ds, f) == read(&out, f), "{f} copied byte for byte");
+    }
+    // the list: only the two codes' letters change
+    let lines = |root: &Path, f: &str| -> Vec<String> {
+        String::from_utf8(read(root, f))
+            .unwrap()
+            .split_inclusive('\n')
+            .map(str::to_owned)
+            .collect()
+    };
+    let (before, after) = (
+        lines(&ds, "Channel/LAB01.chn"),
+        lines(&out, "Channel/LAB01.chn"),
+    );
+    assert_eq!(before.len(), after.len());
+    for (b, a) in before.iter().zip(&after) {
+        let expected = b
+            .replace("11HEAD0000H3ACXP", "11HEAD0000H3ACXA")
+            .replace("11HEAD0000H3ACZP", "11HEAD0000H3ACZA");
+        assert_eq!(*a, expected);
+    }
+    for (file, eol, bom) in [
+        ("Channel/LAB01.002", "\r\n", false),
+        ("Channel/LAB01.004", "\n", true),
+    ] {
+        let a = read(&out, file);
+        assert_eq!(a.starts_with(b"\xEF\xBB\xBF"), bom, "{file}: BOM kept");
+        let (b, a) = (lines(&ds, file), lines(&out, file));
+        assert_eq!(b.len(), a.len(), "{file}: as many lines");
+        // the first line's colon stays in its column (the BOM is not padding)
+        assert_eq!(
+            b[0].find(':'),
+            a[0].find(':'),
+            "{file}: {:?} / {:?}",
+            b[0],
+            a[0]
+        );
+        let mut input = Vec::new();
+        let mut output = Vec::new();
+        for (lb, la) in b.iter().zip(&a) {
+            assert!(
+                la.ends_with(eol) && !la[..la.len() - eol.len()].contains('\r'),
+                "{file}: {la:?}"
+            );
+            match (lb.split_once(':'), la.split_once(':')) {
+                (Some((nb, vb)), Some((na, va))) => {
+                    assert_eq!(nb, na, "{file}: padding kept");
+                    match nb.trim() {
+                        "Channel code" => assert!(va.trim().ends_with('A'), "{va}"),
+                        "Channel frequency class" => assert_eq!(va.trim(), "1000"),
+                        _ => assert_eq!(vb, va, "{file}: header line {nb:?} kept"),
+                    }
+                }
+                (None, None) => {
+                    let (vb, va) = (lb.trim(), la.trim());
+                    // 4 decimals in, 4 decimals out
+                    assert_eq!(va.split_once('.').map(|x| x.1.len()), Some(4), "{va}");
+                    input.push(vb.parse::<f64>().unwrap());
+                    output.push(va.parse::<f64>().unwrap());
+                }
+                _ => panic!("{file}: header and values in the same places: {lb:?} / {la:?}"),
+            }
+        }
+        let expected = filter(Cfc::Cfc1000, lab_fixtures::DT_S, &input);
+        for (k, (o, e)) in output.iter().zip(&expected).enumerate() {
+            assert!(
+                (o - e).abs() <= 0.5e-4 + 1e-12,
+                "{file}: sample {k}: {o} against {e}"
+            );
+        }
+    }
+}
+
+#[test]
+fn regress_hic_on_own_csv_picks_the_filtered_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let scenario = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml");
+    let (code, _, err) = run(&[
+        "run",
+        p(&scenario),
+        "--out",
+        p(&out),
+        "--solver",
+        "analytic",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let folder = out.join("paper_impact");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(folder.join("summary.json")).unwrap())
+            .unwrap();
+    let injury = &summary["analytic"]["injury"];
+    let (j, _) = hic_of(&[p(&folder.join("analytic.csv")), "--channel", "head_a_g"]);
+    assert_eq!(j["computed_from"], "axes");
+    assert!(
+        j["note"].as_str().unwrap().contains("head_ax_m_per_s2"),
+        "{j}"
+    );
+    for key in ["hic15", "hic36", "a3ms_g", "peak_g"] {
+        let (a, b) = (f(&j, key), f(injury, key));
+        assert!(
+            (a - b).abs() <= 1e-6 * b.abs(),
+            "{key}: hic on the CSV {a}, the run's {b}"
+        );
+    }
+}
+
+#[test]
+fn val_hic_of_two_or_three_axes_is_the_resultant_of_the_filtered_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let hs = half_sine(80.0, 0.030, 0.020);
+    let (ux, uy, uz) = (0.48, 0.6, 0.64);
+    let mut text = String::from("t_s,ax_g,ay_g,az_g,r_g\n");
+    for (k, v) in hs.iter().enumerate() {
+        text.push_str(&format!(
+            "{},{:e},{:e},{:e},{v:e}\n",
+            k as f64 * 1e-4,
+            ux * v,
+            -uy * v,
+            uz * v
+        ));
+    }
+    let csv = dir.path().join("axes.csv");
+    std::fs::write(&csv, text).unwrap();
+    let (axes, _) = hic_of(&[
+        p(&csv),
+        "--channel",
+        "ax_g",
+        "--channel",
+        "ay_g",
+        "--channel",
+        "az_g",
+    ]);
+    assert_eq!(axes["computed_from"], "axes");
+    let (one, _) = hic_of(&[p(&csv), "--channel", "r_g"]);
+    let expected = half_sine_hic36(80.0, 0.030);
+    assert!(
+        (f(&axes, "hic36") - expected).abs() <= HIC_REL_TOL * expected,
+        "HIC36 of the axes {} against Chou & Nyquist's {expected}",
+        f(&axes, "hic36")
+    );
+    // the filter is linear: the filtered axes' resultant is the filtered
+    // magnitude
+    for key in ["hic15", "hic36", "peak_g"] {
+        let (a, b) = (f(&axes, key), f(&one, key));
+        assert!((a - b).abs() <= 1e-6 * b, "{key}: axes {a}, resultant {b}");
+    }
+    // on a dataset: the unfiltered X and Z against the lab's own resultant
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let (xz, _) = hic_of(&[
+        p(&ds),
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "--channel",
+        "11HEAD0000H3ACZP",
+    ]);
+    let (lab, _) = hic_of(&[p(&ds), "--channel", "11HEAD0000H3ACRA"]);
+    for key in ["hic15", "hic36", "peak_g"] {
+        let (a, b) = (f(&xz, key), f(&lab, key));
+        assert!(
+            (a - b).abs() <= 1e-5 * b,
+            "{key}: axes {a}, the lab's resultant {b}"
+        );
+    }
+    // four channels, a channel twice, a resultant as an axis: refused
+    for args in [
+        vec![
+            "--channel",
+            "ax_g",
+            "--channel",
+            "ay_g",
+            "--channel",
+            "az_g",
+            "--channel",
+            "r_g",
+        ],
+        vec!["--channel", "ax_g", "--channel", "ax_g"],
+    ] {
+        let (code, _, err) = run(&[&["hic", p(&csv)], &args[..]].concat());
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+    }
+    let (code, _, err) = run(&[
+        "hic",
+        p(&ds),
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "--channel",
+        "11HEAD0000H3ACRA",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(err.contains("is a resultant"), "{err}");
+}
+
+#[test]
+fn regress_help_texts_say_what_the_commands_take() {
+    let help = |args: &[&str]| {
+        let o = occupant().args(args).output().unwrap();
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let top = help(&["--help"]);
+    assert!(
+        top.contains("RK4 or DOP853") && top.contains("Rapier"),
+        "{top}"
+    );
+    for cmd in ["compare", "hic"] {
+        let h = help(&[cmd, "--help"]);
+        assert!(h.contains("ISO-MME dataset"), "{cmd}: {h}");
+    }
+    let filter = help(&["filter", "--help"]);
+    assert!(!filter.contains("OUT.csv"), "{filter}");
+    assert!(filter.contains("dataset's folder"), "{filter}");
 }

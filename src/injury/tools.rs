@@ -417,6 +417,9 @@ fn filtering_of(
         (HicFilter::Off, StatedClass::Cfc(1000)) => {
             one(None, "--cfc none; the channel is at CFC 1000".into())
         }
+        (HicFilter::Off, StatedClass::Unfiltered) if class.is_none() => {
+            one(None, "--cfc none; a CSV column states no class".into())
+        }
         (HicFilter::Off, _) => {
             warnings.push(format!(
                 "channel `{channel}` ({stated}) is used unfiltered as --cfc none forces: the regulation's HIC is of CFC 1000 data"
@@ -572,14 +575,14 @@ pub fn hic_of(
             .unwrap_or(path);
         let (apply, what) = filtering_of(file, name, &class, choice, &mut warnings)?;
         filtering.push(what);
+        if used.len() == 1 {
+            sign_warnings(name, &a, &mut warnings);
+        }
         let a = match apply {
             Some(cfc) => filtered(path, name, &coefficients(path, cfc, dt)?, &a)?,
             None => a,
         };
         axes_g.push(a);
-        if used.len() == 1 {
-            sign_warnings(name, &axes_g[0], &mut warnings);
-        }
     }
     let unit_read = if history.dataset {
         dataset_unit(
@@ -771,7 +774,24 @@ impl NumberStyle {
         }
     }
 
+    /// `v` in this style; a value that rounds to zero is written without
+    /// a sign (`0.0000`, not `-0.0000`).
     fn format(self, v: f64) -> String {
+        let text = self.format_signed(v);
+        match text.strip_prefix('-') {
+            Some(rest)
+                if rest
+                    .split(['e', 'E'])
+                    .next()
+                    .is_some_and(|m| m.bytes().all(|b| b == b'0' || b == b'.')) =>
+            {
+                rest.to_owned()
+            }
+            _ => text,
+        }
+    }
+
+    fn format_signed(self, v: f64) -> String {
         match self {
             NumberStyle::Fixed { decimals } => format!("{v:.decimals$}"),
             NumberStyle::Shortest => iso_mme::number_text(v),
