@@ -13,6 +13,7 @@
 //! [`MIN_RULES_REACHED`] are.
 
 mod common;
+mod lab_fixtures;
 
 use occupant::history::{CsvSeries, csv_header, read_csv_from, write_row};
 use occupant::report::escape::file_stems;
@@ -281,4 +282,162 @@ fn regress_mutated_histories_load_or_fail_cleanly() {
         rules.len()
     );
     assert!(loaded.get() > 0, "some inputs must load");
+}
+
+/// A channel number for the list: valid ones, and what an attacker or a
+/// sloppy writer puts there (issue 19: paths, too few or many digits).
+fn channel_number(own: &'static str) -> impl Strategy<Value = String> {
+    prop_oneof![
+        12 => Just(own.to_owned()),
+        1 => (1u32..=999).prop_map(|n| format!("{n:03}")),
+        1 => Just("002".to_owned()),
+        1 => Just("x/../../../victim.txt".to_owned()),
+        1 => Just("../005".to_owned()),
+        1 => Just("000".to_owned()),
+        1 => Just("5".to_owned()),
+        1 => Just("0005".to_owned()),
+        1 => "[0-9a-z./ ]{0,8}",
+    ]
+}
+
+/// `Time of first sample` and `Sampling interval` texts, among them the
+/// axes whose t0 + k·dt do not increase in 64-bit floats.
+fn time_header() -> impl Strategy<Value = (String, String)> {
+    let t0 = prop_oneof![
+        Just("-0.0005".to_owned()),
+        Just("1e12".to_owned()),
+        Just("1e15".to_owned()),
+        Just("-1e300".to_owned()),
+        (-1e3f64..1e3).prop_map(|v| format!("{v:e}")),
+        Just("NOVALUE".to_owned()),
+        Just(String::new()),
+    ];
+    let dt = prop_oneof![
+        Just("0.0001".to_owned()),
+        Just("1e-5".to_owned()),
+        Just("0".to_owned()),
+        Just("-1e-4".to_owned()),
+        Just("1e-300".to_owned()),
+        (1e-7f64..1e-2).prop_map(|v| format!("{v:e}")),
+    ];
+    (t0, dt)
+}
+
+/// Replaces the line of `path` that starts with `name` by `line`.
+fn set_line(path: &Path, name: &str, line: &str) {
+    let bytes = std::fs::read(path).unwrap();
+    let mut out = Vec::new();
+    for l in bytes.split_inclusive(|&b| b == b'\n') {
+        if l.starts_with(name.as_bytes()) {
+            out.extend_from_slice(line.as_bytes());
+            out.extend_from_slice(b"\r\n");
+        } else {
+            out.extend_from_slice(l);
+        }
+    }
+    std::fs::write(path, out).unwrap();
+}
+
+/// The ISO-MME reader on the lab fixture with its channel list and time
+/// axis mutated (issue 19's cases among them): a dataset opens and reads,
+/// and then every channel file lies in its `Channel` folder and is named
+/// `<test>.NNN`, each code and number is listed once and a read axis
+/// strictly increases; or it fails with an error that names a file of the
+/// dataset. Nothing panics.
+#[test]
+fn regress_mutated_datasets_open_or_fail_cleanly() {
+    use occupant::history::iso_mme::Dataset;
+    let scratch = tempfile::tempdir().unwrap();
+    let config = Config {
+        cases: 300,
+        failure_persistence: None,
+        ..Config::default()
+    };
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &[21; 32]);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let rules: std::cell::RefCell<BTreeMap<&'static str, usize>> = Default::default();
+    let strategy = (
+        channel_number("005"),
+        channel_number("007"),
+        prop::bool::weighted(0.1),
+        time_header(),
+    );
+    let result = runner.run(&strategy, |(n5, n7, duplicate, (t0, dt))| {
+        let case = tempfile::tempdir_in(scratch.path()).unwrap();
+        let ds = lab_fixtures::copy("LAB01", case.path());
+        let chn = ds.join("Channel/LAB01.chn");
+        set_line(
+            &chn,
+            "Name of channel 005",
+            &format!("Name of channel {n5}\t:11HEAD0000H3ACRA / resultant"),
+        );
+        let code7 = if duplicate {
+            "11HEAD0000H3ACXP"
+        } else {
+            "11HEAD0000H3ACYC"
+        };
+        set_line(
+            &chn,
+            "Name of channel 007",
+            &format!("Name of channel {n7}\t:{code7} / seventh"),
+        );
+        let ch5 = ds.join("Channel/LAB01.005");
+        set_line(
+            &ch5,
+            "Time of first sample",
+            &format!("Time of first sample :{t0}"),
+        );
+        set_line(
+            &ch5,
+            "Sampling interval",
+            &format!("Sampling interval :{dt}"),
+        );
+        let refused = |e: &occupant::history::MmeError| -> Result<(), TestCaseError> {
+            prop_assert!(
+                e.file.starts_with(&ds),
+                "names a file of the dataset: {}",
+                e
+            );
+            *rules.borrow_mut().entry(e.kind.rule()).or_default() += 1;
+            Ok(())
+        };
+        let mut set = match Dataset::open(&ds) {
+            Ok(set) => set,
+            Err(e) => return refused(&e),
+        };
+        let folder = ds.join("Channel");
+        for (i, c) in set.channels.iter().enumerate() {
+            prop_assert_eq!(c.file.parent(), Some(folder.as_path()));
+            let ext = c.file.extension().and_then(|e| e.to_str()).unwrap_or("");
+            prop_assert!(
+                ext.len() == 3 && ext.bytes().all(|b| b.is_ascii_digit()),
+                "{:?}",
+                c.file
+            );
+            prop_assert!(
+                set.channels[..i]
+                    .iter()
+                    .all(|o| o.code != c.code && o.file != c.file)
+            );
+        }
+        match set.read_stated(&["11HEAD0000H3ACRA".to_owned()]) {
+            Ok(series) => {
+                prop_assert!(series.times.windows(2).all(|w| w[1] > w[0]));
+            }
+            Err(e) => refused(&e)?,
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let rules = rules.into_inner();
+    println!("iso-mme fuzz: rules reached: {rules:?}");
+    for rule in [
+        "bad channel number",
+        "duplicate channel code",
+        "time does not increase",
+    ] {
+        assert!(rules.contains_key(rule), "{rule} never reached: {rules:?}");
+    }
 }
