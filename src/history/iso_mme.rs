@@ -840,7 +840,10 @@ impl Dataset {
                     }));
                 }
                 let times: Vec<f64> = (0..n).map(|k| t0 + k as f64 * dt).collect();
-                if let Some(k) = times.windows(2).position(|w| !(w[1] > w[0])) {
+                if let Some(k) = times
+                    .windows(2)
+                    .position(|w| w[1] <= w[0] || !w[1].is_finite())
+                {
                     return Err(e(MmeErrorKind::TimeNotIncreasing {
                         code: code.to_owned(),
                         sample: k + 2,
@@ -939,7 +942,11 @@ pub fn same_axis(a: &[f64], b: &[f64]) -> Result<(), String> {
         0.0
     };
     let bound = SAME_AXIS_FRACTION * dt;
-    match a.iter().zip(b).position(|(x, y)| !((x - y).abs() <= bound)) {
+    let apart = |x: f64, y: f64| {
+        let d = (x - y).abs();
+        d.is_nan() || d > bound
+    };
+    match a.iter().zip(b).position(|(x, y)| apart(*x, *y)) {
         None => Ok(()),
         Some(k) => Err(format!(
             "sample {}: {:e} s against {:e} s, more than {SAME_AXIS_FRACTION:e} of the {dt:e} s interval apart",
