@@ -744,7 +744,8 @@ fn regress_max_abs_tolerance_in_the_reference_channels_unit() {
         assert!((tolerance - in_g).abs() < 1e-12, "={bound}: {tolerance}");
         if expected == Some(1) {
             assert!(
-                stdout(&o).contains(" g > tolerance"),
+                stdout(&o).contains(" g > tolerance 9.2e-1")
+                    || stdout(&o).contains(" g > tolerance 5.0e-1"),
                 "the verdict in g: {}",
                 stdout(&o)
             );

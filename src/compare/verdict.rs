@@ -71,17 +71,12 @@ impl Tolerances {
                 comparison.candidate_at_max_diff
             ));
         } else if error > tolerance || error.is_nan() {
-            let unit = if comparison.unit.is_empty() || kind == LimitKind::MaxRelToPeak {
-                String::new()
-            } else {
-                format!(" {}", comparison.unit)
-            };
             let what = match kind {
-                LimitKind::MaxAbs => format!("max |difference| {error:.3e}{unit}"),
+                LimitKind::MaxAbs => format!("max |difference| {error:.3e} {}", comparison.unit),
                 LimitKind::MaxRelToPeak => format!("max |difference| / peak {error:.3e}"),
             };
             failures.push(format!(
-                "{}: {what} > tolerance {tolerance:.1e}{unit}, worst at t = {} s: reference {}, candidate {}",
+                "{}: {what} > tolerance {tolerance:.1e}, worst at t = {} s: reference {}, candidate {}",
                 comparison.channel,
                 comparison.t_max_abs_diff_s,
                 comparison.reference_at_max_diff,
