@@ -244,6 +244,21 @@ fn unit_factor(
     }
 }
 
+/// `; candidate negated: CAND (as REF), …` for the pairs compared negated,
+/// so the reports say so; empty when none is.
+fn negated_note(pairs: &[Pair]) -> String {
+    let negated: Vec<String> = pairs
+        .iter()
+        .filter(|p| p.negated)
+        .map(|p| format!("{} (as {})", p.candidate, p.reference))
+        .collect();
+    if negated.is_empty() {
+        String::new()
+    } else {
+        format!("; candidate negated: {}", negated.join(", "))
+    }
+}
+
 /// The bounds in the reference channels' units.
 fn bounds_in_reference_units(
     bounds: &[MaxAbs],
@@ -490,7 +505,12 @@ pub fn compare_files(
     )?;
     let case = CaseVerdict::new(
         CASE,
-        &format!("{} against {}", candidate.display(), reference.display()),
+        &format!(
+            "{} against {}{}",
+            candidate.display(),
+            reference.display(),
+            negated_note(&pairs)
+        ),
         (
             &reference.display().to_string(),
             &candidate.display().to_string(),

@@ -751,7 +751,7 @@ fn regress_max_abs_tolerance_in_the_reference_channels_unit() {
             );
         }
         let md = text(dir.path().join("cmp/report.md"));
-        assert!(md.contains("| g |") || md.contains(" g"), "{md}");
+        assert!(md.contains(&format!("| {code} | g |")), "{md}");
         let svg = text(dir.path().join(format!("cmp/compare/{code}.svg")));
         assert!(svg.contains(&format!("{code} [g]")), "the figure's label");
     }
@@ -790,7 +790,16 @@ fn regress_j211_sign_of_own_export_candidate_negated() {
         &["--channel", "theta3_rad=-11HEAD000000ANY0"],
     );
     assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
-    let ch = &summary(dir.path())["cases"][0]["channels"][0];
+    let case = &summary(dir.path())["cases"][0];
+    assert!(
+        case["source"]
+            .as_str()
+            .unwrap()
+            .ends_with("; candidate negated: 11HEAD000000ANY0 (as theta3_rad)"),
+        "the reports say so: {}",
+        case["source"]
+    );
+    let ch = &case["channels"][0];
     let rating = ch["iso18571"]["overall"].as_f64().unwrap();
     assert!(rating > 1.0 - 1e-12, "identical curves rate 1: {rating}");
     assert!(ch["max_abs_diff"].as_f64().unwrap() <= 1e-12, "{ch}");
