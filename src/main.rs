@@ -175,6 +175,9 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             output,
         } => {
             if output == Path::new("-") {
+                if occupant::history::iso_mme::is_dataset(&file) {
+                    return Err(occupant::injury::tools::ToolError::DatasetToStdout { file }.into());
+                }
                 filter_to_stdout(&file, &time.csv_time(), cfc, &channels)?;
             } else {
                 occupant::injury::tools::filter_csv(

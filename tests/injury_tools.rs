@@ -839,6 +839,21 @@ fn regress_help_texts_say_what_the_commands_take() {
         let h = help(&[cmd, "--help"]);
         assert!(h.contains("ISO-MME dataset"), "{cmd}: {h}");
     }
+    // a dataset's output is a folder, not stdout
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let (code, out, err) = run(&[
+        "filter",
+        p(&ds),
+        "--cfc",
+        "1000",
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "-o",
+        "-",
+    ]);
+    assert_eq!(code, Some(2));
+    assert!(out.is_empty() && err.contains("give -o a folder"), "{err}");
     let filter = help(&["filter", "--help"]);
     assert!(!filter.contains("OUT.csv"), "{filter}");
     assert!(filter.contains("dataset's folder"), "{filter}");

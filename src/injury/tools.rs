@@ -127,6 +127,11 @@ pub enum ToolError {
     },
     #[error("--channel {channel} is given twice: name each channel once")]
     RepeatedChannel { channel: String },
+    #[error(
+        "{}: -o - writes a CSV to stdout, but a dataset's output is a dataset: give -o a folder",
+        file.display()
+    )]
+    DatasetToStdout { file: PathBuf },
 }
 
 /// The unit of an acceleration channel.
