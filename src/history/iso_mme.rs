@@ -401,9 +401,16 @@ impl StatedClass {
         let by_header = header
             .stated("Channel frequency class")
             .filter(|v| v.trim() != "0")
-            .map(|v| match v.trim().parse::<f64>() {
-                Ok(x) if [1000.0, 600.0, 180.0, 60.0].contains(&x) => Ok(x as u32),
-                _ => Err(v.to_owned()),
+            .map(|v| {
+                match v
+                    .trim()
+                    .trim_start_matches(['C', 'F', 'c', 'f'])
+                    .trim()
+                    .parse::<f64>()
+                {
+                    Ok(x) if [1000.0, 600.0, 180.0, 60.0].contains(&x) => Ok(x as u32),
+                    _ => Err(v.to_owned()),
+                }
             });
         match (by_letter, by_header) {
             (None, None) => StatedClass::Unfiltered,
@@ -1149,5 +1156,52 @@ pub fn filter_letter(class: f64) -> char {
         180 => 'C',
         60 => 'D',
         _ => 'X',
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn header(class: &str) -> Header {
+        let mut h = Header::default();
+        h.set("Channel frequency class", class);
+        h
+    }
+
+    #[test]
+    fn the_class_is_the_letters_and_the_headers_when_they_agree() {
+        let of = |code: &str, class: &str| StatedClass::of(code, &header(class));
+        assert_eq!(of("11HEAD0000H3ACXP", "NOVALUE"), StatedClass::Unfiltered);
+        assert_eq!(of("11HEAD0000H3ACX0", ""), StatedClass::Unfiltered);
+        assert_eq!(of("11HEAD0000H3ACX0", "0"), StatedClass::Unfiltered);
+        assert_eq!(of("11HEAD0000H3ACXA", "NOVALUE"), StatedClass::Cfc(1000));
+        assert_eq!(of("11HEAD0000H3ACX0", "1000"), StatedClass::Cfc(1000));
+        assert_eq!(of("11HEAD0000H3ACXA", "CFC 1000"), StatedClass::Cfc(1000));
+        assert_eq!(of("11HEAD0000H3ACXC", "180"), StatedClass::Cfc(180));
+        for (code, class) in [
+            ("11HEAD0000H3ACXA", "180"),
+            ("11HEAD0000H3ACXX", ""),
+            ("11HEAD0000H3ACX0", "250"),
+        ] {
+            assert!(
+                matches!(of(code, class), StatedClass::Other(_)),
+                "{code} {class}"
+            );
+        }
+    }
+
+    #[test]
+    fn windows_1252_decodes_and_a_bom_is_not_text() {
+        let t = TextFile::decode(b"\xEF\xBB\xBFUnit :g\r\n".to_vec()).unwrap();
+        assert!(t.bom && t.crlf && t.encoding == Encoding::Utf8);
+        assert_eq!(t.text, "Unit :g\r\n");
+        let t = TextFile::decode(b"Unit :\xB5m\n\x80".to_vec()).unwrap();
+        assert_eq!(t.encoding, Encoding::Windows1252);
+        assert_eq!(t.text, "Unit :µm\n€");
+        assert!(matches!(
+            TextFile::decode(b"a\0".to_vec()),
+            Err(MmeErrorKind::NotText { offset: 1 })
+        ));
     }
 }

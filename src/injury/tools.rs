@@ -652,19 +652,6 @@ fn sign_warnings(channel: &str, a: &[f64], warnings: &mut Vec<String>) {
     }
 }
 
-/// [`hic_of`] of one channel, `cfc` applied (or none when `None`), as the
-/// earlier interface.
-pub fn hic_of_csv(
-    path: &Path,
-    time: &CsvTime,
-    channel: &str,
-    unit: Option<AccelUnit>,
-    cfc: Option<Cfc>,
-) -> Result<HicReport, ToolError> {
-    let choice = cfc.map_or(HicFilter::Off, HicFilter::Apply);
-    hic_of(path, time, &[channel.to_owned()], unit, choice)
-}
-
 /// Writes `out`: the file with the named channels J211-filtered, every other
 /// column as it was. Each channel may be named once. A CSV gives a CSV (its
 /// time column `time`, written back under its name and unit); an ISO-MME
