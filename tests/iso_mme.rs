@@ -587,6 +587,28 @@ fn regress_units_know_the_iso_13499_and_export_spellings() {
         err.contains("11HEAD0000H3ACYC") && err.contains("\"furlong\""),
         "{err}"
     );
+    // compare needs it against a channel in g, not against itself
+    for (pair, expected) in [
+        ("11HEAD0000H3ACYC=11HEAD0000H3ACXP", Some(2)),
+        ("11HEAD0000H3ACYC", Some(0)),
+    ] {
+        let (code, _, err) = run_tool(&[
+            "compare",
+            s(&ds),
+            s(&ds),
+            "--channel",
+            pair,
+            "--out",
+            s(&dir.path().join("c2")),
+        ]);
+        assert_eq!(code, expected, "{pair}: {err}");
+        if expected == Some(2) {
+            assert!(
+                err.contains("`11HEAD0000H3ACYC`") && err.contains("\"furlong\""),
+                "{err}"
+            );
+        }
+    }
 }
 
 #[test]
