@@ -366,19 +366,19 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         }
     }
     let folder = out_dir.join(&base.sweep);
+    // new, empty or a sweep folder (a sweep's or a merge's: one format,
+    // one marker), and none of the parts: judged before the lock (a
+    // refused folder gets no lock file beside it) and again under it
+    let inputs: Vec<&Path> = parts.iter().map(|p| p.folder.as_path()).collect();
+    let owner = crate::output::Owner::new(crate::output::Command::Sweep, &inputs);
+    crate::output::claim(&folder, &owner, crate::output::Claim::InPlace)?;
     std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
     // one writer of the merged folder at a time, as for a sweep
     let _lock = Lock::acquire(&out_dir.join(format!(".{}.lock", base.sweep)), &folder)?;
     // a refused part leaves no folder of its own behind: the rows are
     // checked while they are copied, into a temporary
     let created = !folder.exists();
-    // new, empty or a sweep folder (a sweep's or a merge's: one format,
-    // one marker), and none of the parts; judged under the lock
-    let inputs: Vec<&Path> = parts.iter().map(|p| p.folder.as_path()).collect();
-    crate::output::prepare_folder(
-        &folder,
-        &crate::output::Owner::new(crate::output::Command::Sweep, &inputs),
-    )?;
+    crate::output::prepare_folder(&folder, &owner)?;
     let merged = (|| -> Result<(u64, u64), SweepError> {
         let target = folder.join(RUNS_FILE);
         let mut out = AtomicFile::create(&target)?;

@@ -114,6 +114,12 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
     // once, not after validating every run; into a new one nothing is
     // written before the validation.
     let lock_file = options.out.join(format!(".{}.lock", sweep.file.name));
+    // new, empty or a sweep's (or merge's) folder, holding no input: judged
+    // before the lock (a refused folder gets no lock file beside it) and
+    // again under it
+    let inputs = [options.sweep.as_path()];
+    let owner = crate::output::Owner::new(crate::output::Command::Sweep, &inputs);
+    crate::output::claim(&folder, &owner, crate::output::Claim::InPlace)?;
     let mut lock = if options.out.is_dir() {
         Some(Lock::acquire(&lock_file, &folder)?)
     } else {
@@ -127,13 +133,7 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
         lock = Some(Lock::acquire(&lock_file, &folder)?);
     }
     let _lock = lock;
-    // new, empty or a sweep's (or merge's) folder, holding no input;
-    // judged under the lock
-    let inputs = [options.sweep.as_path()];
-    crate::output::prepare_folder(
-        &folder,
-        &crate::output::Owner::new(crate::output::Command::Sweep, &inputs),
-    )?;
+    crate::output::prepare_folder(&folder, &owner)?;
     let runs_path = folder.join(RUNS_FILE);
     let summary_path = folder.join(SUMMARY_FILE);
     let header = rows::csv_line(sweep.header());
