@@ -294,12 +294,23 @@ impl Model {
                 {
                     (0.0, 0.0, 0.0)
                 }
-                (Some(geometry), Some(law)) => {
+                (Some(geometry), Some(law)) if geometry.panels.len() == 1 => {
                     let p = contact::law::penetration(self, geometry, s);
                     let delta = p.1;
                     let force = response_by_rate(self, geometry, law, s, p)
                         .map_or(0.0, |r| r.force_n[0].hypot(r.force_n[1]));
                     (delta, force, law.potential_j(delta))
+                }
+                // Every panel pushes: the largest penetration, the total
+                // force's magnitude, every panel's elastic energy.
+                (Some(geometry), Some(law)) => {
+                    let (mut delta, mut force, mut energy) = (0.0f64, [0.0; 2], 0.0);
+                    for c in contact::law::panel_contacts(self, geometry, law, s) {
+                        delta = delta.max(c.delta_m);
+                        force = [force[0] + c.force_n[0], force[1] + c.force_n[1]];
+                        energy += law.potential_j(c.delta_m);
+                    }
+                    (delta, force[0].hypot(force[1]), energy)
                 }
                 _ => (0.0, 0.0, 0.0),
             };
@@ -345,9 +356,10 @@ pub struct Derived {
     pub v_cg3_rel_m_per_s: f64,
     /// T + V, with the contact law's elastic energy.
     pub energy_j: f64,
-    /// Under a contact law, the head's penetration into the nearest panel
+    /// Under a contact law, the head's largest penetration into a panel
     /// (0 when clear, and without a law).
     pub penetration_m: f64,
-    /// The contact law's force on the head (0 without a law).
+    /// The magnitude of the contact law's total force on the head, every
+    /// panel's added (0 without a law).
     pub contact_force_n: f64,
 }

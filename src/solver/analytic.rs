@@ -24,7 +24,9 @@ use super::dop853::{Dop853, Dop853Settings};
 use super::ode::{AtEvent, Integrator, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind, StepAdvice};
 use crate::history::Sample;
-use crate::model::contact::law::{Branch, ContactLaw, penetration, response_touching};
+use crate::model::contact::law::{
+    Branch, ContactLaw, FRICTION_SLIP_M_PER_S, panel_penetration, response_touching,
+};
 use crate::model::contact::{ContactEvent, ContactGeometry, Feature};
 use crate::model::{Accelerations, Dynamics, Model, State};
 
@@ -50,32 +52,92 @@ const RATE_SCALE_S: f64 = 1e-3;
 
 pub use crate::model::contact::law::Mode;
 
-/// The law's mode and, while touching, the panel and its feature nearest
-/// the head's centre: a change of either is an event.
-type Piece = (Mode, Option<(usize, Feature)>);
+/// One panel's piece of the motion: the law's mode on it and, while
+/// touching, its feature nearest the head's centre. A change of either is
+/// an event; each panel has its own.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Piece {
+    mode: Mode,
+    feature: Option<Feature>,
+}
+
+impl Piece {
+    const FREE: Piece = Piece {
+        mode: Mode::Free,
+        feature: None,
+    };
+}
+
+/// RK4's step on the contact is limited to half its stability bound on
+/// the real axis (2.785) and the imaginary axis (2√2), as ω·h and c·h/m.
+const RK4_CONTACT_MAX_LAMBDA_DT: f64 = super::limits::RK4_MAX_OMEGA_DT;
 
 /// The model's equations as a first-order system in y = (q, q̇), with the
-/// contact force of the current mode.
+/// contact force of every panel's current mode.
 struct Equations<'m> {
     dynamics: Dynamics,
     model: &'m Model,
     contact: Option<(&'m ContactGeometry, &'m ContactLaw)>,
-    mode: Mode,
+    /// Per panel (under a law).
+    modes: Vec<Mode>,
+    /// Any panel touching.
+    touching: bool,
     /// Body 1's motion is prescribed.
     pulse: bool,
+    /// The head's least effective mass on a panel, under a law \[kg\].
+    contact_mass_kg: Option<f64>,
 }
 
 impl Equations<'_> {
     fn accelerations(&self, t: f64, s: &State) -> Accelerations {
-        let q = match (self.mode, self.contact) {
-            (Mode::Touching(branch), Some((geometry, law))) => {
+        let mut q: Option<[f64; 3]> = None;
+        if let (true, Some((geometry, law))) = (self.touching, self.contact) {
+            for (i, mode) in self.modes.iter().enumerate() {
+                let Mode::Touching(branch) = *mode else {
+                    continue;
+                };
                 // by the mode, whatever the sign of δ just after the onset
-                let p = penetration(self.model, geometry, s);
-                response_touching(self.model, geometry, law, s, branch, p).generalized
+                let p = panel_penetration(self.model, geometry, i, s);
+                let g = response_touching(self.model, geometry, law, s, branch, p).generalized;
+                q = Some(match q {
+                    None => g,
+                    Some(q) => [q[0] + g[0], q[1] + g[1], q[2] + g[2]],
+                });
             }
-            _ => [0.0; 3],
+        }
+        self.dynamics.accelerations_at(t, s, q.unwrap_or([0.0; 3]))
+    }
+
+    /// RK4's longest stable step on the contact at a state: the touching
+    /// panels' stiffness (local, e·k·δ^(e−1)), damping and friction's slip
+    /// damping μ·F_n/v_reg, added, on the head's least effective mass, kept
+    /// to [`RK4_CONTACT_MAX_LAMBDA_DT`] over the largest rate
+    /// max(ω, c/m). Infinite while nothing touches.
+    fn contact_step_limit(&self, s: &State) -> f64 {
+        let (true, Some((geometry, law)), Some(m)) =
+            (self.touching, self.contact, self.contact_mass_kg)
+        else {
+            return f64::INFINITY;
         };
-        self.dynamics.accelerations_at(t, s, q)
+        let (mut k, mut c) = (0.0, 0.0);
+        for (i, mode) in self.modes.iter().enumerate() {
+            let Mode::Touching(branch) = *mode else {
+                continue;
+            };
+            let p = panel_penetration(self.model, geometry, i, s);
+            k += super::limits::ContactSpring::of(law, m, p.1).stiffness_n_per_m;
+            if branch == Branch::Loading {
+                c += law.damping_n_s_per_m;
+            }
+            let f_n = law.touching_force_n(p.1, p.2, branch);
+            c += law.friction * f_n / FRICTION_SLIP_M_PER_S;
+        }
+        let rate = (k / m).sqrt().max(c / m);
+        if rate > 0.0 {
+            RK4_CONTACT_MAX_LAMBDA_DT / rate
+        } else {
+            f64::INFINITY
+        }
     }
 }
 
@@ -88,6 +150,14 @@ fn state_of(y: &[f64; N]) -> State {
 }
 
 impl OdeSystem<N> for Equations<'_> {
+    fn step_limit(&self, _t: f64, y: &[f64; N]) -> f64 {
+        if self.touching {
+            self.contact_step_limit(&state_of(y))
+        } else {
+            f64::INFINITY
+        }
+    }
+
     #[inline]
     fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N] {
         let s = state_of(y);
@@ -123,17 +193,20 @@ pub struct AnalyticSolver<'m, I: Integrator<N> = Rk4<N>> {
     kinks: Vec<f64>,
     stop_at_contact: bool,
     contact: Option<ContactEvent>,
-    /// (onset, release) of every contact under the law; release `None`
-    /// while touching.
+    /// (onset, release) of every contact under the law, with any panel;
+    /// release `None` while touching.
     intervals: Vec<(f64, Option<f64>)>,
+    /// The same per panel.
+    panel_intervals: Vec<Vec<(f64, Option<f64>)>>,
     stopped: bool,
     /// The event function's value where the last watched advance ended
-    /// (time, mode, value): the next advance starts there, and the gap
-    /// query (a GJK distance) is not repeated for it.
-    event_memo: std::cell::Cell<Option<(f64, Piece, f64)>>,
-    /// While touching under a law: the panel and its feature nearest the
-    /// head's centre.
-    feature: Option<(usize, Feature)>,
+    /// (time, generation of the pieces, value): the next advance starts
+    /// there, and the gap query (a GJK distance) is not repeated for it.
+    event_memo: std::cell::Cell<Option<(f64, u64, f64)>>,
+    /// Under a law, per panel: its piece of the motion.
+    pieces: Vec<Piece>,
+    /// Counts the changes of `pieces`.
+    generation: u64,
 }
 
 /// The initial state, work integral 0.
@@ -208,14 +281,18 @@ impl<'m> AnalyticSolver<'m, Dop853<N>> {
 
 impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
     fn with(model: &'m Model, integrator: I, dt_s: f64, tolerances: (f64, f64)) -> Self {
+        let contact = model.contact.as_ref().zip(model.contact_law.as_ref());
+        let panels = contact.map_or(0, |(g, _)| g.panels.len());
         AnalyticSolver {
             model,
             equations: Equations {
                 dynamics: model.dynamics(),
                 model,
-                contact: model.contact.as_ref().zip(model.contact_law.as_ref()),
-                mode: Mode::Free,
+                contact,
+                modes: vec![Mode::Free; panels],
+                touching: false,
                 pulse: model.base.pulse().is_some(),
+                contact_mass_kg: super::limits::least_contact_mass_kg(model),
             },
             dt_s,
             tolerances,
@@ -228,9 +305,11 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             stop_at_contact: false,
             contact: None,
             intervals: Vec::new(),
+            panel_intervals: vec![Vec::new(); panels],
             stopped: false,
             event_memo: std::cell::Cell::new(None),
-            feature: None,
+            pieces: vec![Piece::FREE; panels],
+            generation: 0,
         }
     }
 
@@ -244,65 +323,118 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
         state_of(self.integrator.y())
     }
 
-    /// The contact law's current mode.
+    /// The contact law's mode on the panel nearest its first contact (the
+    /// first panel touching, else free).
     pub fn mode(&self) -> Mode {
-        self.equations.mode
+        self.equations
+            .modes
+            .iter()
+            .copied()
+            .find(|m| *m != Mode::Free)
+            .unwrap_or(Mode::Free)
     }
 
-    /// The event function of the current mode: its crossing into ≤ 0 ends
-    /// the mode.
-    fn event_value(model: &Model, geometry: &ContactGeometry, piece: Piece, y: &[f64; N]) -> f64 {
-        let s = state_of(y);
-        let law = match piece.0 {
-            Mode::Free => return geometry.clearance_m(model.head_center_rel_m(&s)),
-            Mode::Touching(Branch::Loading) => penetration(model, geometry, &s).2 * RATE_SCALE_S,
+    /// The contact law's mode on every panel, in panel order.
+    pub fn modes(&self) -> &[Mode] {
+        &self.equations.modes
+    }
+
+    /// Steps RK4 split to keep the contact's force stable (see
+    /// [`OdeSystem::step_limit`]); 0 for DOP853, which chooses its own.
+    pub fn contact_substeps(&self) -> u64 {
+        self.integrator.limited_substeps()
+    }
+
+    /// The event function of panel `i` in its piece: its crossing into ≤ 0
+    /// ends the piece.
+    fn panel_event_value(
+        model: &Model,
+        geometry: &ContactGeometry,
+        i: usize,
+        piece: Piece,
+        s: &State,
+    ) -> f64 {
+        let law = match piece.mode {
+            Mode::Free => return geometry.panel_clearance_m(i, model.head_center_rel_m(s)),
+            Mode::Touching(Branch::Loading) => {
+                panel_penetration(model, geometry, i, s).2 * RATE_SCALE_S
+            }
             Mode::Touching(Branch::Unloading) => {
                 // the signed depth −gap, not the clamped δ: past the release
                 // it turns negative, so the root is a real crossing
-                let (gap, _, rate) = penetration(model, geometry, &s);
+                let (gap, _, rate) = panel_penetration(model, geometry, i, s);
                 (-gap.distance_m).min(-rate * RATE_SCALE_S)
             }
         };
-        law.min(Self::feature_margin(model, geometry, piece.1, &s).0)
+        law.min(Self::feature_margin(model, geometry, i, piece.feature, s).0)
     }
 
-    /// How far the head's centre is inside its feature's region, and the
-    /// feature beyond (∞ with no feature).
+    /// The event function of every panel's piece: the least of theirs
+    /// (without a law, the clearance to the nearest panel).
+    fn event_value(
+        model: &Model,
+        geometry: &ContactGeometry,
+        pieces: &[Piece],
+        y: &[f64; N],
+    ) -> f64 {
+        let s = state_of(y);
+        if pieces.is_empty() {
+            return geometry.clearance_m(model.head_center_rel_m(&s));
+        }
+        pieces
+            .iter()
+            .enumerate()
+            .map(|(i, p)| Self::panel_event_value(model, geometry, i, *p, &s))
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// How far the head's centre is inside the region of panel `i`'s
+    /// feature, and the feature beyond (∞ with no feature).
     fn feature_margin(
         model: &Model,
         geometry: &ContactGeometry,
-        feature: Option<(usize, Feature)>,
+        i: usize,
+        feature: Option<Feature>,
         s: &State,
-    ) -> (f64, Option<(usize, Feature)>) {
-        feature.map_or((f64::INFINITY, None), |(panel, f)| {
-            let (margin, beyond) =
-                geometry.panels[panel].feature_margin(f, model.head_center_rel_m(s));
-            (margin, Some((panel, beyond)))
+    ) -> (f64, Option<Feature>) {
+        feature.map_or((f64::INFINITY, None), |f| {
+            let (margin, beyond) = geometry.panels[i].feature_margin(f, model.head_center_rel_m(s));
+            (margin, Some(beyond))
         })
     }
 
-    /// What follows an event of the current mode at state `y`: the law's
-    /// next mode, or the next feature of the panel.
-    fn next_piece(&self, geometry: &ContactGeometry, y: &[f64; N]) -> Piece {
-        let (mode, feature) = (self.equations.mode, self.feature);
-        let s = state_of(y);
-        let (margin, beyond) = Self::feature_margin(self.model, geometry, feature, &s);
-        let law = Self::event_value(self.model, geometry, (mode, None), y);
+    /// What follows an event of panel `i`'s piece at state `s`: the law's
+    /// next mode, or the panel's next feature.
+    fn next_piece(&self, geometry: &ContactGeometry, i: usize, s: &State) -> Piece {
+        let Piece { mode, feature } = self.pieces[i];
+        let (margin, beyond) = Self::feature_margin(self.model, geometry, i, feature, s);
+        let free = Piece {
+            mode,
+            feature: None,
+        };
+        let law = Self::panel_event_value(self.model, geometry, i, free, s);
         if margin < law {
-            return (mode, beyond); // the head passed to the next feature
+            // the head passed to the next feature
+            return Piece {
+                mode,
+                feature: beyond,
+            };
         }
         // from unloading: released when δ reached 0 before δ̇ turned
         let released = mode == Mode::Touching(Branch::Unloading) && {
-            let (gap, _, rate) = penetration(self.model, geometry, &s);
+            let (gap, _, rate) = panel_penetration(self.model, geometry, i, s);
             -gap.distance_m <= -rate * RATE_SCALE_S
         };
         let next = mode.after_event(released);
         let feature = match (mode, next) {
             (_, Mode::Free) => None,
-            (Mode::Free, _) => Some(geometry.nearest_feature(self.model.head_center_rel_m(&s))),
+            (Mode::Free, _) => Some(geometry.panels[i].feature(self.model.head_center_rel_m(s))),
             _ => feature,
         };
-        (next, feature)
+        Piece {
+            mode: next,
+            feature,
+        }
     }
 
     fn failed(&self) -> impl Fn(OdeFailure) -> SolveError + '_ {
@@ -373,16 +505,16 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                     .map_err(self.failed())?;
                 break;
             }
-            let mode = self.equations.mode;
-            let piece = (mode, self.feature);
-            let (t_start, memo) = (self.integrator.t(), &self.event_memo);
+            let (t_start, memo, generation) =
+                (self.integrator.t(), &self.event_memo, self.generation);
+            let pieces = &self.pieces;
             let event = |t: f64, y: &[f64; N]| match memo.get() {
-                // the same point as where the last advance ended, same piece
-                Some((tm, p, g)) if t == t_start && tm == t && p == piece => g,
+                // the same point as where the last advance ended, same pieces
+                Some((tm, gen_m, g)) if t == t_start && tm == t && gen_m == generation => g,
                 _ => {
-                    let g = Self::event_value(model, geometry, piece, y);
+                    let g = Self::event_value(model, geometry, pieces, y);
                     if t == t_s {
-                        memo.set(Some((t, piece, g)));
+                        memo.set(Some((t, generation, g)));
                     }
                     g
                 }
@@ -401,27 +533,55 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             let Some(hit) = hit else {
                 break;
             };
-            if mode == Mode::Free && self.contact.is_none() {
-                let state = state_of(&hit.y);
+            let state = state_of(&hit.y);
+            // while every panel is free, the event is a contact's onset
+            if self.contact.is_none() && !self.equations.touching {
                 self.contact = Some(ContactEvent::at(model, geometry, hit.t, &state));
                 if self.stop_at_contact {
                     self.stopped = true;
                     return Ok(false);
                 }
             }
+            // Under a law: every panel whose piece ended here (its event at
+            // or below 0; two panels may end theirs at once) takes its next.
             if law {
-                let (next, feature) = self.next_piece(geometry, &hit.y);
-                self.feature = feature;
-                match (mode, next) {
-                    (Mode::Free, _) => self.intervals.push((hit.t, None)),
-                    (_, Mode::Free) => {
+                let values: Vec<f64> = (0..self.pieces.len())
+                    .map(|i| Self::panel_event_value(model, geometry, i, self.pieces[i], &state))
+                    .collect();
+                let least = values.iter().copied().fold(f64::INFINITY, f64::min);
+                let touching_before = self.equations.touching;
+                for (i, value) in values.iter().enumerate() {
+                    if *value > 0.0 && *value > least {
+                        continue;
+                    }
+                    let before = self.pieces[i].mode;
+                    let next = self.next_piece(geometry, i, &state);
+                    self.pieces[i] = next;
+                    self.equations.modes[i] = next.mode;
+                    match (before, next.mode) {
+                        (Mode::Free, Mode::Touching(_)) => {
+                            self.panel_intervals[i].push((hit.t, None));
+                        }
+                        (Mode::Touching(_), Mode::Free) => {
+                            if let Some(last) = self.panel_intervals[i].last_mut() {
+                                last.1 = Some(hit.t);
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                self.generation += 1;
+                let touching = self.equations.modes.iter().any(|m| *m != Mode::Free);
+                self.equations.touching = touching;
+                match (touching_before, touching) {
+                    (false, true) => self.intervals.push((hit.t, None)),
+                    (true, false) => {
                         if let Some(last) = self.intervals.last_mut() {
                             last.1 = Some(hit.t);
                         }
                     }
                     _ => {}
                 }
-                self.equations.mode = next;
             }
         }
         Ok(true)
@@ -439,6 +599,14 @@ impl<I: Integrator<N>> Solver for AnalyticSolver<'_, I> {
 
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
         self.intervals.clone()
+    }
+
+    fn panel_contact_intervals(&self) -> Vec<Vec<(f64, Option<f64>)>> {
+        self.panel_intervals.clone()
+    }
+
+    fn contact_substeps(&self) -> u64 {
+        self.integrator.limited_substeps()
     }
 
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {

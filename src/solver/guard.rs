@@ -159,6 +159,14 @@ impl Solver for Guarded<'_> {
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
         self.inner.contact_intervals()
     }
+
+    fn panel_contact_intervals(&self) -> Vec<Vec<(f64, Option<f64>)>> {
+        self.inner.panel_contact_intervals()
+    }
+
+    fn contact_substeps(&self) -> u64 {
+        self.inner.contact_substeps()
+    }
 }
 
 /// The bound in words, for messages.

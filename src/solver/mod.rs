@@ -165,6 +165,19 @@ pub trait Solver {
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
         Vec::new()
     }
+
+    /// Under a `[contact]` law: per panel, in panel order, (onset, release)
+    /// of every contact with it so far.
+    fn panel_contact_intervals(&self) -> Vec<Vec<(f64, Option<f64>)>> {
+        Vec::new()
+    }
+
+    /// The steps the solver split into substeps so far to keep the contact
+    /// force stable while it acts: how many substeps those took (0 when
+    /// every step was short enough, and for DOP853, which chooses its own).
+    fn contact_substeps(&self) -> u64 {
+        0
+    }
 }
 
 /// The fewest 10 kHz samples a contact must span for its HIC to count.

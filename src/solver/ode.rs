@@ -6,6 +6,14 @@
 /// A first-order ODE system y' = f(t, y).
 pub trait OdeSystem<const N: usize> {
     fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N];
+
+    /// The longest step a fixed-step integrator may take from (t, y) and
+    /// stay stable: a force far stiffer than the rest (a contact) declares
+    /// it while it acts, and [`Rk4`] splits a longer step into substeps
+    /// (an adaptive integrator chooses its own steps). Infinite by default.
+    fn step_limit(&self, _t: f64, _y: &[f64; N]) -> f64 {
+        f64::INFINITY
+    }
 }
 
 /// Why an integration stopped early.
@@ -128,6 +136,11 @@ pub trait Integrator<const N: usize> {
         event: Option<G>,
         at_event: AtEvent,
     ) -> Result<Option<Event<N>>, OdeFailure>;
+    /// Substeps taken so far where a step was split to keep within the
+    /// system's [`OdeSystem::step_limit`] (0 for an adaptive integrator).
+    fn limited_substeps(&self) -> u64 {
+        0
+    }
     /// [`advance_watching`](Self::advance_watching) with no event.
     fn advance_within<S: OdeSystem<N>>(
         &mut self,
@@ -156,6 +169,9 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
     fn derivative<S: OdeSystem<N>>(&mut self, system: &S) -> [f64; N] {
         Rk4::derivative(self, system)
     }
+    fn limited_substeps(&self) -> u64 {
+        self.substeps
+    }
     /// RK4 lands every step sequence on `t1`, so `horizon` changes nothing.
     fn advance_watching<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
         &mut self,
@@ -178,7 +194,13 @@ pub struct Rk4<const N: usize> {
     y: [f64; N],
     max_step: f64,
     dydt: Option<[f64; N]>,
+    /// Substeps taken in steps split by the system's step limit.
+    substeps: u64,
 }
+
+/// The most substeps one step may be split into by the system's step
+/// limit: beyond it the limit is not a stiffness a step can follow.
+pub const MAX_SUBSTEPS: u64 = 1 << 16;
 
 impl<const N: usize> Rk4<N> {
     pub fn new(t0: f64, y0: [f64; N], max_step: f64) -> Self {
@@ -187,6 +209,7 @@ impl<const N: usize> Rk4<N> {
             y: y0,
             max_step,
             dydt: None,
+            substeps: 0,
         }
     }
 
@@ -245,6 +268,23 @@ impl<const N: usize> Rk4<N> {
             if i > 0 {
                 k1 = system.derivative(t, &y);
             }
+            if system.step_limit(t, &y) < step {
+                // a stiff force acts: this step in substeps within its limit
+                let t_next = if i + 1 == n {
+                    t1
+                } else {
+                    t0 + (i + 1) as f64 * h
+                };
+                match self.substeps_across(system, (t, t_next), y, k1, &event, g, at_event)? {
+                    Substepped::Stopped(hit) => return Ok(Some(hit)),
+                    Substepped::Reached { y: y_next, g: g1, hit } => {
+                        y = y_next;
+                        g = g1;
+                        found = found.or(hit);
+                    }
+                }
+                continue;
+            }
             let y_next = rk4_step(system, t, &y, &k1, step);
             if !y_next.iter().all(|v| v.is_finite()) {
                 return Err(OdeFailure::NonFinite { t });
@@ -276,6 +316,85 @@ impl<const N: usize> Rk4<N> {
         self.y = y;
         self.dydt = None;
         Ok(found)
+    }
+}
+
+/// How a step split into substeps ended.
+enum Substepped<const N: usize> {
+    /// At an event, with [`AtEvent::Stop`]: the integrator's point is there.
+    Stopped(Event<N>),
+    /// At the step's end: the state, the event function there, and an event
+    /// passed on the way (with [`AtEvent::Continue`]).
+    Reached {
+        y: [f64; N],
+        g: Option<f64>,
+        hit: Option<Event<N>>,
+    },
+}
+
+impl<const N: usize> Rk4<N> {
+    /// One step from (t0, y) to t1 in equal substeps no longer than the
+    /// system's step limit, the limit asked again at each substep's start
+    /// (a force that stiffens as it acts splits the rest further, by
+    /// powers of two); the event watched as in
+    /// [`advance_watching`](Self::advance_watching).
+    #[allow(clippy::too_many_arguments)]
+    fn substeps_across<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
+        &mut self,
+        system: &S,
+        (t0, t1): (f64, f64),
+        mut y: [f64; N],
+        mut k1: [f64; N],
+        event: &Option<G>,
+        mut g: Option<f64>,
+        at_event: AtEvent,
+    ) -> Result<Substepped<N>, OdeFailure> {
+        let span = t1 - t0;
+        let limit = system.step_limit(t0, &y);
+        let mut n = (span / limit).ceil().max(2.0).min(MAX_SUBSTEPS as f64) as u64;
+        let mut j = 0u64;
+        let mut found = None;
+        while j < n {
+            let t = t0 + span * (j as f64 / n as f64);
+            if j > 0 {
+                k1 = system.derivative(t, &y);
+                // stiffened: split what is left twice as fine
+                while n < MAX_SUBSTEPS && system.step_limit(t, &y) < span / n as f64 {
+                    n *= 2;
+                    j *= 2;
+                }
+            }
+            let t_next = if j + 1 == n {
+                t1
+            } else {
+                t0 + span * ((j + 1) as f64 / n as f64)
+            };
+            let step = t_next - t;
+            let y_next = rk4_step(system, t, &y, &k1, step);
+            self.substeps += 1;
+            if !y_next.iter().all(|v| v.is_finite()) {
+                return Err(OdeFailure::NonFinite { t });
+            }
+            if let (Some(event), Some(g0)) = (event, g) {
+                let g1 = event(t_next, &y_next);
+                if found.is_none() && g0 > 0.0 && g1 <= 0.0 {
+                    let at = |s: f64| rk4_step(system, t, &y, &k1, s);
+                    let s = bracketed_root(|s| event(t + s, &at(s)), g0, step, g1, EVENT_TOL);
+                    let hit = Event { t: t + s, y: at(s) };
+                    if at_event == AtEvent::Stop {
+                        self.t = hit.t;
+                        self.y = hit.y;
+                        self.dydt = None;
+                        return Ok(Substepped::Stopped(hit));
+                    }
+                    found = Some(hit);
+                }
+                g = Some(g1);
+            }
+            y = y_next;
+            j += 1;
+        }
+        Ok(Substepped::Reached { y, g, hit: found })
     }
 }
 

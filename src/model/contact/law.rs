@@ -122,6 +122,46 @@ pub fn penetration_from(model: &Model, gap: Gap, s: &State) -> (Gap, f64, f64) {
     (gap, (-gap.distance_m).max(0.0), rate)
 }
 
+/// The penetration of panel `i` and its rate (geometry only).
+pub fn panel_penetration(
+    model: &Model,
+    geometry: &ContactGeometry,
+    i: usize,
+    s: &State,
+) -> (Gap, f64, f64) {
+    penetration_from(model, geometry.gap_to(i, model.head_center_rel_m(s)), s)
+}
+
+/// One panel's contact at a state, on the branch its penetration rate
+/// gives: what a sample reports of it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PanelContact {
+    /// Penetration δ ≥ 0 \[m\].
+    pub delta_m: f64,
+    /// The panel's force on the head \[N\], body 1's axes.
+    pub force_n: [f64; 2],
+}
+
+/// Every panel's contact at a state, in panel order (each panel pushes
+/// with its own law: the forces add).
+pub fn panel_contacts(
+    model: &Model,
+    geometry: &ContactGeometry,
+    law: &ContactLaw,
+    s: &State,
+) -> Vec<PanelContact> {
+    (0..geometry.panels.len())
+        .map(|i| {
+            let p = panel_penetration(model, geometry, i, s);
+            PanelContact {
+                delta_m: p.1,
+                force_n: response_by_rate(model, geometry, law, s, p)
+                    .map_or([0.0; 2], |r| r.force_n),
+            }
+        })
+        .collect()
+}
+
 /// The force on the branch the penetration rate gives (loading while δ̇ > 0):
 /// what a sample reports, and what the engine applies, having no events.
 pub fn response_by_rate(

@@ -288,6 +288,35 @@ impl ContactGeometry {
         }
     }
 
+    /// A lower bound of the gap to panel `i` from its bounding circle.
+    fn panel_gap_lower_bound_m(&self, i: usize, center: [f64; 2]) -> f64 {
+        let p = &self.panels[i];
+        (center[0] - p.bound.0[0]).hypot(center[1] - p.bound.0[1]) - p.bound.1 - self.head.radius_m
+    }
+
+    /// [`clearance_m`](Self::clearance_m) for panel `i` alone: the gap to it
+    /// where it may be small, else the positive bound; its sign is the gap's.
+    pub fn panel_clearance_m(&self, i: usize, center: [f64; 2]) -> f64 {
+        let bound = self.panel_gap_lower_bound_m(i, center);
+        if bound > 0.0 {
+            bound
+        } else {
+            self.gap_to(i, center).distance_m
+        }
+    }
+
+    /// The gap between the head centred at `center` and panel `i`.
+    pub fn gap_to(&self, i: usize, center: [f64; 2]) -> Gap {
+        gap(&self.head, center, &self.panels[i], i)
+    }
+
+    /// The gaps to every panel, in panel order.
+    pub fn gaps(&self, center: [f64; 2]) -> Vec<Gap> {
+        (0..self.panels.len())
+            .map(|i| self.gap_to(i, center))
+            .collect()
+    }
+
     /// The panel nearest a centre and its feature nearest it: where a
     /// contact begins.
     pub fn nearest_feature(&self, center: [f64; 2]) -> (usize, Feature) {
