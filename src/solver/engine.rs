@@ -245,10 +245,10 @@ impl RapierOccupant {
         }
     }
 
-    /// Sets the contact force for the next step: `force` on body 3 at
-    /// `point` (world frame) and its reaction on body 1 through the panel;
-    /// `None` clears it. Rapier keeps user forces until they are reset.
-    fn set_contact_force(&mut self, contact: Option<PointForce>) {
+    /// Sets the contact forces for the next step: each on body 3 at its
+    /// point (world frame) and its reaction on body 1 through the panel;
+    /// none clears them. Rapier keeps user forces until they are reset.
+    fn set_contact_forces(&mut self, contacts: &[PointForce]) {
         let (b1, [_, b3]) = self.bodies;
         // `reset_forces` clears only the force: the moment that
         // `add_force_at_point` adds about the CG is kept (and would pile up
@@ -257,7 +257,7 @@ impl RapierOccupant {
             self.world.bodies[body].reset_forces(false);
             self.world.bodies[body].reset_torques(false);
         }
-        if let Some((f, p)) = contact {
+        for (f, p) in contacts {
             let point = Vector::new(p[0], p[1]);
             self.world.bodies[b3].add_force_at_point(Vector::new(f[0], f[1]), point, true);
             // the reaction through the panel; a prescribed body 1 takes it
@@ -450,49 +450,44 @@ fn interpolate_state(a: (f64, State), b: (f64, State), t: f64) -> State {
 /// A force and the world point it acts at.
 type PointForce = ([f64; 2], [f64; 2]);
 
-/// The explicit contact force's step limit at the current penetration:
-/// the law's local stiffness e·k·δ^(e−1) and damping on the head's least
-/// effective mass (`limits::least_contact_mass_kg`) must keep ω·h within
-/// [`limits::EXPLICIT_MAX_OMEGA_DT`] of the damped bound, and friction's
-/// slip damping μ·F_n/v_reg within h·c/m ≤ 1 (half its explicit bound 2).
-/// The error holds what was exceeded and the step that would do.
-fn check_explicit_step(
+/// The explicit contact force's longest stable step at a state, over the
+/// touching panels (their forces add, so do their stiffnesses and
+/// dampers): the law's local stiffness e·k·δ^(e−1) and damping on the
+/// head's least effective mass (`limits::least_contact_mass_kg`) keep ω·h
+/// within [`limits::EXPLICIT_MAX_OMEGA_DT`] of the damped bound, and
+/// friction's slip damping μ·F_n/v_reg keeps h·c/m ≤ 1 (half its explicit
+/// bound 2). `touching`: per touching panel, (δ, F_n).
+fn explicit_step_limit(
     law: &crate::model::contact::law::ContactLaw,
     mass: f64,
-    delta: f64,
-    force: [f64; 2],
-    h: f64,
-) -> Result<(), (String, f64)> {
-    use super::limits::{ContactSpring, EXPLICIT_MAX_OMEGA_DT};
-    let spring = ContactSpring::of(law, mass, delta);
-    let (k_local, omega, bound) = (
-        spring.stiffness_n_per_m,
-        spring.omega_rad_per_s,
-        spring.explicit_max_omega_dt,
-    );
-    let slip_damping =
-        law.friction * force[0].hypot(force[1]) / crate::model::contact::law::FRICTION_SLIP_M_PER_S;
-    let mut needed = f64::INFINITY;
-    let mut causes = Vec::new();
-    if omega * h > bound {
-        needed = bound / omega;
-        causes.push(format!(
-            "its stiffness {k_local:.4e} N/m (at a penetration of {delta:.4e} m) on the head's least effective mass {mass:.4} kg gives ω·dt = {:.3}, beyond {bound:.3}",
-            omega * h
-        ));
+    touching: &[(f64, f64)],
+) -> f64 {
+    use super::limits::{EXPLICIT_MAX_OMEGA_DT, explicit_stability_omega_dt};
+    let (mut k, mut slip) = (0.0, 0.0);
+    for &(delta, f_n) in touching {
+        k += super::limits::ContactSpring::of(law, mass, delta).stiffness_n_per_m;
+        slip += law.friction * f_n / crate::model::contact::law::FRICTION_SLIP_M_PER_S;
     }
-    if h * slip_damping / mass > EXPLICIT_MAX_OMEGA_DT {
-        needed = needed.min(EXPLICIT_MAX_OMEGA_DT * mass / slip_damping);
-        causes.push(format!(
-            "friction's slip damping μ·F_n/v_reg = {slip_damping:.4e} N·s/m on the head's least effective mass {mass:.4} kg gives dt·c/m = {:.3}, beyond {EXPLICIT_MAX_OMEGA_DT}",
-            h * slip_damping / mass
-        ));
-    }
-    if !causes.is_empty() {
-        return Err((causes.join("; "), needed));
-    }
-    Ok(())
+    let c = law.damping_n_s_per_m * touching.len() as f64;
+    let omega = (k / mass).sqrt();
+    let zeta = c / (2.0 * (k * mass).sqrt());
+    let spring = if omega > 0.0 {
+        EXPLICIT_MAX_OMEGA_DT * explicit_stability_omega_dt(zeta) / 2.0 / omega
+    } else {
+        f64::INFINITY
+    };
+    let friction = if slip > 0.0 {
+        EXPLICIT_MAX_OMEGA_DT * mass / slip
+    } else {
+        f64::INFINITY
+    };
+    spring.min(friction)
 }
+
+/// The most substeps the engine splits one step into for the contact
+/// (a power of two): below dt/4096 the law is not a stiffness a step can
+/// follow, and the run stops naming the law, not a step.
+const MAX_CONTACT_SUBSTEPS: u64 = 1 << 12;
 
 /// Time resolution of the contact crossing inside a step \[s\].
 const CONTACT_ROOT_TOL_S: f64 = 1e-12;
@@ -571,13 +566,20 @@ fn earliest<T>(a: Option<(f64, T)>, b: Option<(f64, T)>) -> Option<(f64, T)> {
 /// time, and room for the steps a switch of the law adds.
 const WINDOW: usize = 8;
 
-/// What changes at an event while the law acts.
+/// What changes at an event of a panel while the law acts.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Switch {
-    /// The law's mode.
+    /// The law's mode on the panel.
     Law(Mode),
-    /// The feature of panel `.0` nearest the head's centre.
-    Feature(usize, Feature),
+    /// The panel's feature nearest the head's centre.
+    Feature(Feature),
+}
+
+/// The contact forces to hold over a (sub)step and the longest step they
+/// are stable over \[s\].
+struct Forces {
+    points: Vec<PointForce>,
+    limit_s: f64,
 }
 
 /// One engine run at one step length.
@@ -596,22 +598,32 @@ struct EngineRun<'m> {
     piece: u32,
     dynamics: Dynamics,
     dt_s: f64,
-    /// The head's gap at the latest step, while watching for contact.
+    /// The scenario's step (the coarse run's): the contact's substeps are
+    /// counted against it, so the runs at dt and dt/2 split alike.
+    dt_ref_s: f64,
+    /// Without a law: the head's gap at the latest step, while watching for
+    /// the first contact.
     gap: Option<Gap>,
+    /// Under a law: the head's gap to every panel at the latest step.
+    gaps: Vec<Gap>,
     contact: Option<ContactEvent>,
-    /// Under a law: the law's mode, switched at its events, where the steps
-    /// land (so each smooth piece of the motion is stepped on its own, and
-    /// the runs at dt and dt/2 extrapolate piece by piece).
-    mode: Mode,
-    /// While touching under a law: the panel and its feature nearest the
-    /// head's centre, whose changes are events too.
-    feature: Option<(usize, Feature)>,
-    /// Under a law: (onset, release) of every contact.
+    /// Under a law, per panel: the law's mode, switched at its events, where
+    /// the steps land (so each smooth piece of the motion is stepped on its
+    /// own, and the runs at dt and dt/2 extrapolate piece by piece).
+    modes: Vec<Mode>,
+    /// Per panel while touching: its feature nearest the head's centre,
+    /// whose changes are events too.
+    features: Vec<Option<Feature>>,
+    /// Under a law: (onset, release) of every contact with any panel.
     intervals: Vec<(f64, Option<f64>)>,
+    /// The same per panel.
+    panel_intervals: Vec<Vec<(f64, Option<f64>)>>,
     stop_at_contact: bool,
     /// Under a law: the head's least effective mass on a panel, for the
     /// explicit force's step limit.
     contact_mass_kg: Option<f64>,
+    /// Substeps taken in steps split for the contact.
+    substeps: u64,
 }
 
 impl<'m> EngineRun<'m> {
@@ -628,24 +640,48 @@ impl<'m> EngineRun<'m> {
         let state = occupant.state(0.0);
         let mut window = VecDeque::with_capacity(WINDOW + 1);
         window.push_back((0.0, state));
-        let gap = model.contact.as_ref().map(|g| head_gap(model, g, &state));
+        let law = model.contact_law.is_some();
+        let center = model.head_center_rel_m(&state);
+        let gap = model
+            .contact
+            .as_ref()
+            .filter(|_| !law)
+            .map(|g| head_gap(model, g, &state));
+        let gaps = match (&model.contact, law) {
+            (Some(geometry), true) => geometry.gaps(center),
+            _ => Vec::new(),
+        };
+        // a run that starts touching starts loading (the analytic solver's
+        // limits refuse a start inside a panel)
+        let modes: Vec<Mode> = gaps
+            .iter()
+            .map(|g| {
+                if g.distance_m <= 0.0 {
+                    Mode::Touching(Branch::Loading)
+                } else {
+                    Mode::Free
+                }
+            })
+            .collect();
+        let features = modes
+            .iter()
+            .enumerate()
+            .map(|(i, m)| {
+                let geometry = model.contact.as_ref()?;
+                (*m != Mode::Free).then(|| geometry.panels[i].feature(center))
+            })
+            .collect();
+        let panels = gaps.len();
         EngineRun {
             model,
             works: VecDeque::from([0.0]),
             pieces: VecDeque::from([0]),
             piece: 0,
             dynamics: model.dynamics(),
-            // a run that starts touching starts loading (the analytic
-            // solver's limits refuse a start inside a panel)
-            mode: match gap {
-                Some(g) if g.distance_m <= 0.0 => Mode::Touching(Branch::Loading),
-                _ => Mode::Free,
-            },
-            feature: gap.filter(|g| g.distance_m <= 0.0).and_then(|_| {
-                let geometry = model.contact.as_ref()?;
-                Some(geometry.nearest_feature(model.head_center_rel_m(&state)))
-            }),
+            modes,
+            features,
             gap,
+            gaps,
             occupant,
             schedule: Schedule::new(
                 grid,
@@ -655,44 +691,123 @@ impl<'m> EngineRun<'m> {
             ),
             window,
             dt_s,
+            dt_ref_s: settings.dt_s,
             contact: None,
             intervals: Vec::new(),
+            panel_intervals: vec![Vec::new(); panels],
             stop_at_contact,
             contact_mass_kg: super::limits::least_contact_mass_kg(model),
+            substeps: 0,
         }
     }
 
-    /// Steps the occupant from `before` by `h` under `force`, to time `t`.
+    /// Steps the occupant from `before` by `h` to time `t`, under `forces`
+    /// (the contact's at `before`, `None` while nothing touches). When the
+    /// contact's stable step is shorter than the scenario's, the step is
+    /// split into 2, 4, … equal substeps, the forces taken afresh at each
+    /// (a power of two of the scenario's step, so the runs at dt and dt/2
+    /// split alike and extrapolate); a law that stiffens as it acts splits
+    /// the rest of the step further.
     fn take_step(
         &mut self,
         before: (f64, State),
         h: f64,
         t: f64,
-        force: Option<PointForce>,
+        forces: Option<Forces>,
     ) -> Result<(f64, State), SolveError> {
-        self.occupant.set_contact_force(force);
-        self.occupant.step(before.0, h);
+        let Some(forces) = forces else {
+            return self.rapier_step(before.0, h, t, &[]);
+        };
+        let mut n = self.substeps_for(before.0, forces.limit_s)?;
+        if n == 1 {
+            return self.rapier_step(before.0, h, t, &forces.points);
+        }
+        let (t0, mut state, mut forces) = (before.0, before.1, forces);
+        let mut j = 0u64;
+        while j < n {
+            let t_j = t0 + h * (j as f64 / n as f64);
+            if j > 0 {
+                let geometry = self.model.contact.as_ref().expect("a law has panels");
+                let gaps = geometry.gaps(self.model.head_center_rel_m(&state));
+                forces = self
+                    .contact_forces(&state, &gaps)
+                    .expect("touching while substepping");
+                let needed = self.substeps_for(t_j, forces.limit_s)?;
+                while n < needed {
+                    n *= 2;
+                    j *= 2;
+                }
+            }
+            let t_next = if j + 1 == n {
+                t
+            } else {
+                t0 + h * ((j + 1) as f64 / n as f64)
+            };
+            state = self
+                .rapier_step(t_j, t_next - t_j, t_next, &forces.points)?
+                .1;
+            self.substeps += 1;
+            j += 1;
+        }
+        Ok((t, state))
+    }
+
+    /// One Rapier step of `h` from `t0` under the contact forces `points`.
+    fn rapier_step(
+        &mut self,
+        t0: f64,
+        h: f64,
+        t: f64,
+        points: &[PointForce],
+    ) -> Result<(f64, State), SolveError> {
+        self.occupant.set_contact_forces(points);
+        self.occupant.step(t0, h);
         let state = self.occupant.state(t);
         if !state.is_finite() {
             return Err(SolveError::NonFinite {
                 solver: SolverKind::Engine,
-                t_s: before.0,
+                t_s: t0,
                 step: StepAdvice::fixed(SolverKind::Engine, self.dt_s),
             });
         }
         Ok((t, state))
     }
 
+    /// The substeps per step the contact's stable step `limit_s` asks for:
+    /// the least power of two that splits the scenario's step within it.
+    fn substeps_for(&self, t: f64, limit_s: f64) -> Result<u64, SolveError> {
+        if self.dt_ref_s <= limit_s {
+            return Ok(1);
+        }
+        let mut n = 2u64;
+        while self.dt_ref_s / n as f64 > limit_s {
+            if n >= MAX_CONTACT_SUBSTEPS {
+                return Err(SolveError::ContactTooStiff {
+                    t_s: t,
+                    substep_s: limit_s,
+                    most: MAX_CONTACT_SUBSTEPS,
+                    dt_s: self.dt_ref_s,
+                });
+            }
+            n *= 2;
+        }
+        Ok(n)
+    }
+
     fn step(&mut self) -> Result<(), SolveError> {
         let k = self.schedule.interval();
         let (h, t) = self.schedule.next();
         let before = *self.window.back().expect("the window is never empty");
-        let force = self.contact_force(before.0, &before.1, h)?;
         let law = self.model.contact_law.is_some();
-        let mut after = self.take_step(before, h, t, force)?;
+        let forces = if law {
+            self.contact_forces(&before.1, &self.gaps)
+        } else {
+            None
+        };
+        let mut after = self.take_step(before, h, t, forces)?;
         let mut piece = self.piece;
         if law {
-            (after, piece) = self.land_on_switch(before, after, k, force)?;
+            (after, piece) = self.land_on_switch(before, after, k)?;
         }
         // Under a pulse, the work the prescribed motion did over the step:
         // the mean speed times the occupant's change of momentum along x.
@@ -733,27 +848,52 @@ impl<'m> EngineRun<'m> {
         }
     }
 
+    /// The earliest switch of any panel inside a step, from each panel's
+    /// gaps at both ends, and every other panel's switch at the same time
+    /// (identical panels switch together): (time, [(panel, switch)]).
+    fn switches_in(
+        &self,
+        before: (f64, State),
+        g0s: &[Gap],
+        after: (f64, State),
+        g1s: &[Gap],
+    ) -> Option<(f64, Vec<(usize, Switch)>)> {
+        let mut found: Vec<(f64, usize, Switch)> = Vec::new();
+        for i in 0..self.modes.len() {
+            let cubic = self.gap_cubic(before, g0s[i], after, g1s[i]);
+            let law = switch_in(self.modes[i], &cubic).map(|(t, m)| (t, Switch::Law(m)));
+            if let Some((t, switch)) = earliest(law, self.feature_switch(i, before, after)) {
+                found.push((t, i, switch));
+            }
+        }
+        let t_c = found.iter().map(|f| f.0).fold(f64::INFINITY, f64::min);
+        (t_c.is_finite()).then(|| {
+            let at_once = found
+                .iter()
+                .filter(|f| f.0 <= t_c + CONTACT_ROOT_TOL_S)
+                .map(|f| (f.1, f.2))
+                .collect();
+            (t_c, at_once)
+        })
+    }
+
     /// Under a law, after a step from `before` to `after`: when the law
-    /// switched inside it, the step is taken again from `before`, shorter,
-    /// to end on the switch, and the rest of output interval `k` is stepped
-    /// afresh from there. Returns the state the step ended at and the
-    /// smooth piece the step was in.
+    /// switched inside it on some panel, the step is taken again from
+    /// `before`, shorter, to end on the switch, and the rest of output
+    /// interval `k` is stepped afresh from there. Returns the state the step
+    /// ended at and the smooth piece the step was in.
     fn land_on_switch(
         &mut self,
         before: (f64, State),
         after: (f64, State),
         k: usize,
-        force: Option<PointForce>,
     ) -> Result<((f64, State), u32), SolveError> {
         let piece = self.piece;
         let geometry = self.model.contact.as_ref().expect("a law has panels");
-        let g0 = self.gap.expect("under a law the gap is always tracked");
-        let g1 = head_gap(self.model, geometry, &after.1);
-        self.gap = Some(g1);
-        let cubic = self.gap_cubic(before, g0, after, g1);
-        let law_switch = switch_in(self.mode, &cubic).map(|(t, m)| (t, Switch::Law(m)));
-        let feature_switch = self.feature_switch(before, after);
-        let Some((t_c, next)) = earliest(law_switch, feature_switch) else {
+        let g0s = std::mem::take(&mut self.gaps);
+        let g1s = geometry.gaps(self.model.head_center_rel_m(&after.1));
+        let Some((t_c, next)) = self.switches_in(before, &g0s, after, &g1s) else {
+            self.gaps = g1s;
             return Ok((after, piece));
         };
         let h = after.0 - before.0;
@@ -761,30 +901,37 @@ impl<'m> EngineRun<'m> {
         if t_c - before.0 <= min_step {
             // at the step's start: take the whole step again in the new mode
             self.occupant.restore(&before.1);
-            self.gap = Some(g0);
-            self.switch(before.0, next, &before.1);
-            let force = self.contact_force(before.0, &before.1, h)?;
-            let after = self.take_step(before, h, after.0, force)?;
-            self.gap = Some(head_gap(self.model, geometry, &after.1));
+            self.switch(before.0, &next, &before.1, &g0s);
+            let forces = self.contact_forces(&before.1, &g0s);
+            let after = self.take_step(before, h, after.0, forces)?;
+            self.gaps = geometry.gaps(self.model.head_center_rel_m(&after.1));
             return Ok((after, self.piece));
         }
         if after.0 - t_c <= min_step {
-            self.switch(after.0, next, &after.1);
+            self.switch(after.0, &next, &after.1, &g1s);
+            self.gaps = g1s;
             return Ok((after, piece));
         }
         self.occupant.restore(&before.1);
-        let landed = self.take_step(before, t_c - before.0, t_c, force)?;
+        let forces = self.contact_forces(&before.1, &g0s);
+        let landed = self.take_step(before, t_c - before.0, t_c, forces)?;
         self.schedule.restart(k, t_c);
-        self.gap = Some(head_gap(self.model, geometry, &landed.1));
-        self.switch(t_c, next, &landed.1);
+        let gaps = geometry.gaps(self.model.head_center_rel_m(&landed.1));
+        self.switch(t_c, &next, &landed.1, &gaps);
+        self.gaps = gaps;
         Ok((landed, piece))
     }
 
-    /// Where the feature of the panel nearest the head's centre changes
-    /// inside a step, while touching: the margin of its region on the cubic
-    /// through the centre's positions and velocities at both ends.
-    fn feature_switch(&self, before: (f64, State), after: (f64, State)) -> Option<(f64, Switch)> {
-        let (panel, feature) = self.feature?;
+    /// Where the feature of panel `panel` nearest the head's centre changes
+    /// inside a step, while touching it: the margin of its region on the
+    /// cubic through the centre's positions and velocities at both ends.
+    fn feature_switch(
+        &self,
+        panel: usize,
+        before: (f64, State),
+        after: (f64, State),
+    ) -> Option<(f64, Switch)> {
+        let feature = self.features[panel]?;
         let panel_shape = &self.model.contact.as_ref()?.panels[panel];
         let (c0, c1) = (
             self.model.head_center_rel_m(&before.1),
@@ -812,42 +959,71 @@ impl<'m> EngineRun<'m> {
             return None;
         }
         let t = first_root(|t| margin(t).0, before.0, after.0);
-        Some((t, Switch::Feature(panel, margin(t).1)))
+        Some((t, Switch::Feature(margin(t).1)))
     }
 
-    /// The law switches to `next` at `t` (state `s`), or the feature nearest
-    /// the head does: contacts begin and end here, and the first one is
-    /// reported. Nothing past t_end happened in the run (the steps beyond
-    /// only serve the differences at t_end).
-    fn switch(&mut self, t: f64, next: Switch, s: &State) {
+    /// The panels' switches `next` happen at `t` (state `s`, the gaps there
+    /// `gaps`): contacts begin and end here, and the first one is reported.
+    /// Nothing past t_end happened in the run (the steps beyond only serve
+    /// the differences at t_end).
+    fn switch(&mut self, t: f64, next: &[(usize, Switch)], s: &State, gaps: &[Gap]) {
         self.piece += 1;
-        let next = match next {
-            Switch::Feature(panel, feature) => {
-                self.feature = Some((panel, feature));
-                return;
-            }
-            Switch::Law(mode) => mode,
-        };
-        let before = self.mode;
-        self.mode = next;
+        let touching_before = self.modes.iter().any(|m| *m != Mode::Free);
+        let center = self.model.head_center_rel_m(s);
         let geometry = self.model.contact.as_ref().expect("a law has panels");
-        self.feature = match next {
-            Mode::Free => None,
-            Mode::Touching(_) => self
-                .feature
-                .or_else(|| Some(geometry.nearest_feature(self.model.head_center_rel_m(s)))),
-        };
+        let mut changes: Vec<(usize, Mode, Mode)> = Vec::new();
+        for &(i, switch) in next {
+            let mode = match switch {
+                Switch::Feature(feature) => {
+                    self.features[i] = Some(feature);
+                    continue;
+                }
+                Switch::Law(mode) => mode,
+            };
+            changes.push((i, self.modes[i], mode));
+            self.modes[i] = mode;
+            self.features[i] = match mode {
+                Mode::Free => None,
+                Mode::Touching(_) => self.features[i].or(Some(geometry.panels[i].feature(center))),
+            };
+        }
+        // A panel whose event the landing passed (its own fell within the
+        // step's error of this one) switches here too: a free panel the
+        // head already penetrates begins its contact.
+        for (i, gap) in gaps.iter().enumerate() {
+            if self.modes[i] == Mode::Free
+                && gap.distance_m <= 0.0
+                && next.iter().all(|(j, _)| *j != i)
+            {
+                let mode = Mode::Touching(Branch::Loading);
+                changes.push((i, Mode::Free, mode));
+                self.modes[i] = mode;
+                self.features[i] = Some(geometry.panels[i].feature(center));
+            }
+        }
         if t > self.schedule.grid.t_end_s() {
             return;
         }
-        match (before, next) {
-            (Mode::Free, _) => {
+        for (i, from, to) in changes {
+            match (from, to) {
+                (Mode::Free, Mode::Touching(_)) => self.panel_intervals[i].push((t, None)),
+                (Mode::Touching(_), Mode::Free) => {
+                    if let Some(last) = self.panel_intervals[i].last_mut() {
+                        last.1 = Some(t);
+                    }
+                }
+                _ => {}
+            }
+        }
+        let touching = self.modes.iter().any(|m| *m != Mode::Free);
+        match (touching_before, touching) {
+            (false, true) => {
                 self.intervals.push((t, None));
                 if self.contact.is_none() {
                     self.contact = Some(ContactEvent::at(self.model, geometry, t, s));
                 }
             }
-            (_, Mode::Free) => {
+            (true, false) => {
                 if let Some(last) = self.intervals.last_mut() {
                     last.1 = Some(t);
                 }
@@ -856,36 +1032,39 @@ impl<'m> EngineRun<'m> {
         }
     }
 
-    /// The contact law's force at the start of a step, from the engine's
-    /// state (explicit: held over the step) on the law's current branch, as
-    /// (force, world point); an error when the law has stiffened past the
-    /// explicit step's stability limit (a law with an exponent above 1, or
-    /// friction's slip damping).
-    fn contact_force(&self, t: f64, s: &State, h: f64) -> Result<Option<PointForce>, SolveError> {
-        let (Some(geometry), Some(law), Some(mass), Mode::Touching(branch)) = (
+    /// The contact law's forces at a state, from the engine's state
+    /// (explicit: held over the step) on each touching panel's branch, as
+    /// (force, world point), and the longest step they are stable over;
+    /// `None` while no panel touches. `gaps`: the gaps at that state.
+    fn contact_forces(&self, s: &State, gaps: &[Gap]) -> Option<Forces> {
+        let (Some(geometry), Some(law), Some(mass)) = (
             self.model.contact.as_ref(),
             self.model.contact_law.as_ref(),
             self.contact_mass_kg,
-            self.mode,
         ) else {
-            return Ok(None);
+            return None;
         };
-        // the gap at this state was queried after the step that reached it
-        let gap = self.gap.expect("under a law the gap is always tracked");
-        let p = penetration_from(self.model, gap, s);
-        let r = response_touching(self.model, geometry, law, s, branch, p);
-        check_explicit_step(law, mass, r.delta_m, r.force_n, h).map_err(|cause| {
-            SolveError::ContactTooStiff {
-                t_s: t,
-                dt_s: self.dt_s,
-                cause: cause.0,
-                dt_needed_s: cause.1,
-            }
-        })?;
         // body 1's frame is the world's, shifted by x1 (the car's frame
         // itself under a pulse)
         let x = self.occupant.body1_offset_m(s);
-        Ok(Some((r.force_n, [x + r.point_m[0], r.point_m[1]])))
+        let mut points = Vec::new();
+        let mut touching = Vec::new();
+        for (i, mode) in self.modes.iter().enumerate() {
+            let Mode::Touching(branch) = *mode else {
+                continue;
+            };
+            let p = penetration_from(self.model, gaps[i], s);
+            let r = response_touching(self.model, geometry, law, s, branch, p);
+            touching.push((r.delta_m, law.touching_force_n(p.1, p.2, branch)));
+            points.push((r.force_n, [x + r.point_m[0], r.point_m[1]]));
+        }
+        if points.is_empty() {
+            return None;
+        }
+        Some(Forces {
+            points,
+            limit_s: explicit_step_limit(law, mass, &touching),
+        })
     }
 
     /// Without a law: checks the head's gap after a step and locates the
@@ -1089,6 +1268,34 @@ impl Solver for EngineSolver<'_> {
             .collect()
     }
 
+    fn panel_contact_intervals(&self) -> Vec<Vec<(f64, Option<f64>)>> {
+        let Some(half) = &self.half else {
+            return self.run.panel_intervals.clone();
+        };
+        self.run
+            .panel_intervals
+            .iter()
+            .zip(&half.panel_intervals)
+            .map(|(coarse, fine)| {
+                coarse
+                    .iter()
+                    .zip(fine)
+                    .map(|(c, f)| {
+                        (
+                            extrapolate(c.0, f.0),
+                            c.1.zip(f.1).map(|(c, f)| extrapolate(c, f)),
+                        )
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Both runs' substeps, with `richardson`.
+    fn contact_substeps(&self) -> u64 {
+        self.run.substeps + self.half.as_ref().map_or(0, |h| h.substeps)
+    }
+
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
         let coarse = self.run.sample_at(t_s)?;
         let Some(half) = &mut self.half else {
@@ -1102,27 +1309,31 @@ impl Solver for EngineSolver<'_> {
         // the first-order error of their times); a contact one run sees and
         // the other misses (a graze) cannot be extrapolated. A switch one
         // run has passed well before `t_s` must be in the other.
-        let (of_coarse, of_fine) = (&self.run.intervals, &half.intervals);
-        let (n_coarse, n_fine) = (
-            switch_times(of_coarse).count(),
-            switch_times(of_fine).count(),
-        );
+        // Judged on the contacts with any panel and on each panel's.
         let settled = t_s - (100.0 * self.run.dt_s).max(1e-3);
-        let longer = if n_coarse <= n_fine {
-            of_fine
-        } else {
-            of_coarse
-        };
-        if switch_times(longer)
-            .skip(n_coarse.min(n_fine))
-            .any(|t| t <= settled)
-        {
-            return Err(SolveError::RichardsonMismatch {
-                t_s,
-                dt_s: self.run.dt_s,
-                coarse: n_coarse,
-                fine: n_fine,
-            });
+        let pairs = std::iter::once((&self.run.intervals, &half.intervals))
+            .chain(self.run.panel_intervals.iter().zip(&half.panel_intervals));
+        for (of_coarse, of_fine) in pairs {
+            let (n_coarse, n_fine) = (
+                switch_times(of_coarse).count(),
+                switch_times(of_fine).count(),
+            );
+            let longer = if n_coarse <= n_fine {
+                of_fine
+            } else {
+                of_coarse
+            };
+            if switch_times(longer)
+                .skip(n_coarse.min(n_fine))
+                .any(|t| t <= settled)
+            {
+                return Err(SolveError::RichardsonMismatch {
+                    t_s,
+                    dt_s: self.run.dt_s,
+                    coarse: n_coarse,
+                    fine: n_fine,
+                });
+            }
         }
         self.contact = match (&self.run.contact, &half.contact) {
             (Some(c), Some(f)) if c.panel == f.panel => Some(extrapolate_contact(c, f)),

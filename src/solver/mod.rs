@@ -124,16 +124,16 @@ pub enum SolveError {
         rtol: f64,
         atol: f64,
     },
-    /// The contact law stiffened past the engine's explicit stability limit
-    /// at this step (see [`limits`]).
+    /// The contact law needs substeps shorter than the engine splits a step
+    /// into: no step the user can set helps (see [`engine`]).
     #[error(
-        "engine solver: at t = {t_s} s the contact law outgrew the step engine.dt_s = {dt_s} s: {cause}; the explicit contact force is only stable below that: lower `engine.dt_s` to {dt_needed_s:.3e} s or less, or soften `[contact]`"
+        "engine solver: at t = {t_s} s the [contact] law needs steps of {substep_s:.3e} s to stay stable (its stiffness, damping and friction's slip damping on the head's least effective mass), shorter than the {most} substeps the engine splits engine.dt_s = {dt_s} s into: soften `contact.stiffness_n_per_m` (or lower `contact.friction`, `contact.damping_n_s_per_m`, `contact.exponent`)"
     )]
     ContactTooStiff {
         t_s: f64,
+        substep_s: f64,
+        most: u64,
         dt_s: f64,
-        cause: String,
-        dt_needed_s: f64,
     },
     /// The two runs of a Richardson pair saw different contacts.
     #[error(
