@@ -253,6 +253,16 @@ pub fn simulate_reporting(
                 figures[i].push(sample);
                 if let Some(injury) = &mut injuries[i] {
                     injury.push(sample);
+                    if let (Some(geometry), Some(law)) = (&model.contact, &model.contact_law)
+                        && geometry.panels.len() > 1
+                    {
+                        injury.push_panels(&crate::model::contact::law::panel_contacts(
+                            &model,
+                            geometry,
+                            law,
+                            &sample.state,
+                        ));
+                    }
                 } else if keep == Keep::Histories {
                     heads[i].push(sample);
                 }
@@ -287,9 +297,18 @@ pub fn simulate_reporting(
         Some(SolverResult {
             figures: figures[i].figures()?,
             contact: solvers[i].contact().cloned(),
-            injury: injuries[i]
-                .as_ref()
-                .and_then(|acc| acc.figures(solvers[i].contact_intervals())),
+            injury: injuries[i].as_ref().and_then(|acc| {
+                let names = model.contact.iter().flat_map(|g| &g.panels);
+                let panels = names
+                    .map(|p| p.name.clone())
+                    .zip(solvers[i].panel_contact_intervals())
+                    .collect();
+                acc.figures(
+                    solvers[i].contact_intervals(),
+                    panels,
+                    solvers[i].contact_substeps(),
+                )
+            }),
         })
     };
     if keep == Keep::Histories {

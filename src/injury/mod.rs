@@ -34,6 +34,29 @@ pub struct InjuryFigures {
     pub contact_duration_s: f64,
     /// (onset, release) of every contact; release `null` if still touching.
     pub contacts_s: Vec<(f64, Option<f64>)>,
+    /// The contact with each panel, in the scenario's order: every panel
+    /// the head penetrates pushes with its own law, so the figures above
+    /// are of the total force and the largest penetration.
+    pub panels: Vec<PanelFigures>,
+    /// Substeps the solver took where a step was longer than the contact's
+    /// stability limit (its stiffness, damping and friction's slip damping):
+    /// RK4's and the engine's (both runs of a Richardson pair) split such a
+    /// step into substeps the contact's force is stable over; 0 when every
+    /// step was short enough, and for DOP853, which chooses its own steps.
+    pub contact_substeps: u64,
+}
+
+/// One panel's contact figures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PanelFigures {
+    pub name: String,
+    /// The largest magnitude of this panel's force on the head \[N\].
+    pub peak_contact_force_n: f64,
+    pub max_penetration_m: f64,
+    /// Total time in contact with this panel \[s\].
+    pub contact_duration_s: f64,
+    /// (onset, release) of every contact with it.
+    pub contacts_s: Vec<(f64, Option<f64>)>,
 }
 
 /// Collects what the injury figures need while the samples stream by: the
@@ -45,6 +68,8 @@ pub struct InjuryAccumulator {
     ay_g: Vec<f64>,
     peak_force_n: f64,
     max_penetration_m: f64,
+    /// Per panel (with two or more): (peak force, largest penetration).
+    panel_peaks: Vec<(f64, f64)>,
 }
 
 impl InjuryAccumulator {
@@ -56,10 +81,48 @@ impl InjuryAccumulator {
         self.max_penetration_m = self.max_penetration_m.max(s.penetration_m);
     }
 
-    /// The figures, given the run's contact intervals; `None` for a run
-    /// shorter than 1 ms.
-    pub fn figures(&self, contacts: Vec<(f64, Option<f64>)>) -> Option<InjuryFigures> {
+    /// Each panel's contact at the sample just pushed (with two or more
+    /// panels; with one, the sample's own figures are the panel's).
+    pub fn push_panels(&mut self, panels: &[crate::model::contact::law::PanelContact]) {
+        self.panel_peaks.resize(panels.len(), (0.0, 0.0));
+        for (peak, c) in self.panel_peaks.iter_mut().zip(panels) {
+            peak.0 = peak.0.max(c.force_n[0].hypot(c.force_n[1]));
+            peak.1 = peak.1.max(c.delta_m);
+        }
+    }
+
+    /// The figures, given the run's contact intervals (with any panel, and
+    /// per panel with its name), and the substeps the contact took; `None`
+    /// for a run shorter than 1 ms.
+    pub fn figures(
+        &self,
+        contacts: Vec<(f64, Option<f64>)>,
+        panels: Vec<(String, Vec<(f64, Option<f64>)>)>,
+        contact_substeps: u64,
+    ) -> Option<InjuryFigures> {
         let t1 = *self.times.last()?;
+        let duration = |c: &[(f64, Option<f64>)]| {
+            c.iter().map(|(on, off)| off.unwrap_or(t1) - on).fold(0.0, |a, d| a + d)
+        };
+        let single = panels.len() == 1;
+        let panels = panels
+            .into_iter()
+            .enumerate()
+            .map(|(i, (name, contacts_s))| {
+                let (peak, depth) = if single {
+                    (self.peak_force_n, self.max_penetration_m)
+                } else {
+                    self.panel_peaks.get(i).copied().unwrap_or((0.0, 0.0))
+                };
+                PanelFigures {
+                    name,
+                    peak_contact_force_n: peak,
+                    max_penetration_m: depth,
+                    contact_duration_s: duration(&contacts_s),
+                    contacts_s,
+                }
+            })
+            .collect();
         let filtered = self.filtered_resultant();
         let t0 = filtered.first()?.0;
         let resultant: Vec<f64> = filtered.iter().map(|p| p.1).collect();
@@ -78,6 +141,8 @@ impl InjuryAccumulator {
             max_penetration_m: self.max_penetration_m,
             contact_duration_s,
             contacts_s: contacts,
+            panels,
+            contact_substeps,
         })
     }
 

@@ -458,6 +458,13 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                     rtol,
                     atol,
                 },
+                OdeFailure::StepLimit { t, limit } => SolveError::ContactTooStiff {
+                    solver: SolverKind::Analytic,
+                    t_s: t,
+                    substep_s: limit,
+                    most: super::ode::MAX_SUBSTEPS,
+                    dt_s: self.dt_s,
+                },
                 OdeFailure::TooManySteps { t, steps } => SolveError::Tolerances {
                     t_s: t,
                     cause: format!("it had taken {steps} steps, the most a run may take"),

@@ -783,6 +783,7 @@ impl<'m> EngineRun<'m> {
         while self.dt_ref_s / n as f64 > limit_s {
             if n >= MAX_CONTACT_SUBSTEPS {
                 return Err(SolveError::ContactTooStiff {
+                    solver: SolverKind::Engine,
                     t_s: t,
                     substep_s: limit_s,
                     most: MAX_CONTACT_SUBSTEPS,

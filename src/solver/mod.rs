@@ -124,12 +124,14 @@ pub enum SolveError {
         rtol: f64,
         atol: f64,
     },
-    /// The contact law needs substeps shorter than the engine splits a step
-    /// into: no step the user can set helps (see [`engine`]).
+    /// The contact law needs substeps shorter than the solver splits a step
+    /// into: no step the user can set helps.
     #[error(
-        "engine solver: at t = {t_s} s the [contact] law needs steps of {substep_s:.3e} s to stay stable (its stiffness, damping and friction's slip damping on the head's least effective mass), shorter than the {most} substeps the engine splits engine.dt_s = {dt_s} s into: soften `contact.stiffness_n_per_m` (or lower `contact.friction`, `contact.damping_n_s_per_m`, `contact.exponent`)"
+        "{} solver: at t = {t_s} s the [contact] law needs steps of {substep_s:.3e} s to stay stable (its stiffness, damping and friction's slip damping on the head's least effective mass), shorter than the {most} substeps it splits `{}` = {dt_s} s into: soften `contact.stiffness_n_per_m` (or lower `contact.friction`, `contact.damping_n_s_per_m`, `contact.exponent`)",
+        .solver.name(), .solver.step_key()
     )]
     ContactTooStiff {
+        solver: SolverKind,
         t_s: f64,
         substep_s: f64,
         most: u64,

@@ -26,6 +26,9 @@ pub enum OdeFailure {
     StepTooSmall { t: f64, h: f64 },
     /// An adaptive integrator took its most steps (`steps`) before `t`.
     TooManySteps { t: f64, steps: u64 },
+    /// The system's step limit at `t` was `limit`, shorter than
+    /// [`MAX_SUBSTEPS`] substeps of the step.
+    StepLimit { t: f64, limit: f64 },
 }
 
 fn axpy<const N: usize>(y: &[f64; N], h: f64, k: &[f64; N]) -> [f64; N] {
@@ -351,7 +354,11 @@ impl<const N: usize> Rk4<N> {
     ) -> Result<Substepped<N>, OdeFailure> {
         let span = t1 - t0;
         let limit = system.step_limit(t0, &y);
-        let mut n = (span / limit).ceil().max(2.0).min(MAX_SUBSTEPS as f64) as u64;
+        let too_stiff = |t: f64, limit: f64| OdeFailure::StepLimit { t, limit };
+        if span / limit > MAX_SUBSTEPS as f64 {
+            return Err(too_stiff(t0, limit));
+        }
+        let mut n = (span / limit).ceil().max(2.0) as u64;
         let mut j = 0u64;
         let mut found = None;
         while j < n {
@@ -359,7 +366,11 @@ impl<const N: usize> Rk4<N> {
             if j > 0 {
                 k1 = system.derivative(t, &y);
                 // stiffened: split what is left twice as fine
-                while n < MAX_SUBSTEPS && system.step_limit(t, &y) < span / n as f64 {
+                let limit = system.step_limit(t, &y);
+                while limit < span / n as f64 {
+                    if n >= MAX_SUBSTEPS {
+                        return Err(too_stiff(t, limit));
+                    }
                     n *= 2;
                     j *= 2;
                 }
