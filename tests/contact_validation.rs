@@ -218,3 +218,250 @@ fn contact_event_geometry_is_consistent() {
     );
     assert!(c.closing_speed_m_per_s > 0.0, "approaching");
 }
+
+// ---- Every panel the head penetrates pushes (issue 20, "Contact") ----
+
+use occupant::model::contact::law::ContactLaw;
+use occupant::scenario::AnalyticMethod;
+
+/// Stacked identical panels against one panel of twice their stiffness
+/// and damping: the same force law exactly (2·(kδ + cδ̇) = 2k·δ + 2c·δ̇),
+/// so the same motion to round-off. Measured: equal to the last bit in both
+/// solvers (HIC15 6080.742 analytic, 6080.750 engine; F + F is 2F exactly).
+const STACKED_HIC_REL_TOL: f64 = 1e-12;
+/// The engine against the analytic solver: `[tolerance] hic_rel`'s
+/// default, the bound `check` judges by.
+const CHECK_HIC_REL_TOL: f64 = 0.02;
+/// Energy through an undamped, elastic double contact (both panels storing
+/// k·δ²/2 at once): RK4's drift at 1e-4 s, measured 7.2e-11 (5.2e-6 when
+/// only the nearer panel pushed).
+const DOUBLE_CONTACT_ENERGY_DRIFT_MAX: f64 = 1e-7;
+
+fn impact() -> Scenario {
+    repository_scenario("paper_impact.toml")
+}
+
+fn with_law(mut s: Scenario, change: impl FnOnce(&mut ContactLaw)) -> Scenario {
+    change(s.contact.as_mut().expect("paper_impact has a [contact] law"));
+    s
+}
+
+fn injury(s: &Scenario, kind: SolverKind) -> occupant::injury::InjuryFigures {
+    solve(s, kind)
+        .unwrap_or_else(|e| panic!("{kind:?}: {e}"))
+        .injury
+        .expect("impact figures")
+}
+
+/// `paper_impact` with a second panel below the instrument panel and 2 cm
+/// ahead of its rear face (a knee bolster, say): the head, sliding down the
+/// instrument panel, meets it at 63.8 ms and is in both until 70.6 ms (up
+/// to 6.0 and 7.6 cm deep). Today's main let only the nearer push: HIC15
+/// 4981.5 (analytic) and 4988.9 (engine), a `check` FAIL; both pushing,
+/// 4798.3 and 4798.4.
+fn instrument_and_lower_panel() -> Scenario {
+    let mut s = impact();
+    s.name = "two_at_once".into();
+    s.panels.push(PanelSpec {
+        name: "lower_panel".into(),
+        points_m: vec![[0.57, -0.30], [0.80, -0.30], [0.80, 0.19], [0.57, 0.19]],
+    });
+    s
+}
+
+#[test]
+fn val_stacked_panels_equal_one_double_panel() {
+    // the issue's case: two identical panels, k = 2e5 N/m and c = 200 N·s/m
+    // each, gave HIC15 6591.4 (one panel's), where one panel of 4e5 and 400
+    // gives 6080.7
+    let mut stacked = impact();
+    let twin = PanelSpec {
+        name: "twin".into(),
+        ..stacked.panels[0].clone()
+    };
+    stacked.panels.push(twin);
+    let law = *stacked.contact.as_ref().unwrap();
+    assert_eq!(
+        (law.stiffness_n_per_m, law.damping_n_s_per_m),
+        (2e5, 200.0)
+    );
+    let double = with_law(impact(), |l| {
+        l.stiffness_n_per_m = 4e5;
+        l.damping_n_s_per_m = 400.0;
+    });
+    let mut hic = Vec::new();
+    for kind in [SolverKind::Analytic, SolverKind::Engine] {
+        let (two, one) = (injury(&stacked, kind), injury(&double, kind));
+        assert_close(
+            two.head.hic15 / one.head.hic15,
+            1.0,
+            STACKED_HIC_REL_TOL,
+            &format!("{kind:?}: HIC15 stacked / double"),
+        );
+        assert_close(
+            two.contact_duration_s,
+            one.contact_duration_s,
+            1e-9,
+            &format!("{kind:?}: contact duration"),
+        );
+        assert_close(
+            two.peak_contact_force_n / one.peak_contact_force_n,
+            1.0,
+            STACKED_HIC_REL_TOL,
+            &format!("{kind:?}: peak total force"),
+        );
+        // each panel pushes half the total, and both are reported
+        assert_eq!(two.panels.len(), 2);
+        for p in &two.panels {
+            assert_close(
+                p.peak_contact_force_n / (0.5 * one.peak_contact_force_n),
+                1.0,
+                STACKED_HIC_REL_TOL,
+                &format!("{kind:?}: {} pushes half", p.name),
+            );
+            assert_eq!(p.contacts_s.len(), 1, "{kind:?}: {}", p.name);
+        }
+        hic.push(two.head.hic15);
+    }
+    // far from one panel's 6591.4: both push
+    assert!(hic[0] < 6300.0, "stacked HIC15 {}", hic[0]);
+    assert_close(
+        hic[1] / hic[0],
+        1.0,
+        CHECK_HIC_REL_TOL,
+        "stacked: engine / analytic HIC15",
+    );
+}
+
+#[test]
+fn regress_two_panels_both_push() {
+    let s = instrument_and_lower_panel();
+    let mut hic = Vec::new();
+    for kind in [SolverKind::Analytic, SolverKind::Engine] {
+        let i = injury(&s, kind);
+        let [ip, lower] = i.panels.as_slice() else {
+            panic!("{kind:?}: two panels reported: {:?}", i.panels);
+        };
+        assert_eq!((ip.name.as_str(), lower.name.as_str()), ("instrument_panel", "lower_panel"));
+        let (a, b) = (ip.contacts_s[0], lower.contacts_s[0]);
+        let (a_off, b_off) = (a.1.expect("IP released"), b.1.expect("lower released"));
+        assert!(
+            b.0 < a_off && a.0 < b_off,
+            "{kind:?}: the contacts overlap: {a:?} {b:?}"
+        );
+        assert!(
+            ip.max_penetration_m > 0.01 && lower.max_penetration_m > 0.01,
+            "{kind:?}: both penetrated: {} {}",
+            ip.max_penetration_m,
+            lower.max_penetration_m
+        );
+        // one contact with the panels as a whole, from the first onset to
+        // the last release
+        assert_eq!(i.contacts_s.len(), 1, "{kind:?}: {:?}", i.contacts_s);
+        assert_close(i.contacts_s[0].0, a.0.min(b.0), 1e-12, "first onset");
+        assert_close(
+            i.contacts_s[0].1.unwrap(),
+            a_off.max(b_off),
+            1e-12,
+            "last release",
+        );
+        hic.push(i.head.hic15);
+    }
+    assert_close(
+        hic[1] / hic[0],
+        1.0,
+        CHECK_HIC_REL_TOL,
+        "both panels: engine / analytic HIC15",
+    );
+    // Energy balance: undamped and elastic, T + V with both panels' elastic
+    // energy is conserved while both push (with only the nearer pushing,
+    // the energy jumped where the nearer one changed).
+    let elastic = with_law(s, |l| {
+        l.damping_n_s_per_m = 0.0;
+        l.unloading = 1.0;
+    });
+    let h = common::analytic_samples(&elastic);
+    let model = Model::from_scenario(&elastic);
+    let geometry = model.contact.as_ref().unwrap();
+    let law = model.contact_law.as_ref().unwrap();
+    let both = h
+        .iter()
+        .filter(|x| {
+            occupant::model::contact::law::panel_contacts(&model, geometry, law, &x.state)
+                .iter()
+                .all(|c| c.delta_m > 0.0)
+        })
+        .count();
+    assert!(both > 10, "the head is in both panels at {both} samples");
+    let e0 = h[0].energy_j;
+    let worst = h
+        .iter()
+        .map(|x| ((x.energy_j - e0) / e0).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < DOUBLE_CONTACT_ENERGY_DRIFT_MAX,
+        "relative energy drift {worst:.3e}"
+    );
+}
+
+/// RK4 against DOP853 under strong friction. Measured: both 24797.2 (RK4
+/// to 1e-6 relative), where RK4 at 1e-4 s without substeps gave 31474.9.
+const STRONG_FRICTION_HIC_REL_TOL: f64 = 1e-4;
+
+#[test]
+fn regress_rk4_strong_friction_checked() {
+    let rk4 = with_law(impact(), |l| l.friction = 3.0);
+    assert_eq!(rk4.analytic.dt_s, 1e-4);
+    let mut dop853 = rk4.clone();
+    dop853.analytic.method = Some(AnalyticMethod::Dop853);
+    let (a, reference) = (
+        injury(&rk4, SolverKind::Analytic),
+        injury(&dop853, SolverKind::Analytic),
+    );
+    assert_close(
+        a.head.hic15 / reference.head.hic15,
+        1.0,
+        STRONG_FRICTION_HIC_REL_TOL,
+        "μ = 3: RK4 at 1e-4 s / DOP853 HIC15",
+    );
+    assert!(
+        a.contact_substeps > 0,
+        "RK4 took substeps on the contact: {}",
+        a.contact_substeps
+    );
+    assert_eq!(reference.contact_substeps, 0, "DOP853 chooses its own steps");
+}
+
+#[test]
+fn val_friction_up_to_1_runs_at_default_steps() {
+    // μ = 0.3 stopped mid-run asking for 1.249e-5 s where the default is
+    // 1.25e-5; μ = 0.5 kept asking for slightly less
+    let defaults = impact();
+    assert!(defaults.engine.dt_s == 1.25e-5 && defaults.analytic.dt_s == 1e-4);
+    for mu in [0.3, 0.5, 1.0] {
+        let s = with_law(impact(), |l| l.friction = mu);
+        let (a, e) = (
+            injury(&s, SolverKind::Analytic),
+            injury(&s, SolverKind::Engine),
+        );
+        assert_close(
+            e.head.hic15 / a.head.hic15,
+            1.0,
+            CHECK_HIC_REL_TOL,
+            &format!("μ = {mu}: engine / analytic HIC15"),
+        );
+        assert!(
+            e.contact_substeps > 0,
+            "μ = {mu}: the engine took substeps on the contact"
+        );
+        // and the analytic figure is DOP853's (an independent integrator)
+        let mut dop853 = s.clone();
+        dop853.analytic.method = Some(AnalyticMethod::Dop853);
+        assert_close(
+            a.head.hic15 / injury(&dop853, SolverKind::Analytic).head.hic15,
+            1.0,
+            STRONG_FRICTION_HIC_REL_TOL,
+            &format!("μ = {mu}: RK4 / DOP853 HIC15"),
+        );
+    }
+}
