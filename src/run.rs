@@ -5,7 +5,7 @@
 
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
-use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, Sample};
+use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, PanelCsv, Sample};
 use crate::injury::InjuryAccumulator;
 use crate::model::Model;
 use crate::output::{OnError, OutputError};
@@ -64,6 +64,12 @@ pub fn history_file(kind: SolverKind) -> String {
     format!("{}.csv", kind.name())
 }
 
+/// A solver's per-panel contact history, written beside its history when
+/// the scenario has two or more panels under a `[contact]` law.
+pub fn panel_history_file(kind: SolverKind) -> String {
+    format!("{}_panels.csv", kind.name())
+}
+
 /// Whether [`simulate`] keeps every sample in memory (for ratings and
 /// plots) or only streams them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,6 +83,8 @@ pub struct Simulated {
     pub results: Results,
     /// The history files, still under their temporary names.
     pub csvs: Vec<CsvHistory>,
+    /// The per-panel contact histories (two or more panels under a law).
+    pub panel_csvs: Vec<PanelCsv>,
     /// Per selected solver, in [`Selection::kinds`] order; empty unless kept.
     pub histories: Vec<Vec<Sample>>,
     /// Per selected solver, the head acceleration of every sample (the
@@ -230,6 +238,23 @@ pub fn simulate_reporting(
             .collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
+    // every panel pushes: with two or more, each one's contact is written
+    let panel_law = match (&model.contact, &model.contact_law) {
+        (Some(geometry), Some(law)) if geometry.panels.len() > 1 => Some((geometry, law)),
+        _ => None,
+    };
+    let mut panel_csvs = match (folder, panel_law) {
+        (Some(dir), Some((geometry, _))) => kinds
+            .iter()
+            .map(|k| {
+                PanelCsv::create(
+                    &dir.join(panel_history_file(*k)),
+                    geometry.panels.iter().map(|p| p.name.as_str()),
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        _ => Vec::new(),
+    };
     let mut comparison = (kinds.len() == 2).then(ComparisonAccumulator::new);
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
@@ -251,17 +276,13 @@ pub fn simulate_reporting(
             samples[i] = solver.advance_to(t)?;
             if let Some(sample) = &samples[i] {
                 figures[i].push(sample);
+                let panels = panel_law.map(|(geometry, law)| {
+                    crate::model::contact::law::panel_contacts(&model, geometry, law, &sample.state)
+                });
                 if let Some(injury) = &mut injuries[i] {
                     injury.push(sample);
-                    if let (Some(geometry), Some(law)) = (&model.contact, &model.contact_law)
-                        && geometry.panels.len() > 1
-                    {
-                        injury.push_panels(&crate::model::contact::law::panel_contacts(
-                            &model,
-                            geometry,
-                            law,
-                            &sample.state,
-                        ));
+                    if let Some(panels) = &panels {
+                        injury.push_panels(panels);
                     }
                 } else if keep == Keep::Histories {
                     heads[i].push(sample);
@@ -274,6 +295,9 @@ pub fn simulate_reporting(
                 }
                 if let Some(csv) = csvs.get_mut(i) {
                     crate::history::HistorySink::record(csv, sample)?;
+                }
+                if let (Some(csv), Some(panels)) = (panel_csvs.get_mut(i), &panels) {
+                    csv.record(sample.t_s, panels)?;
                 }
             }
         }
@@ -331,6 +355,7 @@ pub fn simulate_reporting(
     Ok(Simulated {
         results,
         csvs,
+        panel_csvs,
         histories,
         heads,
     })
@@ -464,6 +489,7 @@ pub fn write_run(
     let Simulated {
         results,
         csvs,
+        panel_csvs,
         histories,
         heads,
     } = simulate_reporting(scenario, selection, Some(folder), keep, progress)?;
@@ -490,6 +516,9 @@ pub fn write_run(
         .transpose()
         .map_err(|e| OutputError::new(&folder.join(COMPARISON_FILE), e))?;
     for csv in csvs {
+        csv.finish()?;
+    }
+    for csv in panel_csvs {
         csv.finish()?;
     }
     if let Some(text) = comparison_csv {

@@ -190,16 +190,35 @@ fn the_report_is_appended_to_the_github_step_summary() {
 }
 
 /// The impact scenario under another name that fails at run time, after
-/// every check before the run has passed: friction's slip damping outgrows
-/// the engine's explicit step at the head's impact (61 ms). (A step beyond
-/// RK4's stability, which used to diverge, is now refused before the run.)
+/// every check before the run has passed: a 3e8 N/m panel at an engine step
+/// of 1e-5 s (4 substeps, no Richardson) is within the explicit force's
+/// stability limit, but its energy error at the head's impact (61 ms) is
+/// beyond the engine's guard. (A step beyond RK4's stability, which used to
+/// diverge, is now refused before the run; friction's slip damping, which
+/// used to stop the engine, now takes substeps.)
 fn diverging_named(name: &str) -> String {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml");
     let text = std::fs::read_to_string(path).unwrap();
-    assert!(text.contains("friction = 0.0") && text.contains("name = \"paper_impact\""));
-    text.replace("name = \"paper_impact\"", &format!("name = \"{name}\""))
-        .replace("friction = 0.0", "friction = 1.0")
+    let edits = [
+        ("name = \"paper_impact\"", format!("name = \"{name}\"")),
+        (
+            "stiffness_n_per_m = 2.0e5",
+            "stiffness_n_per_m = 3e8".into(),
+        ),
+        ("t_end_s = 0.1\n", "t_end_s = 0.07\n".into()),
+        ("dt_s = 1e-4 ", "dt_s = 1e-5 ".into()),
+        ("dt_s = 1.25e-5 ", "dt_s = 1e-5 ".into()),
+        ("substeps = 1 ", "substeps = 4 ".into()),
+        ("richardson = true ", "richardson = false ".into()),
+    ];
+    edits.iter().fold(text, |t, (from, to)| {
+        assert!(t.contains(from), "paper_impact.toml has {from:?}");
+        t.replacen(from, to, 1)
+    })
 }
+
+/// What a diverging case's error says.
+const DIVERGING: &str = "the energy rose by";
 
 fn json(path: PathBuf) -> serde_json::Value {
     serde_json::from_str(&text(path)).unwrap()
@@ -247,14 +266,14 @@ fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
         stdout.contains("ERROR diverging") && stdout.contains("b.toml"),
         "names the scenario and its file: {stdout}"
     );
-    assert!(stdout.contains("outgrew the step"), "{stdout}");
+    assert!(stdout.contains(DIVERGING), "{stdout}");
     assert_eq!(
         stdout.lines().last(),
         Some("1 passed, 1 failed, 1 errored"),
         "{stdout}"
     );
     assert!(
-        stderr.contains("error: diverging (") && stderr.contains("outgrew the step"),
+        stderr.contains("error: diverging (") && stderr.contains(DIVERGING),
         "{stderr}"
     );
     let out = dir.path().join("out");
@@ -276,7 +295,7 @@ fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
         "{md}"
     );
     let html = text(out.join("report.html"));
-    assert!(html.contains("diverging: ERROR") && html.contains("outgrew the step"));
+    assert!(html.contains("diverging: ERROR") && html.contains(DIVERGING));
     let junit = text(out.join("junit.xml"));
     assert!(junit.contains("errors=\"1\">"), "{junit}");
     assert_eq!(junit.matches("<error ").count(), 1, "{junit}");
@@ -304,12 +323,7 @@ fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
     assert_eq!(errored["status"], "error");
     assert_eq!(errored["name"], "diverging");
     assert!(errored["source"].as_str().unwrap().ends_with("b.toml"));
-    assert!(
-        errored["error"]
-            .as_str()
-            .unwrap()
-            .contains("outgrew the step")
-    );
+    assert!(errored["error"].as_str().unwrap().contains(DIVERGING));
     assert!(out.join("good/summary.json").exists() && out.join("coarse/engine.csv").exists());
     assert!(
         !out.join("diverging").exists(),

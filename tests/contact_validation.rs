@@ -242,7 +242,11 @@ fn impact() -> Scenario {
 }
 
 fn with_law(mut s: Scenario, change: impl FnOnce(&mut ContactLaw)) -> Scenario {
-    change(s.contact.as_mut().expect("paper_impact has a [contact] law"));
+    change(
+        s.contact
+            .as_mut()
+            .expect("paper_impact has a [contact] law"),
+    );
     s
 }
 
@@ -281,10 +285,7 @@ fn val_stacked_panels_equal_one_double_panel() {
     };
     stacked.panels.push(twin);
     let law = *stacked.contact.as_ref().unwrap();
-    assert_eq!(
-        (law.stiffness_n_per_m, law.damping_n_s_per_m),
-        (2e5, 200.0)
-    );
+    assert_eq!((law.stiffness_n_per_m, law.damping_n_s_per_m), (2e5, 200.0));
     let double = with_law(impact(), |l| {
         l.stiffness_n_per_m = 4e5;
         l.damping_n_s_per_m = 400.0;
@@ -342,7 +343,10 @@ fn regress_two_panels_both_push() {
         let [ip, lower] = i.panels.as_slice() else {
             panic!("{kind:?}: two panels reported: {:?}", i.panels);
         };
-        assert_eq!((ip.name.as_str(), lower.name.as_str()), ("instrument_panel", "lower_panel"));
+        assert_eq!(
+            (ip.name.as_str(), lower.name.as_str()),
+            ("instrument_panel", "lower_panel")
+        );
         let (a, b) = (ip.contacts_s[0], lower.contacts_s[0]);
         let (a_off, b_off) = (a.1.expect("IP released"), b.1.expect("lower released"));
         assert!(
@@ -429,7 +433,10 @@ fn regress_rk4_strong_friction_checked() {
         "RK4 took substeps on the contact: {}",
         a.contact_substeps
     );
-    assert_eq!(reference.contact_substeps, 0, "DOP853 chooses its own steps");
+    assert_eq!(
+        reference.contact_substeps, 0,
+        "DOP853 chooses its own steps"
+    );
 }
 
 #[test]
@@ -463,5 +470,98 @@ fn val_friction_up_to_1_runs_at_default_steps() {
             STRONG_FRICTION_HIC_REL_TOL,
             &format!("μ = {mu}: RK4 / DOP853 HIC15"),
         );
+    }
+}
+
+#[test]
+fn regress_two_panels_both_push_channels_per_panel() {
+    // `occupant run` writes each panel's penetration and force beside each
+    // solver's history; the history's `penetration_m` is the largest of
+    // them and `contact_force_n` the total force's magnitude (at most their
+    // sum, at least their difference)
+    let dir = tempfile::tempdir().unwrap();
+    let scenario = dir.path().join("two_at_once.toml");
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml"),
+    )
+    .unwrap()
+    .replace("name = \"paper_impact\"", "name = \"two_at_once\"")
+    .replacen(
+        "\n[contact]\n",
+        "\n[[panel]]\nname = \"lower_panel\"\npoints_m = [[0.57, -0.30], [0.80, -0.30], [0.80, 0.19], [0.57, 0.19]]\n\n[contact]\n",
+        1,
+    );
+    std::fs::write(&scenario, text).unwrap();
+    let out = dir.path().join("out");
+    let status = assert_cmd::Command::cargo_bin("occupant")
+        .unwrap()
+        .args(["run", scenario.to_str().unwrap(), "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(
+        status.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let folder = out.join("two_at_once");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(folder.join("summary.json")).unwrap())
+            .unwrap();
+    for solver in ["analytic", "engine"] {
+        let panels = summary[solver]["injury"]["panels"].as_array().unwrap();
+        assert_eq!(panels.len(), 2, "{solver}: {panels:?}");
+        let read = |name: &str| {
+            let mut r = csv::Reader::from_path(folder.join(name)).unwrap();
+            let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+            let rows: Vec<Vec<f64>> = r
+                .records()
+                .map(|row| row.unwrap().iter().map(|v| v.parse().unwrap()).collect())
+                .collect();
+            (header, rows)
+        };
+        let (header, rows) = read(&format!("{solver}_panels.csv"));
+        assert_eq!(
+            header,
+            [
+                "t_s",
+                "instrument_panel.penetration_m",
+                "instrument_panel.contact_force_n",
+                "lower_panel.penetration_m",
+                "lower_panel.contact_force_n"
+            ]
+        );
+        let (main_header, main) = read(&format!("{solver}.csv"));
+        assert_eq!(rows.len(), main.len());
+        let col = |name: &str| main_header.iter().position(|h| h == name).unwrap();
+        let (pen, force) = (col("penetration_m"), col("contact_force_n"));
+        let mut both = 0;
+        for (p, m) in rows.iter().zip(&main) {
+            assert_eq!(p[0], m[0], "same times");
+            assert_eq!(
+                m[pen],
+                p[1].max(p[3]),
+                "{solver} at {}: largest penetration",
+                m[0]
+            );
+            let tol = 1e-9 * (p[2] + p[4]);
+            assert!(
+                m[force] <= p[2] + p[4] + tol && m[force] >= (p[2] - p[4]).abs() - tol,
+                "{solver} at {}: total {} of {} and {}",
+                m[0],
+                m[force],
+                p[2],
+                p[4]
+            );
+            if p[2] > 0.0 && p[4] > 0.0 {
+                both += 1;
+            }
+        }
+        assert!(both > 10, "{solver}: both panels push at {both} rows");
+        for (p, name) in panels.iter().zip(["instrument_panel", "lower_panel"]) {
+            assert_eq!(p["name"], name);
+            assert!(p["peak_contact_force_n"].as_f64().unwrap() > 1e3, "{p}");
+        }
     }
 }

@@ -311,20 +311,31 @@ fn bad_energy_created_by_a_stiff_contact_is_an_error_naming_solver_and_time() {
     assert_eq!(code, Some(0), "at 2e-6 s the engine resolves it: {stderr}");
 }
 
-/// Pins: a contact law that stiffens with the penetration (exponent 2) or
-/// friction's slip damping can outgrow the explicit step in the engine.
-/// Now the engine stops with the step it needs.
+/// Pins: friction's slip damping (or a law that stiffens with the
+/// penetration) outgrew the engine's explicit step, and the run stopped
+/// asking for a step that kept moving (issue 20: μ = 0.3 asked for 1.249e-5
+/// s at the default 1.25e-5). Now each solver splits the steps the contact
+/// needs into substeps while it acts, runs at its defaults, and
+/// `summary.json` says how many substeps the contact took.
 #[test]
-fn bad_contact_outgrowing_the_engine_step_names_the_step_needed() {
-    let (code, stderr, _, _) = run(&with("paper_impact", &[("contact.friction", "1.0")]));
-    assert_eq!(code, Some(2), "{stderr}");
-    for needle in [
-        "engine solver: at t = 0.061",
-        "friction's slip damping",
-        "lower `engine.dt_s` to",
-    ] {
-        assert!(stderr.contains(needle), "names {needle:?}: {stderr}");
-    }
+fn bad_contact_outgrowing_the_engine_step_takes_substeps() {
+    let (code, stderr, _, dir) = run(&with("paper_impact", &[("contact.friction", "1.0")]));
+    assert_eq!(code, Some(0), "{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("out/paper_impact/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let substeps = |solver: &str| summary[solver]["injury"]["contact_substeps"].as_u64();
+    assert!(
+        substeps("engine").is_some_and(|n| n > 0),
+        "engine: {:?}",
+        substeps("engine")
+    );
+    assert!(
+        substeps("analytic").is_some(),
+        "analytic: {:?}",
+        substeps("analytic")
+    );
 }
 
 /// Pins: `front_stiffness_n_per_m = 1e-9` gave the engine a max x1 of 0

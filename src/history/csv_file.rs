@@ -56,3 +56,66 @@ impl HistorySink for CsvHistory {
         .map_err(|e| OutputError::new(&self.path, e.into()))
     }
 }
+
+/// Each panel's contact as a time history, beside a solver's history when
+/// a scenario has two or more panels under a `[contact]` law (with one, the
+/// history's `penetration_m` and `contact_force_n` are the panel's): `t_s`,
+/// then per panel in the scenario's order `<panel>.penetration_m` (its
+/// penetration δ) and `<panel>.contact_force_n` (the magnitude of its force
+/// on the head), on the same rows.
+pub struct PanelCsv {
+    writer: csv::Writer<AtomicFile>,
+    path: std::path::PathBuf,
+}
+
+/// The column names of a [`PanelCsv`] for panels named `names`.
+pub fn panel_csv_header<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
+    std::iter::once(super::TIME_COLUMN.to_owned())
+        .chain(names.into_iter().flat_map(|n| {
+            [
+                format!("{n}.{}", super::Channel::Penetration.name()),
+                format!("{n}.{}", super::Channel::ContactForce.name()),
+            ]
+        }))
+        .collect()
+}
+
+impl PanelCsv {
+    pub fn create<'a>(
+        path: &Path,
+        names: impl IntoIterator<Item = &'a str>,
+    ) -> Result<PanelCsv, OutputError> {
+        let file = AtomicFile::create(path)?;
+        let mut writer = csv::Writer::from_writer(file);
+        writer
+            .write_record(panel_csv_header(names))
+            .map_err(|e| OutputError::new(path, e.into()))?;
+        Ok(PanelCsv {
+            writer,
+            path: path.to_owned(),
+        })
+    }
+
+    /// One row: the panels' contacts at `t_s`, in panel order.
+    pub fn record(
+        &mut self,
+        t_s: f64,
+        panels: &[crate::model::contact::law::PanelContact],
+    ) -> Result<(), OutputError> {
+        let values = panels
+            .iter()
+            .flat_map(|c| [c.delta_m, c.force_n[0].hypot(c.force_n[1])]);
+        write_row(&mut self.writer, std::iter::once(t_s).chain(values))
+            .map_err(|e| OutputError::new(&self.path, e.into()))
+    }
+
+    /// Flushes and renames the file into place.
+    pub fn finish(self) -> Result<(), OutputError> {
+        let path = self.path;
+        let file = self
+            .writer
+            .into_inner()
+            .map_err(|e| OutputError::new(&path, e.into_error()))?;
+        file.commit()
+    }
+}

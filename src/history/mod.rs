@@ -12,7 +12,7 @@ mod sample;
 mod unit;
 
 pub use channel::{Channel, TIME_COLUMN};
-pub use csv_file::{CsvHistory, write_row};
+pub use csv_file::{CsvHistory, PanelCsv, panel_csv_header, write_row};
 pub use csv_read::{
     CsvError, CsvErrorKind, CsvSeries, CsvTime, MAX_CSV_BYTES, read_csv, read_csv_from,
     read_csv_timed,

@@ -102,7 +102,9 @@ impl InjuryAccumulator {
     ) -> Option<InjuryFigures> {
         let t1 = *self.times.last()?;
         let duration = |c: &[(f64, Option<f64>)]| {
-            c.iter().map(|(on, off)| off.unwrap_or(t1) - on).fold(0.0, |a, d| a + d)
+            c.iter()
+                .map(|(on, off)| off.unwrap_or(t1) - on)
+                .fold(0.0, |a, d| a + d)
         };
         let single = panels.len() == 1;
         let panels = panels

@@ -280,7 +280,11 @@ impl<const N: usize> Rk4<N> {
                 };
                 match self.substeps_across(system, (t, t_next), y, k1, &event, g, at_event)? {
                     Substepped::Stopped(hit) => return Ok(Some(hit)),
-                    Substepped::Reached { y: y_next, g: g1, hit } => {
+                    Substepped::Reached {
+                        y: y_next,
+                        g: g1,
+                        hit,
+                    } => {
                         y = y_next;
                         g = g1;
                         found = found.or(hit);
