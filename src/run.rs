@@ -276,8 +276,12 @@ pub fn simulate_reporting(
             samples[i] = solver.advance_to(t)?;
             if let Some(sample) = &samples[i] {
                 figures[i].push(sample);
-                let panels = panel_law.map(|(geometry, law)| {
+                // per panel: (penetration, force magnitude)
+                let panels: Option<Vec<(f64, f64)>> = panel_law.map(|(geometry, law)| {
                     crate::model::contact::law::panel_contacts(&model, geometry, law, &sample.state)
+                        .iter()
+                        .map(|c| (c.delta_m, c.force_n[0].hypot(c.force_n[1])))
+                        .collect()
                 });
                 if let Some(injury) = &mut injuries[i] {
                     injury.push(sample);

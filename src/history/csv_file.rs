@@ -96,15 +96,10 @@ impl PanelCsv {
         })
     }
 
-    /// One row: the panels' contacts at `t_s`, in panel order.
-    pub fn record(
-        &mut self,
-        t_s: f64,
-        panels: &[crate::model::contact::law::PanelContact],
-    ) -> Result<(), OutputError> {
-        let values = panels
-            .iter()
-            .flat_map(|c| [c.delta_m, c.force_n[0].hypot(c.force_n[1])]);
+    /// One row: the panels' (penetration, force magnitude) at `t_s`, in
+    /// panel order.
+    pub fn record(&mut self, t_s: f64, panels: &[(f64, f64)]) -> Result<(), OutputError> {
+        let values = panels.iter().flat_map(|c| [c.0, c.1]);
         write_row(&mut self.writer, std::iter::once(t_s).chain(values))
             .map_err(|e| OutputError::new(&self.path, e.into()))
     }

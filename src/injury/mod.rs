@@ -46,6 +46,9 @@ pub struct InjuryFigures {
     pub contact_substeps: u64,
 }
 
+/// (onset, release) of every contact; release `None` while touching.
+pub type Contacts = Vec<(f64, Option<f64>)>;
+
 /// One panel's contact figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PanelFigures {
@@ -83,11 +86,12 @@ impl InjuryAccumulator {
 
     /// Each panel's contact at the sample just pushed (with two or more
     /// panels; with one, the sample's own figures are the panel's).
-    pub fn push_panels(&mut self, panels: &[crate::model::contact::law::PanelContact]) {
+    /// `panels`: per panel, (penetration \[m\], force magnitude \[N\]).
+    pub fn push_panels(&mut self, panels: &[(f64, f64)]) {
         self.panel_peaks.resize(panels.len(), (0.0, 0.0));
         for (peak, c) in self.panel_peaks.iter_mut().zip(panels) {
-            peak.0 = peak.0.max(c.force_n[0].hypot(c.force_n[1]));
-            peak.1 = peak.1.max(c.delta_m);
+            peak.0 = peak.0.max(c.1);
+            peak.1 = peak.1.max(c.0);
         }
     }
 
@@ -97,7 +101,7 @@ impl InjuryAccumulator {
     pub fn figures(
         &self,
         contacts: Vec<(f64, Option<f64>)>,
-        panels: Vec<(String, Vec<(f64, Option<f64>)>)>,
+        panels: Vec<(String, Contacts)>,
         contact_substeps: u64,
     ) -> Option<InjuryFigures> {
         let t1 = *self.times.last()?;

@@ -18,7 +18,12 @@
 //! unloading (δ̇ = 0), reloading, and release (δ = 0). Between switches the
 //! force is smooth, so RK4 keeps its fourth order through the impact
 //! (measured in `tests/impact_validation.rs`), and DOP853 starts a fresh
-//! step (no stage carried over) at each switch.
+//! step (no stage carried over) at each switch. Every panel the head
+//! penetrates pushes, with its own mode and events; the event function is
+//! the least of theirs, and every panel whose own event crossed at the
+//! located time takes its next piece. While the law acts RK4 splits a step
+//! longer than the contact's stability limit (stiffness, damping and
+//! friction's slip damping) into substeps ([`OdeSystem::step_limit`]).
 
 use super::dop853::{Dop853, Dop853Settings};
 use super::ode::{AtEvent, Integrator, OdeFailure, OdeSystem, Rk4};

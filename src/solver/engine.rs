@@ -36,7 +36,11 @@
 //! substep, rigid-body angles wrap at ±π).
 //!
 //! **Through an impact** the contact force is explicit (computed at each
-//! step's start, held over the step) on the law's current branch. The steps
+//! step's start, held over the step) on each touching panel's current
+//! branch, the panels' forces added; a step longer than the force's
+//! stability limit is split into 2, 4, … substeps of the scenario's step
+//! (the same count in both runs of a Richardson pair), the force taken
+//! afresh at each. The steps
 //! land on every switch of the law (onset, the turn, reloading, release) and
 //! on the head's passage between features of a panel, where the gap's
 //! curvature jumps: a step that crossed one is taken again from the state

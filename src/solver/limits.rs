@@ -2,8 +2,11 @@
 //! runs: the head starts clear of the panels, each solver's step is inside
 //! its stability limit, the engine can represent every spring at its step,
 //! and the work is bounded. A scenario beyond a limit is refused with the
-//! limit and the keys to change named (exit 2); no solver substeps on its
-//! own, so the step a user sets is the step that runs.
+//! limit and the keys to change named (exit 2). The step a user sets is
+//! the step that runs, except while a contact law acts: a force that
+//! stiffens past the step as it acts (two panels pushing, a law with an
+//! exponent above 1, friction's slip damping) is followed by substeps of
+//! that step (`analytic`, `engine`), never by advice to hunt for a step.
 //!
 //! The numbers, and how they were chosen, are in `scenarios/README.md`
 //! ("Limits checked before a run").
@@ -370,9 +373,10 @@ impl ContactSpring {
     }
 }
 
-/// The linear contact law (exponent 1) is checked before the run, for both
-/// solvers; a law that stiffens with the penetration is checked by the
-/// engine at each step (and the energy guard covers RK4).
+/// The linear contact law (exponent 1) on one panel is checked before the
+/// run, for both solvers; beyond it (a law that stiffens with the
+/// penetration, several panels, friction) each solver substeps while the
+/// contact acts.
 fn contact_stability(
     scenario: &Scenario,
     model: &Model,
