@@ -452,6 +452,70 @@ mod tests {
         );
     }
 
+    /// y' = −λ·y, stiff against the step (h·λ = 100, far past RK4's
+    /// 2.785), declaring its limit √2/λ.
+    struct StiffDecay {
+        lambda: f64,
+        declares: bool,
+    }
+    impl OdeSystem<1> for StiffDecay {
+        fn derivative(&self, _t: f64, y: &[f64; 1]) -> [f64; 1] {
+            [-self.lambda * y[0]]
+        }
+        fn step_limit(&self, _t: f64, _y: &[f64; 1]) -> f64 {
+            if self.declares {
+                std::f64::consts::SQRT_2 / self.lambda
+            } else {
+                f64::INFINITY
+            }
+        }
+    }
+
+    #[test]
+    fn val_rk4_substeps_within_the_systems_step_limit() {
+        let (lambda, h) = (1e4, 1e-2);
+        let run = |declares: bool| {
+            let mut rk = Rk4::new(0.0, [1.0], h);
+            let r = rk.advance_to(&StiffDecay { lambda, declares }, 1e-3 * 50.0);
+            (r, rk.y()[0], rk.limited_substeps())
+        };
+        // without the limit the step diverges (|R(−100)| ≈ 3.9e6 a step)
+        let (_, wild, n) = run(false);
+        assert!(wild.abs() > 1e6 && n == 0, "{wild} {n}");
+        // with it: ⌈100/√2⌉ = 71 substeps a step, each multiplying by RK4's
+        // R(−1.408) ≈ 0.282 (e^(−1.408) ≈ 0.245): stable, decaying,
+        // never changing sign
+        let (r, y, n) = run(true);
+        assert!(r.is_ok());
+        assert_eq!(n, 5 * 71, "substeps over 5 steps");
+        assert!(y > 0.0 && y < 1e-150, "decayed: {y}");
+        // one step alone, against the closed form
+        let mut rk = Rk4::new(0.0, [1.0], h);
+        rk.advance_to(
+            &StiffDecay {
+                lambda,
+                declares: true,
+            },
+            h,
+        )
+        .unwrap();
+        let exact = (-lambda * h).exp();
+        let per_substep: f64 = {
+            let z = -lambda * h / 71.0;
+            1.0 + z + z * z / 2.0 + z.powi(3) / 6.0 + z.powi(4) / 24.0
+        };
+        assert!(
+            (rk.y()[0] / per_substep.powi(71) - 1.0).abs() < 1e-9,
+            "71 RK4 substeps of h/71: {} vs {}",
+            rk.y()[0],
+            per_substep.powi(71)
+        );
+        assert!(
+            rk.y()[0] > 0.0 && exact > 0.0,
+            "stable: the sign never flips"
+        );
+    }
+
     #[test]
     fn val_fourth_order_on_the_harmonic_oscillator() {
         // Error ∝ h⁴: halving h divides it by 16.
