@@ -377,6 +377,24 @@ fn regress_two_panels_both_push() {
         CHECK_HIC_REL_TOL,
         "both panels: engine / analytic HIC15",
     );
+    // and by every criterion `check` judges (today's main: FAIL, θ3 at 3.6
+    // times its tolerance, the panel that acted switching mid-contact)
+    let run = occupant::run::simulate(
+        &s,
+        occupant::run::Selection::Both,
+        None,
+        occupant::run::Keep::Histories,
+    )
+    .unwrap();
+    let verdict = occupant::run::judge(
+        &s,
+        Path::new("two_at_once.toml"),
+        &run.results,
+        &run.histories[0],
+        &run.histories[1],
+    )
+    .unwrap();
+    assert!(verdict.pass, "check's verdict: {verdict:?}");
     // Energy balance: undamped and elastic, T + V with both panels' elastic
     // energy is conserved while both push (with only the nearer pushing,
     // the energy jumped where the nearer one changed).
