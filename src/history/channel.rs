@@ -98,10 +98,10 @@ impl Channel {
             Channel::HeadAy => "absolute acceleration of the head centre along y",
             Channel::HeadAG => "resultant head-centre acceleration in g (9.80665 m/s²), unfiltered",
             Channel::Penetration => {
-                "head's penetration into the nearest panel under the [contact] law (0 without one)"
+                "head's largest penetration into a panel under the [contact] law (0 without one; each panel's in <solver>_panels.csv)"
             }
             Channel::ContactForce => {
-                "magnitude of the contact force on the head (0 without a [contact] law)"
+                "magnitude of the total contact force on the head, every panel's added (0 without a [contact] law)"
             }
         }
     }
