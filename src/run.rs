@@ -5,7 +5,7 @@
 
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
-use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, Sample};
+use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, PanelCsv, Sample};
 use crate::injury::InjuryAccumulator;
 use crate::model::Model;
 use crate::output::{OnError, OutputError};
@@ -64,6 +64,12 @@ pub fn history_file(kind: SolverKind) -> String {
     format!("{}.csv", kind.name())
 }
 
+/// A solver's per-panel contact history, written beside its history when
+/// the scenario has two or more panels under a `[contact]` law.
+pub fn panel_history_file(kind: SolverKind) -> String {
+    format!("{}_panels.csv", kind.name())
+}
+
 /// Whether [`simulate`] keeps every sample in memory (for ratings and
 /// plots) or only streams them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,6 +83,8 @@ pub struct Simulated {
     pub results: Results,
     /// The history files, still under their temporary names.
     pub csvs: Vec<CsvHistory>,
+    /// The per-panel contact histories (two or more panels under a law).
+    pub panel_csvs: Vec<PanelCsv>,
     /// Per selected solver, in [`Selection::kinds`] order; empty unless kept.
     pub histories: Vec<Vec<Sample>>,
     /// Per selected solver, the head acceleration of every sample (the
@@ -230,6 +238,23 @@ pub fn simulate_reporting(
             .collect::<Result<Vec<_>, _>>()?,
         None => Vec::new(),
     };
+    // every panel pushes: with two or more, each one's contact is written
+    let panel_law = match (&model.contact, &model.contact_law) {
+        (Some(geometry), Some(law)) if geometry.panels.len() > 1 => Some((geometry, law)),
+        _ => None,
+    };
+    let mut panel_csvs = match (folder, panel_law) {
+        (Some(dir), Some((geometry, _))) => kinds
+            .iter()
+            .map(|k| {
+                PanelCsv::create(
+                    &dir.join(panel_history_file(*k)),
+                    geometry.panels.iter().map(|p| p.name.as_str()),
+                )
+            })
+            .collect::<Result<Vec<_>, _>>()?,
+        _ => Vec::new(),
+    };
     let mut comparison = (kinds.len() == 2).then(ComparisonAccumulator::new);
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
@@ -251,8 +276,18 @@ pub fn simulate_reporting(
             samples[i] = solver.advance_to(t)?;
             if let Some(sample) = &samples[i] {
                 figures[i].push(sample);
+                // per panel: (penetration, force magnitude)
+                let panels: Option<Vec<(f64, f64)>> = panel_law.map(|(geometry, law)| {
+                    crate::model::contact::law::panel_contacts(&model, geometry, law, &sample.state)
+                        .iter()
+                        .map(|c| (c.delta_m, c.force_n[0].hypot(c.force_n[1])))
+                        .collect()
+                });
                 if let Some(injury) = &mut injuries[i] {
                     injury.push(sample);
+                    if let Some(panels) = &panels {
+                        injury.push_panels(panels);
+                    }
                 } else if keep == Keep::Histories {
                     heads[i].push(sample);
                 }
@@ -264,6 +299,9 @@ pub fn simulate_reporting(
                 }
                 if let Some(csv) = csvs.get_mut(i) {
                     crate::history::HistorySink::record(csv, sample)?;
+                }
+                if let (Some(csv), Some(panels)) = (panel_csvs.get_mut(i), &panels) {
+                    csv.record(sample.t_s, panels)?;
                 }
             }
         }
@@ -287,9 +325,18 @@ pub fn simulate_reporting(
         Some(SolverResult {
             figures: figures[i].figures()?,
             contact: solvers[i].contact().cloned(),
-            injury: injuries[i]
-                .as_ref()
-                .and_then(|acc| acc.figures(solvers[i].contact_intervals())),
+            injury: injuries[i].as_ref().and_then(|acc| {
+                let names = model.contact.iter().flat_map(|g| &g.panels);
+                let panels = names
+                    .map(|p| p.name.clone())
+                    .zip(solvers[i].panel_contact_intervals())
+                    .collect();
+                acc.figures(
+                    solvers[i].contact_intervals(),
+                    panels,
+                    solvers[i].contact_substeps(),
+                )
+            }),
         })
     };
     if keep == Keep::Histories {
@@ -312,6 +359,7 @@ pub fn simulate_reporting(
     Ok(Simulated {
         results,
         csvs,
+        panel_csvs,
         histories,
         heads,
     })
@@ -450,6 +498,7 @@ pub fn write_run(
     let Simulated {
         results,
         csvs,
+        panel_csvs,
         histories,
         heads,
     } = simulate_reporting(scenario, selection, Some(folder), keep, progress)?;
@@ -476,6 +525,9 @@ pub fn write_run(
         .transpose()
         .map_err(|e| OutputError::new(&folder.join(COMPARISON_FILE), e))?;
     for csv in csvs {
+        csv.finish()?;
+    }
+    for csv in panel_csvs {
         csv.finish()?;
     }
     if let Some(text) = comparison_csv {

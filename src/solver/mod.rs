@@ -124,16 +124,18 @@ pub enum SolveError {
         rtol: f64,
         atol: f64,
     },
-    /// The contact law stiffened past the engine's explicit stability limit
-    /// at this step (see [`limits`]).
+    /// The contact law needs substeps shorter than the solver splits a step
+    /// into: no step the user can set helps.
     #[error(
-        "engine solver: at t = {t_s} s the contact law outgrew the step engine.dt_s = {dt_s} s: {cause}; the explicit contact force is only stable below that: lower `engine.dt_s` to {dt_needed_s:.3e} s or less, or soften `[contact]`"
+        "{} solver: at t = {t_s} s the [contact] law needs steps of {substep_s:.3e} s to stay stable (its stiffness, damping and friction's slip damping on the head's least effective mass), shorter than the {most} substeps it splits `{}` = {dt_s} s into: soften `contact.stiffness_n_per_m` (or lower `contact.friction`, `contact.damping_n_s_per_m`, `contact.exponent`)",
+        .solver.name(), .solver.step_key()
     )]
     ContactTooStiff {
+        solver: SolverKind,
         t_s: f64,
+        substep_s: f64,
+        most: u64,
         dt_s: f64,
-        cause: String,
-        dt_needed_s: f64,
     },
     /// The two runs of a Richardson pair saw different contacts.
     #[error(
@@ -164,6 +166,19 @@ pub trait Solver {
     /// release `None` while still touching.
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
         Vec::new()
+    }
+
+    /// Under a `[contact]` law: per panel, in panel order, (onset, release)
+    /// of every contact with it so far.
+    fn panel_contact_intervals(&self) -> Vec<Vec<(f64, Option<f64>)>> {
+        Vec::new()
+    }
+
+    /// The steps the solver split into substeps so far to keep the contact
+    /// force stable while it acts: how many substeps those took (0 when
+    /// every step was short enough, and for DOP853, which chooses its own).
+    fn contact_substeps(&self) -> u64 {
+        0
     }
 }
 
