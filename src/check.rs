@@ -109,8 +109,8 @@ pub fn check_exporting(
     let scenarios: Vec<(Scenario, PathBuf)> = files
         .into_iter()
         .map(|f| {
-            // the adaptive analytic method unless the scenario names one
-            let s = Scenario::load(&f)?.preferring_dop853();
+            // the scenario's own run plan, as `occupant run` resolves it
+            let s = Scenario::load(&f)?;
             let model = crate::model::Model::from_scenario(&s);
             crate::solver::limits::check(&s, &model, Selection::Both.kinds())?;
             Ok::<_, crate::scenario::ScenarioError>((s, f))

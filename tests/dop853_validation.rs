@@ -36,7 +36,7 @@ fn scenario(file: &str) -> Scenario {
 
 fn with_method(scenario: &Scenario, method: AnalyticMethod) -> Scenario {
     let mut s = scenario.clone();
-    s.analytic.method = Some(method);
+    s.analytic.method = method;
     s
 }
 
@@ -231,25 +231,19 @@ fn keys_read_as_documented() {
         Path::new("a"),
     )
     .unwrap();
-    assert_eq!(s.analytic.method, Some(AnalyticMethod::Dop853));
+    assert_eq!(s.analytic.method, AnalyticMethod::Dop853);
     assert_eq!((s.analytic.rtol, s.analytic.atol), (1e-8, 1e-13));
     let s = Scenario::parse(&analytic("method = \"rk4\"\ndt_s = 1e-5"), Path::new("a")).unwrap();
     assert_eq!(s.analytic.method(), AnalyticMethod::Rk4);
     assert_eq!(s.analytic.dt_s, 1e-5);
-    // unset: RK4 for `run`, DOP853 for `check` and `sweep`
+    // resolved once, for every command: `dt_s` alone is RK4 at that step
+    // (the paper's file names it), `rtol` alone DOP853, neither the default
     let paper = Scenario::built_in();
-    assert_eq!(paper.analytic.method, None);
-    assert_eq!(paper.analytic.method(), AnalyticMethod::Rk4);
-    assert_eq!(
-        paper.clone().preferring_dop853().analytic.method(),
-        AnalyticMethod::Dop853
-    );
-    let rk4 = Scenario::parse(&analytic("method = \"rk4\""), Path::new("a")).unwrap();
-    assert_eq!(
-        rk4.preferring_dop853().analytic.method(),
-        AnalyticMethod::Rk4,
-        "a method the scenario names is kept"
-    );
+    assert_eq!(paper.analytic.method, AnalyticMethod::Rk4);
+    let s = Scenario::parse(&analytic("rtol = 1e-9"), Path::new("a")).unwrap();
+    assert_eq!(s.analytic.method, AnalyticMethod::Dop853);
+    let s = Scenario::parse(&analytic(""), Path::new("a")).unwrap();
+    assert_eq!(s.analytic.method, occupant::scenario::DEFAULT_ANALYTIC_METHOD);
 }
 
 #[test]
@@ -269,7 +263,10 @@ fn bad_analytic_method_and_tolerances() {
         "method = \"rk4\"\nrtol = 1e-8",
         &["`analytic.rtol`", "1e-8", "method = \"dop853\""],
     );
-    refused("atol = 1e-8", &["`analytic.atol`", "not set"]);
+    refused(
+        "dt_s = 1e-4\natol = 1e-8",
+        &["`analytic.atol`", "RK4's fixed step", "name the method"],
+    );
     refused(
         "method = \"dop853\"\ndt_s = 1e-4",
         &["`analytic.dt_s`", "chooses its own steps"],

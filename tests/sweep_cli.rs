@@ -558,17 +558,8 @@ fn impact_by_hand(head_mass: f64, speed: f64, dx: f64) -> String {
         .replace(
             "points_m = [[0.55, 0.20], [0.80, 0.20], [0.80, 0.60], [0.55, 0.60]]",
             &points,
-        )
-        // what a sweep runs when the base names no analytic method
-        .replace(
-            "[analytic]\ndt_s = 1e-4                        # RK4 step (the default)",
-            "[analytic]\nmethod = \"dop853\"",
         );
     assert_ne!(t, base);
-    assert!(
-        t.contains("method = \"dop853\""),
-        "the analytic method is pinned"
-    );
     t
 }
 

@@ -148,6 +148,9 @@ pub struct RunSummary {
     /// The validated scenario as the solvers saw it: every key, defaults
     /// filled in, SI units in the names.
     pub resolved: serde_json::Value,
+    /// How the scenario was solved: the same plan for `run`, `check`,
+    /// `sweep` and `compare`.
+    pub plan: crate::scenario::RunPlan,
     pub simulation: SimulationSummary,
     /// Under a `[pulse]`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -176,6 +179,7 @@ impl RunSummary {
             tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
             version: env!("CARGO_PKG_VERSION"),
             resolved: resolved(scenario),
+            plan: scenario.plan(),
             simulation: SimulationSummary {
                 t_end_s: scenario.simulation.t_end_s,
                 output_interval_s: scenario.simulation.output_interval_s,
@@ -340,8 +344,7 @@ pub fn resolved(s: &Scenario) -> serde_json::Value {
             "output_interval_s": s.simulation.output_interval_s,
             "stop_at_contact": s.simulation.stop_at_contact,
         },
-        // the method that ran: a scenario that names none runs RK4 under
-        // `occupant run` and DOP853 under `check` and `sweep`
+        // the method that ran, resolved once for every command
         "analytic": match s.analytic.method() {
             AnalyticMethod::Rk4 => json!({ "method": "rk4", "dt_s": s.analytic.dt_s }),
             AnalyticMethod::Dop853 => json!({

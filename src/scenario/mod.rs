@@ -7,10 +7,12 @@
 
 mod error;
 pub mod limits;
+mod plan;
 mod pulse;
 mod reader;
 
 pub use error::{ScenarioError, number};
+pub use plan::{AnalyticPlan, EnginePlan, RunPlan};
 pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
 
 use crate::history::Channel;
@@ -30,6 +32,13 @@ pub const MAX_ROWS: u64 = 10_000_000;
 /// `scenarios/README.md`: at 1e-4 s the paper run's end angles are within
 /// 1e-9 rad of a 1e-6 s run, and the step divides the default output interval.
 pub const DEFAULT_ANALYTIC_DT_S: f64 = 1e-4;
+/// The analytic method of a scenario that names neither a method nor a key
+/// of one (`dt_s`, `rtol`, `atol`), for every command alike: DOP853, because
+/// it controls its own error (the angles within 1e-9 rad at its default
+/// tolerances) on any scenario, where RK4's fixed step is right only where
+/// a convergence study chose it (a stiffer spring or a shorter impact than
+/// the studied ones needs a smaller step, which nobody named).
+pub const DEFAULT_ANALYTIC_METHOD: AnalyticMethod = AnalyticMethod::Dop853;
 /// Default relative tolerance of the analytic solver's DOP853: the angles
 /// of the paper, paper_impact and sled_half_sine runs are then within 5e-11
 /// rad of a converged reference at every output time, 20 times inside the
@@ -270,10 +279,11 @@ impl AnalyticMethod {
 pub struct AnalyticSettings {
     /// RK4's step (unused by DOP853, which chooses its own).
     pub dt_s: f64,
-    /// The method the scenario names; `None` when it names none, and the
-    /// command chooses: `occupant run` RK4, `check` and `sweep` DOP853
-    /// (see [`Scenario::preferring_dop853`]).
-    pub method: Option<AnalyticMethod>,
+    /// The method that runs, resolved once when the scenario is read and
+    /// the same for every command (`run`, `check`, `sweep`, `compare`): the
+    /// one named, else RK4 when `dt_s` is given, DOP853 when `rtol` or
+    /// `atol` is, else [`DEFAULT_ANALYTIC_METHOD`].
+    pub method: AnalyticMethod,
     /// DOP853's relative tolerance (unused by RK4).
     pub rtol: f64,
     /// DOP853's absolute tolerance (unused by RK4).
@@ -281,9 +291,9 @@ pub struct AnalyticSettings {
 }
 
 impl AnalyticSettings {
-    /// The method that runs: the scenario's, else RK4.
+    /// The method that runs (see [`AnalyticSettings::method`]).
     pub fn method(&self) -> AnalyticMethod {
-        self.method.unwrap_or(AnalyticMethod::Rk4)
+        self.method
     }
 }
 
@@ -329,14 +339,6 @@ impl Scenario {
         let text =
             crate::io::read_capped_text(path, limits::MAX_SCENARIO_BYTES).map_err(read_error)?;
         Scenario::parse(&text, path)
-    }
-
-    /// The scenario with the analytic method DOP853 unless it names one:
-    /// what `occupant check` and `occupant sweep` run, where the adaptive
-    /// method's speed is felt most (`occupant run` keeps RK4).
-    pub fn preferring_dop853(mut self) -> Scenario {
-        self.analytic.method.get_or_insert(AnalyticMethod::Dop853);
-        self
     }
 
     /// The paper's scenario, built into the binary.
@@ -522,14 +524,14 @@ impl Scenario {
 
         let default_analytic = AnalyticSettings {
             dt_s: DEFAULT_ANALYTIC_DT_S.min(t_end_s),
-            method: None,
+            method: DEFAULT_ANALYTIC_METHOD,
             rtol: DEFAULT_ANALYTIC_RTOL,
             atol: DEFAULT_ANALYTIC_ATOL,
         };
         let analytic = match root.table("analytic", &["method", "dt_s", "rtol", "atol"])? {
             None => default_analytic,
             Some(a) => {
-                let method = match a.string("method")? {
+                let named = match a.string("method")? {
                     None => None,
                     Some("rk4") => Some(AnalyticMethod::Rk4),
                     Some("dop853") => Some(AnalyticMethod::Dop853),
@@ -540,28 +542,35 @@ impl Scenario {
                         ));
                     }
                 };
+                let tolerance_key = ["rtol", "atol"].into_iter().find(|k| a.has(k));
+                // The method is resolved here, once, for every command: the
+                // one named, else the one the keys given belong to (RK4 for
+                // `dt_s`, DOP853 for `rtol` / `atol`), else the default.
                 // A key the method would ignore is refused, not silently dropped.
-                if method == Some(AnalyticMethod::Dop853) && a.has("dt_s") {
-                    return Err(a.invalid(
-                        "dt_s",
-                        "is RK4's fixed step, and method = \"dop853\" chooses its own steps: remove it and set rtol / atol instead, or use method = \"rk4\"",
-                    ));
-                }
-                for key in ["rtol", "atol"] {
-                    if method != Some(AnalyticMethod::Dop853) && a.has(key) {
+                let method = match (named, a.has("dt_s"), tolerance_key) {
+                    (Some(AnalyticMethod::Dop853), true, _) => {
                         return Err(a.invalid(
-                            key,
-                            format!(
-                                "is a tolerance of method = \"dop853\", and the method here is {}: set method = \"dop853\" to use it, or remove it",
-                                if method.is_some() {
-                                    "\"rk4\""
-                                } else {
-                                    "not set (RK4 for `occupant run`)"
-                                }
-                            ),
+                            "dt_s",
+                            "is RK4's fixed step, and method = \"dop853\" chooses its own steps: remove it and set rtol / atol instead, or use method = \"rk4\"",
                         ));
                     }
-                }
+                    (Some(AnalyticMethod::Rk4), _, Some(key)) => {
+                        return Err(a.invalid(
+                            key,
+                            "is a tolerance of method = \"dop853\", and the method here is \"rk4\": set method = \"dop853\" to use it, or remove it",
+                        ));
+                    }
+                    (None, true, Some(key)) => {
+                        return Err(a.invalid(
+                            key,
+                            "is a tolerance of method = \"dop853\", and `dt_s` beside it is RK4's fixed step: name the method (method = \"rk4\" with dt_s, or method = \"dop853\" with rtol / atol) and remove the other's keys",
+                        ));
+                    }
+                    (Some(m), _, _) => m,
+                    (None, true, None) => AnalyticMethod::Rk4,
+                    (None, false, Some(_)) => AnalyticMethod::Dop853,
+                    (None, false, None) => DEFAULT_ANALYTIC_METHOD,
+                };
                 let dt_s =
                     a.number_or("dt_s", default_analytic.dt_s, Rule::Range(limits::STEP_S))?;
                 if dt_s > t_end_s {

@@ -115,6 +115,7 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
     let summary_path = folder.join(SUMMARY_FILE);
     let header = rows::csv_line(sweep.header());
     let mut summary = SweepSummary::of(&sweep.file, &sweep.fingerprint);
+    summary.plan = sweep.base.vary(&[], &[]).ok().map(|s| s.plan());
     summary.shard = (!shard.is_whole()).then_some(ShardSummary {
         index: shard.index,
         count: shard.count,

@@ -64,6 +64,11 @@ pub struct SweepSummary {
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub seed: Option<u64>,
     pub parameters: Vec<ParameterSummary>,
+    /// The base scenario's run plan (analytic method, steps, tolerances,
+    /// output grid): every run uses it, as `occupant run` would, except
+    /// where a parameter varies one of its keys.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub plan: Option<crate::scenario::RunPlan>,
     /// Runs in the whole design.
     pub runs: u64,
     /// `null` for the whole sweep (unsharded, or shards merged).
@@ -124,6 +129,7 @@ impl SweepSummary {
             samples,
             seed,
             parameters,
+            plan: None,
             runs: file.design.len(),
             shard: None,
             runs_here: file.design.len(),

@@ -46,31 +46,14 @@ impl Base {
         Scenario::parse(&self.varied_text(targets, values), &self.path)
     }
 
-    /// The varied scenario as TOML text, for `occupant run` on one run.
-    ///
-    /// A sweep runs the adaptive analytic method (DOP853 at its default
-    /// tolerances) unless the base names a method or the sweep varies an
-    /// `[analytic]` key (a study of RK4's step): the text then says
-    /// `method = "dop853"` (and drops RK4's `dt_s`), so `occupant run`
-    /// reproduces the sweep's run exactly.
+    /// The varied scenario as TOML text, for `occupant run` on one run:
+    /// the base with the varied keys written, nothing else changed, so the
+    /// run plan (analytic method, steps, tolerances, output grid) is the one
+    /// `occupant run` resolves from that text, to the bit.
     pub fn varied_text(&self, targets: &[Target], values: &[f64]) -> String {
         let mut table = self.table.clone();
         for (target, value) in targets.iter().zip(values) {
             target.apply(&mut table, *value);
-        }
-        let varies_analytic = targets
-            .iter()
-            .any(|t| matches!(t, Target::Key(path) if path[0] == "analytic"));
-        if !varies_analytic {
-            let analytic = table
-                .entry("analytic")
-                .or_insert_with(|| Value::Table(Table::new()));
-            if let Value::Table(a) = analytic
-                && !a.contains_key("method")
-            {
-                a.remove("dt_s");
-                a.insert("method".to_owned(), Value::String("dop853".to_owned()));
-            }
         }
         toml::to_string(&table).expect("a TOML table serializes")
     }

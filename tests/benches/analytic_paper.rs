@@ -29,7 +29,7 @@ impl HistorySink for Count {
 
 fn with_method(scenario: &Scenario, method: AnalyticMethod) -> Scenario {
     let mut s = scenario.clone();
-    s.analytic.method = Some(method);
+    s.analytic.method = method;
     s
 }
 

@@ -1,0 +1,179 @@
+//! Issue 20, "no run may lie": one run plan for every command, pulses,
+//! energy, long runs and errors, through the library and the real binary,
+//! in temporary directories.
+
+mod common;
+
+use assert_cmd::Command;
+use std::path::Path;
+
+fn occupant() -> Command {
+    Command::cargo_bin("occupant").expect("binary is built")
+}
+
+fn repo(path: &str) -> String {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+fn out_text(o: &std::process::Output) -> String {
+    format!(
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
+}
+
+#[track_caller]
+fn assert_exit(o: &std::process::Output, code: i32) {
+    assert_eq!(o.status.code(), Some(code), "{}", out_text(o));
+}
+
+fn json(path: &Path) -> serde_json::Value {
+    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_slice(&bytes).unwrap()
+}
+
+/// `text` with the line starting `key =` (the first one after `[table]`)
+/// replaced by `line`.
+fn with_line(text: &str, table: &str, key: &str, line: &str) -> String {
+    let start = text
+        .find(&format!("[{table}]\n"))
+        .unwrap_or_else(|| panic!("the scenario has a [{table}] table"));
+    let mut done = false;
+    let mut out = text[..start].to_owned();
+    for l in text[start..].split_inclusive('\n') {
+        if !done && l.trim_start().starts_with(&format!("{key} =")) {
+            out.push_str(line);
+            out.push('\n');
+            done = true;
+        } else {
+            out.push_str(l);
+        }
+    }
+    assert!(done, "[{table}] has a `{key}` line");
+    out
+}
+
+fn run(dir: &Path, file: &Path, args: &[&str]) -> std::process::Output {
+    occupant()
+        .arg("run")
+        .arg(file)
+        .args(["--out", dir.join("run").to_str().unwrap()])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn check(dir: &Path, file: &Path) -> std::process::Output {
+    occupant()
+        .arg("check")
+        .arg(file)
+        .args(["--out", dir.join("check").to_str().unwrap()])
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .output()
+        .unwrap()
+}
+
+/// A one-run sweep of `base` (its head mass set to the base's own value).
+fn sweep_once(dir: &Path, base: &str, solvers: &str) -> std::process::Output {
+    std::fs::write(dir.join("base.toml"), base).unwrap();
+    std::fs::write(
+        dir.join("sweep.toml"),
+        format!(
+            "name = \"once\"\nbase = \"base.toml\"\nsolvers = \"{solvers}\"\n[[parameter]]\nkey = \"occupant.head_mass_kg\"\nvalues = [5.52]\n"
+        ),
+    )
+    .unwrap();
+    occupant()
+        .arg("sweep")
+        .arg(dir.join("sweep.toml"))
+        .args(["--out", dir.join("sweep").to_str().unwrap()])
+        .env("CI", "1")
+        .output()
+        .unwrap()
+}
+
+fn rows(folder: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
+    let mut r = csv::Reader::from_path(folder.join("runs.csv")).unwrap();
+    let header = r.headers().unwrap().clone();
+    r.records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            header
+                .iter()
+                .zip(rec.iter())
+                .map(|(h, v)| (h.to_owned(), v.to_owned()))
+                .collect()
+        })
+        .collect()
+}
+
+// ---------------------------------------------------------------- one plan
+
+/// Pins: `check` and `sweep` replaced a scenario's `[analytic] dt_s` by
+/// DOP853, so a step at which RK4 creates energy (`run` exits 2) passed
+/// `check` with exit 0 and gave ok sweep rows.
+#[test]
+fn regress_check_keeps_analytic_dt_s() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = with_line(&repo("scenarios/paper.toml"), "analytic", "dt_s", "dt_s = 0.01");
+    let text = with_line(&text, "simulation", "output_interval_s", "output_interval_s = 0.01");
+    let file = dir.path().join("dt.toml");
+    std::fs::write(&file, &text).unwrap();
+    let needle = "try a smaller `analytic.dt_s`";
+
+    let o = run(dir.path(), &file, &["--solver", "analytic"]);
+    assert_exit(&o, 2);
+    assert!(out_text(&o).contains(needle), "{}", out_text(&o));
+
+    let o = check(dir.path(), &file);
+    assert_exit(&o, 2);
+    assert!(out_text(&o).contains(needle), "check judges RK4 at 0.01 s: {}", out_text(&o));
+
+    // a sweep's failed run is an error row (exit 1 by the sweep's contract:
+    // 2 is for invalid input), with the same error as `occupant run`
+    let o = sweep_once(dir.path(), &text, "analytic");
+    assert_exit(&o, 1);
+    let r = rows(&dir.path().join("sweep/once"));
+    assert_eq!(r[0]["status"], "error");
+    assert!(r[0]["message"].contains(needle), "{:?}", r[0]);
+    let plan = &json(&dir.path().join("sweep/once/summary.json"))["plan"]["analytic"];
+    assert_eq!(plan["method"], "rk4");
+    assert_eq!(plan["dt_s"], 0.01);
+}
+
+/// Pins: a sweep ran DOP853 where `occupant run` ran the scenario's RK4,
+/// so its HIC15 (6591.399176604809) was not `run`'s (6591.39919845846),
+/// though the README says the rows equal `run` to the bit. Both solvers,
+/// and the plans recorded in both summaries are the same.
+#[test]
+fn regress_sweep_row_equals_run_to_the_bit() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = repo("scenarios/paper_impact.toml");
+    let o = sweep_once(dir.path(), &base, "both");
+    assert_exit(&o, 0);
+    let row = &rows(&dir.path().join("sweep/once"))[0];
+    let file = dir.path().join("base.toml");
+    let o = run(dir.path(), &file, &[]);
+    assert_exit(&o, 0);
+    let s = json(&dir.path().join("run/paper_impact/summary.json"));
+    for (prefix, solver) in [("", "analytic"), ("engine_", "engine")] {
+        for (column, value) in [
+            ("hic15", &s[solver]["injury"]["hic15"]),
+            ("max_x1_m", &s[solver]["max_x1_m"]),
+            ("theta3_end_rad", &s[solver]["theta3_end_rad"]),
+        ] {
+            let cell: f64 = row[&format!("{prefix}{column}")].parse().unwrap();
+            assert_eq!(
+                cell.to_bits(),
+                value.as_f64().unwrap().to_bits(),
+                "{prefix}{column}: sweep {cell}, run {value}"
+            );
+        }
+    }
+    let sweep_plan = &json(&dir.path().join("sweep/once/summary.json"))["plan"];
+    assert_eq!(sweep_plan, &s["plan"], "one plan for run and sweep");
+    assert_eq!(s["plan"]["analytic"]["method"], "rk4");
+    assert_eq!(s["plan"]["analytic"]["dt_s"], 1e-4);
+}
