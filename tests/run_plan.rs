@@ -177,3 +177,95 @@ fn regress_sweep_row_equals_run_to_the_bit() {
     assert_eq!(s["plan"]["analytic"]["method"], "rk4");
     assert_eq!(s["plan"]["analytic"]["dt_s"], 1e-4);
 }
+
+// ------------------------------------------------------------------ pulses
+
+/// `scenarios/pulse_table.toml` reading `pulses/p.csv` (written by the
+/// caller) in `dir`, with `cfc` set as given.
+fn table_scenario(dir: &Path, cfc: &str) -> std::path::PathBuf {
+    std::fs::create_dir_all(dir.join("pulses")).unwrap();
+    let text = repo("scenarios/pulse_table.toml")
+        .replace("pulses/barrier_like.csv", "pulses/p.csv")
+        .replace("cfc = 60", &format!("cfc = {cfc}"));
+    let file = dir.join("s.toml");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+/// A half-sine pulse of 250 m/s² over 0.1 s with a 50 m/s², 100 Hz ripple,
+/// sampled at `rate_hz` from −10 ms to 120 ms.
+fn rippled_pulse(rate_hz: f64) -> String {
+    let mut s = String::from("t_s,a1_m_per_s2\n");
+    let n0 = -(0.01 * rate_hz).round() as i64;
+    let n1 = (0.12 * rate_hz).round() as i64;
+    for i in n0..=n1 {
+        let t = i as f64 / rate_hz;
+        let a = if (0.0..=0.1).contains(&t) {
+            -250.0 * (std::f64::consts::PI * t / 0.1).sin()
+                - 50.0 * (std::f64::consts::TAU * 100.0 * t).sin()
+        } else {
+            0.0
+        };
+        s.push_str(&format!("{t},{a:.9}\n"));
+    }
+    s
+}
+
+/// Pins: a pulse table's `cfc` was applied at any sampling: a 1 kHz table
+/// with `cfc = 1000` ran (exit 0) with its 100 Hz component cut by 40 %,
+/// and at 3 kHz the unstable filter's output was blamed on "row 2". The
+/// rule is `occupant filter`'s, word for word.
+#[test]
+fn regress_pulse_cfc_sampling_rate() {
+    for rate in [1000.0, 3000.0] {
+        let dir = tempfile::tempdir().unwrap();
+        let file = table_scenario(dir.path(), "1000");
+        std::fs::write(dir.path().join("pulses/p.csv"), rippled_pulse(rate)).unwrap();
+        let o = run(dir.path(), &file, &["--solver", "analytic"]);
+        assert_exit(&o, 2);
+        let err = out_text(&o);
+        let rule = format!("sampled at {rate:.0} Hz, too slow for CFC 1000: the filter needs more than 4155 Hz");
+        for needle in ["s.toml", "`pulse.cfc` = 1000", "p.csv", rule.as_str()] {
+            assert!(err.contains(needle), "{rate} Hz: names {needle:?}: {err}");
+        }
+        assert!(!err.contains("row 2"), "{err}");
+        assert!(!dir.path().join("run").join("pulse_table").exists(), "nothing written");
+        let f = occupant()
+            .arg("filter")
+            .arg(dir.path().join("pulses/p.csv"))
+            .args(["--cfc", "1000", "--channel", "a1_m_per_s2", "--output"])
+            .arg(dir.path().join("f.csv"))
+            .output()
+            .unwrap();
+        assert_exit(&f, 2);
+        assert!(out_text(&f).contains(&rule), "the same rule: {}", out_text(&f));
+    }
+    // at 10 kHz the class is carried, and the pulse keeps its ripple: the
+    // filter passes 100 Hz nearly whole (J211's CFC 1000 band is flat to
+    // 1 kHz), so min a1 is the rippled half-sine's
+    let dir = tempfile::tempdir().unwrap();
+    let file = table_scenario(dir.path(), "1000");
+    std::fs::write(dir.path().join("pulses/p.csv"), rippled_pulse(10_000.0)).unwrap();
+    let o = run(dir.path(), &file, &["--solver", "analytic"]);
+    assert_exit(&o, 0);
+}
+
+/// Pins: "`pulse.file` = "pulses/p.csv": /…/p.csv: /…/p.csv: row 2, …":
+/// the table's path was written by the reader and again by the scenario.
+#[test]
+fn regress_error_chain_names_path_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = table_scenario(dir.path(), "60");
+    std::fs::write(
+        dir.path().join("pulses/p.csv"),
+        "t_s,a1_m_per_s2\n0.0,abc\n0.001,0\n",
+    )
+    .unwrap();
+    let o = run(dir.path(), &file, &["--solver", "analytic"]);
+    assert_exit(&o, 2);
+    let err = out_text(&o);
+    assert!(err.contains("row 2"), "{err}");
+    assert!(err.contains("\"abc\""), "{err}");
+    // once in the key's value, once as the path read
+    assert_eq!(err.matches("p.csv").count(), 2, "{err}");
+}

@@ -103,6 +103,46 @@ impl Coefficients {
     }
 }
 
+/// A sampling too slow for a class: the filter's design frequency 2.0775·CFC
+/// is at or above the Nyquist frequency, where its coefficients no longer
+/// describe a low-pass filter (at 1 kHz CFC 1000 cuts a 100 Hz component by
+/// 40 %; at 3 kHz it is unstable).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TooSlow {
+    pub rate_hz: f64,
+    pub class: f64,
+    /// The least rate the filter can work at: twice the design frequency.
+    pub needed_hz: f64,
+    /// J211's advice: at least 10·CFC.
+    pub advised_hz: f64,
+}
+
+impl std::fmt::Display for TooSlow {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "sampled at {:.0} Hz, too slow for CFC {}: the filter needs more than {:.0} Hz (J211 asks for at least {:.0} Hz)",
+            self.rate_hz, self.class, self.needed_hz, self.advised_hz
+        )
+    }
+}
+
+/// The coefficients of `cfc` at `sample_period_s`, or why that sampling
+/// cannot carry the class: the one rule of `occupant filter`, `occupant hic`
+/// and a pulse table's `cfc`.
+pub fn checked(cfc: Cfc, sample_period_s: f64) -> Result<Coefficients, TooSlow> {
+    let design = 2.0775 * cfc.class();
+    if !(design * sample_period_s < 0.5) {
+        return Err(TooSlow {
+            rate_hz: 1.0 / sample_period_s,
+            class: cfc.class(),
+            needed_hz: 2.0 * design,
+            advised_hz: 10.0 * cfc.class(),
+        });
+    }
+    Ok(Coefficients::new(cfc, sample_period_s))
+}
+
 /// Filters a channel sampled every `sample_period_s` with `cfc`.
 pub fn filter(cfc: Cfc, sample_period_s: f64, x: &[f64]) -> Vec<f64> {
     Coefficients::new(cfc, sample_period_s).filter(x)

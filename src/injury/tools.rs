@@ -185,17 +185,13 @@ fn sample_period(series: &CsvSeries) -> Result<f64, ToolError> {
 /// Checks the sample rate carries the class: the filter's design frequency
 /// 2.0775·CFC must lie below the Nyquist frequency (J211 asks for ≥ 10·CFC).
 fn coefficients(file: &Path, cfc: Cfc, dt: f64) -> Result<Coefficients, ToolError> {
-    let design = 2.0775 * cfc.class();
-    if design * dt >= 0.5 {
-        return Err(ToolError::TooSlowForCfc {
-            file: file.to_owned(),
-            rate_hz: 1.0 / dt,
-            class: cfc.class(),
-            needed: 2.0 * design,
-            advised: 10.0 * cfc.class(),
-        });
-    }
-    Ok(Coefficients::new(cfc, dt))
+    crate::injury::cfc::checked(cfc, dt).map_err(|slow| ToolError::TooSlowForCfc {
+        file: file.to_owned(),
+        rate_hz: slow.rate_hz,
+        class: slow.class,
+        needed: slow.needed_hz,
+        advised: slow.advised_hz,
+    })
 }
 
 fn largest(values: &[f64]) -> f64 {

@@ -186,7 +186,15 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
         .parent()
         .unwrap_or(std::path::Path::new("."))
         .join(name);
-    let table_error = |message: String| p.invalid("file", format!("{}: {message}", path.display()));
+    // the path once: a reader's error names it already
+    let table_error = |message: String| {
+        let shown = path.display().to_string();
+        if message.starts_with(&shown) {
+            p.invalid("file", message)
+        } else {
+            p.invalid("file", format!("{shown}: {message}"))
+        }
+    };
     let series = if dataset {
         let series = crate::history::iso_mme::read_dataset(&path, &[column.to_owned()])
             .map_err(|e| table_error(e.to_string()))?;
@@ -217,7 +225,11 @@ fn read_table(p: &Section<'_>) -> Result<PulseShape, ScenarioError> {
         let period = series
             .uniform_period()
             .map_err(|e| p.invalid("cfc", format!("filtering needs uniform sampling: {e}")))?;
-        values = crate::injury::cfc::filter(cfc, period, &values);
+        // the rule of `occupant filter`: a sampling too slow for the class
+        // is refused, never filtered into a wrong or unstable pulse
+        let filter = crate::injury::cfc::checked(cfc, period)
+            .map_err(|slow| p.invalid("cfc", format!("{}: {slow}", path.display())))?;
+        values = filter.filter(&values);
     }
     let bound = limits::PULSE_PEAK_M_PER_S2.hi;
     if let Some((row, a)) = values.iter().enumerate().find(|(_, a)| a.abs() > bound) {
