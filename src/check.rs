@@ -106,16 +106,26 @@ pub fn check_exporting(
     let files = scenario_files(paths)?;
     // Every file is read, validated and held against the solvers' limits
     // before anything runs.
-    let scenarios: Vec<(Scenario, PathBuf)> = files
-        .into_iter()
-        .map(|f| {
-            // the scenario's own run plan, as `occupant run` resolves it
-            let s = Scenario::load(&f)?;
+    // Every bad file is named, not only the first.
+    let mut scenarios: Vec<(Scenario, PathBuf)> = Vec::with_capacity(files.len());
+    let mut invalid: Vec<Error> = Vec::new();
+    for f in files {
+        // the scenario's own run plan, as `occupant run` resolves it
+        let loaded = Scenario::load(&f).and_then(|s| {
             let model = crate::model::Model::from_scenario(&s);
             crate::solver::limits::check(&s, &model, Selection::Both.kinds())?;
-            Ok::<_, crate::scenario::ScenarioError>((s, f))
-        })
-        .collect::<Result<_, _>>()?;
+            Ok(s)
+        });
+        match loaded {
+            Ok(s) => scenarios.push((s, f)),
+            Err(e) => invalid.push(e.into()),
+        }
+    }
+    match invalid.len() {
+        0 => {}
+        1 => return Err(invalid.remove(0)),
+        _ => return Err(Error::Several(invalid)),
+    }
     for (i, (s, f)) in scenarios.iter().enumerate() {
         if let Some((_, other)) = scenarios[..i].iter().find(|(o, _)| o.name == s.name) {
             return Err(input_error(

@@ -27,9 +27,22 @@ pub enum Error {
     /// Any other input that cannot be used: a path, a CSV file.
     #[error("{path}: {message}")]
     Input { path: PathBuf, message: String },
+    /// Several inputs that cannot be used, each named with its own error
+    /// (`occupant check` reads every file before it stops).
+    #[error("{}", several(.0))]
+    Several(Vec<Error>),
     /// The worker threads of a check could not be started.
     #[error("cannot start {jobs} worker threads: {message}")]
     Threads { jobs: usize, message: String },
+}
+
+fn several(errors: &[Error]) -> String {
+    let mut s = format!("{} inputs cannot be used:", errors.len());
+    for e in errors {
+        s.push_str("\n  ");
+        s.push_str(&crate::results::error_chain(e));
+    }
+    s
 }
 
 /// Which solvers a run uses.

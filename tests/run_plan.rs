@@ -269,3 +269,38 @@ fn regress_error_chain_names_path_once() {
     // once in the key's value, once as the path read
     assert_eq!(err.matches("p.csv").count(), 2, "{err}");
 }
+
+// ------------------------------------------------------------------- check
+
+/// Pins: `check` on a folder with two misspelt scenarios named only the
+/// first; every bad file is named, with its key, and nothing is written.
+#[test]
+fn regress_check_names_all_bad_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = dir.path().join("cases");
+    std::fs::create_dir(&cases).unwrap();
+    let paper = repo("scenarios/paper.toml");
+    std::fs::write(cases.join("a.toml"), paper.replace("t_end_s =", "t_ned_s =")).unwrap();
+    std::fs::write(cases.join("b.toml"), paper.replace("name = \"paper\"", "name = \"b\"")).unwrap();
+    std::fs::write(
+        cases.join("c.toml"),
+        paper
+            .replace("name = \"paper\"", "name = \"c\"")
+            .replace("head_mass_kg =", "head_mas_kg ="),
+    )
+    .unwrap();
+    let o = occupant()
+        .arg("check")
+        .arg(&cases)
+        .args(["--out", dir.path().join("check").to_str().unwrap()])
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .output()
+        .unwrap();
+    assert_exit(&o, 2);
+    let err = String::from_utf8_lossy(&o.stderr);
+    for needle in ["a.toml", "t_ned_s", "c.toml", "head_mas_kg", "2 inputs cannot be used"] {
+        assert!(err.contains(needle), "names {needle:?}: {err}");
+    }
+    assert!(!err.contains("b.toml"), "the good file is not blamed: {err}");
+    assert!(!dir.path().join("check").exists(), "nothing written");
+}
