@@ -52,6 +52,9 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                     bar.update(done)
                 })?;
             bar.finish();
+            for warning in &outcome.summary.warnings {
+                eprintln!("warning: {warning}");
+            }
             print!("{}", table::key_figures(&outcome.summary));
             print!("{}", table::comparison(&outcome.summary));
             if let Some(verdict) = &outcome.verdict {

@@ -304,3 +304,45 @@ fn regress_check_names_all_bad_files() {
     assert!(!err.contains("b.toml"), "the good file is not blamed: {err}");
     assert!(!dir.path().join("check").exists(), "nothing written");
 }
+
+/// Pins: `pulse_table.toml` said "ΔV about 16 m/s" with a speed of 16 m/s
+/// while its table takes 13.882 m/s off the car, and no run said so. A
+/// gap of more than 2 % of the initial speed is warned about on stderr and
+/// in `summary.json`; the repository's example now agrees with its table.
+#[test]
+fn regress_delta_v_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::create_dir(dir.path().join("pulses")).unwrap();
+    std::fs::copy(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pulses/barrier_like.csv"),
+        dir.path().join("pulses/barrier_like.csv"),
+    )
+    .unwrap();
+    let example = repo("scenarios/pulse_table.toml");
+    let file = dir.path().join("s.toml");
+    for (speed, warned) in [(16.0, true), (13.5, true), (14.1, false), (13.882, false)] {
+        let text = with_line(
+            &example,
+            "vehicle",
+            "speed_m_per_s",
+            &format!("speed_m_per_s = {speed:?}"),
+        );
+        std::fs::write(&file, text).unwrap();
+        let o = run(dir.path(), &file, &["--solver", "analytic"]);
+        assert_exit(&o, 0);
+        let err = String::from_utf8_lossy(&o.stderr);
+        let s = json(&dir.path().join("run/pulse_table/summary.json"));
+        let dv = s["pulse"]["delta_v_m_per_s"].as_f64().unwrap();
+        common::assert_close(dv, 13.882, 5e-4, "the table's ΔV");
+        let warnings = s["warnings"].as_array().unwrap();
+        assert_eq!(!warnings.is_empty(), warned, "{speed} m/s: {warnings:?}");
+        assert_eq!(err.contains("warning: the pulse's ΔV is 13.882 m/s"), warned, "{speed}: {err}");
+        if warned {
+            assert!(warnings[0].as_str().unwrap().contains("speed_m_per_s"));
+        }
+    }
+    // the repository's example agrees with its table
+    let o = run(dir.path(), &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pulse_table.toml"), &["--solver", "analytic"]);
+    assert_exit(&o, 0);
+    assert!(!String::from_utf8_lossy(&o.stderr).contains("warning"), "{}", out_text(&o));
+}

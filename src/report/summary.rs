@@ -122,6 +122,26 @@ pub struct PulseSummary {
     pub delta_v_m_per_s: f64,
 }
 
+/// How far a pulse's ΔV may differ from the car's initial speed, as a share
+/// of that speed, before a run warns: a barrier or sled pulse brings the car
+/// to rest (or just past it), so a larger gap is a pulse and a speed that do
+/// not belong together (a wrong `speed_m_per_s`, unit or table).
+pub const DELTA_V_WARN_REL: f64 = 0.02;
+
+/// The warning of a pulse whose ΔV is more than [`DELTA_V_WARN_REL`] of the
+/// car's initial speed `v0` away from it, if it is.
+pub fn delta_v_warning(delta_v_m_per_s: f64, v0_m_per_s: f64) -> Option<String> {
+    let gap = delta_v_m_per_s - v0_m_per_s;
+    (gap.abs() > DELTA_V_WARN_REL * v0_m_per_s.abs()).then(|| {
+        format!(
+            "the pulse's ΔV is {delta_v_m_per_s:.3} m/s and `vehicle.speed_m_per_s` is {v0_m_per_s} m/s: {:.1} % apart, more than {} %, so the car ends the pulse at v1 = {:.3} m/s, not at rest; check the speed, the pulse's unit and its table",
+            100.0 * gap.abs() / v0_m_per_s.abs(),
+            100.0 * DELTA_V_WARN_REL,
+            v0_m_per_s - delta_v_m_per_s
+        )
+    })
+}
+
 impl PulseSummary {
     pub fn of(pulse: &crate::model::Pulse) -> PulseSummary {
         PulseSummary {
@@ -155,6 +175,9 @@ pub struct RunSummary {
     /// Under a `[pulse]`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub pulse: Option<PulseSummary>,
+    /// What the run could compute but a user should look at (a pulse whose
+    /// ΔV is not the car's initial speed); also printed to stderr.
+    pub warnings: Vec<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analytic: Option<SolverSummary>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -171,6 +194,15 @@ impl RunSummary {
         engine: Option<SolverSummary>,
         comparison: Option<Comparison>,
     ) -> RunSummary {
+        let pulse = crate::model::Model::from_scenario(scenario)
+            .base
+            .pulse()
+            .map(PulseSummary::of);
+        let warnings = pulse
+            .as_ref()
+            .and_then(|p| delta_v_warning(p.delta_v_m_per_s, scenario.vehicle.speed_m_per_s))
+            .into_iter()
+            .collect();
         RunSummary {
             scenario: scenario.name.clone(),
             description: scenario.description.clone(),
@@ -197,10 +229,8 @@ impl RunSummary {
                     RUNS_THROUGH
                 },
             },
-            pulse: crate::model::Model::from_scenario(scenario)
-                .base
-                .pulse()
-                .map(PulseSummary::of),
+            pulse,
+            warnings,
             analytic,
             engine,
             comparison: comparison.map(|c| ComparisonSummary {
