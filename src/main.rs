@@ -59,6 +59,9 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             print!("{}", table::comparison(&outcome.summary));
             if let Some(verdict) = &outcome.verdict {
                 print!("{}", table::run_verdict(verdict));
+                for note in verdict.notes() {
+                    eprintln!("note: {note}");
+                }
             }
             println!("wrote {}", outcome.folder.display());
             Ok(Status::Pass)

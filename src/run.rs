@@ -128,10 +128,9 @@ pub fn judge(
         .comparison
         .clone()
         .ok_or_else(|| input("a verdict needs both solvers".to_owned()))?;
-    // A rating refused (a run beyond the rating's documented span) is the
-    // case's error, never a silent gap.
-    let ratings = crate::compare::rate_histories_checked(analytic, engine)
-        .map_err(|e| input(e.to_string()))?;
+    // A run longer than the rating's 3 s is rated over its first 3 s, and
+    // the verdict says so; it never fails the run.
+    let (ratings, rated) = crate::compare::rate_histories_windowed(analytic, engine);
     let channels = comparison
         .channels
         .into_iter()
@@ -161,7 +160,8 @@ pub fn judge(
         contact,
     )
     .with_injury(injury)
-    .with_coverage(coverage))
+    .with_coverage(coverage)
+    .with_rated_span(rated, scenario.simulation.t_end_s))
 }
 
 /// A solver of the run, its samples judged by the energy and finiteness

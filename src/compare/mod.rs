@@ -171,6 +171,28 @@ pub fn rate_histories_checked(
         .collect()
 }
 
+/// The ISO/TS 18571 ratings of a run's two histories over the first
+/// [`iso18571::MAX_RATED_SAMPLES`] 10 kHz samples (3 s) they share, and the
+/// span rated: a longer run is rated over its first 3 s (a crash event
+/// lasts well under 0.3 s), never refused, and says so.
+pub fn rate_histories_windowed(
+    reference: &[Sample],
+    candidate: &[Sample],
+) -> (Vec<Option<iso18571::Rating>>, Option<[f64; 2]>) {
+    let n = reference.len().min(candidate.len());
+    let Some(t0) = reference.first().map(|s| s.t_s) else {
+        return (vec![None; Channel::ALL.len()], None);
+    };
+    // the last sample within the rated span (times in decimal: a hair of
+    // slack so that t0 + 3 s itself is in)
+    let span = (iso18571::MAX_RATED_SAMPLES - 1) as f64 / 1e4;
+    let k = reference[..n].partition_point(|s| s.t_s - t0 <= span * (1.0 + 1e-12));
+    let ratings = rate_histories_checked(&reference[..k], &candidate[..k])
+        .expect("a span within MAX_RATED_SAMPLES is rated");
+    let rated = (k < n).then(|| [t0, reference[k - 1].t_s]);
+    (ratings, rated)
+}
+
 /// [`rate_histories_checked`], with `None` for every channel when the
 /// rating is not attempted. Prefer the checked form, which says why.
 pub fn rate_histories(reference: &[Sample], candidate: &[Sample]) -> Vec<Option<iso18571::Rating>> {

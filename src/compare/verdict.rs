@@ -279,6 +279,13 @@ pub struct CaseVerdict {
     /// The spans compared, when judged (see [`Coverage`]).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub coverage: Option<Coverage>,
+    /// The span the ISO/TS 18571 ratings cover when it is shorter than the
+    /// histories (a run longer than the rating's 3 s): `[t0, t1]` \[s\].
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iso18571_rated_s: Option<[f64; 2]>,
+    /// The note saying so.
+    #[serde(skip)]
+    pub iso18571_note: Option<String>,
     pub pass: bool,
 }
 
@@ -300,8 +307,22 @@ impl CaseVerdict {
             contact,
             injury: None,
             coverage: None,
+            iso18571_rated_s: None,
+            iso18571_note: None,
             pass,
         }
+    }
+
+    /// With the span the ratings cover, when shorter than the histories
+    /// that end at `t_end_s`.
+    pub fn with_rated_span(mut self, rated: Option<[f64; 2]>, t_end_s: f64) -> CaseVerdict {
+        self.iso18571_note = rated.map(|[t0, t1]| {
+            format!(
+                "the ISO/TS 18571 ratings cover {t0} s to {t1} s of the run's {t_end_s} s: the rating is bounded to 3 s at 10 kHz (a crash event lasts well under 0.3 s); the other judgements cover the whole run"
+            )
+        });
+        self.iso18571_rated_s = rated;
+        self
     }
 
     /// With the spans judged too: a partial span fails the case unless it
@@ -314,7 +335,11 @@ impl CaseVerdict {
 
     /// Notes that do not fail the case (an allowed partial span).
     pub fn notes(&self) -> Vec<&str> {
-        self.coverage.iter().filter_map(Coverage::note).collect()
+        self.coverage
+            .iter()
+            .filter_map(Coverage::note)
+            .chain(self.iso18571_note.as_deref())
+            .collect()
     }
 
     /// With the impact figures judged too.

@@ -318,6 +318,9 @@ pub fn markdown(report: &CheckReport) -> String {
         if let Some(c) = &case.coverage {
             let _ = writeln!(out, "{}\n", span_text(c));
         }
+        if let Some(note) = &case.iso18571_note {
+            let _ = writeln!(out, "Note: {note}.\n");
+        }
         out.push_str(&channel_table(case));
         out.push('\n');
         let injury = injury_table(case);
@@ -569,6 +572,13 @@ pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError>
                 out,
                 "<p class=\"coverage\">{}</p>",
                 escape_xml(&span_text(c))
+            );
+        }
+        if let Some(note) = &case.iso18571_note {
+            let _ = writeln!(
+                out,
+                "<p class=\"coverage\">Note: {}.</p>",
+                escape_xml(note)
             );
         }
         out.push_str(&html_table(&channel_table(case)));
