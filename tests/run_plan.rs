@@ -346,3 +346,45 @@ fn regress_delta_v_warning() {
     assert_exit(&o, 0);
     assert!(!String::from_utf8_lossy(&o.stderr).contains("warning"), "{}", out_text(&o));
 }
+
+// ------------------------------------------------------ energy, long runs
+
+/// The paper's scenario run on to `t_end` s, written every `interval` s,
+/// with the `[engine]` body given.
+fn paper_long(dir: &Path, t_end: f64, interval: f64, engine: &str) -> std::path::PathBuf {
+    let text = with_line(&repo("scenarios/paper.toml"), "simulation", "t_end_s", &format!("t_end_s = {t_end:?}"));
+    let text = with_line(&text, "simulation", "output_interval_s", &format!("output_interval_s = {interval:e}"));
+    let text = common::with_engine(&text, engine);
+    let file = dir.join("long.toml");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+/// Pins: the paper's scenario run to 2 s stopped in the engine with "the
+/// energy rose by 1.2147e2 J … more than the 1.214e2 J" and the advice to
+/// lower `engine.dt_s`, which can never help: the double pendulum parts
+/// the Richardson pair (runs at dt and dt/2) after about 1.2 s, and their
+/// combination is no motion (it creates energy at every step, later for a
+/// smaller one). The error now says so, and advises what works.
+#[test]
+fn regress_paper_2s_engine_richardson() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = paper_long(dir.path(), 2.0, 1e-3, "dt_s = 1e-4\nsubsteps = 4\nrichardson = true");
+    let o = run(dir.path(), &file, &["--solver", "engine"]);
+    assert_exit(&o, 2);
+    let err = out_text(&o);
+    for needle in [
+        "engine solver: the energy rose",
+        "created by Richardson extrapolation",
+        "rad apart in θ2 or θ3",
+        "`engine.richardson = false`",
+        "cannot cure it",
+    ] {
+        assert!(err.contains(needle), "names {needle:?}: {err}");
+    }
+    assert!(!err.contains("try a smaller `engine.dt_s`"), "no advice that cannot help: {err}");
+    // the advice given works: one run passes the guard (it loses energy,
+    // as Rapier's implicit springs do, within the engine's bound)
+    let file = paper_long(dir.path(), 2.0, 1e-3, "dt_s = 1e-4\nsubsteps = 4\nrichardson = false");
+    assert_exit(&run(dir.path(), &file, &["--solver", "engine"]), 0);
+}

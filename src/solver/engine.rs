@@ -1006,6 +1006,8 @@ pub struct EngineSolver<'m> {
     /// The contact reported: the run's, or with `richardson` the
     /// extrapolation of both runs' contacts.
     contact: Option<ContactEvent>,
+    /// With `richardson`: max |θ(dt/2) − θ(dt)| of θ2, θ3 so far.
+    spread_rad: Option<f64>,
 }
 
 impl<'m> EngineSolver<'m> {
@@ -1022,6 +1024,7 @@ impl<'m> EngineSolver<'m> {
                 .richardson
                 .then(|| EngineRun::new(model, settings, 2, grid, stop_at_contact)),
             contact: None,
+            spread_rad: None,
         }
     }
 }
@@ -1068,6 +1071,10 @@ impl Solver for EngineSolver<'_> {
 
     fn contact(&self) -> Option<&ContactEvent> {
         self.contact.as_ref()
+    }
+
+    fn richardson_spread_rad(&self) -> Option<f64> {
+        self.spread_rad
     }
 
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
@@ -1132,6 +1139,8 @@ impl Solver for EngineSolver<'_> {
             return Ok(None);
         };
         let (y1, y2) = (s1.to_array(), s2.to_array());
+        let spread = (y2[1] - y1[1]).abs().max((y2[2] - y1[2]).abs());
+        self.spread_rad = Some(self.spread_rad.unwrap_or(0.0).max(spread));
         let state = State::from_array(&std::array::from_fn(|i| extrapolate(y1[i], y2[i])));
         let acc = Accelerations {
             a1_m_per_s2: extrapolate(a1.a1_m_per_s2, a2.a1_m_per_s2),

@@ -45,6 +45,20 @@ use crate::history::Sample;
 use crate::model::Model;
 use crate::model::contact::ContactEvent;
 
+/// How far apart the angles of the engine's Richardson pair (the runs at dt
+/// and dt/2) may be for their combination 2·y(dt/2) − y(dt) to be a
+/// motion: their difference is the fine run's first-order error, which the
+/// combination removes only while it is small against the 1 rad scale of
+/// the equations' trigonometric terms (at 0.05 rad the neglected second
+/// order is 0.1 % of a sine's value). On the repository's scenarios at
+/// their default steps the pair stays within 2.6e-3 rad (stiff_panel; the
+/// others within 8e-4); on the paper's scenario run on to 2 s the pair
+/// parts (the double pendulum amplifies any difference, by e about every
+/// 0.1 s): the combination's energy rises past the bound at 1.29 s at
+/// dt = 1e-4 s (the pair 0.32 rad apart), 1.30 s at 5e-5 s (0.21 rad) and
+/// 1.39 s at 2.5e-5 s, so halving the step buys about 0.05 s.
+pub const RICHARDSON_SPREAD_RAD: f64 = 0.05;
+
 /// The analytic solver's energy bound, relative to S.
 pub const ANALYTIC_ENERGY_RISE_REL: f64 = 1e-6;
 /// The engine's energy bound per second of step, relative to S \[1/s\].
@@ -103,6 +117,19 @@ impl<'m> Guarded<'m> {
             .map_or(0.0, |law| share * law.potential_j(penetration_m))
     }
 
+    /// What an energy error tells the user to change: the step, unless the
+    /// engine's Richardson pair has parted, where no step helps.
+    fn advice(&self) -> StepAdvice {
+        match (self.step, self.inner.richardson_spread_rad()) {
+            (StepAdvice::Fixed { dt_s, .. }, Some(spread_rad))
+                if spread_rad > RICHARDSON_SPREAD_RAD =>
+            {
+                StepAdvice::RichardsonDiverged { dt_s, spread_rad }
+            }
+            (step, _) => step,
+        }
+    }
+
     fn judge(&mut self, sample: &Sample) -> Result<(), SolveError> {
         let solver = self.inner.kind();
         if let Some(channel) = sample.first_non_finite() {
@@ -128,7 +155,7 @@ impl<'m> Guarded<'m> {
                 rise_j: e - low,
                 bound_j,
                 scale_j: self.scale_j,
-                step: self.step,
+                step: self.advice(),
             }),
             Some((low, _)) if e >= low => Ok(()),
             _ => {
@@ -158,6 +185,10 @@ impl Solver for Guarded<'_> {
 
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
         self.inner.contact_intervals()
+    }
+
+    fn richardson_spread_rad(&self) -> Option<f64> {
+        self.inner.richardson_spread_rad()
     }
 }
 

@@ -47,6 +47,11 @@ pub enum StepAdvice {
     Fixed { key: &'static str, dt_s: f64 },
     /// DOP853's `analytic.rtol` and `analytic.atol`.
     Tolerances { rtol: f64, atol: f64 },
+    /// The engine's Richardson pair (runs at `dt_s` and `dt_s`/2) that no
+    /// longer follows one motion: their angles differ by `spread_rad`
+    /// (beyond [`guard::RICHARDSON_SPREAD_RAD`]). A smaller step cannot help
+    /// there (see [`guard`]).
+    RichardsonDiverged { dt_s: f64, spread_rad: f64 },
 }
 
 impl StepAdvice {
@@ -69,6 +74,11 @@ impl std::fmt::Display for StepAdvice {
             StepAdvice::Tolerances { rtol, atol } => write!(
                 f,
                 "DOP853's tolerances (rtol {rtol:e}, atol {atol:e}) are too loose for this scenario: try smaller `analytic.rtol` and `analytic.atol`"
+            ),
+            StepAdvice::RichardsonDiverged { dt_s, spread_rad } => write!(
+                f,
+                "the energy was created by Richardson extrapolation, not by a step too large: the runs at engine.dt_s = {dt_s} s and at half of it, which it combines as 2·y(dt/2) − y(dt), have come {spread_rad:.3} rad apart in θ2 or θ3 (more than {} rad), so they follow two different motions and their combination is none; this motion amplifies small differences, so a smaller `engine.dt_s` only delays this (by about 0.05 s per halving on the paper's scenario) and cannot cure it: set `engine.richardson = false` (one run, whose energy is still judged and whose result the comparison with the analytic solver judges), or end the run earlier (`simulation.t_end_s`)",
+                guard::RICHARDSON_SPREAD_RAD
             ),
         }
     }
@@ -164,6 +174,13 @@ pub trait Solver {
     /// release `None` while still touching.
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
         Vec::new()
+    }
+
+    /// For a solver that combines two runs by Richardson extrapolation: how
+    /// far apart their angles θ2, θ3 have been, at most, so far \[rad\]
+    /// (`None` for one run).
+    fn richardson_spread_rad(&self) -> Option<f64> {
+        None
     }
 }
 
