@@ -191,7 +191,17 @@ fn make_solver<'m>(
             crate::solver::StepAdvice::fixed(SolverKind::Engine, scenario.engine.dt_s),
         ),
     };
-    Box::new(crate::solver::guard::Guarded::new(solver, model, step))
+    let loss_rate_j_per_s = match kind {
+        SolverKind::Analytic => 0.0,
+        SolverKind::Engine => crate::solver::guard::engine_loss_rate_j_per_s(
+            crate::solver::limits::highest_spring_frequency(model).0,
+            scenario.engine.dt_s / f64::from(scenario.engine.substeps),
+            model.energy_scale_j(&model.initial),
+        ),
+    };
+    Box::new(
+        crate::solver::guard::Guarded::new(solver, model, step).judging_loss(loss_rate_j_per_s),
+    )
 }
 
 /// Runs the selected solvers side by side over the output grid. With a

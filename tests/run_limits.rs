@@ -602,9 +602,13 @@ fn regress_an_engine_run_does_not_depend_on_the_analytic_solver() {
     let text = with(
         "paper",
         &[
-            ("occupant.hip_stiffness_n_m_per_rad", "2.5e9"),
+            ("occupant.hip_stiffness_n_m_per_rad", "7e8"),
             ("initial.theta2_rad", "0.01"),
-            ("simulation.t_end_s", "0.02"),
+            ("simulation.t_end_s", "0.005"),
+            // a step at which the engine represents the stiff hip spring
+            // (ω²·h·t = 0.059; at its default it is refused before the run)
+            ("engine.dt_s", "2e-7"),
+            ("engine.richardson", "false"),
         ],
     );
     let (dir, path) = write_case(&text);

@@ -383,8 +383,62 @@ fn regress_paper_2s_engine_richardson() {
         assert!(err.contains(needle), "names {needle:?}: {err}");
     }
     assert!(!err.contains("try a smaller `engine.dt_s`"), "no advice that cannot help: {err}");
-    // the advice given works: one run passes the guard (it loses energy,
-    // as Rapier's implicit springs do, within the engine's bound)
-    let file = paper_long(dir.path(), 2.0, 1e-3, "dt_s = 1e-4\nsubsteps = 4\nrichardson = false");
+    // the advice given works: one run, at a step that represents the
+    // springs over 2 s, passes the guard (it loses energy, as Rapier's
+    // implicit springs do, within the engine's bound)
+    let file = paper_long(dir.path(), 2.0, 1e-3, "dt_s = 5e-5\nsubsteps = 4\nrichardson = false");
     assert_exit(&run(dir.path(), &file, &["--solver", "engine"]), 0);
+}
+
+/// Pins: `front_stiffness_n_per_m = 1e12` with `--solver engine` ran with
+/// exit 0, the energy falling by 96 % (121 430 J to 4 598 J) in a model
+/// without dampers, and max x1 1.69e-4 m where the answer is 4.83e-4 m.
+/// Now a spring the engine's step cannot represent is refused before the
+/// run, the step it needs named; at that step the engine agrees.
+#[test]
+fn regress_engine_energy_loss_judged() {
+    let dir = tempfile::tempdir().unwrap();
+    let stiff = with_line(
+        &repo("scenarios/paper.toml"),
+        "vehicle",
+        "front_stiffness_n_per_m",
+        "front_stiffness_n_per_m = 1e12",
+    );
+    let file = dir.path().join("stiff.toml");
+    std::fs::write(&file, &stiff).unwrap();
+    let o = run(dir.path(), &file, &["--solver", "engine"]);
+    assert_exit(&o, 2);
+    let err = out_text(&o);
+    for needle in [
+        "`engine.dt_s` = 0.0001",
+        "vehicle.front_stiffness_n_per_m over vehicle.mass_kg",
+        "ω²·h·t is 2.407e3",
+        "would lose 100.0 % of that mode's energy",
+        "lower `engine.dt_s` to",
+    ] {
+        assert!(err.contains(needle), "names {needle:?}: {err}");
+    }
+    assert!(!dir.path().join("run/paper").exists(), "nothing written");
+    // 5 ms at 4e-7 s with Richardson (ω²·h·t = 0.48, a 5 % loss): accepted, and the engine's max x1 is
+    // the closed form's: the car on its spring, v0/ω with ω² = k/m_eff, the
+    // mass the spring sees while the hinged torso and head turn freely: the
+    // Schur complement of A(0)'s angle block, M − bᵀ·R⁻¹·b (1038.5 kg)
+    let short = with_line(&stiff, "simulation", "t_end_s", "t_end_s = 0.005");
+    let short = with_line(&short, "simulation", "output_interval_s", "output_interval_s = 2e-5");
+    let short = with_line(&short, "analytic", "dt_s", "dt_s = 1e-6");
+    let short = common::with_engine(&short, "dt_s = 4e-7\nsubsteps = 4\nrichardson = true");
+    std::fs::write(&file, short).unwrap();
+    let o = run(dir.path(), &file, &[]);
+    assert_exit(&o, 0);
+    let s = json(&dir.path().join("run/paper/summary.json"));
+    let (m1, m2, m3, l2, l3): (f64, f64, f64, f64, f64) = (1026.68, 46.06, 5.52, 0.427, 0.240);
+    let (b2, b3) = (m2 * l2 / 2.0 + m3 * l2, m3 * l3 / 2.0);
+    let (i2, i3, c) = (m2 * l2 * l2 / 3.0 + m3 * l2 * l2, m3 * l3 * l3 / 3.0, m3 * l2 * l3 / 2.0);
+    let det = i2 * i3 - c * c;
+    let m_eff = m1 + m2 + m3 - (b2 * (i3 * b2 - c * b3) + b3 * (i2 * b3 - c * b2)) / det;
+    let closed = 15.0 / (1e12 / m_eff).sqrt();
+    for solver in ["analytic", "engine"] {
+        let x = s[solver]["max_x1_m"].as_f64().unwrap();
+        common::assert_close(x, closed, 1e-3 * closed, &format!("{solver} max x1 against v0/ω"));
+    }
 }

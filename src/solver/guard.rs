@@ -80,7 +80,27 @@ pub struct Guarded<'m> {
     contact_bound_j: f64,
     /// The lowest energy so far, and when.
     lowest: Option<(f64, f64)>,
+    /// The highest energy so far, and when.
+    highest: Option<(f64, f64)>,
+    /// Whether a loss is judged too: nothing in the model dissipates.
+    conservative: bool,
+    /// The loss the solver's error may add per second, beyond the bound
+    /// \[J/s\] (the engine's implicit springs; see [`engine_loss_rate_j_per_s`]).
+    loss_rate_j_per_s: f64,
     scale_j: f64,
+}
+
+/// Rapier's joint springs are implicit: a mode of frequency ω loses its
+/// energy like exp(−ω²·h·t) at the substep h (measured: the paper's front
+/// spring, ω²h = 0.0185 s⁻¹ at h = 2.5e-5 s, loses 0.0185·S per second).
+/// The engine's loss bound allows this rate, twice over, for the stiffest
+/// mode ω_max: 2·ω_max²·h·S per second, on top of its rise bound.
+pub const ENGINE_LOSS_RATE_MARGIN: f64 = 2.0;
+
+/// The engine's allowance for its springs' loss \[J/s\]: see
+/// [`ENGINE_LOSS_RATE_MARGIN`]; `h` the coarse run's substep.
+pub fn engine_loss_rate_j_per_s(omega_max_rad_per_s: f64, h_s: f64, scale_j: f64) -> f64 {
+    ENGINE_LOSS_RATE_MARGIN * omega_max_rad_per_s * omega_max_rad_per_s * h_s * scale_j
 }
 
 impl<'m> Guarded<'m> {
@@ -102,8 +122,23 @@ impl<'m> Guarded<'m> {
             base_bound_j: rel * scale_j + 1e-12,
             contact_bound_j: 0.0,
             lowest: None,
+            highest: None,
+            conservative: false,
+            loss_rate_j_per_s: 0.0,
             scale_j,
         }
+    }
+
+    /// Judges a loss too, for a model where nothing dissipates (no contact
+    /// law, or an elastic one without friction): beyond the rise bound, by
+    /// more than `loss_rate_j_per_s`·t, is an error. (Under a pulse the
+    /// balance T + V − W is judged, as for a rise.)
+    pub fn judging_loss(mut self, loss_rate_j_per_s: f64) -> Self {
+        self.conservative = self.model.contact_law.is_none_or(|law| {
+            law.damping_n_s_per_m == 0.0 && law.unloading == 1.0 && law.friction == 0.0
+        });
+        self.loss_rate_j_per_s = loss_rate_j_per_s;
+        self
     }
 
     /// The contact's term of the bound at a sample's penetration.
@@ -147,6 +182,25 @@ impl<'m> Guarded<'m> {
         // Under a pulse the prescribed motion feeds the occupant: what may
         // not rise is the balance, the energy less that work.
         let e = sample.energy_j - sample.pulse_work_j;
+        if self.conservative {
+            match self.highest {
+                Some((high, since))
+                    if high - e > bound_j + self.loss_rate_j_per_s * sample.t_s =>
+                {
+                    return Err(SolveError::EnergyLoss {
+                        solver,
+                        since_s: since,
+                        t_s: sample.t_s,
+                        loss_j: high - e,
+                        bound_j: bound_j + self.loss_rate_j_per_s * sample.t_s,
+                        scale_j: self.scale_j,
+                        step: self.advice(),
+                    });
+                }
+                Some((high, _)) if e <= high => {}
+                _ => self.highest = Some((e, sample.t_s)),
+            }
+        }
         match self.lowest {
             Some((low, since)) if e - low > bound_j => Err(SolveError::EnergyRise {
                 solver,
@@ -189,6 +243,16 @@ impl Solver for Guarded<'_> {
 
     fn richardson_spread_rad(&self) -> Option<f64> {
         self.inner.richardson_spread_rad()
+    }
+}
+
+/// The loss bound in words, for messages.
+pub fn loss_bound_text(kind: SolverKind) -> &'static str {
+    match kind {
+        SolverKind::Analytic => "1e-6 × S, plus 0.1 % of the contact's largest elastic energy",
+        SolverKind::Engine => {
+            "10 s⁻¹ × dt × S, plus 1 % of the contact's largest elastic energy, plus 2·ω²·h·S per second for its implicit springs (ω the stiffest mode, h = engine.dt_s / engine.substeps)"
+        }
     }
 }
 
@@ -315,6 +379,42 @@ mod tests {
         let text = err.to_string();
         assert!(text.contains("analytic solver: the energy rose by 1.0000e0 J from t = 0.001 s"));
         assert!(text.contains("try a smaller `analytic.dt_s`"), "{text}");
+    }
+
+    /// Pins: the guard judged energy gained, never energy lost, so a model
+    /// with nothing to dissipate could lose 96 % of its energy with exit 0.
+    #[test]
+    fn regress_engine_energy_loss_judged_at_run_time() {
+        let model = Model::from_scenario(&crate::Scenario::built_in());
+        let s = model.energy_scale_j(&model.initial);
+        let e0 = model.energy_j(&model.initial);
+        let within = 0.5 * ANALYTIC_ENERGY_RISE_REL * s;
+        let beyond = 2.0 * ANALYTIC_ENERGY_RISE_REL * s;
+        // within the bound: passes; beyond it: an error naming the loss
+        let mut g = guarded(&model, vec![e0, e0 - within, e0 - within], None).judging_loss(0.0);
+        assert!(run(&mut g, 3).is_ok());
+        let mut g = guarded(&model, vec![e0, e0 - within, e0 - beyond], None).judging_loss(0.0);
+        let text = run(&mut g, 3).unwrap_err().to_string();
+        assert!(
+            text.contains("analytic solver: the energy fell by")
+                && text.contains("nothing in this scenario dissipates energy"),
+            "{text}"
+        );
+        // the allowance per second is added, growing with time
+        let rate = beyond / 1e-3;
+        let mut g = guarded(&model, vec![e0, e0 - within, e0 - beyond], None).judging_loss(rate);
+        assert!(run(&mut g, 3).is_ok(), "2 ms at {rate} J/s allows it");
+        // a damped contact law dissipates: a loss is not judged
+        let mut scenario = crate::Scenario::parse(
+            include_str!("../../scenarios/paper_impact.toml"),
+            std::path::Path::new("paper_impact.toml"),
+        )
+        .unwrap();
+        scenario.contact.as_mut().unwrap().damping_n_s_per_m = 200.0;
+        let damped = Model::from_scenario(&scenario);
+        let e0 = damped.energy_j(&damped.initial);
+        let mut g = guarded(&damped, vec![e0, e0 - 1e3, e0 - 2e3], None).judging_loss(0.0);
+        assert!(run(&mut g, 3).is_ok(), "the damper's loss is physics");
     }
 
     #[test]

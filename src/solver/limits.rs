@@ -26,6 +26,37 @@ pub const EXPLICIT_MAX_OMEGA_DT: f64 = 1.0;
 /// when stiffness·h² falls to 1e-20, h the substep; a spring is accepted
 /// from 100 times that.
 pub const ENGINE_MIN_SPRING_K_H2: f64 = 1e-18;
+/// Rapier's joint springs are implicit: a mode of frequency ω loses its
+/// energy like exp(−ω²·h·t) at the substep h (`guard`), so over the run
+/// the stiffest mode keeps e^(−x), x = ω²·h·t_end, of its energy in one run,
+/// and the Richardson pair's combination 2·e^(−x/2) − e^(−x), a loss of
+/// (1 − e^(−x/2))². A spring is accepted while that loss is at most 10 %
+/// (x ≤ 0.105 alone, 0.76 with Richardson): beyond, the engine does not
+/// represent the spring over the run. The paper's stiffest mode (the neck,
+/// ω = 54 rad/s) at the default step: x = 7.3e-3 over 0.1 s, 0.36 over
+/// 5 s (a 2.7 % loss with Richardson); the 1e12 N/m front spring
+/// (ω = 3.1e4 rad/s): x = 2.4e3, and the run lost 96 % of its energy.
+pub const ENGINE_MAX_SPRING_LOSS: f64 = 0.1;
+
+/// The share of the stiffest mode's energy the engine loses over a run
+/// (see [`ENGINE_MAX_SPRING_LOSS`]).
+pub fn engine_spring_loss(x: f64, richardson: bool) -> f64 {
+    if richardson {
+        (1.0 - (-x / 2.0).exp()).powi(2)
+    } else {
+        1.0 - (-x).exp()
+    }
+}
+
+/// The largest x = ω²·h·t_end whose loss is [`ENGINE_MAX_SPRING_LOSS`].
+fn engine_max_spring_x(richardson: bool) -> f64 {
+    let keep = 1.0 - if richardson {
+        ENGINE_MAX_SPRING_LOSS.sqrt()
+    } else {
+        ENGINE_MAX_SPRING_LOSS
+    };
+    -keep.ln() * if richardson { 2.0 } else { 1.0 }
+}
 /// The most RK4 steps a run may take (about 30 s on one core).
 pub const MAX_ANALYTIC_STEPS: f64 = 1e8;
 /// The most Rapier substeps a run may take, the Richardson run included
@@ -300,6 +331,31 @@ fn engine_springs(scenario: &Scenario, model: &Model) -> Result<(), ScenarioErro
             model.neck_stiffness_n_m_per_rad,
         ),
     ];
+    // the stiffest mode, at the coarse run's substep (Richardson's fine run
+    // halves it, but the coarse run must represent the mode too)
+    let e = &scenario.engine;
+    let h_coarse = e.dt_s / f64::from(e.substeps);
+    let t_end = scenario.simulation.t_end_s;
+    let bound = spring_frequency_bound(model);
+    let x_max = engine_max_spring_x(e.richardson);
+    if bound * bound * h_coarse * t_end > x_max {
+        let (omega, keys) = highest_spring_frequency(model);
+        let x = omega * omega * h_coarse * t_end;
+        if x.is_nan() || x > x_max {
+            return Err(invalid(
+                scenario,
+                "engine.dt_s",
+                number(e.dt_s),
+                format!(
+                    "the stiffest spring mode ({keys}) has ω = {omega:.4e} rad/s; the engine's implicit springs lose a mode's energy like exp(−ω²·h·t) at the substep h = {h_coarse:.3e} s (engine.dt_s / engine.substeps), and over simulation.t_end_s = {t_end} s ω²·h·t is {x:.3e}: the engine{} would lose {:.1} % of that mode's energy, more than the {} % it may: it does not represent this spring at this step; lower `engine.dt_s` to {:.3e} s or less (or raise `engine.substeps`), or check those values",
+                    if e.richardson { " (with Richardson extrapolation)" } else { "" },
+                    100.0 * engine_spring_loss(x, e.richardson),
+                    100.0 * ENGINE_MAX_SPRING_LOSS,
+                    x_max / (omega * omega * t_end) * f64::from(e.substeps)
+                ),
+            ));
+        }
+    }
     for (key, k) in springs {
         if k * h * h < ENGINE_MIN_SPRING_K_H2 {
             return Err(invalid(

@@ -77,7 +77,7 @@ impl std::fmt::Display for StepAdvice {
             ),
             StepAdvice::RichardsonDiverged { dt_s, spread_rad } => write!(
                 f,
-                "the energy was created by Richardson extrapolation, not by a step too large: the runs at engine.dt_s = {dt_s} s and at half of it, which it combines as 2·y(dt/2) − y(dt), have come {spread_rad:.3} rad apart in θ2 or θ3 (more than {} rad), so they follow two different motions and their combination is none; this motion amplifies small differences, so a smaller `engine.dt_s` only delays this (by about 0.05 s per halving on the paper's scenario) and cannot cure it: set `engine.richardson = false` (one run, whose energy is still judged and whose result the comparison with the analytic solver judges), or end the run earlier (`simulation.t_end_s`)",
+                "the energy was created by Richardson extrapolation, not by a step too large: the runs at engine.dt_s = {dt_s} s and at half of it, which it combines as 2·y(dt/2) − y(dt), have come {spread_rad:.3} rad apart in θ2 or θ3 (more than {} rad), so they follow two different motions and their combination is none; this motion amplifies small differences, so a smaller `engine.dt_s` only delays this (by about 0.05 s per halving on the paper's scenario) and cannot cure it: set `engine.richardson = false` (one run, whose energy is still judged and whose result the comparison with the analytic solver judges; at a step the limits accept for it), or end the run earlier (`simulation.t_end_s`)",
                 guard::RICHARDSON_SPREAD_RAD
             ),
         }
@@ -118,6 +118,23 @@ pub enum SolveError {
         since_s: f64,
         t_s: f64,
         rise_j: f64,
+        bound_j: f64,
+        scale_j: f64,
+        step: StepAdvice,
+    },
+    /// A conservative system (no damper, no dissipative contact law, no
+    /// friction) lost energy beyond the solver's error bound (see
+    /// [`guard`]).
+    #[error(
+        "{} solver: the energy fell by {loss_j:.4e} J from t = {since_s} s to t = {t_s} s, more than the {bound_j:.3e} J its integration error may take ({}, S = {scale_j:.6e} J the energy scale at t = 0): nothing in this scenario dissipates energy (no damper, no dissipative contact law, no friction), so the result is wrong; {step}",
+        .solver.name(),
+        guard::loss_bound_text(*.solver)
+    )]
+    EnergyLoss {
+        solver: SolverKind,
+        since_s: f64,
+        t_s: f64,
+        loss_j: f64,
         bound_j: f64,
         scale_j: f64,
         step: StepAdvice,
