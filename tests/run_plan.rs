@@ -442,3 +442,31 @@ fn regress_engine_energy_loss_judged() {
         common::assert_close(x, closed, 1e-3 * closed, &format!("{solver} max x1 against v0/ω"));
     }
 }
+
+/// Pins: `t_end_s = 4` could not run with both solvers: the ISO/TS 18571
+/// rating refused the span ("compare a shorter span", no key named) and
+/// the case errored (exit 2), as did sweep rows with both solvers. The
+/// first 3 s are rated, the verdict says so, every other judgement covers
+/// the whole run. (The rating of 3 s at 10 kHz takes a while.)
+#[test]
+fn regress_long_run_rated() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = paper_long(dir.path(), 3.05, 1e-3, "dt_s = 4e-5\nsubsteps = 4\nrichardson = false");
+    let o = check(dir.path(), &file);
+    // judged, not errored: the chaotic run's engine is far from the
+    // analytic solver after 1.2 s, so it fails its tolerances (exit 1)
+    assert_exit(&o, 1);
+    let s = json(&dir.path().join("check/summary.json"));
+    let case = &s["cases"][0];
+    assert_eq!(case["status"], "fail", "{case}");
+    assert_eq!(case["iso18571_rated_s"], serde_json::json!([0.0, 3.0]), "{case}");
+    let rated = case["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["iso18571"].is_object())
+        .count();
+    assert!(rated >= 10, "the channels are rated: {case}");
+    let md = std::fs::read_to_string(dir.path().join("check/report.md")).unwrap();
+    assert!(md.contains("the ISO/TS 18571 ratings cover 0 s to 3 s of the run's 3.05 s"), "{md}");
+}
