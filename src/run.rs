@@ -240,6 +240,11 @@ pub fn simulate_reporting(
         .samples_per_output(model.contact_law.is_some()) as usize;
     let grid = scenario.simulation.grid().refined(parts as u64);
     let last = grid.len() - 1;
+    // every `stride`-th sample is on the 10 kHz grid the injury figures
+    // are computed on: only those (and t_end) feed them
+    let stride = scenario
+        .simulation
+        .injury_stride(model.contact_law.is_some()) as usize;
     let mut solvers: Vec<Box<dyn Solver + '_>> = kinds
         .iter()
         .map(|k| make_solver(*k, &model, scenario, grid))
@@ -275,7 +280,9 @@ pub fn simulate_reporting(
             if let Some(sample) = &samples[i] {
                 figures[i].push(sample);
                 if let Some(injury) = &mut injuries[i] {
-                    injury.push(sample);
+                    if k % stride == 0 || k == last {
+                        injury.push(sample);
+                    }
                 } else if keep == Keep::Histories {
                     heads[i].push(sample);
                 }

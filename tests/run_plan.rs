@@ -470,3 +470,46 @@ fn regress_long_run_rated() {
     let md = std::fs::read_to_string(dir.path().join("check/report.md")).unwrap();
     assert!(md.contains("the ISO/TS 18571 ratings cover 0 s to 3 s of the run's 3.05 s"), "{md}");
 }
+
+// --------------------------------------------------------------------- HIC
+
+/// Pins: under a contact law the HIC depended on the output interval when
+/// it did not divide 1e-4 s: 2.5e-4, 1.3e-4 and 7e-5 s gave HIC15
+/// 6590.476, 6590.857 and 6591.136 against 6591.3992, the solvers sampling
+/// off the 10 kHz grid and the head channels interpolated onto it. The
+/// solvers now sample every point of that grid whatever the output interval
+/// (5e-5 s, 1e-5 s, 1e-5 s here), so the figures differ only by the
+/// integrators' own errors (RK4 at its step against finer steps: 3e-12 of
+/// the HIC; the engine's first-order error, 3e-7).
+#[test]
+fn regress_hic_independent_of_output_interval() {
+    const ANALYTIC_REL: f64 = 1e-8;
+    const ENGINE_REL: f64 = 1e-6;
+    let dir = tempfile::tempdir().unwrap();
+    let base = repo("scenarios/paper_impact.toml");
+    let hic = |interval: &str| {
+        let text = with_line(&base, "simulation", "output_interval_s", &format!("output_interval_s = {interval}"));
+        let file = dir.path().join("hic.toml");
+        std::fs::write(&file, text).unwrap();
+        let o = run(dir.path(), &file, &[]);
+        assert_exit(&o, 0);
+        let s = json(&dir.path().join("run/paper_impact/summary.json"));
+        let figure = |solver: &str| s[solver]["injury"]["hic15"].as_f64().unwrap();
+        (figure("analytic"), figure("engine"), s["plan"]["sample_interval_s"].as_f64().unwrap())
+    };
+    let (a0, e0, _) = hic("1e-4");
+    common::assert_close(a0, 6591.3992, 1e-4, "the reference HIC15 at 1e-4 s");
+    for (interval, sampled) in [("2.5e-4", 5e-5), ("1.3e-4", 1e-5), ("7e-5", 1e-5), ("1e-3", 1e-4)] {
+        let (a, e, dt) = hic(interval);
+        common::assert_close(dt, sampled, 1e-15, &format!("{interval}: the solvers' sampling"));
+        common::assert_close(a, a0, ANALYTIC_REL * a0, &format!("analytic HIC15 at {interval} s"));
+        common::assert_close(e, e0, ENGINE_REL * e0, &format!("engine HIC15 at {interval} s"));
+    }
+    // an interval that shares no grid with 10 kHz is refused, not guessed
+    let text = with_line(&base, "simulation", "output_interval_s", "output_interval_s = 1.23456789e-4");
+    let file = dir.path().join("odd.toml");
+    std::fs::write(&file, text).unwrap();
+    let o = run(dir.path(), &file, &[]);
+    assert_exit(&o, 2);
+    assert!(out_text(&o).contains("`simulation.output_interval_s` = 0.000123456789"), "{}", out_text(&o));
+}

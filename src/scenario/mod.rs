@@ -807,6 +807,16 @@ impl Scenario {
             }
         };
 
+        if contact.is_some() && injury_ratio(simulation.output_interval_s).is_none() {
+            return Err(ScenarioError::Invalid {
+                file: file.to_owned(),
+                key: "simulation.output_interval_s".to_owned(),
+                value: number(simulation.output_interval_s),
+                rule: format!(
+                    "under a [contact] law the solvers sample the head at every point of the 10 kHz grid the HIC is computed on, so the output interval must be p/q of 1e-4 s with q at most {MAX_INJURY_RATIO_DENOMINATOR} (1e-4, 2.5e-4, 1.3e-4 or 7e-5 s, say): round it"
+                ),
+            });
+        }
         if contact.is_some() && simulation.stop_at_contact {
             return Err(ScenarioError::Invalid {
                 file: file.to_owned(),
@@ -848,15 +858,27 @@ impl Simulation {
     }
 
     /// How many solver samples each output interval holds: 1, or under a
-    /// contact law enough that the solvers sample at
-    /// [`INJURY_SAMPLE_INTERVAL_S`] or finer (the HIC must not depend on
-    /// how often the histories are written).
+    /// contact law enough that the solver samples include every point of
+    /// the 10 kHz grid the injury figures are computed on
+    /// ([`INJURY_SAMPLE_INTERVAL_S`]), whatever the output interval: the
+    /// sampling interval divides both (2.5e-4 s: 5e-5 s; 1.3e-4 s and 7e-5
+    /// s: 1e-5 s), so the HIC does not depend on how often the histories
+    /// are written. (Validation refuses an interval with no such divisor;
+    /// see [`injury_ratio`].)
     pub fn samples_per_output(&self, contact_law: bool) -> u64 {
-        if contact_law && self.output_interval_s > INJURY_SAMPLE_INTERVAL_S * (1.0 + 1e-9) {
-            (self.output_interval_s / INJURY_SAMPLE_INTERVAL_S - 1e-9).ceil() as u64
-        } else {
-            1
+        if !contact_law {
+            return 1;
         }
+        injury_ratio(self.output_interval_s).map_or(1, |(p, _)| p)
+    }
+
+    /// Under a contact law: every how many solver samples one lies on the
+    /// 10 kHz injury grid (1 when every sample does).
+    pub fn injury_stride(&self, contact_law: bool) -> u64 {
+        if !contact_law {
+            return 1;
+        }
+        injury_ratio(self.output_interval_s).map_or(1, |(_, q)| q)
     }
 
     /// The times the solvers sample at: the output grid, refined by
@@ -864,6 +886,23 @@ impl Simulation {
     pub fn sampling_grid(&self, contact_law: bool) -> crate::history::OutputGrid {
         self.grid().refined(self.samples_per_output(contact_law))
     }
+}
+
+/// The largest denominator [`injury_ratio`] looks for: sampling at 1e-6 s
+/// at the finest.
+pub const MAX_INJURY_RATIO_DENOMINATOR: u64 = 100;
+
+/// The output interval as p/q of [`INJURY_SAMPLE_INTERVAL_S`] in lowest
+/// terms (q ≤ [`MAX_INJURY_RATIO_DENOMINATOR`]; to 1e-9 relative, as
+/// decimal intervals are written): the solvers then sample every
+/// interval/p = 1e-4/q s, and every q-th sample is on the 10 kHz grid.
+/// `None` when no such q exists.
+pub fn injury_ratio(output_interval_s: f64) -> Option<(u64, u64)> {
+    let r = output_interval_s / INJURY_SAMPLE_INTERVAL_S;
+    (1..=MAX_INJURY_RATIO_DENOMINATOR).find_map(|q| {
+        let p = (r * q as f64).round();
+        (p >= 1.0 && (r * q as f64 - p).abs() <= 1e-9 * p).then_some((p as u64, q))
+    })
 }
 
 /// 1-based line and column (in characters) of a byte offset.
