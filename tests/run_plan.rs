@@ -513,3 +513,74 @@ fn regress_hic_independent_of_output_interval() {
     assert_exit(&o, 2);
     assert!(out_text(&o).contains("`simulation.output_interval_s` = 0.000123456789"), "{}", out_text(&o));
 }
+
+// ------------------------------------------------------- a pulse's jumps
+
+/// The paper's occupant driven by `shape`, no panel, through the library
+/// with the guard and limits of a run: the analytic histories.
+fn pulse_angles(
+    shape: occupant::scenario::PulseShape,
+    method: occupant::scenario::AnalyticMethod,
+) -> Result<Vec<occupant::history::Sample>, String> {
+    let mut s = occupant::Scenario::built_in();
+    s.vehicle.motion = occupant::scenario::VehicleMotion::Pulse(shape);
+    s.head = None;
+    s.panels.clear();
+    s.analytic.method = method;
+    occupant::run::simulate(
+        &s,
+        occupant::run::Selection::Analytic,
+        None,
+        occupant::run::Keep::Histories,
+    )
+    .map(|sim| sim.histories[0].clone())
+    .map_err(|e| e.to_string())
+}
+
+/// Pins: RK4 refused every pulse with a step at every step size (a
+/// trapezoid with `rise_s = 0`, a table whose last value is not 0): the
+/// step from the jump took its first stage on the side the jump left, a
+/// first-order error (1.22 J at 1e-4 s, 0.122 J at 1e-5 s) the guard
+/// blamed on "a passive occupant". Each side of a jump is now its own
+/// piece, and RK4 at its default step agrees with DOP853.
+#[test]
+fn val_rk4_pulse_with_jump_matches_dop853() {
+    use occupant::history::Channel;
+    use occupant::scenario::{AnalyticMethod, PulseShape};
+    const ANGLE_TOL_RAD: f64 = 1e-7;
+    let step = PulseShape::Trapezoid {
+        peak_m_per_s2: 20.0 * 9.80665,
+        rise_s: 0.0,
+        plateau_s: 0.04567,
+        fall_s: 0.0,
+    };
+    // a table that ends at −150 m/s² (a1 falls to 0 after its last row)
+    let table = PulseShape::Table {
+        samples: (0..=500).map(|i| (i as f64 * 1e-4, -150.0 - 0.1 * i as f64)).collect(),
+    };
+    for (name, shape) in [("step trapezoid", step), ("table ending off zero", table)] {
+        let rk4 = pulse_angles(shape.clone(), AnalyticMethod::Rk4)
+            .unwrap_or_else(|e| panic!("{name}: RK4 runs: {e}"));
+        let dop = pulse_angles(shape, AnalyticMethod::Dop853)
+            .unwrap_or_else(|e| panic!("{name}: DOP853 runs: {e}"));
+        assert_eq!(rk4.len(), dop.len());
+        for c in [Channel::Theta2, Channel::Theta3] {
+            let worst = rk4
+                .iter()
+                .zip(&dop)
+                .map(|(a, b)| (a.value(c) - b.value(c)).abs())
+                .fold(0.0, f64::max);
+            assert!(
+                worst <= ANGLE_TOL_RAD,
+                "{name}: {c:?} RK4 against DOP853: {worst:.3e} rad"
+            );
+            eprintln!("{name}: {c:?} max |RK4 − DOP853| {worst:.3e} rad");
+        }
+        // and the occupant's energy balance held to RK4's order
+        let last = rk4.last().unwrap();
+        let first = &rk4[0];
+        let balance = (last.energy_j - last.pulse_work_j) - (first.energy_j - first.pulse_work_j);
+        eprintln!("{name}: energy balance change {balance:.3e} J");
+        assert!(balance.abs() < 1e-6, "{name}: T + V − W changed by {balance:.3e} J");
+    }
+}

@@ -144,10 +144,30 @@ impl Dynamics {
     /// [`accelerations_with`]: Self::accelerations_with
     #[inline]
     pub fn accelerations_at(&self, t: f64, s: &State, q_extra: [f64; 3]) -> Accelerations {
-        let Some(pulse) = self.base.pulse() else {
+        let a1 = self.base.pulse().map(|p| p.a1_m_per_s2(t));
+        self.accelerations_given(a1, s, q_extra)
+    }
+
+    /// [`accelerations_at`](Self::accelerations_at) on the stretch between
+    /// the pulse's kinks that begins at `segment_start`: at a jump of a1,
+    /// the side the stretch lies on (see [`super::Pulse::a1_in_segment`]).
+    #[inline]
+    pub fn accelerations_in_segment(
+        &self,
+        t: f64,
+        segment_start: f64,
+        s: &State,
+        q_extra: [f64; 3],
+    ) -> Accelerations {
+        let a1 = self.base.pulse().map(|p| p.a1_in_segment(t, segment_start));
+        self.accelerations_given(a1, s, q_extra)
+    }
+
+    #[inline]
+    fn accelerations_given(&self, a1: Option<f64>, s: &State, q_extra: [f64; 3]) -> Accelerations {
+        let Some(a1) = a1 else {
             return self.accelerations_with(s, q_extra);
         };
-        let a1 = pulse.a1_m_per_s2(t);
         let (a, f) = self.mass_matrix_and_forces(s);
         let r2 = f[1] + q_extra[1] - a[(1, 0)] * a1;
         let r3 = f[2] + q_extra[2] - a[(2, 0)] * a1;

@@ -169,6 +169,29 @@ impl Pulse {
         }
     }
 
+    /// Body 1's acceleration at `t` on the stretch between kinks that
+    /// begins at `segment_start` (a kink, or 0): at a jump of a1 the two
+    /// sides are two pieces, and an integrator stepping from the jump must
+    /// see the piece it steps into, where [`a1_m_per_s2`](Self::a1_m_per_s2)
+    /// gives the one that ends there. Within a stretch the two agree.
+    pub fn a1_in_segment(&self, t: f64, segment_start: f64) -> f64 {
+        match &self.form {
+            // continuous everywhere: no sides
+            Form::HalfSine { .. } | Form::Haversine { .. } => self.a1_m_per_s2(t),
+            Form::Linear { pieces } => {
+                if t < 0.0 || segment_start >= self.end_s {
+                    return 0.0;
+                }
+                // the first piece that ends after the stretch's start
+                let i = pieces.partition_point(|p| p.t1 <= segment_start);
+                match pieces.get(i) {
+                    Some(p) => p.a0 + p.slope * (t - p.t0).max(0.0),
+                    None => 0.0,
+                }
+            }
+        }
+    }
+
     /// Body 1's velocity at `t` \[m/s\].
     pub fn v1_m_per_s(&self, t: f64) -> f64 {
         self.v0 + self.within(t).1

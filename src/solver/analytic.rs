@@ -63,6 +63,10 @@ struct Equations<'m> {
     mode: Mode,
     /// Body 1's motion is prescribed.
     pulse: bool,
+    /// The last kink of the pulse passed (0 before the first): a1 is taken
+    /// on the stretch that begins there, so a step from a jump of a1 sees
+    /// the side it steps into.
+    segment_start: f64,
 }
 
 impl Equations<'_> {
@@ -75,7 +79,8 @@ impl Equations<'_> {
             }
             _ => [0.0; 3],
         };
-        self.dynamics.accelerations_at(t, s, q)
+        self.dynamics
+            .accelerations_in_segment(t, self.segment_start, s, q)
     }
 }
 
@@ -216,6 +221,7 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                 contact: model.contact.as_ref().zip(model.contact_law.as_ref()),
                 mode: Mode::Free,
                 pulse: model.base.pulse().is_some(),
+                segment_start: 0.0,
             },
             dt_s,
             tolerances,
@@ -348,6 +354,10 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             if kink > self.integrator.t() && !self.integrate_smoothly_to(kink, kink)? {
                 return Ok(false);
             }
+            // past the kink: a jump of a1 there is two pieces, and the
+            // steps from it take the new one (its derivative afresh)
+            self.equations.segment_start = kink;
+            self.integrator.forget_derivative();
         }
         let horizon = self.kinks.last().copied().unwrap_or(f64::INFINITY);
         self.integrate_smoothly_to(t_s, horizon)

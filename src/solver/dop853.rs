@@ -391,6 +391,14 @@ impl<const N: usize> Integrator<N> for Dop853<N> {
         &self.y
     }
 
+    fn forget_derivative(&mut self) {
+        self.dydt = None;
+        if self.front_t == self.t {
+            // the last stage of the step that ended here is the old side's
+            self.front_f = None;
+        }
+    }
+
     fn derivative<S: OdeSystem<N>>(&mut self, system: &S) -> [f64; N] {
         if let Some(d) = self.dydt {
             return d;

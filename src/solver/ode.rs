@@ -120,6 +120,10 @@ pub trait Integrator<const N: usize> {
     fn y(&self) -> &[f64; N];
     /// f(t, y) at the current point (computed at most once).
     fn derivative<S: OdeSystem<N>>(&mut self, system: &S) -> [f64; N];
+    /// Forgets every f(t, y) kept for the current point: the system changed
+    /// there (a jump of a prescribed input), so the next step evaluates it
+    /// afresh on the new side.
+    fn forget_derivative(&mut self);
     fn advance_watching<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
         &mut self,
         system: &S,
@@ -155,6 +159,9 @@ impl<const N: usize> Integrator<N> for Rk4<N> {
     }
     fn derivative<S: OdeSystem<N>>(&mut self, system: &S) -> [f64; N] {
         Rk4::derivative(self, system)
+    }
+    fn forget_derivative(&mut self) {
+        self.dydt = None;
     }
     /// RK4 lands every step sequence on `t1`, so `horizon` changes nothing.
     fn advance_watching<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
