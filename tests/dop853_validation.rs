@@ -243,7 +243,10 @@ fn keys_read_as_documented() {
     let s = Scenario::parse(&analytic("rtol = 1e-9"), Path::new("a")).unwrap();
     assert_eq!(s.analytic.method, AnalyticMethod::Dop853);
     let s = Scenario::parse(&analytic(""), Path::new("a")).unwrap();
-    assert_eq!(s.analytic.method, occupant::scenario::DEFAULT_ANALYTIC_METHOD);
+    assert_eq!(
+        s.analytic.method,
+        occupant::scenario::DEFAULT_ANALYTIC_METHOD
+    );
 }
 
 #[test]

@@ -117,8 +117,18 @@ fn rows(folder: &Path) -> Vec<std::collections::BTreeMap<String, String>> {
 #[test]
 fn regress_check_keeps_analytic_dt_s() {
     let dir = tempfile::tempdir().unwrap();
-    let text = with_line(&repo("scenarios/paper.toml"), "analytic", "dt_s", "dt_s = 0.01");
-    let text = with_line(&text, "simulation", "output_interval_s", "output_interval_s = 0.01");
+    let text = with_line(
+        &repo("scenarios/paper.toml"),
+        "analytic",
+        "dt_s",
+        "dt_s = 0.01",
+    );
+    let text = with_line(
+        &text,
+        "simulation",
+        "output_interval_s",
+        "output_interval_s = 0.01",
+    );
     let file = dir.path().join("dt.toml");
     std::fs::write(&file, &text).unwrap();
     let needle = "try a smaller `analytic.dt_s`";
@@ -129,7 +139,11 @@ fn regress_check_keeps_analytic_dt_s() {
 
     let o = check(dir.path(), &file);
     assert_exit(&o, 2);
-    assert!(out_text(&o).contains(needle), "check judges RK4 at 0.01 s: {}", out_text(&o));
+    assert!(
+        out_text(&o).contains(needle),
+        "check judges RK4 at 0.01 s: {}",
+        out_text(&o)
+    );
 
     // a sweep's failed run is an error row (exit 1 by the sweep's contract:
     // 2 is for invalid input), with the same error as `occupant run`
@@ -224,12 +238,17 @@ fn regress_pulse_cfc_sampling_rate() {
         let o = run(dir.path(), &file, &["--solver", "analytic"]);
         assert_exit(&o, 2);
         let err = out_text(&o);
-        let rule = format!("sampled at {rate:.0} Hz, too slow for CFC 1000: the filter needs more than 4155 Hz");
+        let rule = format!(
+            "sampled at {rate:.0} Hz, too slow for CFC 1000: the filter needs more than 4155 Hz"
+        );
         for needle in ["s.toml", "`pulse.cfc` = 1000", "p.csv", rule.as_str()] {
             assert!(err.contains(needle), "{rate} Hz: names {needle:?}: {err}");
         }
         assert!(!err.contains("row 2"), "{err}");
-        assert!(!dir.path().join("run").join("pulse_table").exists(), "nothing written");
+        assert!(
+            !dir.path().join("run").join("pulse_table").exists(),
+            "nothing written"
+        );
         let f = occupant()
             .arg("filter")
             .arg(dir.path().join("pulses/p.csv"))
@@ -238,7 +257,11 @@ fn regress_pulse_cfc_sampling_rate() {
             .output()
             .unwrap();
         assert_exit(&f, 2);
-        assert!(out_text(&f).contains(&rule), "the same rule: {}", out_text(&f));
+        assert!(
+            out_text(&f).contains(&rule),
+            "the same rule: {}",
+            out_text(&f)
+        );
     }
     // at 10 kHz the class is carried, and the pulse keeps its ripple: the
     // filter passes 100 Hz nearly whole (J211's CFC 1000 band is flat to
@@ -280,8 +303,16 @@ fn regress_check_names_all_bad_files() {
     let cases = dir.path().join("cases");
     std::fs::create_dir(&cases).unwrap();
     let paper = repo("scenarios/paper.toml");
-    std::fs::write(cases.join("a.toml"), paper.replace("t_end_s =", "t_ned_s =")).unwrap();
-    std::fs::write(cases.join("b.toml"), paper.replace("name = \"paper\"", "name = \"b\"")).unwrap();
+    std::fs::write(
+        cases.join("a.toml"),
+        paper.replace("t_end_s =", "t_ned_s ="),
+    )
+    .unwrap();
+    std::fs::write(
+        cases.join("b.toml"),
+        paper.replace("name = \"paper\"", "name = \"b\""),
+    )
+    .unwrap();
     std::fs::write(
         cases.join("c.toml"),
         paper
@@ -298,10 +329,19 @@ fn regress_check_names_all_bad_files() {
         .unwrap();
     assert_exit(&o, 2);
     let err = String::from_utf8_lossy(&o.stderr);
-    for needle in ["a.toml", "t_ned_s", "c.toml", "head_mas_kg", "2 inputs cannot be used"] {
+    for needle in [
+        "a.toml",
+        "t_ned_s",
+        "c.toml",
+        "head_mas_kg",
+        "2 inputs cannot be used",
+    ] {
         assert!(err.contains(needle), "names {needle:?}: {err}");
     }
-    assert!(!err.contains("b.toml"), "the good file is not blamed: {err}");
+    assert!(
+        !err.contains("b.toml"),
+        "the good file is not blamed: {err}"
+    );
     assert!(!dir.path().join("check").exists(), "nothing written");
 }
 
@@ -336,15 +376,27 @@ fn regress_delta_v_warning() {
         common::assert_close(dv, 13.882, 5e-4, "the table's ΔV");
         let warnings = s["warnings"].as_array().unwrap();
         assert_eq!(!warnings.is_empty(), warned, "{speed} m/s: {warnings:?}");
-        assert_eq!(err.contains("warning: the pulse's ΔV is 13.882 m/s"), warned, "{speed}: {err}");
+        assert_eq!(
+            err.contains("warning: the pulse's ΔV is 13.882 m/s"),
+            warned,
+            "{speed}: {err}"
+        );
         if warned {
             assert!(warnings[0].as_str().unwrap().contains("speed_m_per_s"));
         }
     }
     // the repository's example agrees with its table
-    let o = run(dir.path(), &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pulse_table.toml"), &["--solver", "analytic"]);
+    let o = run(
+        dir.path(),
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pulse_table.toml"),
+        &["--solver", "analytic"],
+    );
     assert_exit(&o, 0);
-    assert!(!String::from_utf8_lossy(&o.stderr).contains("warning"), "{}", out_text(&o));
+    assert!(
+        !String::from_utf8_lossy(&o.stderr).contains("warning"),
+        "{}",
+        out_text(&o)
+    );
 }
 
 // ------------------------------------------------------ energy, long runs
@@ -352,8 +404,18 @@ fn regress_delta_v_warning() {
 /// The paper's scenario run on to `t_end` s, written every `interval` s,
 /// with the `[engine]` body given.
 fn paper_long(dir: &Path, t_end: f64, interval: f64, engine: &str) -> std::path::PathBuf {
-    let text = with_line(&repo("scenarios/paper.toml"), "simulation", "t_end_s", &format!("t_end_s = {t_end:?}"));
-    let text = with_line(&text, "simulation", "output_interval_s", &format!("output_interval_s = {interval:e}"));
+    let text = with_line(
+        &repo("scenarios/paper.toml"),
+        "simulation",
+        "t_end_s",
+        &format!("t_end_s = {t_end:?}"),
+    );
+    let text = with_line(
+        &text,
+        "simulation",
+        "output_interval_s",
+        &format!("output_interval_s = {interval:e}"),
+    );
     let text = common::with_engine(&text, engine);
     let file = dir.join("long.toml");
     std::fs::write(&file, text).unwrap();
@@ -369,7 +431,12 @@ fn paper_long(dir: &Path, t_end: f64, interval: f64, engine: &str) -> std::path:
 #[test]
 fn regress_paper_2s_engine_richardson() {
     let dir = tempfile::tempdir().unwrap();
-    let file = paper_long(dir.path(), 2.0, 1e-3, "dt_s = 1e-4\nsubsteps = 4\nrichardson = true");
+    let file = paper_long(
+        dir.path(),
+        2.0,
+        1e-3,
+        "dt_s = 1e-4\nsubsteps = 4\nrichardson = true",
+    );
     let o = run(dir.path(), &file, &["--solver", "engine"]);
     assert_exit(&o, 2);
     let err = out_text(&o);
@@ -382,11 +449,19 @@ fn regress_paper_2s_engine_richardson() {
     ] {
         assert!(err.contains(needle), "names {needle:?}: {err}");
     }
-    assert!(!err.contains("try a smaller `engine.dt_s`"), "no advice that cannot help: {err}");
+    assert!(
+        !err.contains("try a smaller `engine.dt_s`"),
+        "no advice that cannot help: {err}"
+    );
     // the advice given works: one run, at a step that represents the
     // springs over 2 s, passes the guard (it loses energy, as Rapier's
     // implicit springs do, within the engine's bound)
-    let file = paper_long(dir.path(), 2.0, 1e-3, "dt_s = 5e-5\nsubsteps = 4\nrichardson = false");
+    let file = paper_long(
+        dir.path(),
+        2.0,
+        1e-3,
+        "dt_s = 5e-5\nsubsteps = 4\nrichardson = false",
+    );
     assert_exit(&run(dir.path(), &file, &["--solver", "engine"]), 0);
 }
 
@@ -424,7 +499,12 @@ fn regress_engine_energy_loss_judged() {
     // mass the spring sees while the hinged torso and head turn freely: the
     // Schur complement of A(0)'s angle block, M − bᵀ·R⁻¹·b (1038.5 kg)
     let short = with_line(&stiff, "simulation", "t_end_s", "t_end_s = 0.005");
-    let short = with_line(&short, "simulation", "output_interval_s", "output_interval_s = 2e-5");
+    let short = with_line(
+        &short,
+        "simulation",
+        "output_interval_s",
+        "output_interval_s = 2e-5",
+    );
     let short = with_line(&short, "analytic", "dt_s", "dt_s = 1e-6");
     let short = common::with_engine(&short, "dt_s = 4e-7\nsubsteps = 4\nrichardson = true");
     std::fs::write(&file, short).unwrap();
@@ -433,13 +513,22 @@ fn regress_engine_energy_loss_judged() {
     let s = json(&dir.path().join("run/paper/summary.json"));
     let (m1, m2, m3, l2, l3): (f64, f64, f64, f64, f64) = (1026.68, 46.06, 5.52, 0.427, 0.240);
     let (b2, b3) = (m2 * l2 / 2.0 + m3 * l2, m3 * l3 / 2.0);
-    let (i2, i3, c) = (m2 * l2 * l2 / 3.0 + m3 * l2 * l2, m3 * l3 * l3 / 3.0, m3 * l2 * l3 / 2.0);
+    let (i2, i3, c) = (
+        m2 * l2 * l2 / 3.0 + m3 * l2 * l2,
+        m3 * l3 * l3 / 3.0,
+        m3 * l2 * l3 / 2.0,
+    );
     let det = i2 * i3 - c * c;
     let m_eff = m1 + m2 + m3 - (b2 * (i3 * b2 - c * b3) + b3 * (i2 * b3 - c * b2)) / det;
     let closed = 15.0 / (1e12 / m_eff).sqrt();
     for solver in ["analytic", "engine"] {
         let x = s[solver]["max_x1_m"].as_f64().unwrap();
-        common::assert_close(x, closed, 1e-3 * closed, &format!("{solver} max x1 against v0/ω"));
+        common::assert_close(
+            x,
+            closed,
+            1e-3 * closed,
+            &format!("{solver} max x1 against v0/ω"),
+        );
     }
 }
 
@@ -451,7 +540,12 @@ fn regress_engine_energy_loss_judged() {
 #[test]
 fn regress_long_run_rated() {
     let dir = tempfile::tempdir().unwrap();
-    let file = paper_long(dir.path(), 3.05, 1e-3, "dt_s = 4e-5\nsubsteps = 4\nrichardson = false");
+    let file = paper_long(
+        dir.path(),
+        3.05,
+        1e-3,
+        "dt_s = 4e-5\nsubsteps = 4\nrichardson = false",
+    );
     let o = check(dir.path(), &file);
     // judged, not errored: the chaotic run's engine is far from the
     // analytic solver after 1.2 s, so it fails its tolerances (exit 1)
@@ -459,7 +553,11 @@ fn regress_long_run_rated() {
     let s = json(&dir.path().join("check/summary.json"));
     let case = &s["cases"][0];
     assert_eq!(case["status"], "fail", "{case}");
-    assert_eq!(case["iso18571_rated_s"], serde_json::json!([0.0, 3.0]), "{case}");
+    assert_eq!(
+        case["iso18571_rated_s"],
+        serde_json::json!([0.0, 3.0]),
+        "{case}"
+    );
     let rated = case["channels"]
         .as_array()
         .unwrap()
@@ -468,7 +566,10 @@ fn regress_long_run_rated() {
         .count();
     assert!(rated >= 10, "the channels are rated: {case}");
     let md = std::fs::read_to_string(dir.path().join("check/report.md")).unwrap();
-    assert!(md.contains("the ISO/TS 18571 ratings cover 0 s to 3 s of the run's 3.05 s"), "{md}");
+    assert!(
+        md.contains("the ISO/TS 18571 ratings cover 0 s to 3 s of the run's 3.05 s"),
+        "{md}"
+    );
 }
 
 // --------------------------------------------------------------------- HIC
@@ -488,30 +589,68 @@ fn regress_hic_independent_of_output_interval() {
     let dir = tempfile::tempdir().unwrap();
     let base = repo("scenarios/paper_impact.toml");
     let hic = |interval: &str| {
-        let text = with_line(&base, "simulation", "output_interval_s", &format!("output_interval_s = {interval}"));
+        let text = with_line(
+            &base,
+            "simulation",
+            "output_interval_s",
+            &format!("output_interval_s = {interval}"),
+        );
         let file = dir.path().join("hic.toml");
         std::fs::write(&file, text).unwrap();
         let o = run(dir.path(), &file, &[]);
         assert_exit(&o, 0);
         let s = json(&dir.path().join("run/paper_impact/summary.json"));
         let figure = |solver: &str| s[solver]["injury"]["hic15"].as_f64().unwrap();
-        (figure("analytic"), figure("engine"), s["plan"]["sample_interval_s"].as_f64().unwrap())
+        (
+            figure("analytic"),
+            figure("engine"),
+            s["plan"]["sample_interval_s"].as_f64().unwrap(),
+        )
     };
     let (a0, e0, _) = hic("1e-4");
     common::assert_close(a0, 6591.3992, 1e-4, "the reference HIC15 at 1e-4 s");
-    for (interval, sampled) in [("2.5e-4", 5e-5), ("1.3e-4", 1e-5), ("7e-5", 1e-5), ("1e-3", 1e-4)] {
+    for (interval, sampled) in [
+        ("2.5e-4", 5e-5),
+        ("1.3e-4", 1e-5),
+        ("7e-5", 1e-5),
+        ("1e-3", 1e-4),
+    ] {
         let (a, e, dt) = hic(interval);
-        common::assert_close(dt, sampled, 1e-15, &format!("{interval}: the solvers' sampling"));
-        common::assert_close(a, a0, ANALYTIC_REL * a0, &format!("analytic HIC15 at {interval} s"));
-        common::assert_close(e, e0, ENGINE_REL * e0, &format!("engine HIC15 at {interval} s"));
+        common::assert_close(
+            dt,
+            sampled,
+            1e-15,
+            &format!("{interval}: the solvers' sampling"),
+        );
+        common::assert_close(
+            a,
+            a0,
+            ANALYTIC_REL * a0,
+            &format!("analytic HIC15 at {interval} s"),
+        );
+        common::assert_close(
+            e,
+            e0,
+            ENGINE_REL * e0,
+            &format!("engine HIC15 at {interval} s"),
+        );
     }
     // an interval that shares no grid with 10 kHz is refused, not guessed
-    let text = with_line(&base, "simulation", "output_interval_s", "output_interval_s = 1.23456789e-4");
+    let text = with_line(
+        &base,
+        "simulation",
+        "output_interval_s",
+        "output_interval_s = 1.23456789e-4",
+    );
     let file = dir.path().join("odd.toml");
     std::fs::write(&file, text).unwrap();
     let o = run(dir.path(), &file, &[]);
     assert_exit(&o, 2);
-    assert!(out_text(&o).contains("`simulation.output_interval_s` = 0.000123456789"), "{}", out_text(&o));
+    assert!(
+        out_text(&o).contains("`simulation.output_interval_s` = 0.000123456789"),
+        "{}",
+        out_text(&o)
+    );
 }
 
 // ------------------------------------------------------- a pulse's jumps
@@ -556,7 +695,9 @@ fn val_rk4_pulse_with_jump_matches_dop853() {
     };
     // a table that ends at −150 m/s² (a1 falls to 0 after its last row)
     let table = PulseShape::Table {
-        samples: (0..=500).map(|i| (i as f64 * 1e-4, -150.0 - 0.1 * i as f64)).collect(),
+        samples: (0..=500)
+            .map(|i| (i as f64 * 1e-4, -150.0 - 0.1 * i as f64))
+            .collect(),
     };
     for (name, shape) in [("step trapezoid", step), ("table ending off zero", table)] {
         let rk4 = pulse_angles(shape.clone(), AnalyticMethod::Rk4)
@@ -581,6 +722,9 @@ fn val_rk4_pulse_with_jump_matches_dop853() {
         let first = &rk4[0];
         let balance = (last.energy_j - last.pulse_work_j) - (first.energy_j - first.pulse_work_j);
         eprintln!("{name}: energy balance change {balance:.3e} J");
-        assert!(balance.abs() < 1e-6, "{name}: T + V − W changed by {balance:.3e} J");
+        assert!(
+            balance.abs() < 1e-6,
+            "{name}: T + V − W changed by {balance:.3e} J"
+        );
     }
 }

@@ -132,7 +132,9 @@ impl std::fmt::Display for TooSlow {
 /// and a pulse table's `cfc`.
 pub fn checked(cfc: Cfc, sample_period_s: f64) -> Result<Coefficients, TooSlow> {
     let design = 2.0775 * cfc.class();
-    if !(design * sample_period_s < 0.5) {
+    // (a NaN period is refused too)
+    let carried = design * sample_period_s < 0.5;
+    if !carried {
         return Err(TooSlow {
             rate_hz: 1.0 / sample_period_s,
             class: cfc.class(),

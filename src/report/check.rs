@@ -575,11 +575,7 @@ pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError>
             );
         }
         if let Some(note) = &case.iso18571_note {
-            let _ = writeln!(
-                out,
-                "<p class=\"coverage\">Note: {}.</p>",
-                escape_xml(note)
-            );
+            let _ = writeln!(out, "<p class=\"coverage\">Note: {}.</p>", escape_xml(note));
         }
         out.push_str(&html_table(&channel_table(case)));
         let injury = injury_table(case);

@@ -184,9 +184,7 @@ impl<'m> Guarded<'m> {
         let e = sample.energy_j - sample.pulse_work_j;
         if self.conservative {
             match self.highest {
-                Some((high, since))
-                    if high - e > bound_j + self.loss_rate_j_per_s * sample.t_s =>
-                {
+                Some((high, since)) if high - e > bound_j + self.loss_rate_j_per_s * sample.t_s => {
                     return Err(SolveError::EnergyLoss {
                         solver,
                         since_s: since,

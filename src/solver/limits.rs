@@ -50,11 +50,12 @@ pub fn engine_spring_loss(x: f64, richardson: bool) -> f64 {
 
 /// The largest x = ω²·h·t_end whose loss is [`ENGINE_MAX_SPRING_LOSS`].
 fn engine_max_spring_x(richardson: bool) -> f64 {
-    let keep = 1.0 - if richardson {
-        ENGINE_MAX_SPRING_LOSS.sqrt()
-    } else {
-        ENGINE_MAX_SPRING_LOSS
-    };
+    let keep = 1.0
+        - if richardson {
+            ENGINE_MAX_SPRING_LOSS.sqrt()
+        } else {
+            ENGINE_MAX_SPRING_LOSS
+        };
     -keep.ln() * if richardson { 2.0 } else { 1.0 }
 }
 /// The most RK4 steps a run may take (about 30 s on one core).
@@ -348,7 +349,11 @@ fn engine_springs(scenario: &Scenario, model: &Model) -> Result<(), ScenarioErro
                 number(e.dt_s),
                 format!(
                     "the stiffest spring mode ({keys}) has ω = {omega:.4e} rad/s; the engine's implicit springs lose a mode's energy like exp(−ω²·h·t) at the substep h = {h_coarse:.3e} s (engine.dt_s / engine.substeps), and over simulation.t_end_s = {t_end} s ω²·h·t is {x:.3e}: the engine{} would lose {:.1} % of that mode's energy, more than the {} % it may: it does not represent this spring at this step; lower `engine.dt_s` to {:.3e} s or less (or raise `engine.substeps`), or check those values",
-                    if e.richardson { " (with Richardson extrapolation)" } else { "" },
+                    if e.richardson {
+                        " (with Richardson extrapolation)"
+                    } else {
+                        ""
+                    },
                     100.0 * engine_spring_loss(x, e.richardson),
                     100.0 * ENGINE_MAX_SPRING_LOSS,
                     x_max / (omega * omega * t_end) * f64::from(e.substeps)
