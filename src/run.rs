@@ -27,9 +27,22 @@ pub enum Error {
     /// Any other input that cannot be used: a path, a CSV file.
     #[error("{path}: {message}")]
     Input { path: PathBuf, message: String },
+    /// Several inputs that cannot be used, each named with its own error
+    /// (`occupant check` reads every file before it stops).
+    #[error("{}", several(.0))]
+    Several(Vec<Error>),
     /// The worker threads of a check could not be started.
     #[error("cannot start {jobs} worker threads: {message}")]
     Threads { jobs: usize, message: String },
+}
+
+fn several(errors: &[Error]) -> String {
+    let mut s = format!("{} inputs cannot be used:", errors.len());
+    for e in errors {
+        s.push_str("\n  ");
+        s.push_str(&crate::results::error_chain(e));
+    }
+    s
 }
 
 /// Which solvers a run uses.
@@ -123,10 +136,9 @@ pub fn judge(
         .comparison
         .clone()
         .ok_or_else(|| input("a verdict needs both solvers".to_owned()))?;
-    // A rating refused (a run beyond the rating's documented span) is the
-    // case's error, never a silent gap.
-    let ratings = crate::compare::rate_histories_checked(analytic, engine)
-        .map_err(|e| input(e.to_string()))?;
+    // A run longer than the rating's 3 s is rated over its first 3 s, and
+    // the verdict says so; it never fails the run.
+    let (ratings, rated) = crate::compare::rate_histories_windowed(analytic, engine);
     let channels = comparison
         .channels
         .into_iter()
@@ -156,7 +168,8 @@ pub fn judge(
         contact,
     )
     .with_injury(injury)
-    .with_coverage(coverage))
+    .with_coverage(coverage)
+    .with_rated_span(rated, scenario.simulation.t_end_s))
 }
 
 /// A solver of the run, its samples judged by the energy and finiteness
@@ -186,7 +199,17 @@ fn make_solver<'m>(
             crate::solver::StepAdvice::fixed(SolverKind::Engine, scenario.engine.dt_s),
         ),
     };
-    Box::new(crate::solver::guard::Guarded::new(solver, model, step))
+    let loss_rate_j_per_s = match kind {
+        SolverKind::Analytic => 0.0,
+        SolverKind::Engine => crate::solver::guard::engine_loss_rate_j_per_s(
+            crate::solver::limits::highest_spring_frequency(model).0,
+            scenario.engine.dt_s / f64::from(scenario.engine.substeps),
+            model.energy_scale_j(&model.initial),
+        ),
+    };
+    Box::new(
+        crate::solver::guard::Guarded::new(solver, model, step).judging_loss(loss_rate_j_per_s),
+    )
 }
 
 /// Runs the selected solvers side by side over the output grid. With a
@@ -225,6 +248,11 @@ pub fn simulate_reporting(
         .samples_per_output(model.contact_law.is_some()) as usize;
     let grid = scenario.simulation.grid().refined(parts as u64);
     let last = grid.len() - 1;
+    // every `stride`-th sample is on the 10 kHz grid the injury figures
+    // are computed on: only those (and t_end) feed them
+    let stride = scenario
+        .simulation
+        .injury_stride(model.contact_law.is_some()) as usize;
     let mut solvers: Vec<Box<dyn Solver + '_>> = kinds
         .iter()
         .map(|k| make_solver(*k, &model, scenario, grid))
@@ -284,9 +312,11 @@ pub fn simulate_reporting(
                         .collect()
                 });
                 if let Some(injury) = &mut injuries[i] {
-                    injury.push(sample);
-                    if let Some(panels) = &panels {
-                        injury.push_panels(panels);
+                    if k % stride == 0 || k == last {
+                        injury.push(sample);
+                        if let Some(panels) = &panels {
+                            injury.push_panels(panels);
+                        }
                     }
                 } else if keep == Keep::Histories {
                     heads[i].push(sample);

@@ -91,6 +91,10 @@ struct Equations<'m> {
     pulse: bool,
     /// The head's least effective mass on a panel, under a law \[kg\].
     contact_mass_kg: Option<f64>,
+    /// The last kink of the pulse passed (0 before the first): a1 is taken
+    /// on the stretch that begins there, so a step from a jump of a1 sees
+    /// the side it steps into.
+    segment_start: f64,
 }
 
 impl Equations<'_> {
@@ -110,7 +114,8 @@ impl Equations<'_> {
                 });
             }
         }
-        self.dynamics.accelerations_at(t, s, q.unwrap_or([0.0; 3]))
+        self.dynamics
+            .accelerations_in_segment(t, self.segment_start, s, q.unwrap_or([0.0; 3]))
     }
 
     /// RK4's longest stable step on the contact at a state: the touching
@@ -298,6 +303,7 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                 touching: false,
                 pulse: model.base.pulse().is_some(),
                 contact_mass_kg: super::limits::least_contact_mass_kg(model),
+                segment_start: 0.0,
             },
             dt_s,
             tolerances,
@@ -492,6 +498,10 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             if kink > self.integrator.t() && !self.integrate_smoothly_to(kink, kink)? {
                 return Ok(false);
             }
+            // past the kink: a jump of a1 there is two pieces, and the
+            // steps from it take the new one (its derivative afresh)
+            self.equations.segment_start = kink;
+            self.integrator.forget_derivative();
         }
         let horizon = self.kinks.last().copied().unwrap_or(f64::INFINITY);
         self.integrate_smoothly_to(t_s, horizon)
