@@ -509,7 +509,8 @@ fn check_rows(folder: &Path, reference: &[csv::StringRecord]) -> Result<(), Test
 
 fn copy_folder(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
-    for name in ["runs.csv", "summary.json"] {
+    // the marker too: a folder copied whole stays the sweep's own
+    for name in ["runs.csv", "summary.json", ".occupant-output"] {
         std::fs::copy(from.join(name), to.join(name)).unwrap();
     }
 }
