@@ -19,6 +19,10 @@ pub struct SolverResult {
     pub contact: Option<ContactEvent>,
     /// Under a `[contact]` law: HIC and the impact's figures.
     pub injury: Option<InjuryFigures>,
+    /// The engine with Richardson extrapolation: where it stopped
+    /// extrapolating (its pair parted) and went on with the run at dt/2
+    /// alone; `None` when it held throughout (and for one run).
+    pub richardson_stop: Option<crate::solver::RichardsonStop>,
 }
 
 /// Analytic (reference) against engine (candidate), when both ran.

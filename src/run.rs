@@ -367,6 +367,7 @@ pub fn simulate_reporting(
                     solvers[i].contact_substeps(),
                 )
             }),
+            richardson_stop: solvers[i].richardson_stop().copied(),
         })
     };
     if keep == Keep::Histories {

@@ -422,47 +422,135 @@ fn paper_long(dir: &Path, t_end: f64, interval: f64, engine: &str) -> std::path:
     file
 }
 
+/// The engine's history rows (`engine.csv` lines after the header).
+fn csv_rows(path: &Path) -> Vec<String> {
+    std::fs::read_to_string(path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .lines()
+        .skip(1)
+        .map(str::to_owned)
+        .collect()
+}
+
+/// A column of those rows, by the header's name.
+fn csv_column(path: &Path, name: &str) -> Vec<f64> {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let i = header.iter().position(|h| *h == name).unwrap();
+    lines
+        .map(|l| l.split(',').nth(i).unwrap().parse().unwrap())
+        .collect()
+}
+
 /// Pins: the paper's scenario run to 2 s stopped in the engine with "the
 /// energy rose by 1.2147e2 J … more than the 1.214e2 J" and the advice to
 /// lower `engine.dt_s`, which can never help: the double pendulum parts
 /// the Richardson pair (runs at dt and dt/2) after about 1.2 s, and their
-/// combination is no motion (it creates energy at every step, later for a
-/// smaller one). The error now says so, and advises what works.
+/// combination is no motion (it creates energy). Now the engine stops
+/// extrapolating where the pair has parted (more than
+/// `RICHARDSON_SPREAD_RAD` in θ2 or θ3) and goes on with its run at dt/2
+/// alone: the run passes at the defaults with both solvers, says when
+/// (`engine.richardson_until_s`, a warning on stderr and in `warnings`),
+/// and from then on its rows are exactly those of that run alone
+/// (`engine.dt_s` = dt/2, `richardson = false`), whose energy stays within
+/// one run's bound at that step; before, nothing changed.
 #[test]
 fn regress_paper_2s_engine_richardson() {
     let dir = tempfile::tempdir().unwrap();
-    let file = paper_long(
-        dir.path(),
-        2.0,
-        1e-3,
-        "dt_s = 1e-4\nsubsteps = 4\nrichardson = true",
-    );
-    let o = run(dir.path(), &file, &["--solver", "engine"]);
-    assert_exit(&o, 2);
-    let err = out_text(&o);
-    for needle in [
-        "engine solver: the energy rose",
-        "created by Richardson extrapolation",
-        "rad apart in θ2 or θ3",
-        "`engine.richardson = false`",
-        "cannot cure it",
-    ] {
-        assert!(err.contains(needle), "names {needle:?}: {err}");
-    }
+    let defaults = "dt_s = 1e-4\nsubsteps = 4\nrichardson = true";
+    let file = paper_long(dir.path(), 2.0, 1e-3, defaults);
+    let o = run(dir.path(), &file, &[]);
+    assert_exit(&o, 0);
+    let err = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(
-        !err.contains("try a smaller `engine.dt_s`"),
+        err.contains("warning: the engine's Richardson extrapolation stopped at t = "),
+        "{err}"
+    );
+    let summary = json(&dir.path().join("run/paper/summary.json"));
+    let until = summary["engine"]["richardson_until_s"]
+        .as_f64()
+        .expect("richardson_until_s is a time");
+    assert!((1.0..=1.4).contains(&until), "stopped at {until} s");
+    let warnings = summary["warnings"].as_array().unwrap();
+    assert!(
+        warnings.iter().any(|w| w
+            .as_str()
+            .unwrap()
+            .contains(&format!("stopped at t = {until} s"))),
+        "{warnings:?}"
+    );
+    assert!(
+        !err.contains("smaller `engine.dt_s`"),
         "no advice that cannot help: {err}"
     );
-    // the advice given works: one run, at a step that represents the
-    // springs over 2 s, passes the guard (it loses energy, as Rapier's
-    // implicit springs do, within the engine's bound)
-    let file = paper_long(
-        dir.path(),
+    let engine_csv = dir.path().join("run/paper/engine.csv");
+    let times = csv_column(&engine_csv, "t_s");
+    let k = times
+        .iter()
+        .position(|t| *t == until)
+        .expect("a row at the stop");
+
+    // From the stop on, the engine's history is its run at dt/2 alone (the
+    // state there too: the history continues that run's motion).
+    let alone_dir = dir.path().join("alone");
+    std::fs::create_dir(&alone_dir).unwrap();
+    let alone = paper_long(
+        &alone_dir,
         2.0,
         1e-3,
         "dt_s = 5e-5\nsubsteps = 4\nrichardson = false",
     );
-    assert_exit(&run(dir.path(), &file, &["--solver", "engine"]), 0);
+    let o = run(&alone_dir, &alone, &["--solver", "engine"]);
+    assert_exit(&o, 0);
+    let alone_csv = alone_dir.join("run/paper/engine.csv");
+    let (rows, alone_rows) = (csv_rows(&engine_csv), csv_rows(&alone_csv));
+    assert_eq!(rows.len(), alone_rows.len());
+    assert_eq!(
+        rows[k..],
+        alone_rows[k..],
+        "the fine run's rows from {until} s"
+    );
+    assert_ne!(rows[k - 1], alone_rows[k - 1], "extrapolated before");
+
+    // That run's energy within one run's bound at its step, from t = 0:
+    // no rise above its lowest by more than 10 s⁻¹·(dt/2)·S, no fall below
+    // its highest by more than that plus its springs' allowance per second.
+    let scenario =
+        occupant::Scenario::parse(&std::fs::read_to_string(&file).unwrap(), &file).unwrap();
+    let model = occupant::model::Model::from_scenario(&scenario);
+    let scale = model.energy_scale_j(&model.initial);
+    let fine_dt = 0.5 * scenario.engine.dt_s;
+    let bound = occupant::solver::guard::ENGINE_ENERGY_RISE_REL_PER_S * fine_dt * scale;
+    let rate = occupant::solver::guard::engine_loss_rate_j_per_s(
+        occupant::solver::limits::highest_spring_frequency(&model).0,
+        fine_dt / f64::from(scenario.engine.substeps),
+        scale,
+    );
+    let energy = csv_column(&alone_csv, "energy_j");
+    let (mut low, mut high) = (energy[0], energy[0]);
+    for (t, e) in times.iter().zip(&energy) {
+        assert!(e - low <= bound, "rise {} J at {t} s", e - low);
+        assert!(high - e <= bound + rate * t, "loss {} J at {t} s", high - e);
+        (low, high) = (low.min(*e), high.max(*e));
+    }
+    let change = energy.last().unwrap() - energy[0];
+    assert!(change < 0.0 && -change < bound + rate * 2.0, "{change} J");
+
+    // Before the stop nothing changed: the rows up to 1 s are those of the
+    // same scenario run to 1 s (the pair never parts there; the last row's
+    // accelerations are one-sided at a run's end).
+    let short_dir = dir.path().join("short");
+    std::fs::create_dir(&short_dir).unwrap();
+    let short = paper_long(&short_dir, 1.0, 1e-3, defaults);
+    let o = run(&short_dir, &short, &["--solver", "engine"]);
+    assert_exit(&o, 0);
+    let summary = json(&short_dir.join("run/paper/summary.json"));
+    assert!(summary["engine"]["richardson_until_s"].is_null());
+    assert!(summary["warnings"].as_array().unwrap().is_empty());
+    let short_rows = csv_rows(&short_dir.join("run/paper/engine.csv"));
+    let n = short_rows.len() - 1;
+    assert_eq!(short_rows[..n], rows[..n]);
 }
 
 /// Pins: `front_stiffness_n_per_m = 1e12` with `--solver engine` ran with

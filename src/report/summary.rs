@@ -28,6 +28,16 @@ pub struct SolverSummary {
     pub substeps: Option<u32>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub richardson: Option<bool>,
+    /// With `richardson`: the time from which the engine no longer
+    /// extrapolated (its runs at dt and dt/2 had parted) and its results
+    /// are the run at dt/2 alone; `null` when the extrapolation held
+    /// throughout. Absent without Richardson and for the analytic solver.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub richardson_until_s: Option<Option<f64>>,
+    /// The warning the run gives when the extrapolation stopped (in the
+    /// run's `warnings`, not here).
+    #[serde(skip)]
+    pub richardson_warning: Option<String>,
     #[serde(flatten)]
     pub figures: KeyFigures,
     /// The head's first contact with a panel; `null` when it never reaches
@@ -50,6 +60,8 @@ impl SolverSummary {
             atol: dop853.then_some(a.atol),
             substeps: None,
             richardson: None,
+            richardson_until_s: None,
+            richardson_warning: None,
             figures: result.figures,
             contact: result.contact,
             injury: result.injury,
@@ -64,6 +76,11 @@ impl SolverSummary {
             atol: None,
             substeps: Some(scenario.engine.substeps),
             richardson: Some(scenario.engine.richardson),
+            richardson_until_s: scenario
+                .engine
+                .richardson
+                .then(|| result.richardson_stop.map(|s| s.t_s)),
+            richardson_warning: result.richardson_stop.as_ref().map(richardson_warning),
             figures: result.figures,
             contact: result.contact,
             injury: result.injury,
@@ -142,6 +159,20 @@ pub fn delta_v_warning(delta_v_m_per_s: f64, v0_m_per_s: f64) -> Option<String> 
     })
 }
 
+/// The warning of an engine run whose Richardson extrapolation stopped.
+pub fn richardson_warning(stop: &crate::solver::RichardsonStop) -> String {
+    format!(
+        "the engine's Richardson extrapolation stopped at t = {} s: its runs at engine.dt_s = {} s and at {} s had come {:.3} rad apart in θ2 or θ3 (more than {} rad), past which their combination 2·y(dt/2) − y(dt) no longer removes the fine run's error (what it leaves grows as the spread squared) and soon follows no motion; from then on the engine's results are the run at {} s alone (first order, its energy judged by one run's bound at that step), and its angles jump there by up to {:.3} rad, from the extrapolation's to that run's (summary.json: engine.richardson_until_s)",
+        stop.t_s,
+        stop.dt_s,
+        stop.fine_dt_s,
+        stop.spread_rad,
+        crate::solver::guard::RICHARDSON_SPREAD_RAD,
+        stop.fine_dt_s,
+        stop.spread_rad,
+    )
+}
+
 impl PulseSummary {
     pub fn of(pulse: &crate::model::Pulse) -> PulseSummary {
         PulseSummary {
@@ -202,6 +233,7 @@ impl RunSummary {
             .as_ref()
             .and_then(|p| delta_v_warning(p.delta_v_m_per_s, scenario.vehicle.speed_m_per_s))
             .into_iter()
+            .chain(engine.as_ref().and_then(|e| e.richardson_warning.clone()))
             .collect();
         RunSummary {
             scenario: scenario.name.clone(),

@@ -54,7 +54,7 @@
 //! through up to five steps of the same smooth piece around it (two each
 //! side; one-sided at t = 0 and next to a switch of the contact law).
 
-use super::{SolveError, Solver, SolverKind, StepAdvice};
+use super::{EnergyRecord, RichardsonStop, SolveError, Solver, SolverKind, StepAdvice};
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
 use crate::model::contact::law::{Branch, Mode, penetration_from, response_touching};
@@ -1182,16 +1182,57 @@ impl<'m> EngineRun<'m> {
 }
 
 /// The Rapier solver: one run, or two combined by Richardson extrapolation.
+///
+/// **When the pair parts.** The combination 2·y(dt/2) − y(dt) is a motion
+/// only while the two runs follow one (their difference is then the fine
+/// run's first-order error). A chaotic motion (the paper's double pendulum
+/// run on past about 1.2 s) amplifies that difference until the runs follow
+/// two motions and the combination is none (it created energy there). At
+/// the first sample where the runs are more than
+/// [`RICHARDSON_SPREAD_RAD`](super::guard::RICHARDSON_SPREAD_RAD) apart in
+/// θ2 or θ3 the solver stops extrapolating for the rest of the run and goes
+/// on with the run at dt/2 alone: that sample and every later one are that
+/// run's (its state, its accelerations, its pulse work), so the history
+/// continues the fine run's motion. At that sample the angles jump, from
+/// where the extrapolation would have put them to the fine run's, by the
+/// runs' difference there (just over the threshold: it grows by about e per
+/// 0.1 s on the paper's scenario, so by well under 1 % per 1 ms sample);
+/// the accuracy drops from the extrapolation's to the fine run's (first
+/// order). [`Solver::richardson_stop`] tells when, and the guard judges the
+/// fine run from then on by one run's bound at its step, against its own
+/// energy record from t = 0. Until that sample nothing differs from a run
+/// where the pair never parts.
 pub struct EngineSolver<'m> {
     model: &'m Model,
     run: EngineRun<'m>,
-    /// With `richardson`: the run at dt/2; the sample is 2·y(dt/2) − y(dt).
+    /// With `richardson`: the run at dt/2; the sample is 2·y(dt/2) − y(dt)
+    /// until the runs part, then the run at dt/2 alone.
     half: Option<EngineRun<'m>>,
     /// The contact reported: the run's, or with `richardson` the
     /// extrapolation of both runs' contacts.
     contact: Option<ContactEvent>,
-    /// With `richardson`: max |θ(dt/2) − θ(dt)| of θ2, θ3 so far.
+    /// With `richardson`: max |θ(dt/2) − θ(dt)| of θ2, θ3 so far, while
+    /// the samples extrapolate.
     spread_rad: Option<f64>,
+    /// With `richardson`, while the samples extrapolate: the energy record
+    /// of the run at dt/2 alone.
+    fine_record: Option<EnergyRecord>,
+    /// With `richardson`, once the runs parted.
+    parted: Option<Parted>,
+}
+
+/// What the engine keeps of its Richardson pair once it stopped
+/// extrapolating.
+struct Parted {
+    stop: RichardsonStop,
+    /// The first contact, when both runs had seen it before they parted
+    /// (extrapolated); otherwise the fine run's is reported.
+    contact: Option<ContactEvent>,
+    /// The contacts' onsets and releases extrapolated up to the parting
+    /// (a release still to come is the fine run's), on any panel and per
+    /// panel.
+    intervals: Vec<(f64, Option<f64>)>,
+    panel_intervals: Vec<Vec<(f64, Option<f64>)>>,
 }
 
 impl<'m> EngineSolver<'m> {
@@ -1209,8 +1250,50 @@ impl<'m> EngineSolver<'m> {
                 .then(|| EngineRun::new(model, settings, 2, grid, stop_at_contact)),
             contact: None,
             spread_rad: None,
+            fine_record: None,
+            parted: None,
         }
     }
+
+    /// With `richardson`: the largest difference of the runs at dt and
+    /// dt/2 in θ2, θ3 over the samples that extrapolated \[rad\] (`None`
+    /// for one run).
+    pub fn richardson_spread_rad(&self) -> Option<f64> {
+        self.spread_rad
+    }
+}
+
+/// Each onset and release seen by both runs, extrapolated like the states
+/// (the runs saw the same contacts: checked at every sample).
+fn extrapolate_intervals(
+    coarse: &[(f64, Option<f64>)],
+    fine: &[(f64, Option<f64>)],
+) -> Vec<(f64, Option<f64>)> {
+    coarse
+        .iter()
+        .zip(fine)
+        .map(|(c, f)| {
+            (
+                extrapolate(c.0, f.0),
+                c.1.zip(f.1).map(|(c, f)| extrapolate(c, f)),
+            )
+        })
+        .collect()
+}
+
+/// After the runs parted: the intervals extrapolated up to then, a
+/// release still to come and every later contact the fine run's.
+fn continue_intervals(
+    frozen: &[(f64, Option<f64>)],
+    fine: &[(f64, Option<f64>)],
+) -> Vec<(f64, Option<f64>)> {
+    fine.iter()
+        .enumerate()
+        .map(|(i, f)| match frozen.get(i) {
+            Some(c) => (c.0, c.1.or(f.1)),
+            None => *f,
+        })
+        .collect()
 }
 
 fn extrapolate(coarse: f64, fine: f64) -> f64 {
@@ -1257,50 +1340,39 @@ impl Solver for EngineSolver<'_> {
         self.contact.as_ref()
     }
 
-    fn richardson_spread_rad(&self) -> Option<f64> {
-        self.spread_rad
+    fn richardson_stop(&self) -> Option<&RichardsonStop> {
+        self.parted.as_ref().map(|p| &p.stop)
     }
 
     fn contact_intervals(&self) -> Vec<(f64, Option<f64>)> {
         let Some(half) = &self.half else {
             return self.run.intervals.clone();
         };
-        // the runs saw the same contacts (checked at every sample): each
-        // onset and release extrapolates like the states
-        self.run
-            .intervals
-            .iter()
-            .zip(&half.intervals)
-            .map(|(c, f)| {
-                (
-                    extrapolate(c.0, f.0),
-                    c.1.zip(f.1).map(|(c, f)| extrapolate(c, f)),
-                )
-            })
-            .collect()
+        match &self.parted {
+            Some(p) => continue_intervals(&p.intervals, &half.intervals),
+            None => extrapolate_intervals(&self.run.intervals, &half.intervals),
+        }
     }
 
     fn panel_contact_intervals(&self) -> Vec<Vec<(f64, Option<f64>)>> {
         let Some(half) = &self.half else {
             return self.run.panel_intervals.clone();
         };
-        self.run
-            .panel_intervals
-            .iter()
-            .zip(&half.panel_intervals)
-            .map(|(coarse, fine)| {
-                coarse
-                    .iter()
-                    .zip(fine)
-                    .map(|(c, f)| {
-                        (
-                            extrapolate(c.0, f.0),
-                            c.1.zip(f.1).map(|(c, f)| extrapolate(c, f)),
-                        )
-                    })
-                    .collect()
-            })
-            .collect()
+        match &self.parted {
+            Some(p) => p
+                .panel_intervals
+                .iter()
+                .zip(&half.panel_intervals)
+                .map(|(frozen, fine)| continue_intervals(frozen, fine))
+                .collect(),
+            None => self
+                .run
+                .panel_intervals
+                .iter()
+                .zip(&half.panel_intervals)
+                .map(|(coarse, fine)| extrapolate_intervals(coarse, fine))
+                .collect(),
+        }
     }
 
     /// Both runs' substeps, with `richardson`.
@@ -1309,6 +1381,15 @@ impl Solver for EngineSolver<'_> {
     }
 
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
+        if let (Some(half), Some(parted)) = (&mut self.half, &self.parted) {
+            // the run at dt/2 alone, after the sample where the pair parted
+            // (the run at dt is no longer stepped)
+            let fine = half.sample_at(t_s)?;
+            self.contact = parted.contact.clone().or_else(|| half.contact.clone());
+            return Ok(fine.map(|(state, acc, work)| {
+                Sample::new(self.model, t_s, state, acc).with_pulse_work(work)
+            }));
+        }
         let coarse = self.run.sample_at(t_s)?;
         let Some(half) = &mut self.half else {
             self.contact = self.run.contact.clone();
@@ -1356,6 +1437,46 @@ impl Solver for EngineSolver<'_> {
         };
         let (y1, y2) = (s1.to_array(), s2.to_array());
         let spread = (y2[1] - y1[1]).abs().max((y2[2] - y1[2]).abs());
+        // the fine run's own energy balance, for the guard once it runs alone
+        let derived = self.model.derived(&s2);
+        let balance = derived.energy_j - w2;
+        let record = match self.fine_record {
+            Some(r) => r.push(t_s, balance, derived.penetration_m),
+            None => EnergyRecord::new(t_s, balance, derived.penetration_m),
+        };
+        self.fine_record = Some(record);
+        if spread > super::guard::RICHARDSON_SPREAD_RAD {
+            // The runs follow two motions: no more extrapolation. This
+            // sample and every later one are the run at dt/2's.
+            let both = matches!(
+                (&self.run.contact, &half.contact),
+                (Some(c), Some(f)) if c.panel == f.panel
+            );
+            self.parted = Some(Parted {
+                stop: RichardsonStop {
+                    t_s,
+                    spread_rad: spread,
+                    dt_s: self.run.dt_s,
+                    fine_dt_s: half.dt_s,
+                    fine: record,
+                },
+                contact: self.contact.clone().filter(|_| both),
+                intervals: extrapolate_intervals(&self.run.intervals, &half.intervals),
+                panel_intervals: self
+                    .run
+                    .panel_intervals
+                    .iter()
+                    .zip(&half.panel_intervals)
+                    .map(|(coarse, fine)| extrapolate_intervals(coarse, fine))
+                    .collect(),
+            });
+            if !both {
+                self.contact = half.contact.clone();
+            }
+            return Ok(Some(
+                Sample::new(self.model, t_s, s2, a2).with_pulse_work(w2),
+            ));
+        }
         self.spread_rad = Some(self.spread_rad.unwrap_or(0.0).max(spread));
         let state = State::from_array(&std::array::from_fn(|i| extrapolate(y1[i], y2[i])));
         let acc = Accelerations {

@@ -37,10 +37,16 @@
 //!   against a bound of 12 J; a 1e9 N/m panel creates 136 J at 1e-5 s
 //!   (refused), 29 J at 2.5e-6 s, and shrinks with the step.
 //!
+//! Once the engine stops its Richardson extrapolation (its pair parted, see
+//! [`RICHARDSON_SPREAD_RAD`]) and goes on with its run at dt/2 alone, that
+//! run is judged as one run at dt/2 from t = 0: the engine bound at dt/2,
+//! the springs' allowance at its substep, against its own lowest and
+//! highest energy ([`Guarded::judge_alone`]).
+//!
 //! An explicit contact step beyond its stability limit is refused before the
 //! run (`limits`).
 
-use super::{SolveError, Solver, SolverKind, StepAdvice};
+use super::{RichardsonStop, SolveError, Solver, SolverKind, StepAdvice};
 use crate::history::Sample;
 use crate::model::Model;
 use crate::model::contact::ContactEvent;
@@ -48,16 +54,22 @@ use crate::model::contact::ContactEvent;
 /// How far apart the angles of the engine's Richardson pair (the runs at dt
 /// and dt/2) may be for their combination 2·y(dt/2) − y(dt) to be a
 /// motion: their difference is the fine run's first-order error, which the
-/// combination removes only while it is small against the 1 rad scale of
-/// the equations' trigonometric terms (at 0.05 rad the neglected second
-/// order is 0.1 % of a sine's value). On the repository's scenarios at
-/// their default steps the pair stays within 2.6e-3 rad (stiff_panel; the
-/// others within 8e-4); on the paper's scenario run on to 2 s the pair
-/// parts (the double pendulum amplifies any difference, by e about every
-/// 0.1 s): the combination's energy rises past the bound at 1.29 s at
-/// dt = 1e-4 s (the pair 0.32 rad apart), 1.30 s at 5e-5 s (0.21 rad) and
-/// 1.39 s at 2.5e-5 s, so halving the step buys about 0.05 s.
-pub const RICHARDSON_SPREAD_RAD: f64 = 0.05;
+/// combination removes, leaving a second order of about spread²/(1 rad)
+/// (the 1 rad scale of the equations' trigonometric terms). At 0.1 rad that
+/// residual is a tenth of the spread: the combination is still ten times
+/// closer to the motion than the fine run, and beyond it the gain is gone
+/// within a few hundredths of a second. Measured on the paper's scenario
+/// run on to 2 s (dt = 1e-4 s; the double pendulum amplifies any difference,
+/// by e about every 0.1 s), against the analytic solver, largest errors
+/// of θ2, θ3 so far: when the spread first passed 0.05 rad (0.769 s) the
+/// combination was off by 5.9e-4 rad and the fine run by 5.1e-2; at 0.1 rad
+/// (1.155 s) 1.2e-2 and 0.10; at 1.25 s (0.29 rad) 7.8e-2 and 0.30; at
+/// 1.30 s (0.40 rad) 0.12 and 0.40, and the combination's energy had risen
+/// past its bound (1.29 s). Past this spread the engine stops extrapolating
+/// and goes on with the fine run alone ([`super::engine::EngineSolver`]).
+/// On the repository's scenarios at their default steps the pair stays
+/// within 2.6e-3 rad (stiff_panel; the others within 8e-4).
+pub const RICHARDSON_SPREAD_RAD: f64 = 0.1;
 
 /// The analytic solver's energy bound, relative to S.
 pub const ANALYTIC_ENERGY_RISE_REL: f64 = 1e-6;
@@ -88,6 +100,9 @@ pub struct Guarded<'m> {
     /// \[J/s\] (the engine's implicit springs; see [`engine_loss_rate_j_per_s`]).
     loss_rate_j_per_s: f64,
     scale_j: f64,
+    /// Whether the engine has stopped extrapolating and is judged as its
+    /// fine run alone ([`Guarded::judge_alone`]).
+    alone: bool,
 }
 
 /// Rapier's joint springs are implicit: a mode of frequency ω loses its
@@ -126,6 +141,7 @@ impl<'m> Guarded<'m> {
             conservative: false,
             loss_rate_j_per_s: 0.0,
             scale_j,
+            alone: false,
         }
     }
 
@@ -152,17 +168,32 @@ impl<'m> Guarded<'m> {
             .map_or(0.0, |law| share * law.potential_j(penetration_m))
     }
 
-    /// What an energy error tells the user to change: the step, unless the
-    /// engine's Richardson pair has parted, where no step helps.
+    /// What an energy error tells the user to change: the step, and once
+    /// the engine goes on with the fine run of its Richardson pair alone,
+    /// that it does.
     fn advice(&self) -> StepAdvice {
-        match (self.step, self.inner.richardson_spread_rad()) {
-            (StepAdvice::Fixed { dt_s, .. }, Some(spread_rad))
-                if spread_rad > RICHARDSON_SPREAD_RAD =>
-            {
-                StepAdvice::RichardsonDiverged { dt_s, spread_rad }
-            }
+        match (self.step, self.inner.richardson_stop()) {
+            (StepAdvice::Fixed { .. }, Some(stop)) => StepAdvice::FineRunAlone {
+                dt_s: stop.dt_s,
+                since_s: stop.t_s,
+            },
             (step, _) => step,
         }
+    }
+
+    /// The engine stopped extrapolating and goes on with the run at dt/2
+    /// alone: from here that run is judged as one run at its step, from
+    /// t = 0: the rise bound at its step (10 s⁻¹·(dt/2)·S), the springs'
+    /// loss allowance at its substep (half the pair's), and the lowest and
+    /// highest balance and the largest penetration of its own samples, not
+    /// the extrapolation's.
+    fn judge_alone(&mut self, stop: &RichardsonStop) {
+        self.base_bound_j = ENGINE_ENERGY_RISE_REL_PER_S * stop.fine_dt_s * self.scale_j + 1e-12;
+        self.loss_rate_j_per_s *= stop.fine_dt_s / stop.dt_s;
+        self.contact_bound_j = self.contact_term_j(stop.fine.max_penetration_m);
+        self.lowest = Some(stop.fine.lowest);
+        self.highest = self.conservative.then_some(stop.fine.highest);
+        self.alone = true;
     }
 
     fn judge(&mut self, sample: &Sample) -> Result<(), SolveError> {
@@ -225,6 +256,11 @@ impl Solver for Guarded<'_> {
 
     fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
         let sample = self.inner.advance_to(t_s)?;
+        if !self.alone
+            && let Some(stop) = self.inner.richardson_stop().copied()
+        {
+            self.judge_alone(&stop);
+        }
         if let Some(s) = &sample {
             self.judge(s)?;
         }
@@ -247,8 +283,8 @@ impl Solver for Guarded<'_> {
         self.inner.contact_substeps()
     }
 
-    fn richardson_spread_rad(&self) -> Option<f64> {
-        self.inner.richardson_spread_rad()
+    fn richardson_stop(&self) -> Option<&RichardsonStop> {
+        self.inner.richardson_stop()
     }
 }
 
@@ -421,6 +457,99 @@ mod tests {
         let e0 = damped.energy_j(&damped.initial);
         let mut g = guarded(&damped, vec![e0, e0 - 1e3, e0 - 2e3], None).judging_loss(0.0);
         assert!(run(&mut g, 3).is_ok(), "the damper's loss is physics");
+    }
+
+    /// An engine with Richardson that replays given energies and stops
+    /// extrapolating at sample `stop_at`, its fine run's record then being
+    /// `fine`.
+    struct Parting {
+        model: Model,
+        energies: Vec<f64>,
+        stop_at: usize,
+        fine: super::super::EnergyRecord,
+        stop: Option<RichardsonStop>,
+        k: usize,
+    }
+
+    impl Solver for Parting {
+        fn kind(&self) -> SolverKind {
+            SolverKind::Engine
+        }
+        fn advance_to(&mut self, t_s: f64) -> Result<Option<Sample>, SolveError> {
+            let mut s = Sample::new(
+                &self.model,
+                t_s,
+                self.model.initial,
+                Accelerations::default(),
+            );
+            s.energy_j = self.energies[self.k];
+            if self.k == self.stop_at {
+                self.stop = Some(RichardsonStop {
+                    t_s,
+                    spread_rad: 0.11,
+                    dt_s: 1e-4,
+                    fine_dt_s: 5e-5,
+                    fine: self.fine.push(t_s, s.energy_j, 0.0),
+                });
+            }
+            self.k += 1;
+            Ok(Some(s))
+        }
+        fn contact(&self) -> Option<&ContactEvent> {
+            None
+        }
+        fn richardson_stop(&self) -> Option<&RichardsonStop> {
+            self.stop.as_ref()
+        }
+    }
+
+    /// Pins the guard's half of `regress_paper_2s_engine_richardson`: once
+    /// the engine goes on with the fine run of its Richardson pair alone,
+    /// that run is judged as one run at its step (dt/2) from t = 0: by its
+    /// own lowest energy, not the extrapolation's, and by the bound at dt/2,
+    /// with advice that says so.
+    #[test]
+    fn regress_paper_2s_engine_richardson_fine_run_judged_alone() {
+        let model = Model::from_scenario(&crate::Scenario::built_in());
+        let s = model.energy_scale_j(&model.initial);
+        let e0 = model.energy_j(&model.initial);
+        let pair_bound = ENGINE_ENERGY_RISE_REL_PER_S * 1e-4 * s;
+        let fine_bound = ENGINE_ENERGY_RISE_REL_PER_S * 5e-5 * s;
+        let guarded = |energies: Vec<f64>, fine_low: f64| {
+            let parting = Parting {
+                model: model.clone(),
+                energies,
+                stop_at: 2,
+                fine: super::super::EnergyRecord::new(0.0, e0, 0.0).push(1e-3, fine_low, 0.0),
+                stop: None,
+                k: 0,
+            };
+            Guarded::new(
+                Box::new(parting),
+                &model,
+                StepAdvice::fixed(SolverKind::Engine, 1e-4),
+            )
+        };
+        // the fine run's energy after the stop, 0.75 of the pair's bound
+        // above the extrapolation's lowest: within the pair's bound, beyond
+        // the fine run's, so refused
+        let late = e0 - 1.0 + 0.75 * pair_bound;
+        let mut g = guarded(vec![e0, e0 - 1.0, e0 - 1.0, late], e0 - 1.0);
+        let text = run(&mut g, 4).unwrap_err().to_string();
+        assert!(
+            text.contains("engine solver: the energy rose")
+                && text.contains("from t = 0.002 s the engine no longer extrapolated")
+                && text.contains("run at 0.00005 s alone"),
+            "{text}"
+        );
+        // within the fine run's bound of its own lowest: passes
+        let ok = e0 - 1.0 + 0.5 * fine_bound;
+        let mut g = guarded(vec![e0, e0 - 1.0, e0 - 1.0, ok], e0 - 1.0);
+        assert!(run(&mut g, 4).is_ok());
+        // the fine run had dipped lower before the stop than the
+        // extrapolation showed: the rise counts from its own lowest
+        let mut g = guarded(vec![e0, e0 - 1.0, e0 - 1.0, ok], e0 - 1.0 - fine_bound);
+        assert!(run(&mut g, 4).is_err(), "judged from the fine run's lowest");
     }
 
     #[test]

@@ -47,11 +47,11 @@ pub enum StepAdvice {
     Fixed { key: &'static str, dt_s: f64 },
     /// DOP853's `analytic.rtol` and `analytic.atol`.
     Tolerances { rtol: f64, atol: f64 },
-    /// The engine's Richardson pair (runs at `dt_s` and `dt_s`/2) that no
-    /// longer follows one motion: their angles differ by `spread_rad`
-    /// (beyond [`guard::RICHARDSON_SPREAD_RAD`]). A smaller step cannot help
-    /// there (see [`guard`]).
-    RichardsonDiverged { dt_s: f64, spread_rad: f64 },
+    /// The engine after its Richardson extrapolation stopped at `since_s`
+    /// (its pair had parted, see [`RichardsonStop`]): from there on its
+    /// results are the run at `dt_s`/2 alone, judged by one run's bound at
+    /// that step. `dt_s` is the scenario's `engine.dt_s`.
+    FineRunAlone { dt_s: f64, since_s: f64 },
 }
 
 impl StepAdvice {
@@ -75,10 +75,10 @@ impl std::fmt::Display for StepAdvice {
                 f,
                 "DOP853's tolerances (rtol {rtol:e}, atol {atol:e}) are too loose for this scenario: try smaller `analytic.rtol` and `analytic.atol`"
             ),
-            StepAdvice::RichardsonDiverged { dt_s, spread_rad } => write!(
+            StepAdvice::FineRunAlone { dt_s, since_s } => write!(
                 f,
-                "the energy was created by Richardson extrapolation, not by a step too large: the runs at engine.dt_s = {dt_s} s and at half of it, which it combines as 2·y(dt/2) − y(dt), have come {spread_rad:.3} rad apart in θ2 or θ3 (more than {} rad), so they follow two different motions and their combination is none; this motion amplifies small differences, so a smaller `engine.dt_s` only delays this (by about 0.05 s per halving on the paper's scenario) and cannot cure it: set `engine.richardson = false` (one run, whose energy is still judged and whose result the comparison with the analytic solver judges; at a step the limits accept for it), or end the run earlier (`simulation.t_end_s`)",
-                guard::RICHARDSON_SPREAD_RAD
+                "from t = {since_s} s the engine no longer extrapolated (its Richardson pair, the runs at engine.dt_s = {dt_s} s and at half of it, had parted there) and went on with the run at {} s alone, which is judged as one run at that step from t = 0 (dt in the bound is that step): that run's step is too large for this scenario: try a smaller `engine.dt_s` (which makes that run's step smaller too)",
+                0.5 * dt_s
             ),
         }
     }
@@ -208,12 +208,74 @@ pub trait Solver {
         0
     }
 
-    /// For a solver that combines two runs by Richardson extrapolation: how
-    /// far apart their angles θ2, θ3 have been, at most, so far \[rad\]
-    /// (`None` for one run).
-    fn richardson_spread_rad(&self) -> Option<f64> {
+    /// For a solver that combined two runs by Richardson extrapolation and
+    /// stopped combining them (they had parted): when, and the record of
+    /// the run it went on with (`None` while it combines them, and for one
+    /// run).
+    fn richardson_stop(&self) -> Option<&RichardsonStop> {
         None
     }
+}
+
+/// The energy balance (T + V − W under a pulse) of one run, over its
+/// samples so far: what the guard judges.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnergyRecord {
+    /// The lowest balance and when \[J, s\].
+    pub lowest: (f64, f64),
+    /// The highest balance and when \[J, s\].
+    pub highest: (f64, f64),
+    /// The largest penetration of a panel \[m\].
+    pub max_penetration_m: f64,
+}
+
+impl EnergyRecord {
+    pub fn new(t_s: f64, balance_j: f64, penetration_m: f64) -> EnergyRecord {
+        EnergyRecord {
+            lowest: (balance_j, t_s),
+            highest: (balance_j, t_s),
+            max_penetration_m: penetration_m,
+        }
+    }
+
+    /// The record with one more sample.
+    pub fn push(self, t_s: f64, balance_j: f64, penetration_m: f64) -> EnergyRecord {
+        EnergyRecord {
+            lowest: if balance_j < self.lowest.0 {
+                (balance_j, t_s)
+            } else {
+                self.lowest
+            },
+            highest: if balance_j > self.highest.0 {
+                (balance_j, t_s)
+            } else {
+                self.highest
+            },
+            max_penetration_m: self.max_penetration_m.max(penetration_m),
+        }
+    }
+}
+
+/// Where the engine's Richardson extrapolation stopped: the first sample
+/// at which its runs at dt and dt/2 were more than
+/// [`guard::RICHARDSON_SPREAD_RAD`] apart in θ2 or θ3, so their combination
+/// 2·y(dt/2) − y(dt) no longer follows one motion. From that sample on the
+/// engine's samples are the run at dt/2 alone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RichardsonStop {
+    /// The sample time from which the samples are the fine run's \[s\].
+    pub t_s: f64,
+    /// The runs' largest difference in θ2, θ3 there \[rad\]: the angles'
+    /// jump there, from where the extrapolation would have put them to the
+    /// fine run's.
+    pub spread_rad: f64,
+    /// The scenario's step `engine.dt_s` (the coarse run's) \[s\].
+    pub dt_s: f64,
+    /// The step of the run the engine goes on with (dt/2) \[s\].
+    pub fine_dt_s: f64,
+    /// That run's own energy record from t = 0, the sample at `t_s`
+    /// included: the guard judges it from there on as one run.
+    pub fine: EnergyRecord,
 }
 
 /// The fewest 10 kHz samples a contact must span for its HIC to count.
