@@ -435,7 +435,7 @@ fn regress_rk4_strong_friction_checked() {
     let rk4 = with_law(impact(), |l| l.friction = 3.0);
     assert_eq!(rk4.analytic.dt_s, 1e-4);
     let mut dop853 = rk4.clone();
-    dop853.analytic.method = Some(AnalyticMethod::Dop853);
+    dop853.analytic.method = AnalyticMethod::Dop853;
     let (a, reference) = (
         injury(&rk4, SolverKind::Analytic),
         injury(&dop853, SolverKind::Analytic),
@@ -481,7 +481,7 @@ fn val_friction_up_to_1_runs_at_default_steps() {
         );
         // and the analytic figure is DOP853's (an independent integrator)
         let mut dop853 = s.clone();
-        dop853.analytic.method = Some(AnalyticMethod::Dop853);
+        dop853.analytic.method = AnalyticMethod::Dop853;
         assert_close(
             a.head.hic15 / injury(&dop853, SolverKind::Analytic).head.hic15,
             1.0,
