@@ -553,6 +553,57 @@ fn regress_paper_2s_engine_richardson() {
     assert_eq!(short_rows[..n], rows[..n]);
 }
 
+/// Pins the other half of going on with the fine run: that run must be a
+/// run the limits would accept alone over the rest of the run. The paper's
+/// scenario run on to 5 s at the defaults is accepted before the run (the
+/// Richardson pair represents the neck spring over 5 s), but its run at
+/// dt/2 alone, from where the pair parts, would lose more than 10 % of the
+/// neck mode's energy: refused there, with a step that works wherever the
+/// pair parts, and a shorter run that works too.
+#[test]
+fn regress_paper_2s_engine_richardson_fine_run_springs() {
+    let dir = tempfile::tempdir().unwrap();
+    let defaults = "dt_s = 1e-4\nsubsteps = 4\nrichardson = true";
+    let file = paper_long(dir.path(), 5.0, 1e-3, defaults);
+    let o = run(dir.path(), &file, &["--solver", "engine"]);
+    assert_exit(&o, 2);
+    let err = out_text(&o);
+    for needle in [
+        "the runs of the Richardson pair",
+        "would go on with the run at dt/2 alone",
+        "occupant.neck_stiffness_n_m_per_rad",
+        "more than the 10 % one run may",
+        "lower `engine.dt_s` to",
+        "(`simulation.t_end_s`)",
+    ] {
+        assert!(err.contains(needle), "names {needle:?}: {err}");
+    }
+    assert!(!dir.path().join("run/paper").exists(), "nothing written");
+    let after = |needle: &str| -> f64 {
+        let rest = &err[err.find(needle).unwrap() + needle.len()..];
+        let end = rest.find(' ').unwrap();
+        rest[..end].parse().unwrap()
+    };
+    // the advised step runs the 5 s
+    let step = after("lower `engine.dt_s` to ");
+    let file = paper_long(
+        dir.path(),
+        5.0,
+        1e-3,
+        &format!("dt_s = {:e}\nsubsteps = 4\nrichardson = true", 0.99 * step),
+    );
+    assert_exit(&run(dir.path(), &file, &["--solver", "engine"]), 0);
+    // and so does the run ended where advised
+    let t_end = after("or end the run by t = ");
+    let file = paper_long(
+        dir.path(),
+        (0.99 * t_end * 1e3).floor() / 1e3,
+        1e-3,
+        defaults,
+    );
+    assert_exit(&run(dir.path(), &file, &["--solver", "engine"]), 0);
+}
+
 /// Pins: `front_stiffness_n_per_m = 1e12` with `--solver engine` ran with
 /// exit 0, the energy falling by 96 % (121 430 J to 4 598 J) in a model
 /// without dampers, and max x1 1.69e-4 m where the answer is 4.83e-4 m.

@@ -1219,6 +1219,8 @@ pub struct EngineSolver<'m> {
     fine_record: Option<EnergyRecord>,
     /// With `richardson`, once the runs parted.
     parted: Option<Parted>,
+    /// The Rapier substeps per step (`engine.substeps`).
+    substeps: u32,
 }
 
 /// What the engine keeps of its Richardson pair once it stopped
@@ -1252,6 +1254,7 @@ impl<'m> EngineSolver<'m> {
             spread_rad: None,
             fine_record: None,
             parted: None,
+            substeps: settings.substeps,
         }
     }
 
@@ -1447,7 +1450,26 @@ impl Solver for EngineSolver<'_> {
         self.fine_record = Some(record);
         if spread > super::guard::RICHARDSON_SPREAD_RAD {
             // The runs follow two motions: no more extrapolation. This
-            // sample and every later one are the run at dt/2's.
+            // sample and every later one are the run at dt/2's, which must
+            // represent the springs over the rest of the run as one run.
+            let t_end_s = half.schedule.grid.t_end_s();
+            let (omega, keys) = super::limits::highest_spring_frequency(self.model);
+            let substeps = f64::from(self.substeps);
+            let x = omega * omega * half.dt_s / substeps * (t_end_s - t_s);
+            let x_max = super::limits::engine_max_spring_x(false);
+            if x.is_nan() || x > x_max {
+                return Err(SolveError::RichardsonFineRunSpring {
+                    t_s,
+                    dt_s: self.run.dt_s,
+                    spread_rad: spread,
+                    keys,
+                    omega,
+                    t_end_s,
+                    x,
+                    max_dt_s: 2.0 * x_max * substeps / (omega * omega * t_end_s),
+                    max_t_end_s: t_s + x_max * substeps / (omega * omega * half.dt_s),
+                });
+            }
             let both = matches!(
                 (&self.run.contact, &half.contact),
                 (Some(c), Some(f)) if c.panel == f.panel

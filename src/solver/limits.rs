@@ -52,7 +52,7 @@ pub fn engine_spring_loss(x: f64, richardson: bool) -> f64 {
 }
 
 /// The largest x = ω²·h·t_end whose loss is [`ENGINE_MAX_SPRING_LOSS`].
-fn engine_max_spring_x(richardson: bool) -> f64 {
+pub fn engine_max_spring_x(richardson: bool) -> f64 {
     let keep = 1.0
         - if richardson {
             ENGINE_MAX_SPRING_LOSS.sqrt()

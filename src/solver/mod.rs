@@ -164,6 +164,27 @@ pub enum SolveError {
         most: u64,
         dt_s: f64,
     },
+    /// The engine's Richardson pair parted, and the run at dt/2 it would go
+    /// on with alone does not represent the stiffest spring over the rest
+    /// of the run (the rule [`limits`] applies to one run before it).
+    #[error(
+        "engine solver: at t = {t_s} s the runs of the Richardson pair (engine.dt_s = {dt_s} s and half of it) had come {spread_rad:.3} rad apart in θ2 or θ3 (more than {} rad), so the engine would go on with the run at dt/2 alone; but the stiffest spring mode ({keys}, ω = {omega:.4e} rad/s) would lose {:.1} % of its energy in that run over the remaining {:.4} s (ω²·h·t = {x:.3e} at its substep h = engine.dt_s / 2 / engine.substeps), more than the {} % one run may: that run does not represent this spring over the rest of the run; lower `engine.dt_s` to {max_dt_s:.3e} s or less (or raise `engine.substeps`), at which the run at dt/2 represents it over the whole run wherever the pair parts, or end the run by t = {max_t_end_s:.4} s (`simulation.t_end_s`)",
+        guard::RICHARDSON_SPREAD_RAD,
+        100.0 * limits::engine_spring_loss(*.x, false),
+        .t_end_s - .t_s,
+        100.0 * limits::ENGINE_MAX_SPRING_LOSS
+    )]
+    RichardsonFineRunSpring {
+        t_s: f64,
+        dt_s: f64,
+        spread_rad: f64,
+        keys: &'static str,
+        omega: f64,
+        t_end_s: f64,
+        x: f64,
+        max_dt_s: f64,
+        max_t_end_s: f64,
+    },
     /// The two runs of a Richardson pair saw different contacts.
     #[error(
         "engine solver: by t = {t_s} s the run at engine.dt_s = {dt_s} s had {coarse} contact onsets and releases and the run at dt/2 had {fine}: a contact one run sees and the other misses (a graze) cannot be extrapolated; lower `engine.dt_s` or set `engine.richardson = false`"
