@@ -1564,6 +1564,25 @@ mod tests {
     }
 
     #[test]
+    fn contacts_after_the_pair_parted_are_the_fine_runs() {
+        // at the parting: a finished contact seen by both, and one still
+        // open in both (extrapolated onset), the fine run's release later
+        let coarse = [(0.010, Some(0.020)), (0.050, None)];
+        let fine = [(0.011, Some(0.021)), (0.051, None)];
+        let frozen = extrapolate_intervals(&coarse, &fine);
+        assert!((frozen[0].0 - 0.012).abs() < 1e-15);
+        assert!((frozen[0].1.unwrap() - 0.022).abs() < 1e-15);
+        assert_eq!(frozen[1].1, None);
+        // then the fine run releases the second and touches a third time
+        let later = [(0.011, Some(0.021)), (0.051, Some(0.060)), (0.09, None)];
+        let merged = continue_intervals(&frozen, &later);
+        assert_eq!(merged.len(), 3);
+        assert_eq!(merged[0], frozen[0]);
+        assert_eq!(merged[1], (frozen[1].0, Some(0.060)));
+        assert_eq!(merged[2], (0.09, None));
+    }
+
+    #[test]
     fn lagrange_slope_is_exact_for_polynomials_of_its_degree() {
         let f = |t: f64| 3.0 * t * t - 2.0 * t + 1.0;
         let d = |t: f64| 6.0 * t - 2.0;
