@@ -775,3 +775,68 @@ fn regress_implicit_time_axis_that_does_not_increase() {
         "{err}"
     );
 }
+
+/// Before: `filter` wrote, with exit 0, datasets that state what is not so
+/// or that its own reader refuses: a channel at CFC 180 filtered at 1000
+/// came out coded `…A`, class 1000 (and `hic` then took it as CFC 1000,
+/// unfiltered again, without a word); a channel renamed onto another's code
+/// (`…XP` at 1000 beside an `…XA`) gave a list with one code twice; the time
+/// channel renamed left every explicit channel's reference dangling. Each
+/// is refused now, naming the channel, and nothing is written.
+#[test]
+fn regress_filter_never_writes_a_false_class_or_an_unreadable_dataset() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let collide = dir.path().join("collide");
+    std::fs::create_dir(&collide).unwrap();
+    let collide = lab_fixtures::copy("LAB01", &collide);
+    for f in ["Channel/LAB01.chn", "Channel/LAB01.005"] {
+        replace_in(&collide.join(f), "11HEAD0000H3ACRA", "11HEAD0000H3ACXA");
+    }
+    for (input, cfc, channel, said) in [
+        (&ds, "1000", "11HEAD0000H3ACYC", "already at CFC 180"),
+        (&ds, "600", "11HEAD0000H3ACYC", "already at CFC 180"),
+        (&ds, "1000", "11TIRS000000TIRP", "time channel"),
+        (&collide, "1000", "11HEAD0000H3ACXP", "11HEAD0000H3ACXA"),
+    ] {
+        let out = dir.path().join("out");
+        let (code, _, err) = run_tool(&[
+            "filter",
+            s(input),
+            "--cfc",
+            cfc,
+            "--channel",
+            channel,
+            "-o",
+            s(&out),
+        ]);
+        assert_eq!(code, Some(2), "{channel} at {cfc}: {err}");
+        assert!(err.contains(channel) && err.contains(said), "{err}");
+        assert!(!out.exists(), "nothing written");
+    }
+    // filtering to a class at or below the stated one stays allowed, and
+    // what it writes reads back
+    let out = dir.path().join("ok");
+    let (code, _, err) = run_tool(&[
+        "filter",
+        s(&ds),
+        "--cfc",
+        "60",
+        "--channel",
+        "11HEAD0000H3ACYC",
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, _, err) = run_tool(&[
+        "hic",
+        s(&out),
+        "--channel",
+        "11HEAD0000H3ACYD",
+        "--cfc",
+        "none",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+}

@@ -132,6 +132,15 @@ pub enum ToolError {
         file.display()
     )]
     DatasetToStdout { file: PathBuf },
+    #[error(
+        "{}: channel `{channel}` cannot be filtered into a dataset: {why}; nothing is written",
+        file.display()
+    )]
+    FilterChannel {
+        file: PathBuf,
+        channel: String,
+        why: String,
+    },
 }
 
 /// The unit of an acceleration channel.
@@ -924,6 +933,49 @@ pub fn filter_dataset(
         }
         c.into_iter().collect::<String>()
     };
+    // the output must state true classes and stay readable: no time
+    // channel (others refer to it by its code), no class above the one
+    // the data already has, no code that another channel holds
+    for c in &series.channels {
+        let refuse = |why: String| ToolError::FilterChannel {
+            file: dataset.chn.clone(),
+            channel: c.code.clone(),
+            why,
+        };
+        if iso_mme::is_time_code(&c.code) {
+            return Err(refuse("it is a time channel (dimension TI)".into()));
+        }
+        if let StatedClass::Cfc(stated) = c.class
+            && f64::from(stated) < cfc.class()
+        {
+            return Err(refuse(format!(
+                "it is already at CFC {stated}, and filtering at CFC {} cannot give back what that removed (its code would claim CFC {})",
+                cfc.class(),
+                cfc.class()
+            )));
+        }
+        let new = renamed(&c.code);
+        if let Some(other) = dataset
+            .channels
+            .iter()
+            .find(|o| o.code == new && !channels.contains(&o.code))
+        {
+            return Err(refuse(format!(
+                "its filtered code `{new}` is the code of line {} of the list",
+                other.line
+            )));
+        }
+        if let Some(other) = series
+            .channels
+            .iter()
+            .find(|o| o.code != c.code && renamed(&o.code) == new)
+        {
+            return Err(refuse(format!(
+                "its filtered code `{new}` is also that of `{}`",
+                other.code
+            )));
+        }
+    }
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let base = dataset.mme.parent().unwrap_or(Path::new(".")).to_owned();
     let relative = |p: &Path| p.strip_prefix(&base).unwrap_or(p).to_owned();
