@@ -364,7 +364,12 @@ pub fn compare_files(
         let common: Vec<Pair> = r_names
             .iter()
             .filter(|n| c_names.contains(n))
-            .map(|n| pair(n))
+            // a name from a file is a name, never a `REF=CAND` directive
+            .map(|n| Pair {
+                reference: n.clone(),
+                candidate: n.clone(),
+                negated: false,
+            })
             .collect();
         if common.is_empty() {
             return Err(CompareError::NoCommonChannel {

@@ -842,3 +842,36 @@ fn regress_compare_help_says_it_takes_datasets() {
         "{help}"
     );
 }
+
+/// Before: without `--channel`, the names both files hold were read as
+/// `--channel` values, so a column named `p=q` in two identical files
+/// compared the reference's `p` against the candidate's `q` (exit 1 on
+/// identical files), and one named `=x` was looked for as a channel ``.
+/// A name from a file is a name: each is compared with itself.
+#[test]
+fn regress_default_channels_named_with_an_equals_sign_are_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let names = ["p", "q", "p=q", "=x", "r=-p"];
+    let f = |k: usize, i: usize| ((i + 1) as f64 * (k as f64 * 0.01).sin()).to_string();
+    let r = write_csv(dir.path(), "r.csv", &names, 400, 1e4, f);
+    let c = write_csv(dir.path(), "c.csv", &names, 400, 1e4, f);
+    let o = compare(dir.path(), &r, &c, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&text(dir.path().join("cmp/summary.json"))).unwrap();
+    let compared: Vec<&str> = summary["cases"][0]["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["channel"].as_str().unwrap())
+        .collect();
+    assert_eq!(compared, names);
+    for c in summary["cases"][0]["channels"].as_array().unwrap() {
+        // each against itself: rounding of the resampling only (p against
+        // q would differ by all of p's peak)
+        assert!(
+            c["max_abs_diff_rel_to_peak"].as_f64().unwrap() < 1e-12,
+            "{c}"
+        );
+    }
+}
