@@ -931,6 +931,28 @@ fn regress_special_files_inside_scenarios_and_datasets() {
     assert!(!d.join("o").exists());
 }
 
+/// Before: a dataset whose channel list `Channel/<stem>.chn` is a FIFO or
+/// a folder was said to have "no channel list": the list is there, and the
+/// message now names what it is, as for every other file of a dataset.
+#[test]
+fn regress_a_channel_list_that_is_a_fifo_or_a_folder_is_named_for_what_it_is() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    dataset(d, &d.join("ds"));
+    let list = d.join("ds/Channel/paper.chn");
+    std::fs::remove_file(&list).unwrap();
+    mkfifo(&list);
+    let o = run_args(d, &os(&["hic", "ds", "--channel", "11HEAD000000ACX0"]));
+    assert_refused(&o, &["paper.chn", "FIFO"]);
+    std::fs::remove_file(&list).unwrap();
+    std::fs::create_dir(&list).unwrap();
+    let o = run_args(d, &os(&["hic", "ds", "--channel", "11HEAD000000ACX0"]));
+    assert_refused(&o, &["paper.chn", "a directory"]);
+    std::fs::remove_dir(&list).unwrap();
+    let o = run_args(d, &os(&["hic", "ds", "--channel", "11HEAD000000ACX0"]));
+    assert_refused(&o, &["paper.mme", "no channel list"]);
+}
+
 // ---------------------------------------------------------------------
 // Sizes
 // ---------------------------------------------------------------------

@@ -540,7 +540,9 @@ impl Dataset {
         let stem = mme.file_stem().unwrap_or_default().to_owned();
         let folder = mme.parent().unwrap_or(Path::new(".")).join(CHANNEL_FOLDER);
         let chn = folder.join(Path::new(&stem).with_extension("chn"));
-        if !chn.is_file() {
+        // a list that is there but not a regular file (a FIFO, a folder)
+        // is refused by the gate below, its kind named
+        if std::fs::symlink_metadata(&chn).is_err() {
             return Err(err(&mme, MmeErrorKind::NoChannelList));
         }
         let text = dataset.read_file(&chn)?.text;
