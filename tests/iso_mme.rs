@@ -840,3 +840,60 @@ fn regress_filter_never_writes_a_false_class_or_an_unreadable_dataset() {
     ]);
     assert_eq!(code, Some(0), "{err}");
 }
+
+/// Before: a channel code or a unit with control characters (an escape
+/// sequence, a bell) was read, echoed raw to the terminal, and written into
+/// `junit.xml` (which then was not well-formed XML: the CI's gate could not
+/// read it), `report.html` and the SVG figures. A code is refused with its
+/// line, a used channel's unit with its field, as the CSV reader refuses a
+/// column name with a control character.
+#[test]
+fn regress_control_characters_in_a_code_or_a_unit_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = with_list_line(
+        dir.path(),
+        "Name of channel 005\t\t:11HEAD\u{1b}[31m\u{7}RA / Head",
+    );
+    let out = dir.path().join("c");
+    let (code, _, err) = run_tool(&[
+        "compare",
+        s(&ds),
+        s(&ds),
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("line 7") && err.contains("control character"),
+        "{err}"
+    );
+    assert!(
+        !err.contains('\u{1b}'),
+        "nothing raw on the terminal: {err:?}"
+    );
+    assert!(!out.exists());
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    replace_in(&ds.join("Channel/LAB01.005"), ":g\r\n", ":g\u{1b}[2J\r\n");
+    let (code, _, err) = run_tool(&[
+        "compare",
+        s(&ds),
+        s(&ds),
+        "--channel",
+        "11HEAD0000H3ACRA",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("11HEAD0000H3ACRA") && err.contains("`Unit`"),
+        "{err}"
+    );
+    assert!(!err.contains('\u{1b}'), "{err:?}");
+    assert!(!out.exists());
+    // a channel the command does not use stops nothing
+    let (code, _, err) = run_tool(&["hic", s(&ds), "--channel", "11HEAD0000H3ACXP"]);
+    assert_eq!(code, Some(0), "{err}");
+}

@@ -98,6 +98,10 @@ pub enum MmeErrorKind {
         first: usize,
         second: usize,
     },
+    #[error(
+        "line {line}: channel code {code:?} holds a control character: a code names the channel in reports, figures and messages, and must be printable"
+    )]
+    ControlInCode { line: usize, code: String },
     #[error("no channel `{code}` in the dataset (it has: {available})")]
     NoChannel { code: String, available: String },
     #[error("channel `{code}`, line {line}: NOVALUE: a missing sample cannot be used")]
@@ -182,6 +186,7 @@ impl MmeErrorKind {
             MmeErrorKind::BadChannelNumber { .. } => "bad channel number",
             MmeErrorKind::DuplicateNumber { .. } => "duplicate channel number",
             MmeErrorKind::DuplicateCode { .. } => "duplicate channel code",
+            MmeErrorKind::ControlInCode { .. } => "control character in a code",
             MmeErrorKind::NoChannel { .. } => "no such channel",
             MmeErrorKind::NoValue { .. } => "NOVALUE sample",
             MmeErrorKind::NotANumber { .. } => "not a number",
@@ -581,6 +586,15 @@ impl Dataset {
                     Some((c, l)) => (c.trim(), l.trim()),
                     None => (value.trim(), ""),
                 };
+                if code.chars().any(char::is_control) {
+                    return Err(err(
+                        &chn,
+                        MmeErrorKind::ControlInCode {
+                            line,
+                            code: code.to_owned(),
+                        },
+                    ));
+                }
                 if let Some(first) = dataset.channels.iter().find(|c| c.code == code) {
                     return Err(err(
                         &chn,
@@ -717,6 +731,14 @@ impl Dataset {
                 why: "every channel needs its unit",
             })
         })?;
+        if unit_text.chars().any(char::is_control) {
+            return Err(e(MmeErrorKind::BadField {
+                code: code.to_owned(),
+                field: "Unit",
+                value: unit_text.to_owned(),
+                what: "printable text (it goes into reports and figures)",
+            }));
+        }
         let raw = values(code, &file).map_err(e)?;
         let declared = declared_count(code, &file, &path)?;
         if declared != raw.len() {
