@@ -224,7 +224,11 @@ fn judge_scenario(
     iso_mme: bool,
 ) -> Result<JudgedCase, Error> {
     let folder = out_dir.join(&scenario.name);
-    let inputs = [source];
+    // the scenario and what it read (a pulse table inside the folder
+    // would be deleted with it)
+    let inputs: Vec<&Path> = std::iter::once(source)
+        .chain(scenario.read_files.iter().map(PathBuf::as_path))
+        .collect();
     let owner = Owner::new(Command::Check, &inputs);
     crate::output::replace_folder(&folder, &owner, on_error, |folder| {
         let (_, results, histories) = run::write_run(

@@ -459,7 +459,11 @@ pub fn run_scenario(
     } else {
         Keep::Figures
     };
-    let inputs = [source];
+    // the scenario and what it read (a pulse table inside the folder
+    // would be deleted with it)
+    let inputs: Vec<&Path> = std::iter::once(source)
+        .chain(scenario.read_files.iter().map(PathBuf::as_path))
+        .collect();
     let owner = crate::output::Owner::new(crate::output::Command::Run, &inputs);
     in_folder(&folder, &owner, |folder| {
         let (summary, results, histories) =

@@ -953,6 +953,49 @@ fn regress_a_channel_list_that_is_a_fifo_or_a_folder_is_named_for_what_it_is() {
     assert_refused(&o, &["paper.mme", "no channel list"]);
 }
 
+/// Before: `run` and `check` judged only the scenario file as an input of
+/// their folder: a pulse table kept in the run's own folder
+/// (`o/pulse_table/mine.csv`) was read, then deleted with the folder it
+/// replaced. Every file the scenario reads is an input now; the folder that
+/// holds one is refused, and the table stays.
+#[test]
+fn regress_run_and_check_never_replace_a_folder_holding_their_pulse_table() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let table = std::fs::read(repo().join("scenarios/pulses/barrier_like.csv")).unwrap();
+    std::fs::write(d.join("pulse.csv"), &table).unwrap();
+    let scenario = std::fs::read_to_string(repo().join("scenarios/pulse_table.toml")).unwrap();
+    let at = |file: &str| scenario.replace("pulses/barrier_like.csv", file);
+    std::fs::write(d.join("first.toml"), at("pulse.csv")).unwrap();
+    for (command, out) in [("run", "o"), ("check", "c")] {
+        let args = [command, "first.toml", "--out", out];
+        let args = if command == "run" {
+            [&args[..], &["--solver", "analytic"]].concat()
+        } else {
+            args.to_vec()
+        };
+        let o = run_args(d, &os(&args));
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let kept = format!("{out}/pulse_table/mine.csv");
+        std::fs::write(d.join(&kept), &table).unwrap();
+        std::fs::write(d.join("s.toml"), at(&kept)).unwrap();
+        // the case folder (check's reports say the case errored)
+        let case = d.join(out).join("pulse_table");
+        let before = snapshot(&case);
+        let mut again = args.clone();
+        again[1] = "s.toml";
+        let o = run_args(d, &os(&again));
+        assert_eq!(o.status.code(), Some(2), "{command}: {}", stderr(&o));
+        assert!(stderr(&o).contains("holds the input"), "{}", stderr(&o));
+        assert_eq!(
+            std::fs::read(d.join(&kept)).unwrap(),
+            table,
+            "{command}: the table stays"
+        );
+        assert_eq!(snapshot(&case), before, "{command}: nothing touched");
+    }
+}
+
 // ---------------------------------------------------------------------
 // Sizes
 // ---------------------------------------------------------------------

@@ -91,6 +91,9 @@ pub struct Scenario {
     pub tolerance: Tolerances,
     /// The compliant contact law; `None`: no contact force.
     pub contact: Option<crate::model::contact::law::ContactLaw>,
+    /// The files its loading read besides the scenario file (a pulse
+    /// table, a dataset's files): inputs an output folder may not hold.
+    pub read_files: Vec<std::path::PathBuf>,
 }
 
 /// `[tolerance]`: what `occupant check` accepts between the engine and
@@ -328,7 +331,10 @@ impl Scenario {
         // at most the cap, so `/dev/zero` or a huge file cannot grow memory.
         let text =
             crate::io::read_capped_text(path, limits::MAX_SCENARIO_BYTES).map_err(read_error)?;
-        Scenario::parse(&text, path)
+        let (parsed, read_files) = crate::io::recording_opens(|| Scenario::parse(&text, path));
+        let mut scenario = parsed?;
+        scenario.read_files = read_files;
+        Ok(scenario)
     }
 
     /// The scenario with the analytic method DOP853 unless it names one:
@@ -816,6 +822,7 @@ impl Scenario {
             panels,
             tolerance,
             contact,
+            read_files: Vec::new(),
         };
         Ok(scenario)
     }
