@@ -875,3 +875,23 @@ fn regress_default_channels_named_with_an_equals_sign_are_names() {
         );
     }
 }
+
+/// Before: every sample went into the figures, and a dashed candidate was
+/// drawn dash by dash: one noisy channel of 300 000 samples (a raw lab
+/// accelerometer at 100 kHz, 2.2 MB of CSV) gave a 427 MB SVG and took
+/// 0.9 GB; twenty of them in a dataset took 153 s and 9 GB. A dense line is
+/// drawn as its envelope (first, lowest, highest and last point of each of
+/// 1000 columns), so a figure's size is bounded whatever the samples.
+#[test]
+fn regress_a_dense_noisy_channel_gives_a_figure_of_bounded_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let noisy = |k: usize, _: usize| ((k * 7919) % 10).to_string();
+    let r = write_csv(dir.path(), "r.csv", &["a"], 50_000, 1e5, noisy);
+    let o = compare(dir.path(), &r, &r, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = dir.path().join("cmp/compare/a.svg");
+    let size = std::fs::metadata(&svg).unwrap().len();
+    assert!(size < 1 << 20, "{size} bytes");
+    let svg = text(svg);
+    assert!(svg.contains("envelope"), "the legend says how it is drawn");
+}

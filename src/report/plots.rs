@@ -162,6 +162,51 @@ fn drawable(&(t, y): &(f64, f64)) -> bool {
     t.abs() <= DRAWABLE && y.abs() <= DRAWABLE
 }
 
+/// Columns of time a dense line is reduced to (see [`decimated`]).
+const DECIMATE_COLUMNS: usize = 1000;
+
+/// A stretch of more than four points a column is drawn as, in each of
+/// [`DECIMATE_COLUMNS`] columns of the time span, its first, lowest,
+/// highest and last point in time order: every peak is still drawn, and a
+/// figure's size no longer grows with the samples (a noisy 300 000-sample
+/// channel gave a 427 MB SVG). Points in time order.
+fn decimated(part: Vec<(f64, f64)>, t0: f64, t1: f64) -> Vec<(f64, f64)> {
+    if part.len() <= 4 * DECIMATE_COLUMNS || t1 <= t0 {
+        return part;
+    }
+    let last = (DECIMATE_COLUMNS - 1) as f64;
+    let column =
+        |t: f64| ((t - t0) / (t1 - t0) * DECIMATE_COLUMNS as f64).clamp(0.0, last) as usize;
+    let mut out = Vec::with_capacity(4 * DECIMATE_COLUMNS);
+    let mut i = 0;
+    while i < part.len() {
+        let c = column(part[i].0);
+        let n = part[i..].iter().take_while(|p| column(p.0) == c).count();
+        let bucket = &part[i..i + n];
+        let by_y = |a: &&(f64, f64), b: &&(f64, f64)| a.1.total_cmp(&b.1);
+        let lo = bucket
+            .iter()
+            .enumerate()
+            .min_by(|a, b| by_y(&a.1, &b.1))
+            .map_or(0, |x| x.0);
+        let hi = bucket
+            .iter()
+            .enumerate()
+            .max_by(|a, b| by_y(&a.1, &b.1))
+            .map_or(0, |x| x.0);
+        let mut keep = [0, lo, hi, n - 1];
+        keep.sort_unstable();
+        out.extend(
+            keep.iter()
+                .enumerate()
+                .filter(|(k, v)| *k == 0 || keep[k - 1] != **v)
+                .map(|(_, &v)| bucket[v]),
+        );
+        i += n;
+    }
+    out
+}
+
 /// A line's drawable stretches (split where points are left out), and how
 /// many points were left out.
 fn stretches(points: &[(f64, f64)]) -> (Vec<Vec<(f64, f64)>>, usize) {
@@ -277,8 +322,16 @@ fn chart(
                     line.points.len()
                 )
             };
+            let dense = parts.iter().any(|p| p.len() > 4 * DECIMATE_COLUMNS);
+            let label = if dense {
+                // a dashed envelope would be dashes by the million
+                format!("{label} (dense: its envelope, solid)")
+            } else {
+                label
+            };
             for part in parts {
-                if line.dashed {
+                let part = decimated(part, t0, t1);
+                if line.dashed && !dense {
                     c.draw_series(DashedLineSeries::new(part, 5, 4, style))
                 } else {
                     c.draw_series(LineSeries::new(part, style))
@@ -289,7 +342,7 @@ fn chart(
                 label,
                 color,
                 width: 2,
-                dashed: line.dashed,
+                dashed: line.dashed && !dense,
                 filled: false,
             });
         }
