@@ -895,3 +895,23 @@ fn regress_a_dense_noisy_channel_gives_a_figure_of_bounded_size() {
     let svg = text(svg);
     assert!(svg.contains("envelope"), "the legend says how it is drawn");
 }
+
+/// Before: a file compared with itself failed when a channel was a ramp
+/// (a displacement, a velocity before the impact): the ramp correlates at
+/// 1 with itself at every phase shift, the last bit of rounding picked a
+/// shift, and the ISO/TS 18571 rating was 0.80 (phase 0.27, magnitude
+/// 0.75), exit 1. Identical curves rate 1 at no shift.
+#[test]
+fn regress_a_ramp_compared_with_itself_rates_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let ramp = |k: usize, i: usize| (1.0 + (i + 1) as f64 * 0.01 * k as f64).to_string();
+    let r = write_csv(dir.path(), "r.csv", &["x", "y"], 1000, 1e4, ramp);
+    let o = compare(dir.path(), &r, &r, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&text(dir.path().join("cmp/summary.json"))).unwrap();
+    for c in summary["cases"][0]["channels"].as_array().unwrap() {
+        assert_eq!(c["iso18571"]["shift_samples"].as_i64(), Some(0), "{c}");
+        assert_eq!(c["iso18571"]["overall"].as_f64(), Some(1.0), "{c}");
+    }
+}

@@ -164,6 +164,10 @@ fn pearson(x: &[f64], y: &[f64]) -> f64 {
     sxy / (sxx * syy).sqrt()
 }
 
+/// Correlations within this of each other are a tie (rounding of the sums
+/// of about 1e-16 a sample, far below any difference of the signals).
+const CORRELATION_TIE: f64 = 1e-12;
+
 /// (shift, E_P): the shift of highest correlation and its phase score.
 pub fn phase_score(t: &[f64], c: &[f64]) -> (i64, f64) {
     let n = t.len();
@@ -173,8 +177,11 @@ pub fn phase_score(t: &[f64], c: &[f64]) -> (i64, f64) {
         for shift in [s, -s] {
             let (a, b) = shifted(t, c, shift);
             let rho = pearson(a, b);
-            // strictly better only: the smallest shift wins ties
-            if rho > best.1 {
+            // better by more than rounding only: the smallest shift wins
+            // ties, and a correlation of 1 computed over fewer samples is
+            // one (a ramp against itself correlates at every shift, and the
+            // last bit decided: it rated 0.80 against itself)
+            if rho > best.1 + CORRELATION_TIE {
                 best = (shift, rho);
             }
         }
