@@ -897,3 +897,45 @@ fn regress_control_characters_in_a_code_or_a_unit_are_refused() {
     let (code, _, err) = run_tool(&["hic", s(&ds), "--channel", "11HEAD0000H3ACXP"]);
     assert_eq!(code, Some(0), "{err}");
 }
+
+/// Before: each channel on an explicit time axis read its time channel
+/// again, and counted it again against the 64 MiB a dataset may hold: a
+/// 20 MB lab dataset (28 channels of 300 000 samples on one time channel)
+/// was refused as "more than the 67108864 bytes a dataset may have", the
+/// time channel said to be unresolvable. A time channel is read once.
+#[test]
+fn regress_an_explicit_time_channel_is_read_and_counted_once() {
+    use occupant::history::iso_mme::Dataset;
+    let dir = tempfile::tempdir().unwrap();
+    let ds = dir.path().join("ds");
+    std::fs::create_dir_all(ds.join("Channel")).unwrap();
+    let (n, m) = (300_000usize, 28usize);
+    std::fs::write(ds.join("T.mme"), "Data format edition number  :1.6\n").unwrap();
+    let mut chn = format!("Number of channels          :{}\n", m + 1);
+    chn.push_str("Name of channel 001         :11TIRS000000TIRP / Time\n");
+    let codes: Vec<String> = (0..m).map(|i| format!("11HEAD00{i:02}H3ACXP")).collect();
+    for (i, code) in codes.iter().enumerate() {
+        chn.push_str(&format!(
+            "Name of channel {:03}         :{code} / x\n",
+            i + 2
+        ));
+    }
+    std::fs::write(ds.join("Channel/T.chn"), chn).unwrap();
+    let mut time = format!("Unit                        :s\nNumber of samples           :{n}\n");
+    for k in 0..n {
+        time.push_str(&format!("{:.5}\n", k as f64 * 1e-5));
+    }
+    std::fs::write(ds.join("Channel/T.001"), time).unwrap();
+    let mut values = format!(
+        "Unit                        :g\nReference channel           :explicit\nReference channel name      :11TIRS000000TIRP\nNumber of samples           :{n}\n"
+    );
+    values.push_str(&"1\n".repeat(n));
+    for i in 0..m {
+        std::fs::write(ds.join(format!("Channel/T.{:03}", i + 2)), &values).unwrap();
+    }
+    let mut set = Dataset::open(&ds).unwrap();
+    let series = set.read_stated(&codes).unwrap();
+    assert_eq!(series.channels.len(), m);
+    assert_eq!(series.times.len(), n);
+    assert!((series.times[n - 1] - (n - 1) as f64 * 1e-5).abs() < 1e-12);
+}

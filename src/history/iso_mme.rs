@@ -500,6 +500,10 @@ pub struct Dataset {
     /// The channels, in list order.
     pub channels: Vec<ListedChannel>,
     read: u64,
+    /// Explicit time channels read, by code, their times in s (each read
+    /// and counted against the bound once, however many channels refer
+    /// to it).
+    time_channels: Vec<(String, Vec<f64>)>,
 }
 
 fn err(file: &Path, kind: MmeErrorKind) -> MmeError {
@@ -539,6 +543,7 @@ impl Dataset {
             mme: mme.clone(),
             channels: Vec::new(),
             read: 0,
+            time_channels: Vec::new(),
         };
         // the test header must be there and text
         dataset.read_file(&mme)?;
@@ -838,6 +843,12 @@ impl Dataset {
                 if reference == code {
                     return Err(unresolved("it names the channel itself".into()));
                 }
+                if let Some((_, t)) = self.time_channels.iter().find(|(r, _)| *r == reference) {
+                    if t.len() != n {
+                        return Err(unresolved(format!("{} times for {n} values", t.len())));
+                    }
+                    return Ok(t.clone());
+                }
                 let (tpath, _, tfile) = self
                     .raw_channel(&reference)
                     .map_err(|x| unresolved(x.to_string()))?;
@@ -851,13 +862,15 @@ impl Dataset {
                     }
                 };
                 let t = values(&reference, &tfile).map_err(|x| unresolved(x.to_string()))?;
-                if t.len() != n {
-                    return Err(unresolved(format!("{} times for {n} values", t.len())));
-                }
                 if t.windows(2).any(|w| w[1] <= w[0]) {
                     return Err(unresolved("its times do not strictly increase".into()));
                 }
-                Ok(t.iter().map(|v| v * to_s).collect())
+                let t: Vec<f64> = t.iter().map(|v| v * to_s).collect();
+                self.time_channels.push((reference.clone(), t.clone()));
+                if t.len() != n {
+                    return Err(unresolved(format!("{} times for {n} values", t.len())));
+                }
+                Ok(t)
             }
             None | Some("implicit") => {
                 let t0 = number("Time of first sample")?;
