@@ -842,3 +842,76 @@ fn regress_compare_help_says_it_takes_datasets() {
         "{help}"
     );
 }
+
+/// Before: without `--channel`, the names both files hold were read as
+/// `--channel` values, so a column named `p=q` in two identical files
+/// compared the reference's `p` against the candidate's `q` (exit 1 on
+/// identical files), and one named `=x` was looked for as a channel ``.
+/// A name from a file is a name: each is compared with itself.
+#[test]
+fn regress_default_channels_named_with_an_equals_sign_are_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let names = ["p", "q", "p=q", "=x", "r=-p"];
+    let f = |k: usize, i: usize| ((i + 1) as f64 * (k as f64 * 0.01).sin()).to_string();
+    let r = write_csv(dir.path(), "r.csv", &names, 400, 1e4, f);
+    let c = write_csv(dir.path(), "c.csv", &names, 400, 1e4, f);
+    let o = compare(dir.path(), &r, &c, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&text(dir.path().join("cmp/summary.json"))).unwrap();
+    let compared: Vec<&str> = summary["cases"][0]["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["channel"].as_str().unwrap())
+        .collect();
+    assert_eq!(compared, names);
+    for c in summary["cases"][0]["channels"].as_array().unwrap() {
+        // each against itself: rounding of the resampling only (p against
+        // q would differ by all of p's peak)
+        assert!(
+            c["max_abs_diff_rel_to_peak"].as_f64().unwrap() < 1e-12,
+            "{c}"
+        );
+    }
+}
+
+/// Before: every sample went into the figures, and a dashed candidate was
+/// drawn dash by dash: one noisy channel of 300 000 samples (a raw lab
+/// accelerometer at 100 kHz, 2.2 MB of CSV) gave a 427 MB SVG and took
+/// 0.9 GB; twenty of them in a dataset took 153 s and 9 GB. A dense line is
+/// drawn as its envelope (first, lowest, highest and last point of each of
+/// 1000 columns), so a figure's size is bounded whatever the samples.
+#[test]
+fn regress_a_dense_noisy_channel_gives_a_figure_of_bounded_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let noisy = |k: usize, _: usize| ((k * 7919) % 10).to_string();
+    let r = write_csv(dir.path(), "r.csv", &["a"], 50_000, 1e5, noisy);
+    let o = compare(dir.path(), &r, &r, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let svg = dir.path().join("cmp/compare/a.svg");
+    let size = std::fs::metadata(&svg).unwrap().len();
+    assert!(size < 1 << 20, "{size} bytes");
+    let svg = text(svg);
+    assert!(svg.contains("envelope"), "the legend says how it is drawn");
+}
+
+/// Before: a file compared with itself failed when a channel was a ramp
+/// (a displacement, a velocity before the impact): the ramp correlates at
+/// 1 with itself at every phase shift, the last bit of rounding picked a
+/// shift, and the ISO/TS 18571 rating was 0.80 (phase 0.27, magnitude
+/// 0.75), exit 1. Identical curves rate 1 at no shift.
+#[test]
+fn regress_a_ramp_compared_with_itself_rates_1() {
+    let dir = tempfile::tempdir().unwrap();
+    let ramp = |k: usize, i: usize| (1.0 + (i + 1) as f64 * 0.01 * k as f64).to_string();
+    let r = write_csv(dir.path(), "r.csv", &["x", "y"], 1000, 1e4, ramp);
+    let o = compare(dir.path(), &r, &r, &[]);
+    assert_eq!(o.status.code(), Some(0), "{}{}", stdout(&o), stderr(&o));
+    let summary: serde_json::Value =
+        serde_json::from_str(&text(dir.path().join("cmp/summary.json"))).unwrap();
+    for c in summary["cases"][0]["channels"].as_array().unwrap() {
+        assert_eq!(c["iso18571"]["shift_samples"].as_i64(), Some(0), "{c}");
+        assert_eq!(c["iso18571"]["overall"].as_f64(), Some(1.0), "{c}");
+    }
+}

@@ -775,3 +775,167 @@ fn regress_implicit_time_axis_that_does_not_increase() {
         "{err}"
     );
 }
+
+/// Before: `filter` wrote, with exit 0, datasets that state what is not so
+/// or that its own reader refuses: a channel at CFC 180 filtered at 1000
+/// came out coded `…A`, class 1000 (and `hic` then took it as CFC 1000,
+/// unfiltered again, without a word); a channel renamed onto another's code
+/// (`…XP` at 1000 beside an `…XA`) gave a list with one code twice; the time
+/// channel renamed left every explicit channel's reference dangling. Each
+/// is refused now, naming the channel, and nothing is written.
+#[test]
+fn regress_filter_never_writes_a_false_class_or_an_unreadable_dataset() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    let collide = dir.path().join("collide");
+    std::fs::create_dir(&collide).unwrap();
+    let collide = lab_fixtures::copy("LAB01", &collide);
+    for f in ["Channel/LAB01.chn", "Channel/LAB01.005"] {
+        replace_in(&collide.join(f), "11HEAD0000H3ACRA", "11HEAD0000H3ACXA");
+    }
+    for (input, cfc, channel, said) in [
+        (&ds, "1000", "11HEAD0000H3ACYC", "already at CFC 180"),
+        (&ds, "600", "11HEAD0000H3ACYC", "already at CFC 180"),
+        (&ds, "1000", "11TIRS000000TIRP", "time channel"),
+        (&collide, "1000", "11HEAD0000H3ACXP", "11HEAD0000H3ACXA"),
+    ] {
+        let out = dir.path().join("out");
+        let (code, _, err) = run_tool(&[
+            "filter",
+            s(input),
+            "--cfc",
+            cfc,
+            "--channel",
+            channel,
+            "-o",
+            s(&out),
+        ]);
+        assert_eq!(code, Some(2), "{channel} at {cfc}: {err}");
+        assert!(err.contains(channel) && err.contains(said), "{err}");
+        assert!(!out.exists(), "nothing written");
+    }
+    // filtering to a class at or below the stated one stays allowed, and
+    // what it writes reads back
+    let out = dir.path().join("ok");
+    let (code, _, err) = run_tool(&[
+        "filter",
+        s(&ds),
+        "--cfc",
+        "60",
+        "--channel",
+        "11HEAD0000H3ACYC",
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "-o",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+    let (code, _, err) = run_tool(&[
+        "hic",
+        s(&out),
+        "--channel",
+        "11HEAD0000H3ACYD",
+        "--cfc",
+        "none",
+    ]);
+    assert_eq!(code, Some(0), "{err}");
+}
+
+/// Before: a channel code or a unit with control characters (an escape
+/// sequence, a bell) was read, echoed raw to the terminal, and written into
+/// `junit.xml` (which then was not well-formed XML: the CI's gate could not
+/// read it), `report.html` and the SVG figures. A code is refused with its
+/// line, a used channel's unit with its field, as the CSV reader refuses a
+/// column name with a control character.
+#[test]
+fn regress_control_characters_in_a_code_or_a_unit_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let ds = with_list_line(
+        dir.path(),
+        "Name of channel 005\t\t:11HEAD\u{1b}[31m\u{7}RA / Head",
+    );
+    let out = dir.path().join("c");
+    let (code, _, err) = run_tool(&[
+        "compare",
+        s(&ds),
+        s(&ds),
+        "--channel",
+        "11HEAD0000H3ACXP",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("line 7") && err.contains("control character"),
+        "{err}"
+    );
+    assert!(
+        !err.contains('\u{1b}'),
+        "nothing raw on the terminal: {err:?}"
+    );
+    assert!(!out.exists());
+    let dir = tempfile::tempdir().unwrap();
+    let ds = lab_fixtures::copy("LAB01", dir.path());
+    replace_in(&ds.join("Channel/LAB01.005"), ":g\r\n", ":g\u{1b}[2J\r\n");
+    let (code, _, err) = run_tool(&[
+        "compare",
+        s(&ds),
+        s(&ds),
+        "--channel",
+        "11HEAD0000H3ACRA",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("11HEAD0000H3ACRA") && err.contains("`Unit`"),
+        "{err}"
+    );
+    assert!(!err.contains('\u{1b}'), "{err:?}");
+    assert!(!out.exists());
+    // a channel the command does not use stops nothing
+    let (code, _, err) = run_tool(&["hic", s(&ds), "--channel", "11HEAD0000H3ACXP"]);
+    assert_eq!(code, Some(0), "{err}");
+}
+
+/// Before: each channel on an explicit time axis read its time channel
+/// again, and counted it again against the 64 MiB a dataset may hold: a
+/// 20 MB lab dataset (28 channels of 300 000 samples on one time channel)
+/// was refused as "more than the 67108864 bytes a dataset may have", the
+/// time channel said to be unresolvable. A time channel is read once.
+#[test]
+fn regress_an_explicit_time_channel_is_read_and_counted_once() {
+    use occupant::history::iso_mme::Dataset;
+    let dir = tempfile::tempdir().unwrap();
+    let ds = dir.path().join("ds");
+    std::fs::create_dir_all(ds.join("Channel")).unwrap();
+    let (n, m) = (300_000usize, 28usize);
+    std::fs::write(ds.join("T.mme"), "Data format edition number  :1.6\n").unwrap();
+    let mut chn = format!("Number of channels          :{}\n", m + 1);
+    chn.push_str("Name of channel 001         :11TIRS000000TIRP / Time\n");
+    let codes: Vec<String> = (0..m).map(|i| format!("11HEAD00{i:02}H3ACXP")).collect();
+    for (i, code) in codes.iter().enumerate() {
+        chn.push_str(&format!(
+            "Name of channel {:03}         :{code} / x\n",
+            i + 2
+        ));
+    }
+    std::fs::write(ds.join("Channel/T.chn"), chn).unwrap();
+    let mut time = format!("Unit                        :s\nNumber of samples           :{n}\n");
+    for k in 0..n {
+        time.push_str(&format!("{:.5}\n", k as f64 * 1e-5));
+    }
+    std::fs::write(ds.join("Channel/T.001"), time).unwrap();
+    let mut values = format!(
+        "Unit                        :g\nReference channel           :explicit\nReference channel name      :11TIRS000000TIRP\nNumber of samples           :{n}\n"
+    );
+    values.push_str(&"1\n".repeat(n));
+    for i in 0..m {
+        std::fs::write(ds.join(format!("Channel/T.{:03}", i + 2)), &values).unwrap();
+    }
+    let mut set = Dataset::open(&ds).unwrap();
+    let series = set.read_stated(&codes).unwrap();
+    assert_eq!(series.channels.len(), m);
+    assert_eq!(series.times.len(), n);
+    assert!((series.times[n - 1] - (n - 1) as f64 * 1e-5).abs() < 1e-12);
+}

@@ -98,6 +98,10 @@ pub enum MmeErrorKind {
         first: usize,
         second: usize,
     },
+    #[error(
+        "line {line}: channel code {code:?} holds a control character: a code names the channel in reports, figures and messages, and must be printable"
+    )]
+    ControlInCode { line: usize, code: String },
     #[error("no channel `{code}` in the dataset (it has: {available})")]
     NoChannel { code: String, available: String },
     #[error("channel `{code}`, line {line}: NOVALUE: a missing sample cannot be used")]
@@ -182,6 +186,7 @@ impl MmeErrorKind {
             MmeErrorKind::BadChannelNumber { .. } => "bad channel number",
             MmeErrorKind::DuplicateNumber { .. } => "duplicate channel number",
             MmeErrorKind::DuplicateCode { .. } => "duplicate channel code",
+            MmeErrorKind::ControlInCode { .. } => "control character in a code",
             MmeErrorKind::NoChannel { .. } => "no such channel",
             MmeErrorKind::NoValue { .. } => "NOVALUE sample",
             MmeErrorKind::NotANumber { .. } => "not a number",
@@ -495,6 +500,10 @@ pub struct Dataset {
     /// The channels, in list order.
     pub channels: Vec<ListedChannel>,
     read: u64,
+    /// Explicit time channels read, by code, their times in s (each read
+    /// and counted against the bound once, however many channels refer
+    /// to it).
+    time_channels: Vec<(String, Vec<f64>)>,
 }
 
 fn err(file: &Path, kind: MmeErrorKind) -> MmeError {
@@ -534,13 +543,16 @@ impl Dataset {
             mme: mme.clone(),
             channels: Vec::new(),
             read: 0,
+            time_channels: Vec::new(),
         };
         // the test header must be there and text
         dataset.read_file(&mme)?;
         let stem = mme.file_stem().unwrap_or_default().to_owned();
         let folder = mme.parent().unwrap_or(Path::new(".")).join(CHANNEL_FOLDER);
         let chn = folder.join(Path::new(&stem).with_extension("chn"));
-        if !chn.is_file() {
+        // a list that is there but not a regular file (a FIFO, a folder)
+        // is refused by the gate below, its kind named
+        if std::fs::symlink_metadata(&chn).is_err() {
             return Err(err(&mme, MmeErrorKind::NoChannelList));
         }
         let text = dataset.read_file(&chn)?.text;
@@ -579,6 +591,15 @@ impl Dataset {
                     Some((c, l)) => (c.trim(), l.trim()),
                     None => (value.trim(), ""),
                 };
+                if code.chars().any(char::is_control) {
+                    return Err(err(
+                        &chn,
+                        MmeErrorKind::ControlInCode {
+                            line,
+                            code: code.to_owned(),
+                        },
+                    ));
+                }
                 if let Some(first) = dataset.channels.iter().find(|c| c.code == code) {
                     return Err(err(
                         &chn,
@@ -715,6 +736,14 @@ impl Dataset {
                 why: "every channel needs its unit",
             })
         })?;
+        if unit_text.chars().any(char::is_control) {
+            return Err(e(MmeErrorKind::BadField {
+                code: code.to_owned(),
+                field: "Unit",
+                value: unit_text.to_owned(),
+                what: "printable text (it goes into reports and figures)",
+            }));
+        }
         let raw = values(code, &file).map_err(e)?;
         let declared = declared_count(code, &file, &path)?;
         if declared != raw.len() {
@@ -814,6 +843,12 @@ impl Dataset {
                 if reference == code {
                     return Err(unresolved("it names the channel itself".into()));
                 }
+                if let Some((_, t)) = self.time_channels.iter().find(|(r, _)| *r == reference) {
+                    if t.len() != n {
+                        return Err(unresolved(format!("{} times for {n} values", t.len())));
+                    }
+                    return Ok(t.clone());
+                }
                 let (tpath, _, tfile) = self
                     .raw_channel(&reference)
                     .map_err(|x| unresolved(x.to_string()))?;
@@ -827,13 +862,15 @@ impl Dataset {
                     }
                 };
                 let t = values(&reference, &tfile).map_err(|x| unresolved(x.to_string()))?;
-                if t.len() != n {
-                    return Err(unresolved(format!("{} times for {n} values", t.len())));
-                }
                 if t.windows(2).any(|w| w[1] <= w[0]) {
                     return Err(unresolved("its times do not strictly increase".into()));
                 }
-                Ok(t.iter().map(|v| v * to_s).collect())
+                let t: Vec<f64> = t.iter().map(|v| v * to_s).collect();
+                self.time_channels.push((reference.clone(), t.clone()));
+                if t.len() != n {
+                    return Err(unresolved(format!("{} times for {n} values", t.len())));
+                }
+                Ok(t)
             }
             None | Some("implicit") => {
                 let t0 = number("Time of first sample")?;
