@@ -40,7 +40,7 @@
 //!   write, and one command never replaces what another wrote.
 
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, Read as _, Write};
 use std::path::{Path, PathBuf};
 
 /// An output that could not be written.
@@ -592,6 +592,45 @@ fn mark(folder: &Path, owner: &Owner<'_>) -> Result<(), OutputError> {
         &folder.join(MARKER_FILE),
         format!("{}\n", owner.command.name()).as_bytes(),
     )
+}
+
+/// The ownership rule for a single output file, which carries no marker:
+/// `Ok` when `target` does not exist, or is a regular file whose first line
+/// is `first_line` (an earlier output of the same kind: a filtered CSV of
+/// the same columns). Anything else there — a file the tool did not write,
+/// a folder, a FIFO — is refused, naming it, so `-o` never replaces a
+/// user's file.
+pub fn claim_file(target: &Path, first_line: &[u8]) -> Result<(), OutputError> {
+    let refuse = |why: String| {
+        OutputError::new(
+            target,
+            std::io::Error::new(std::io::ErrorKind::AlreadyExists, why),
+        )
+    };
+    match std::fs::symlink_metadata(target) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(OutputError::new(target, e)),
+        Ok(_) => {}
+    }
+    let file = crate::io::open_regular(target).map_err(|e| {
+        refuse(format!(
+            "it exists and is not a file occupant wrote ({e}): occupant replaces only its own outputs; choose a new file"
+        ))
+    })?;
+    let mut head = Vec::with_capacity(first_line.len() + 2);
+    file.take(first_line.len() as u64 + 2)
+        .read_to_end(&mut head)
+        .map_err(|e| OutputError::new(target, e))?;
+    let ours = head
+        .strip_prefix(first_line)
+        .is_some_and(|rest| rest.first() == Some(&b'\n') || rest.starts_with(b"\r\n"));
+    if ours {
+        Ok(())
+    } else {
+        Err(refuse(
+            "it exists and its first line is not the header this command writes, so occupant did not write it: occupant replaces only its own outputs; choose a new file or remove it".to_owned(),
+        ))
+    }
 }
 
 /// Makes `folder` ready to be written where it is (the folder of a check,

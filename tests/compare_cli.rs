@@ -323,12 +323,30 @@ fn regress_a_fifo_that_never_ends_stops_at_the_bound() {
         .status()
         .expect("mkfifo runs");
     assert!(made.success());
+    // A writer that never blocks the test: it opens the FIFO only once a
+    // reader is there (a non-blocking open fails with ENXIO until then),
+    // and gives up when the run is over, so a writer scheduled late cannot
+    // wait for a reader that has come and gone.
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
     let writer = {
-        let fifo = fifo.clone();
+        let (fifo, done) = (fifo.clone(), done.clone());
         std::thread::spawn(move || {
             use std::io::Write;
-            let mut f = std::fs::OpenOptions::new().write(true).open(&fifo).unwrap();
-            // a header that never ends, until the reader hangs up
+            use std::os::unix::fs::OpenOptionsExt as _;
+            use std::sync::atomic::Ordering;
+            let mut f = loop {
+                match std::fs::OpenOptions::new()
+                    .write(true)
+                    .custom_flags(libc::O_NONBLOCK)
+                    .open(&fifo)
+                {
+                    Ok(f) => break f,
+                    Err(_) if done.load(Ordering::SeqCst) => return,
+                    Err(_) => std::thread::sleep(Duration::from_millis(1)),
+                }
+            };
+            // a header that never ends, until the reader hangs up or the
+            // pipe is full
             let chunk = vec![b'x'; 1 << 20];
             while f.write_all(&chunk).is_ok() {}
         })
@@ -344,15 +362,7 @@ fn regress_a_fifo_that_never_ends_stops_at_the_bound() {
         "{}",
         stderr(&run)
     );
-    // the writer may still wait for a reader: give it one, then hang up
-    {
-        use std::os::unix::fs::OpenOptionsExt as _;
-        let _reader = std::fs::OpenOptions::new()
-            .read(true)
-            .custom_flags(libc::O_NONBLOCK)
-            .open(&fifo)
-            .unwrap();
-    }
+    done.store(true, std::sync::atomic::Ordering::SeqCst);
     writer.join().unwrap();
 }
 

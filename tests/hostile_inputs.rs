@@ -1119,3 +1119,53 @@ fn regress_path_components_from_data_stay_inside() {
     );
     assert!(!work.join("f").exists(), "no half-written output");
 }
+
+/// `filter CSV -o FILE` replaced any file there (a user's notes, exit 0):
+/// an output file carries no marker, so only an earlier filtered CSV of the
+/// same columns (its first line the header this filter writes) is
+/// replaced; anything else is refused and left as it was.
+#[test]
+fn regress_filter_csv_never_replaces_a_file_it_did_not_write() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    short_scenario(&d.join("s.toml"), "s");
+    let o = run_args(
+        d,
+        &os(&["run", "s.toml", "--solver", "analytic", "--out", "o"]),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::write(d.join("precious.txt"), "my own notes\n").unwrap();
+    std::fs::create_dir(d.join("a_folder")).unwrap();
+    let filter = |to: &str| {
+        run_args(
+            d,
+            &os(&[
+                "filter",
+                "o/s/analytic.csv",
+                "--cfc",
+                "60",
+                "--channel",
+                "x1_m",
+                "-o",
+                to,
+            ]),
+        )
+    };
+    let before = snapshot(d);
+    for target in ["precious.txt", "a_folder"] {
+        let o = filter(target);
+        assert_refused(&o, &[target, "occupant replaces only its own outputs"]);
+        assert_eq!(snapshot(d), before, "nothing written or deleted");
+    }
+    // a new file is written, and the filter's own output may be replaced
+    let o = filter("filtered.csv");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let first = std::fs::read(d.join("filtered.csv")).unwrap();
+    let o = filter("filtered.csv");
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(std::fs::read(d.join("filtered.csv")).unwrap(), first);
+    assert_eq!(
+        std::fs::read_to_string(d.join("precious.txt")).unwrap(),
+        "my own notes\n"
+    );
+}

@@ -719,6 +719,10 @@ pub fn filter_csv(
         out,
         &crate::output::Owner::new(crate::output::Command::Filter, &inputs),
     )?;
+    // nor over a file it did not write: only an earlier filtered CSV of
+    // the same columns is replaced
+    let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or(&[]);
+    crate::output::claim_file(out, first_line)?;
     write_atomic(out, &bytes)?;
     Ok(())
 }
