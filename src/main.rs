@@ -186,7 +186,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                 }
                 filter_to_stdout(&file, &time.csv_time(), cfc, &channels)?;
             } else {
-                occupant::injury::tools::filter_csv(
+                let left_out = occupant::injury::tools::filter_csv(
                     &file,
                     &time.csv_time(),
                     cfc,
@@ -194,6 +194,14 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
                     &output,
                 )?;
                 println!("wrote {}", output.display());
+                if !left_out.is_empty() {
+                    let names: Vec<String> =
+                        left_out.iter().map(|p| p.display().to_string()).collect();
+                    eprintln!(
+                        "note: not copied, as not part of the dataset (its .mme, its channel list and the channels listed): {}",
+                        names.join(", ")
+                    );
+                }
             }
             Ok(Status::Pass)
         }
@@ -310,7 +318,7 @@ fn filter_to_stdout(
     let staged = dir.join("filtered.csv");
     let result = occupant::injury::tools::filter_csv(file, time, cfc, channels, &staged)
         .map_err(Box::<dyn std::error::Error>::from)
-        .and_then(|()| Ok(std::fs::read(&staged)?));
+        .and_then(|_| Ok(std::fs::read(&staged)?));
     let _ = std::fs::remove_dir_all(&dir);
     let bytes = result?;
     let mut stdout = std::io::stdout().lock();

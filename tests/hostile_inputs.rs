@@ -1169,3 +1169,45 @@ fn regress_filter_csv_never_replaces_a_file_it_did_not_write() {
         "my own notes\n"
     );
 }
+
+/// `filter DATASET` dropped, silently, what the dataset's folders held
+/// beyond the dataset (a photo beside the `.mme`, a README and an unlisted
+/// channel file in `Channel/`) and said only "wrote". They are not copied
+/// (they are not the dataset, and could be anything of any size), and the
+/// output names each of them.
+#[test]
+fn regress_filter_dataset_names_what_it_does_not_copy() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    dataset(d, &d.join("ds"));
+    std::fs::write(d.join("ds/photo.jpg"), [0xff, 0xd8, 0x00, 0x10]).unwrap();
+    std::fs::write(d.join("ds/Channel/README.txt"), "lab notes").unwrap();
+    std::fs::write(d.join("ds/Channel/paper.998"), "not listed").unwrap();
+    let o = run_args(
+        d,
+        &os(&[
+            "filter",
+            "ds",
+            "--cfc",
+            "60",
+            "--channel",
+            "11HEAD000000ACX0",
+            "-o",
+            "filtered",
+        ]),
+    );
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("not copied"), "{err}");
+    for name in ["photo.jpg", "Channel/README.txt", "Channel/paper.998"] {
+        assert!(err.contains(name), "{name} named: {err}");
+        assert!(!d.join("filtered").join(name).exists(), "{name} not copied");
+    }
+    // the dataset's own files are all there
+    for e in std::fs::read_dir(d.join("ds/Channel")).unwrap().flatten() {
+        let name = e.file_name().into_string().unwrap();
+        if name.starts_with("paper.") && name != "paper.998" {
+            assert!(d.join("filtered/Channel").join(&name).exists(), "{name}");
+        }
+    }
+}

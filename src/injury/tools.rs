@@ -661,13 +661,15 @@ fn sign_warnings(channel: &str, a: &[f64], warnings: &mut Vec<String>) {
 /// column as it was. Each channel may be named once. A CSV gives a CSV (its
 /// time column `time`, written back under its name and unit); an ISO-MME
 /// dataset gives a dataset in the folder `out` (see [`filter_dataset`]).
+/// Returns what was not copied: for a dataset, the entries of its folders
+/// that are not part of it; for a CSV, nothing.
 pub fn filter_csv(
     path: &Path,
     time: &CsvTime,
     cfc: Cfc,
     channels: &[String],
     out: &Path,
-) -> Result<(), ToolError> {
+) -> Result<Vec<PathBuf>, ToolError> {
     for (i, name) in channels.iter().enumerate() {
         if channels[..i].contains(name) {
             return Err(ToolError::RepeatedChannel {
@@ -724,7 +726,7 @@ pub fn filter_csv(
     let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or(&[]);
     crate::output::claim_file(out, first_line)?;
     write_atomic(out, &bytes)?;
-    Ok(())
+    Ok(Vec::new())
 }
 
 /// How the values of a channel file are written, so a rewritten channel
@@ -916,12 +918,15 @@ fn with_value(line: &str, value: &str) -> String {
 /// file's own unit: the filter is linear), its `Channel frequency class`
 /// and its `Channel code` change, the code's last character becoming the
 /// class letter (A: CFC 1000, B: 600, C: 180, D: 60), also in the list.
+/// What the dataset's folder or its `Channel/` folder holds beyond the
+/// dataset (its .mme, the channel list and the channels listed) is not
+/// copied: it is returned, relative to the dataset's folder, to be named.
 pub fn filter_dataset(
     path: &Path,
     cfc: Cfc,
     channels: &[String],
     out: &Path,
-) -> Result<(), ToolError> {
+) -> Result<Vec<PathBuf>, ToolError> {
     let mut dataset = Dataset::open(path)?;
     let series = dataset.read_stated(channels)?;
     let filter = coefficients(&series.file, cfc, sample_period(&series.series())?)?;
@@ -1077,6 +1082,24 @@ pub fn filter_dataset(
         );
         files.push((relative(&file), bytes));
     }
+    // What the dataset's folder and its `Channel/` folder hold beyond the
+    // dataset (its .mme, its channel list, the channels it lists) is not
+    // copied, and named, so that nothing is dropped silently.
+    let mut left_out: Vec<PathBuf> = Vec::new();
+    let channel_dir = dataset.chn.parent().map(Path::to_owned);
+    for dir in std::iter::once(base.clone()).chain(channel_dir.clone()) {
+        let Ok(entries) = std::fs::read_dir(&dir) else {
+            continue;
+        };
+        for entry in entries.flatten().take(MAX_LEFT_OUT_LISTED) {
+            let name = relative(&entry.path());
+            let is_channel_dir = channel_dir.as_deref() == Some(entry.path().as_path());
+            if !is_channel_dir && !files.iter().any(|(f, _)| *f == name) {
+                left_out.push(name);
+            }
+        }
+    }
+    left_out.sort();
     // `out` must be new, empty or an earlier filter's output, and neither
     // be nor hold the dataset read.
     let inputs = [path, dataset.mme.as_path()];
@@ -1109,8 +1132,12 @@ pub fn filter_dataset(
             Ok(())
         },
     )?;
-    Ok(())
+    Ok(left_out)
 }
+
+/// The most entries of a dataset's folders [`filter_dataset`] looks at for
+/// what it does not copy (a folder of a million files costs no more).
+const MAX_LEFT_OUT_LISTED: usize = 10_000;
 
 #[cfg(test)]
 mod tests {
