@@ -6,32 +6,55 @@ use super::{HistorySink, Sample, csv_header};
 use crate::output::{AtomicFile, OutputError};
 use std::path::Path;
 
-pub struct CsvHistory {
+pub struct CsvHistory(AtomicCsv);
+
+/// A CSV file being written under its temporary name: its header on
+/// creation, rows of numbers, renamed into place by `finish`.
+struct AtomicCsv {
     writer: csv::Writer<AtomicFile>,
     path: std::path::PathBuf,
 }
 
-impl CsvHistory {
-    pub fn create(path: &Path) -> Result<CsvHistory, OutputError> {
+impl AtomicCsv {
+    fn create<I, T>(path: &Path, header: I) -> Result<AtomicCsv, OutputError>
+    where
+        I: IntoIterator<Item = T>,
+        T: AsRef<[u8]>,
+    {
         let file = AtomicFile::create(path)?;
         let mut writer = csv::Writer::from_writer(file);
         writer
-            .write_record(csv_header())
+            .write_record(header)
             .map_err(|e| OutputError::new(path, e.into()))?;
-        Ok(CsvHistory {
+        Ok(AtomicCsv {
             writer,
             path: path.to_owned(),
         })
     }
 
+    fn row(&mut self, values: impl IntoIterator<Item = f64>) -> Result<(), OutputError> {
+        write_row(&mut self.writer, values).map_err(|e| OutputError::new(&self.path, e.into()))
+    }
+
     /// Flushes and renames the file into place.
-    pub fn finish(self) -> Result<(), OutputError> {
+    fn finish(self) -> Result<(), OutputError> {
         let path = self.path;
         let file = self
             .writer
             .into_inner()
             .map_err(|e| OutputError::new(&path, e.into_error()))?;
         file.commit()
+    }
+}
+
+impl CsvHistory {
+    pub fn create(path: &Path) -> Result<CsvHistory, OutputError> {
+        AtomicCsv::create(path, csv_header()).map(CsvHistory)
+    }
+
+    /// Flushes and renames the file into place.
+    pub fn finish(self) -> Result<(), OutputError> {
+        self.0.finish()
     }
 }
 
@@ -49,11 +72,8 @@ pub fn write_row<W: std::io::Write>(
 
 impl HistorySink for CsvHistory {
     fn record(&mut self, sample: &Sample) -> Result<(), OutputError> {
-        write_row(
-            &mut self.writer,
-            std::iter::once(sample.t_s).chain(sample.values()),
-        )
-        .map_err(|e| OutputError::new(&self.path, e.into()))
+        self.0
+            .row(std::iter::once(sample.t_s).chain(sample.values()))
     }
 }
 
@@ -63,10 +83,7 @@ impl HistorySink for CsvHistory {
 /// then per panel in the scenario's order `<panel>.penetration_m` (its
 /// penetration δ) and `<panel>.contact_force_n` (the magnitude of its force
 /// on the head), on the same rows.
-pub struct PanelCsv {
-    writer: csv::Writer<AtomicFile>,
-    path: std::path::PathBuf,
-}
+pub struct PanelCsv(AtomicCsv);
 
 /// The column names of a [`PanelCsv`] for panels named `names`.
 pub fn panel_csv_header<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<String> {
@@ -85,32 +102,18 @@ impl PanelCsv {
         path: &Path,
         names: impl IntoIterator<Item = &'a str>,
     ) -> Result<PanelCsv, OutputError> {
-        let file = AtomicFile::create(path)?;
-        let mut writer = csv::Writer::from_writer(file);
-        writer
-            .write_record(panel_csv_header(names))
-            .map_err(|e| OutputError::new(path, e.into()))?;
-        Ok(PanelCsv {
-            writer,
-            path: path.to_owned(),
-        })
+        AtomicCsv::create(path, panel_csv_header(names)).map(PanelCsv)
     }
 
     /// One row: the panels' (penetration, force magnitude) at `t_s`, in
     /// panel order.
     pub fn record(&mut self, t_s: f64, panels: &[(f64, f64)]) -> Result<(), OutputError> {
         let values = panels.iter().flat_map(|c| [c.0, c.1]);
-        write_row(&mut self.writer, std::iter::once(t_s).chain(values))
-            .map_err(|e| OutputError::new(&self.path, e.into()))
+        self.0.row(std::iter::once(t_s).chain(values))
     }
 
     /// Flushes and renames the file into place.
     pub fn finish(self) -> Result<(), OutputError> {
-        let path = self.path;
-        let file = self
-            .writer
-            .into_inner()
-            .map_err(|e| OutputError::new(&path, e.into_error()))?;
-        file.commit()
+        self.0.finish()
     }
 }

@@ -1266,6 +1266,18 @@ impl<'m> EngineSolver<'m> {
     }
 }
 
+/// [`extrapolate_intervals`] panel by panel.
+fn extrapolate_panel_intervals(
+    coarse: &[Vec<(f64, Option<f64>)>],
+    fine: &[Vec<(f64, Option<f64>)>],
+) -> Vec<Vec<(f64, Option<f64>)>> {
+    coarse
+        .iter()
+        .zip(fine)
+        .map(|(c, f)| extrapolate_intervals(c, f))
+        .collect()
+}
+
 /// Each onset and release seen by both runs, extrapolated like the states
 /// (the runs saw the same contacts: checked at every sample).
 fn extrapolate_intervals(
@@ -1368,13 +1380,7 @@ impl Solver for EngineSolver<'_> {
                 .zip(&half.panel_intervals)
                 .map(|(frozen, fine)| continue_intervals(frozen, fine))
                 .collect(),
-            None => self
-                .run
-                .panel_intervals
-                .iter()
-                .zip(&half.panel_intervals)
-                .map(|(coarse, fine)| extrapolate_intervals(coarse, fine))
-                .collect(),
+            None => extrapolate_panel_intervals(&self.run.panel_intervals, &half.panel_intervals),
         }
     }
 
@@ -1484,13 +1490,10 @@ impl Solver for EngineSolver<'_> {
                 },
                 contact: self.contact.clone().filter(|_| both),
                 intervals: extrapolate_intervals(&self.run.intervals, &half.intervals),
-                panel_intervals: self
-                    .run
-                    .panel_intervals
-                    .iter()
-                    .zip(&half.panel_intervals)
-                    .map(|(coarse, fine)| extrapolate_intervals(coarse, fine))
-                    .collect(),
+                panel_intervals: extrapolate_panel_intervals(
+                    &self.run.panel_intervals,
+                    &half.panel_intervals,
+                ),
             });
             if !both {
                 self.contact = half.contact.clone();
