@@ -834,11 +834,11 @@ fn regress_j211_sign_of_own_export_candidate_negated() {
         &["--channel", "theta3_rad=11HEAD000000ANY0"],
     );
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    // the README's table says which channels change sign
-    let readme = text(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"));
+    // the channel reference's table says which channels change sign
+    let channels = text(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/reference/channels.md"));
     assert!(
-        readme.contains("theta3_rad=-11HEAD000000ANY0"),
-        "README shows the negated comparison"
+        channels.contains("theta3_rad=-11HEAD000000ANY0"),
+        "docs/reference/channels.md shows the negated comparison"
     );
 }
 

@@ -1,5 +1,6 @@
 //! The README's command lines, run as a user would: every `occupant …`
-//! line of its ```sh blocks, in order, from a temporary folder holding a
+//! line of its ```sh blocks, in order, then those of the guides
+//! (`docs/guide/*.md`, by file name), from a temporary folder holding a
 //! copy of `scenarios/`, with the built binary. A line must not error
 //! (exit 2) or crash; `check` and `compare` may give their verdict (0 or 1).
 //! `cargo …` lines (building the tool) are left to CI itself, and so are the
@@ -50,6 +51,21 @@ fn every_occupant_command_of_the_readme_runs() {
         commands.len() >= 5,
         "the README shows its commands in ```sh blocks: {commands:?}"
     );
+    let mut guides: Vec<_> = std::fs::read_dir(root.join("docs/guide"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "md"))
+        .collect();
+    guides.sort();
+    let mut commands = commands;
+    for guide in &guides {
+        let text = std::fs::read_to_string(guide).unwrap();
+        commands.extend(
+            sh_lines(&text)
+                .into_iter()
+                .filter(|l| l.starts_with("occupant ")),
+        );
+    }
     let dir = tempfile::tempdir().unwrap();
     copy_dir(&root.join("scenarios"), &dir.path().join("scenarios"));
     for line in &commands {
