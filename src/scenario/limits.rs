@@ -4,7 +4,7 @@
 //! a spring or a crash, or a value one of the solvers would silently
 //! misrepresent (Rapier treats an inverse mass or inertia below 1e-20 as
 //! zero, and caps speeds), so it is refused with the key named rather than
-//! run into a wrong answer. `scenarios/README.md` lists them.
+//! run into a wrong answer. `docs/reference/scenario-keys.md` lists them.
 //!
 //! Limits that depend on the step (stability, Rapier's soft-spring cut-off,
 //! the work a run may ask for) need the model and are checked before a run

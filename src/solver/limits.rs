@@ -8,8 +8,8 @@
 //! exponent above 1, friction's slip damping) is followed by substeps of
 //! that step (`analytic`, `engine`), never by advice to hunt for a step.
 //!
-//! The numbers, and how they were chosen, are in `scenarios/README.md`
-//! ("Limits checked before a run").
+//! The numbers, and how they were chosen, are in
+//! `docs/explanation/limits-and-guards.md` ("Limits checked before a run").
 
 use super::SolverKind;
 use crate::model::contact::gap;

@@ -429,7 +429,7 @@ fn table_row(r: &Row, contact_law: bool) -> String {
     line
 }
 
-/// The generated part of the README section.
+/// The generated part of the frontier page.
 fn section_text(rows: &[Row], dts: &[f64], quick: bool) -> String {
     let mut out = String::new();
     let scenarios: Vec<&str> = {
@@ -575,7 +575,7 @@ fn target_text(rows: &[Row]) -> String {
     out
 }
 
-/// The README with the generated part replaced between the markers (the
+/// The page with the generated part replaced between the markers (the
 /// section, with its markers, appended when absent).
 fn with_section(readme: &str, generated: &str) -> String {
     let body = format!("{BEGIN}\n{generated}{END}");
