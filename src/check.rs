@@ -8,7 +8,7 @@
 //! invalid input (a scenario file, the paths) stops a check before it runs.
 
 use crate::history::{Channel, Sample};
-use crate::output::{Command, Lock, OnError, OutputError, Owner, write_atomic};
+use crate::io::{Command, Lock, OnError, OutputError, Owner, write_atomic};
 use crate::report::plots;
 pub use crate::results::CheckOutcome;
 use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase};
@@ -155,9 +155,9 @@ pub fn check_exporting(
         .map(PathBuf::as_path)
         .chain(scenarios.iter().map(|(_, f)| f.as_path()))
         .collect();
-    crate::output::prepare_folder(out_dir, &Owner::new(Command::Check, &inputs))?;
+    crate::io::prepare_folder(out_dir, &Owner::new(Command::Check, &inputs))?;
     let _lock = Lock::acquire(&out_dir.join(CHECK_LOCK), out_dir)?;
-    crate::output::remove_stale_temporaries(out_dir, None);
+    crate::io::remove_stale_temporaries(out_dir, None);
     crate::report::check::remove_reports(out_dir)?;
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.get())
@@ -240,7 +240,7 @@ fn judge_scenario(
         .chain(scenario.read_files.iter().map(PathBuf::as_path))
         .collect();
     let owner = Owner::new(Command::Check, &inputs);
-    crate::output::replace_folder(&folder, &owner, on_error, |folder| {
+    crate::io::replace_folder(&folder, &owner, on_error, |folder| {
         let (_, results, histories) = run::write_run(
             scenario,
             source,

@@ -318,8 +318,8 @@ pub enum TimeUnitChoice {
 }
 
 impl TimeArgs {
-    pub fn csv_time(&self) -> occupant::history::CsvTime {
-        occupant::history::CsvTime::named(
+    pub fn csv_time(&self) -> occupant::io::CsvTime {
+        occupant::io::CsvTime::named(
             &self.time_name,
             self.time_unit.map(|u| match u {
                 TimeUnitChoice::S => 1.0,

@@ -16,11 +16,12 @@ use crate::compare::coverage::{Coverage, CoverageError};
 use crate::compare::iso18571::{self, RatingError};
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{SeriesComparison, iso18571_applies};
-use crate::history::iso_mme::{self, Dataset};
-use crate::history::{
-    Channel, CsvError, CsvTime, History, ReadError, ReadOptions, Unit, read_history,
+use crate::io::iso_mme::{self, Dataset};
+use crate::history::{Channel, Unit};
+use crate::io::{
+    Command, CsvError, CsvTime, History, OutputError, Owner, ReadError, ReadOptions, read_history,
+    write_atomic,
 };
-use crate::output::{Command, OutputError, Owner, write_atomic};
 use crate::report::{escape, plots};
 use crate::results::{COMPARE_TITLE, CaseOutcome, CheckReport, JudgedCase};
 use crate::scenario::Tolerances;
@@ -68,7 +69,7 @@ pub enum CompareError {
         why: String,
     },
     #[error(transparent)]
-    Mme(#[from] crate::history::MmeError),
+    Mme(#[from] crate::io::MmeError),
     #[error("{}: {source}", candidate.display())]
     Coverage {
         candidate: PathBuf,
@@ -500,13 +501,13 @@ pub fn compare_files(
     // neither file compared.
     let inputs = [reference, candidate];
     let owner = Owner::new(Command::Compare, &inputs);
-    crate::output::prepare_folder(out_dir, &owner)?;
+    crate::io::prepare_folder(out_dir, &owner)?;
     crate::report::check::remove_reports(out_dir)?;
     let files: Vec<String> = stems.iter().map(|s| format!("{s}.svg")).collect();
-    crate::output::replace_folder(
+    crate::io::replace_folder(
         &folder,
         &owner,
-        crate::output::OnError::KeepOld,
+        crate::io::OnError::KeepOld,
         |tmp| -> Result<(), OutputError> {
             for (one, file) in computed.iter().zip(&files) {
                 write_atomic(&tmp.join(file), one.svg.as_bytes())?;

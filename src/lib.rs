@@ -22,7 +22,6 @@ pub mod history;
 pub mod injury;
 pub mod io;
 pub mod model;
-pub mod output;
 pub mod report;
 pub mod results;
 pub mod run;

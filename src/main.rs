@@ -181,7 +181,7 @@ fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
             output,
         } => {
             if output == Path::new("-") {
-                if occupant::history::iso_mme::is_dataset(&file) {
+                if occupant::io::iso_mme::is_dataset(&file) {
                     return Err(occupant::injury::tools::ToolError::DatasetToStdout { file }.into());
                 }
                 filter_to_stdout(&file, &time.csv_time(), cfc, &channels)?;
@@ -309,7 +309,7 @@ fn progress_bar(len: u64) -> indicatif::ProgressBar {
 /// error still prints nothing to stdout.
 fn filter_to_stdout(
     file: &Path,
-    time: &occupant::history::CsvTime,
+    time: &occupant::io::CsvTime,
     cfc: occupant::injury::cfc::Cfc,
     channels: &[String],
 ) -> Result<(), Box<dyn std::error::Error>> {

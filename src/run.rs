@@ -1,14 +1,15 @@
 //! One run of a scenario, end to end: model → solvers (in lockstep on the
 //! output grid) → histories → comparison → summary. The folder
 //! `<out>/<name>/` is built whole under a temporary name and swapped into
-//! place only after everything succeeded ([`crate::output::replace_folder`]).
+//! place only after everything succeeded ([`crate::io::replace_folder`]).
 
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
-use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, PanelCsv, Sample};
+use crate::history::{FigureAccumulator, OutputGrid, Sample};
+use crate::io::{CsvHistory, PanelCsv};
 use crate::injury::InjuryAccumulator;
 use crate::model::Model;
-use crate::output::{OnError, OutputError};
+use crate::io::{OnError, OutputError};
 use crate::report::summary::{RunSummary, SolverSummary};
 pub use crate::results::{Comparison, Results, SolverResult};
 use crate::scenario::{Scenario, ScenarioError};
@@ -482,7 +483,7 @@ pub fn run_scenario(
     if iso_mme {
         crate::report::iso_mme::check_export_size(scenario)?;
     }
-    crate::output::remove_stale_temporaries(out_dir, None);
+    crate::io::remove_stale_temporaries(out_dir, None);
     // Both solvers: the histories are kept for the verdict `check` would
     // give (printed, never the exit status).
     let keep = if selection == Selection::Both {
@@ -495,7 +496,7 @@ pub fn run_scenario(
     let inputs: Vec<&Path> = std::iter::once(source)
         .chain(scenario.read_files.iter().map(PathBuf::as_path))
         .collect();
-    let owner = crate::output::Owner::new(crate::output::Command::Run, &inputs);
+    let owner = crate::io::Owner::new(crate::io::Command::Run, &inputs);
     in_folder(&folder, &owner, |folder| {
         let (summary, results, histories) =
             write_run(scenario, source, folder, selection, keep, iso_mme, progress)?;
@@ -566,10 +567,10 @@ pub fn write_run(
         csv.finish()?;
     }
     if let Some(text) = comparison_csv {
-        crate::output::write_atomic(&folder.join(COMPARISON_FILE), text.as_bytes())?;
+        crate::io::write_atomic(&folder.join(COMPARISON_FILE), text.as_bytes())?;
     }
-    crate::output::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
-    crate::output::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
+    crate::io::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
+    crate::io::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
     if iso_mme {
         for ((kind, history), head) in selection.kinds().iter().zip(&histories).zip(&heads) {
             let info = crate::report::iso_mme::RunInfo {
@@ -579,7 +580,7 @@ pub fn write_run(
                 output_interval_s: scenario.simulation.output_interval_s,
             };
             let test = crate::report::iso_mme::run_dataset(&info, history, &head.filtered_axes());
-            crate::history::iso_mme::write_dataset(
+            crate::io::iso_mme::write_dataset(
                 &folder.join(ISO_MME_FOLDER).join(kind.name()),
                 &test,
             )?;
@@ -653,11 +654,11 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
 /// temporary) folder it is given; a failure leaves the old folder as it was
 /// and no trace of the new one. Refused while another process writes the
 /// same folder, and when the folder is not `owner`'s to replace. See
-/// [`crate::output::replace_folder`].
+/// [`crate::io::replace_folder`].
 pub fn in_folder<T>(
     folder: &Path,
-    owner: &crate::output::Owner<'_>,
+    owner: &crate::io::Owner<'_>,
     work: impl FnOnce(&Path) -> Result<T, Error>,
 ) -> Result<T, Error> {
-    crate::output::replace_folder(folder, owner, OnError::KeepOld, work)
+    crate::io::replace_folder(folder, owner, OnError::KeepOld, work)
 }

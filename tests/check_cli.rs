@@ -401,7 +401,7 @@ fn regress_a_failing_check_leaves_no_report_or_figure_claiming_a_pass() {
             out.to_str().unwrap(),
         ])
         .env_remove("GITHUB_STEP_SUMMARY")
-        .env(occupant::output::FAULT_ENV, "write:junit.xml")
+        .env(occupant::io::FAULT_ENV, "write:junit.xml")
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&result.stderr);

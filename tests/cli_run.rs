@@ -822,7 +822,7 @@ fn regress_a_full_disk_at_the_summary_keeps_the_old_folder_whole() {
                 "--solver",
                 "analytic",
             ])
-            .env(occupant::output::FAULT_ENV, fault)
+            .env(occupant::io::FAULT_ENV, fault)
             .output()
             .unwrap();
         let stderr = String::from_utf8_lossy(&result.stderr);

@@ -294,7 +294,7 @@ fn regress_endless_or_huge_inputs_fail_fast() {
     let big = dir.path().join("big.csv");
     std::fs::File::create(&big)
         .unwrap()
-        .set_len(occupant::history::MAX_CSV_BYTES + 1)
+        .set_len(occupant::io::MAX_CSV_BYTES + 1)
         .unwrap();
     let run = compare(dir.path(), &good, &big, &[]);
     assert_eq!(run.status.code(), Some(2));

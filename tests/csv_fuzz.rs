@@ -15,7 +15,8 @@
 mod common;
 mod lab_fixtures;
 
-use occupant::history::{CsvSeries, csv_header, read_csv_from, write_row};
+use occupant::history::csv_header;
+use occupant::io::{CsvSeries, read_csv_from, write_row};
 use occupant::report::escape::file_stems;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
@@ -346,7 +347,7 @@ fn set_line(path: &Path, name: &str, line: &str) {
 /// dataset. Nothing panics.
 #[test]
 fn regress_mutated_datasets_open_or_fail_cleanly() {
-    use occupant::history::iso_mme::Dataset;
+    use occupant::io::iso_mme::Dataset;
     let scratch = tempfile::tempdir().unwrap();
     let config = Config {
         cases: 300,
@@ -392,7 +393,7 @@ fn regress_mutated_datasets_open_or_fail_cleanly() {
             "Sampling interval",
             &format!("Sampling interval :{dt}"),
         );
-        let refused = |e: &occupant::history::MmeError| -> Result<(), TestCaseError> {
+        let refused = |e: &occupant::io::MmeError| -> Result<(), TestCaseError> {
             prop_assert!(
                 e.file.starts_with(&ds),
                 "names a file of the dataset: {}",

@@ -5,8 +5,9 @@
 mod lab_fixtures;
 
 use assert_cmd::Command;
-use occupant::history::iso_mme::{Header, MmeChannel, MmeTest, read_dataset, write_dataset};
-use occupant::history::{Unit, read_csv};
+use occupant::io::iso_mme::{Header, MmeChannel, MmeTest, read_dataset, write_dataset};
+use occupant::history::Unit;
+use occupant::io::read_csv;
 use occupant::scenario::{Scenario, VehicleMotion};
 use std::path::{Path, PathBuf};
 
@@ -470,7 +471,7 @@ fn regress_lab_fixtures_are_what_the_generator_writes() {
 
 #[test]
 fn regress_encodings_utf8_bom_or_windows_1252_and_unused_channels_do_not_fail() {
-    use occupant::history::iso_mme::{Dataset, Encoding};
+    use occupant::io::iso_mme::{Dataset, Encoding};
     let dir = tempfile::tempdir().unwrap();
     let ds = lab_fixtures::copy("LAB01", dir.path());
     let mut set = Dataset::open(&ds).unwrap();
@@ -613,7 +614,7 @@ fn regress_units_know_the_iso_13499_and_export_spellings() {
 
 #[test]
 fn regress_explicit_and_implicit_time_axes_on_one_grid_are_one() {
-    use occupant::history::{ReadOptions, read_history};
+    use occupant::io::{ReadOptions, read_history};
     let dir = tempfile::tempdir().unwrap();
     let ds = lab_fixtures::copy("LAB01", dir.path());
     // .002 refers to the time channel, .004 is implicit: one axis
@@ -905,7 +906,7 @@ fn regress_control_characters_in_a_code_or_a_unit_are_refused() {
 /// time channel said to be unresolvable. A time channel is read once.
 #[test]
 fn regress_an_explicit_time_channel_is_read_and_counted_once() {
-    use occupant::history::iso_mme::Dataset;
+    use occupant::io::iso_mme::Dataset;
     let dir = tempfile::tempdir().unwrap();
     let ds = dir.path().join("ds");
     std::fs::create_dir_all(ds.join("Channel")).unwrap();

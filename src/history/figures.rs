@@ -5,7 +5,7 @@
 
 use super::interp::{Hermite, parabolic_peak};
 use super::{HistorySink, Sample};
-use crate::output::OutputError;
+use super::OutputError;
 use serde::Serialize;
 
 /// The figures the CLI prints and `summary.json` holds per solver.

@@ -1,6 +1,6 @@
 //! `occupant hic` and `occupant filter`: injury figures and J211 filtering
 //! of any time-history CSV (test data as much as our own outputs), read by
-//! the one history reader ([`crate::history::read_csv`]).
+//! the one history reader ([`crate::io::read_csv`]).
 //!
 //! Limits, checked before any work:
 //! - the sample rate lies in [[`MIN_RATE_HZ`], [`MAX_RATE_HZ`]];
@@ -11,12 +11,12 @@
 
 use super::cfc::{Cfc, Coefficients};
 use super::hic::{G, HeadFigures};
-use crate::history::iso_mme::{self, Dataset, Encoding, MmeError, TextFile};
-use crate::history::{
-    CsvError, CsvSeries, CsvTime, ReadError, ReadOptions, StatedClass, Unit, read_history,
-    read_series, write_row,
+use crate::io::iso_mme::{self, Dataset, Encoding, MmeError, TextFile};
+use crate::history::Unit;
+use crate::io::{
+    CsvError, CsvSeries, CsvTime, OutputError, ReadError, ReadOptions, StatedClass, read_history,
+    read_series, write_atomic, write_row,
 };
-use crate::output::{OutputError, write_atomic};
 use std::path::{Path, PathBuf};
 
 /// The slowest sampling `hic` and `filter` accept: 1 kHz, 15 samples in
@@ -717,14 +717,14 @@ pub fn filter_csv(
         .map_err(|e| OutputError::new(out, e.into_error()))?;
     // never over the file read
     let inputs = [path];
-    crate::output::not_an_input(
+    crate::io::not_an_input(
         out,
-        &crate::output::Owner::new(crate::output::Command::Filter, &inputs),
+        &crate::io::Owner::new(crate::io::Command::Filter, &inputs),
     )?;
     // nor over a file it did not write: only an earlier filtered CSV of
     // the same columns is replaced
     let first_line = bytes.split(|&b| b == b'\n').next().unwrap_or(&[]);
-    crate::output::claim_file(out, first_line)?;
+    crate::io::claim_file(out, first_line)?;
     write_atomic(out, &bytes)?;
     Ok(Vec::new())
 }
@@ -1103,10 +1103,10 @@ pub fn filter_dataset(
     // `out` must be new, empty or an earlier filter's output, and neither
     // be nor hold the dataset read.
     let inputs = [path, dataset.mme.as_path()];
-    crate::output::replace_folder(
+    crate::io::replace_folder(
         out,
-        &crate::output::Owner::new(crate::output::Command::Filter, &inputs),
-        crate::output::OnError::KeepOld,
+        &crate::io::Owner::new(crate::io::Command::Filter, &inputs),
+        crate::io::OnError::KeepOld,
         |tmp| -> Result<(), OutputError> {
             for (name, bytes) in &files {
                 // a name from the dataset's channel list never leaves the

@@ -7,7 +7,7 @@
 use super::animation::{ANIMATION_FILE, Animation};
 use super::summary::ScenarioFile;
 use crate::compare::verdict::{CaseVerdict, ChannelVerdict, LimitKind};
-use crate::output::{OutputError, remove_files, write_set};
+use crate::io::{OutputError, remove_files, write_set};
 use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use serde::Serialize;
 use std::fmt::Write;

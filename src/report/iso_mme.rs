@@ -27,7 +27,7 @@
 //! from the first sample; the filtered three on the 10 kHz grid the HIC in
 //! `summary.json` uses.
 
-use crate::history::iso_mme::{Header, MmeChannel, MmeTest};
+use crate::io::iso_mme::{Header, MmeChannel, MmeTest};
 use crate::history::{Channel, Sample, Unit};
 use crate::injury::FilteredHead;
 use crate::injury::hic::G;

@@ -157,7 +157,7 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
         .parent()
         .unwrap_or(std::path::Path::new("."))
         .join(name);
-    let dataset = crate::history::iso_mme::is_dataset(&path);
+    let dataset = crate::io::iso_mme::is_dataset(&path);
     let column = p.string("column")?.unwrap_or(if dataset {
         "10VEHC0000CGACX0"
     } else {
@@ -199,7 +199,7 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
         }
     };
     let series = if dataset {
-        let series = crate::history::iso_mme::read_dataset(&path, &[column.to_owned()])
+        let series = crate::io::iso_mme::read_dataset(&path, &[column.to_owned()])
             .map_err(|e| table_error(e.to_string()))?;
         if series.unit_of(column) != Some(crate::history::Unit::MPerS2) {
             return Err(p.invalid(
@@ -212,7 +212,7 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
         }
         series
     } else {
-        crate::history::read_csv(&path).map_err(|e| table_error(e.to_string()))?
+        crate::io::read_csv(&path).map_err(|e| table_error(e.to_string()))?
     };
     let values = series
         .column(column)

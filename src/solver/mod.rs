@@ -13,7 +13,7 @@ pub use engine::EngineSolver;
 
 use crate::history::{HistorySink, OutputGrid, Sample};
 use crate::model::contact::ContactEvent;
-use crate::output::OutputError;
+use crate::io::OutputError;
 
 /// Which solver, as named on the command line and in outputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

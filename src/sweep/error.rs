@@ -1,7 +1,7 @@
 //! Errors of a sweep: every one names the sweep file (or the part folder),
 //! and where it applies the parameter, the value and the rule.
 
-use crate::output::OutputError;
+use crate::io::OutputError;
 use crate::scenario::ScenarioError;
 use std::path::{Path, PathBuf};
 

@@ -17,7 +17,7 @@ use super::file::{self, Solvers};
 use super::rows::{self, ERROR, OK, RowReader};
 use super::summary::{SweepSummary, Timing};
 use super::{REPORT_FILE, RUNS_FILE, SUMMARY_FILE, Shard, SweepError};
-use crate::output::{AtomicFile, Lock, OutputError, write_atomic};
+use crate::io::{AtomicFile, Lock, OutputError, write_atomic};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -370,15 +370,15 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
     // one marker), and none of the parts: judged before the lock (a
     // refused folder gets no lock file beside it) and again under it
     let inputs: Vec<&Path> = parts.iter().map(|p| p.folder.as_path()).collect();
-    let owner = crate::output::Owner::new(crate::output::Command::Sweep, &inputs);
-    crate::output::claim(&folder, &owner, crate::output::Claim::InPlace)?;
+    let owner = crate::io::Owner::new(crate::io::Command::Sweep, &inputs);
+    crate::io::claim(&folder, &owner, crate::io::Claim::InPlace)?;
     std::fs::create_dir_all(out_dir).map_err(|e| OutputError::new(out_dir, e))?;
     // one writer of the merged folder at a time, as for a sweep
     let _lock = Lock::acquire(&out_dir.join(format!(".{}.lock", base.sweep)), &folder)?;
     // a refused part leaves no folder of its own behind: the rows are
     // checked while they are copied, into a temporary
     let created = !folder.exists();
-    crate::output::prepare_folder(&folder, &owner)?;
+    crate::io::prepare_folder(&folder, &owner)?;
     let merged = (|| -> Result<(u64, u64), SweepError> {
         let target = folder.join(RUNS_FILE);
         let mut out = AtomicFile::create(&target)?;
@@ -475,7 +475,7 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
             if created {
                 // only the marker, as the temporary is gone: removes
                 // nothing else
-                let _ = std::fs::remove_file(folder.join(crate::output::MARKER_FILE));
+                let _ = std::fs::remove_file(folder.join(crate::io::MARKER_FILE));
                 let _ = std::fs::remove_dir(&folder);
             }
             return Err(e);

@@ -19,7 +19,7 @@
 use super::rows::{ENGINE_PREFIX, ERROR, Figure, MESSAGE_COLUMN, OK, PASS_COLUMN, STATUS_COLUMN};
 use super::summary::SweepSummary;
 use super::{FIGURES_DIR, REPORT_FILE, RUNS_FILE, SweepError};
-use crate::output::{OutputError, write_atomic};
+use crate::io::{OutputError, write_atomic};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;

@@ -12,7 +12,7 @@
 use super::rows::{self, OK, RowReader};
 use super::summary::{ShardSummary, SweepSummary, Timing};
 use super::{RUNS_FILE, SUMMARY_FILE, Shard, Sweep, SweepError};
-use crate::output::{Lock, OutputError, write_atomic};
+use crate::io::{Lock, OutputError, write_atomic};
 use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -118,8 +118,8 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
     // before the lock (a refused folder gets no lock file beside it) and
     // again under it
     let inputs = [options.sweep.as_path()];
-    let owner = crate::output::Owner::new(crate::output::Command::Sweep, &inputs);
-    crate::output::claim(&folder, &owner, crate::output::Claim::InPlace)?;
+    let owner = crate::io::Owner::new(crate::io::Command::Sweep, &inputs);
+    crate::io::claim(&folder, &owner, crate::io::Claim::InPlace)?;
     let mut lock = if options.out.is_dir() {
         Some(Lock::acquire(&lock_file, &folder)?)
     } else {
@@ -133,7 +133,7 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
         lock = Some(Lock::acquire(&lock_file, &folder)?);
     }
     let _lock = lock;
-    crate::output::prepare_folder(&folder, &owner)?;
+    crate::io::prepare_folder(&folder, &owner)?;
     let runs_path = folder.join(RUNS_FILE);
     let summary_path = folder.join(SUMMARY_FILE);
     let header = rows::csv_line(sweep.header());

@@ -12,7 +12,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use occupant::Model;
 use occupant::history::{HistorySink, Sample};
-use occupant::output::OutputError;
+use occupant::io::OutputError;
 use occupant::run::solve;
 use occupant::scenario::{AnalyticMethod, Scenario};
 use occupant::solver::{self, SolverKind};

@@ -160,7 +160,7 @@ fn main() {
     let svg = svg_text(&rows).unwrap_or_else(|e| panic!("frontier.svg: {e}"));
     println!("{section}");
     let write = |path: &Path, text: &str| {
-        occupant::output::write_atomic(path, text.as_bytes()).unwrap_or_else(|e| panic!("{e}"))
+        occupant::io::write_atomic(path, text.as_bytes()).unwrap_or_else(|e| panic!("{e}"))
     };
     if quick {
         let dir = root.join("target/engine_frontier_quick");

@@ -32,9 +32,9 @@
 //! refused only by what needs it (a conversion, a comparison with another
 //! unit), naming the channel and the unit.
 
-use super::csv_read::CsvSeries;
-use super::unit::Unit;
-use crate::output::{AtomicFile, OutputError};
+use super::atomic::AtomicFile;
+use super::csv::CsvSeries;
+use crate::history::{OutputError, Unit};
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
