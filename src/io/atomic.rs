@@ -30,10 +30,20 @@
 //!   are left alone, and so is anything not named that way.
 //! - **Ownership**: a folder is replaced or cleared only if the tool wrote
 //!   it (see [`super::ownership`]).
+//!
+//! The mechanisms are crates' and std's, not our own system calls: the
+//! temporaries are created exclusively and removed on drop by `tempfile`
+//! (with our names, `rand_bytes(0)`, which the stale-temporary clean-up
+//! reads, and the permissions of a plain create), the lock is
+//! [`File::try_lock`] (an exclusive `flock` on Linux), and the exchange and
+//! the process check are `rustix`'s safe `renameat_with` and
+//! `test_kill_process`. What is ours is the rule: which names, which
+//! order, what is kept on failure.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use tempfile::{NamedTempFile, TempPath};
 
 pub use crate::history::OutputError;
 
@@ -81,24 +91,56 @@ fn temporary_beside(target: &Path, suffix: &str) -> PathBuf {
 /// renames it to its final name, dropping it uncommitted deletes it.
 pub struct AtomicFile {
     target: PathBuf,
-    temp: PathBuf,
-    writer: Option<BufWriter<File>>,
+    writer: Option<BufWriter<NamedTempFile>>,
+}
+
+/// Creates `.<name>.<pid>.tmp` beside `target`, exclusively (a leftover of
+/// this very process under that name, from an earlier call that failed
+/// half-way, is removed first), with the permissions a plain create gives.
+fn create_temporary(target: &Path) -> std::io::Result<NamedTempFile> {
+    let name = file_name_of(target);
+    let prefix = format!(".{name}.{}", std::process::id());
+    let dir = match target.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    // `make_in` with our own open keeps the operating system's error
+    // as it is (no temporary's name in it) and the usual 0o666 & umask mode.
+    let create = || {
+        tempfile::Builder::new()
+            .prefix(&prefix)
+            .suffix(".tmp")
+            .rand_bytes(0)
+            .make_in(dir, |path| {
+                std::fs::OpenOptions::new()
+                    .write(true)
+                    .create_new(true)
+                    .open(path)
+            })
+    };
+    match create() {
+        Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {
+            std::fs::remove_file(temporary_beside(target, "tmp"))?;
+            create()
+        }
+        other => other,
+    }
 }
 
 impl AtomicFile {
+    /// Starts writing `target` under its temporary name beside it.
     pub fn create(target: &Path) -> Result<AtomicFile, OutputError> {
-        let temp = temporary_beside(target, "tmp");
         // The error names the path the user gave, not the temporary (a
         // missing folder is the target's problem; the user never named
         // `.<file>.<pid>.tmp`).
-        let file = File::create(&temp).map_err(|e| OutputError::new(target, e))?;
+        let file = create_temporary(target).map_err(|e| OutputError::new(target, e))?;
         Ok(AtomicFile {
             target: target.to_owned(),
-            temp,
             writer: Some(BufWriter::new(file)),
         })
     }
 
+    /// The final path (not the temporary's).
     pub fn path(&self) -> &Path {
         &self.target
     }
@@ -106,22 +148,20 @@ impl AtomicFile {
     /// Flushes and syncs the file, still under its temporary name.
     pub fn stage(mut self) -> Result<StagedFile, OutputError> {
         let writer = self.writer.take().expect("not yet staged");
-        // From here the temporary belongs to the staged file (or is removed
-        // below on failure).
-        let staged = StagedFile {
-            target: self.target.clone(),
-            temp: self.temp.clone(),
-            armed: true,
-        };
+        // On failure the temporary is removed when the error drops it.
         let file = writer
             .into_inner()
             .map_err(|e| OutputError::new(&self.target, e.into_error()))?;
         if let Some(e) = injected_fault("write", &file_name_of(&self.target)) {
             return Err(OutputError::new(&self.target, e));
         }
-        file.sync_all()
+        file.as_file()
+            .sync_all()
             .map_err(|e| OutputError::new(&self.target, e))?;
-        Ok(staged)
+        Ok(StagedFile {
+            target: std::mem::take(&mut self.target),
+            temp: file.into_temp_path(),
+        })
     }
 
     /// Flushes, syncs and renames the file into place; on failure the
@@ -141,37 +181,22 @@ impl Write for AtomicFile {
     }
 }
 
-impl Drop for AtomicFile {
-    fn drop(&mut self) {
-        if self.writer.take().is_some() {
-            let _ = std::fs::remove_file(&self.temp);
-        }
-    }
-}
-
 /// A whole file, synced under its temporary name, waiting to be renamed
 /// into place; dropped uncommitted, it is deleted.
 pub struct StagedFile {
     target: PathBuf,
-    temp: PathBuf,
-    armed: bool,
+    temp: TempPath,
 }
 
 impl StagedFile {
     /// Renames the file into place; returns its final path. On failure the
     /// temporary is removed.
-    pub fn commit(mut self) -> Result<PathBuf, OutputError> {
-        std::fs::rename(&self.temp, &self.target).map_err(|e| OutputError::new(&self.target, e))?;
-        self.armed = false;
-        Ok(std::mem::take(&mut self.target))
-    }
-}
-
-impl Drop for StagedFile {
-    fn drop(&mut self) {
-        if self.armed {
-            let _ = std::fs::remove_file(&self.temp);
-        }
+    pub fn commit(self) -> Result<PathBuf, OutputError> {
+        // the error hands back the temporary, which is deleted as it drops
+        self.temp
+            .persist(&self.target)
+            .map_err(|e| OutputError::new(&self.target, e.error))?;
+        Ok(self.target)
     }
 }
 
@@ -287,45 +312,46 @@ impl Lock {
     }
 }
 
-/// `Ok(false)` when another open file holds the lock.
-#[cfg(unix)]
+/// `Ok(false)` when another open file holds the lock (an exclusive
+/// `flock` on Linux, as [`File::try_lock`] takes it).
 fn try_lock(file: &File) -> std::io::Result<bool> {
-    use std::os::fd::AsRawFd;
-    // SAFETY: flock on a file descriptor this `File` owns and keeps open.
-    if unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } == 0 {
-        return Ok(true);
-    }
-    let e = std::io::Error::last_os_error();
-    match e.raw_os_error() {
-        _ if e.kind() == std::io::ErrorKind::WouldBlock => Ok(false),
-        // A file system without locks (some network mounts): go on unlocked,
-        // as without flock; each folder is still replaced whole.
-        Some(code) if [libc::ENOLCK, libc::ENOSYS, libc::EOPNOTSUPP].contains(&code) => Ok(true),
-        _ => Err(e),
+    match file.try_lock() {
+        Ok(()) => Ok(true),
+        Err(std::fs::TryLockError::WouldBlock) => Ok(false),
+        // A file system without locks (some network mounts), or a platform
+        // without them: go on unlocked; each folder is still replaced whole.
+        Err(std::fs::TryLockError::Error(e)) if locks_unsupported(&e) => Ok(true),
+        Err(std::fs::TryLockError::Error(e)) => Err(e),
     }
 }
 
-/// Without `flock`, no lock: concurrent writers are not refused (each
-/// folder is still replaced whole).
-#[cfg(not(unix))]
-fn try_lock(_file: &File) -> std::io::Result<bool> {
-    Ok(true)
+/// The errors with which a platform or file system says it has no locks.
+fn locks_unsupported(e: &std::io::Error) -> bool {
+    #[cfg(unix)]
+    {
+        use rustix::io::Errno;
+        if matches!(
+            Errno::from_io_error(e),
+            Some(Errno::NOLCK | Errno::NOSYS | Errno::OPNOTSUPP)
+        ) {
+            return true;
+        }
+    }
+    e.kind() == std::io::ErrorKind::Unsupported
 }
 
 /// Whether a process with this id exists (a zombie counts until reaped).
 #[cfg(unix)]
 fn process_alive(pid: u32) -> bool {
-    let Ok(pid) = libc::pid_t::try_from(pid) else {
+    let Some(pid) = i32::try_from(pid).ok().and_then(rustix::process::Pid::from_raw) else {
         return true; // not a pid this system hands out: leave it alone
     };
-    if pid <= 0 {
-        return true;
-    }
-    // SAFETY: signal 0 only checks that the process exists.
-    if unsafe { libc::kill(pid, 0) } == 0 {
-        return true;
-    }
-    std::io::Error::last_os_error().raw_os_error() != Some(libc::ESRCH)
+    // signal 0: only asks whether the process exists (EPERM: it does, as
+    // someone else's)
+    !matches!(
+        rustix::process::test_kill_process(pid),
+        Err(rustix::io::Errno::SRCH)
+    )
 }
 
 /// Without a way to ask, every process counts as alive: nothing is removed.
@@ -401,21 +427,6 @@ pub enum OnError {
     RemoveOld,
 }
 
-/// A folder being built under its temporary name; removed on drop unless
-/// swapped into place (so a failure or a panic leaves no trace).
-struct TempFolder {
-    path: PathBuf,
-    armed: bool,
-}
-
-impl Drop for TempFolder {
-    fn drop(&mut self) {
-        if self.armed {
-            let _ = remove_path(&self.path);
-        }
-    }
-}
-
 /// Replaces `folder` as a whole by what `work` writes: `work` gets a fresh,
 /// empty folder beside it (`.<name>.<pid>.tmp`), and when it succeeds that
 /// folder takes the place of the old one (see the module documentation).
@@ -447,19 +458,19 @@ pub fn replace_folder<T, E: From<OutputError>>(
     let _lock = Lock::acquire(&parent.join(format!(".{name}.lock")), folder)?;
     claim(folder, owner, Claim::Replace)?;
     remove_stale_temporaries(parent, Some(name));
-    let mut temp = TempFolder {
-        path: temporary_beside(folder, "tmp"),
-        armed: true,
-    };
+    let temp_path = temporary_beside(folder, "tmp");
     // A leftover of this very process (an earlier call that panicked).
-    remove_path(&temp.path).map_err(|e| OutputError::new(&temp.path, e))?;
-    std::fs::create_dir(&temp.path).map_err(|e| OutputError::new(&temp.path, e))?;
-    mark(&temp.path, owner)?;
-    match work(&temp.path) {
+    remove_path(&temp_path).map_err(|e| OutputError::new(&temp_path, e))?;
+    // Removed with everything in it when dropped, unless swapped into
+    // place (so a failure or a panic leaves no trace).
+    let temp = temp_folder(parent, name).map_err(|e| OutputError::new(&temp_path, e))?;
+    mark(temp.path(), owner)?;
+    match work(temp.path()) {
         Ok(value) => {
-            sync_folder(&temp.path);
-            swap_into_place(&temp.path, folder).map_err(|e| OutputError::new(folder, e))?;
-            temp.armed = false;
+            sync_folder(temp.path());
+            swap_into_place(temp.path(), folder).map_err(|e| OutputError::new(folder, e))?;
+            // its name now holds nothing (the old folder was removed)
+            let _ = temp.keep();
             sync_folder(parent);
             Ok(value)
         }
@@ -471,6 +482,20 @@ pub fn replace_folder<T, E: From<OutputError>>(
             Err(e)
         }
     }
+}
+
+/// Creates the empty folder `.<name>.<pid>.tmp` in `parent`, exclusively,
+/// with the permissions a plain `create_dir` gives.
+fn temp_folder(parent: &Path, name: &str) -> std::io::Result<tempfile::TempDir> {
+    let prefix = format!(".{name}.{}", std::process::id());
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(&prefix).suffix(".tmp").rand_bytes(0);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt as _;
+        builder.permissions(std::fs::Permissions::from_mode(0o777));
+    }
+    builder.tempdir_in(parent)
 }
 
 /// Puts the whole folder `new` in the place of `folder` and removes the old
@@ -523,25 +548,8 @@ fn swap_by_renames(new: &Path, folder: &Path) -> std::io::Result<()> {
 /// Swaps two paths atomically (`renameat2(RENAME_EXCHANGE)`).
 #[cfg(target_os = "linux")]
 fn exchange(a: &Path, b: &Path) -> std::io::Result<()> {
-    use std::ffi::CString;
-    use std::os::unix::ffi::OsStrExt;
-    let a = CString::new(a.as_os_str().as_bytes())?;
-    let b = CString::new(b.as_os_str().as_bytes())?;
-    // SAFETY: two NUL-terminated paths that outlive the call.
-    let r = unsafe {
-        libc::renameat2(
-            libc::AT_FDCWD,
-            a.as_ptr(),
-            libc::AT_FDCWD,
-            b.as_ptr(),
-            libc::RENAME_EXCHANGE,
-        )
-    };
-    if r == 0 {
-        Ok(())
-    } else {
-        Err(std::io::Error::last_os_error())
-    }
+    use rustix::fs::{CWD, RenameFlags, renameat_with};
+    Ok(renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE)?)
 }
 
 #[cfg(not(target_os = "linux"))]
@@ -552,8 +560,11 @@ fn exchange(_a: &Path, _b: &Path) -> std::io::Result<()> {
 /// The errors with which a kernel or file system says it cannot exchange.
 fn exchange_unsupported(e: &std::io::Error) -> bool {
     #[cfg(target_os = "linux")]
-    if let Some(code) = e.raw_os_error() {
-        return [libc::EINVAL, libc::ENOSYS, libc::EOPNOTSUPP, libc::EPERM].contains(&code);
+    {
+        use rustix::io::Errno;
+        if let Some(code) = Errno::from_io_error(e) {
+            return [Errno::INVAL, Errno::NOSYS, Errno::OPNOTSUPP, Errno::PERM].contains(&code);
+        }
     }
     e.kind() == std::io::ErrorKind::Unsupported
 }
@@ -588,6 +599,52 @@ mod tests {
         }
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "good");
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    /// The temporaries keep their documented names (`.<name>.<pid>.tmp`,
+    /// which the stale-temporary clean-up reads) and the outputs the
+    /// permissions a plain create gives (tempfile's default is owner-only).
+    #[cfg(unix)]
+    #[test]
+    fn temporaries_keep_their_names_and_outputs_their_permissions() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = tempfile::tempdir().unwrap();
+        let mode = |p: &Path| std::fs::metadata(p).unwrap().permissions().mode() & 0o777;
+        let plain_file = dir.path().join("plain");
+        File::create(&plain_file).unwrap();
+        let plain_dir = dir.path().join("plain_dir");
+        std::fs::create_dir(&plain_dir).unwrap();
+
+        let target = dir.path().join("a.csv");
+        let file = AtomicFile::create(&target).unwrap();
+        let temp = dir.path().join(format!(".a.csv.{}.tmp", std::process::id()));
+        assert!(temp.is_file(), "{:?}", names(dir.path()));
+        file.commit().unwrap();
+        assert_eq!(mode(&target), mode(&plain_file));
+
+        let folder = dir.path().join("case");
+        replace_folder::<_, OutputError>(&folder, &RUN, OnError::KeepOld, |f| {
+            assert_eq!(
+                f.file_name().unwrap().to_str().unwrap(),
+                format!(".case.{}.tmp", std::process::id())
+            );
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(mode(&folder), mode(&plain_dir));
+    }
+
+    /// A temporary of this very process left by an earlier write that
+    /// failed half-way does not block the next write of the same file.
+    #[test]
+    fn a_leftover_temporary_of_this_process_is_written_over() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("a.csv");
+        let temp = dir.path().join(format!(".a.csv.{}.tmp", std::process::id()));
+        std::fs::write(&temp, "half").unwrap();
+        write_atomic(&target, b"new").unwrap();
+        assert_eq!(std::fs::read(&target).unwrap(), b"new");
+        assert_eq!(names(dir.path()), ["a.csv"]);
     }
 
     #[test]

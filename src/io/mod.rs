@@ -74,7 +74,7 @@ fn open_nonblocking(path: &Path) -> std::io::Result<File> {
     // changes nothing (reads of regular files never block in that sense).
     std::fs::OpenOptions::new()
         .read(true)
-        .custom_flags(libc::O_NONBLOCK)
+        .custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32)
         .open(path)
 }
 
@@ -304,8 +304,14 @@ mod tests {
     fn a_fifo_with_no_writer_is_refused_at_once() {
         let dir = tempfile::tempdir().unwrap();
         let fifo = dir.path().join("p");
-        let c = std::ffi::CString::new(fifo.to_str().unwrap()).unwrap();
-        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0);
+        rustix::fs::mknodat(
+            rustix::fs::CWD,
+            &fifo,
+            rustix::fs::FileType::Fifo,
+            rustix::fs::Mode::from_raw_mode(0o600),
+            0,
+        )
+        .unwrap();
         let e = open_regular(&fifo).unwrap_err();
         assert!(e.to_string().contains("FIFO"), "{e}");
         assert!(read_capped(Path::new("/dev/zero"), 10).is_err());
