@@ -16,8 +16,8 @@ use crate::compare::coverage::{Coverage, CoverageError};
 use crate::compare::iso18571::{self, RatingError};
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{SeriesComparison, iso18571_applies};
-use crate::io::iso_mme::{self, Dataset};
 use crate::history::{Channel, Unit};
+use crate::io::iso_mme::{self, Dataset};
 use crate::io::{
     Command, CsvError, CsvTime, History, OutputError, Owner, ReadError, ReadOptions, read_history,
     write_atomic,

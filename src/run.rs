@@ -6,10 +6,10 @@
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
 use crate::history::{FigureAccumulator, OutputGrid, Sample};
-use crate::io::{CsvHistory, PanelCsv};
 use crate::injury::InjuryAccumulator;
-use crate::model::Model;
+use crate::io::{CsvHistory, PanelCsv};
 use crate::io::{OnError, OutputError};
+use crate::model::Model;
 use crate::report::summary::{RunSummary, SolverSummary};
 pub use crate::results::{Comparison, Results, SolverResult};
 use crate::scenario::{Scenario, ScenarioError};

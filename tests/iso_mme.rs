@@ -5,8 +5,8 @@
 mod lab_fixtures;
 
 use assert_cmd::Command;
-use occupant::io::iso_mme::{Header, MmeChannel, MmeTest, read_dataset, write_dataset};
 use occupant::history::Unit;
+use occupant::io::iso_mme::{Header, MmeChannel, MmeTest, read_dataset, write_dataset};
 use occupant::io::read_csv;
 use occupant::scenario::{Scenario, VehicleMotion};
 use std::path::{Path, PathBuf};

@@ -21,6 +21,7 @@
 //!   (central differences, a 9-point moving average), 1 at no difference,
 //!   0 at 200 %.
 
+pub use crate::history::{grid_10khz, resample};
 use serde::Serialize;
 
 /// Inner and outer corridor half-widths, as fractions of max|T|.
@@ -336,28 +337,6 @@ pub fn slope_score(t: &[f64], c: &[f64]) -> f64 {
     ((SLOPE_MAX - eps) / SLOPE_MAX).clamp(0.0, 1.0)
 }
 
-/// Linear interpolation of (times, values) onto `grid` (both increasing);
-/// grid points outside the data take the end values.
-pub fn resample(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
-    let mut k = 0;
-    grid.iter()
-        .map(|&t| {
-            while k + 2 < times.len() && times[k + 1] < t {
-                k += 1;
-            }
-            if t <= times[0] {
-                values[0]
-            } else if t >= times[times.len() - 1] {
-                values[values.len() - 1]
-            } else {
-                let (t0, t1) = (times[k], times[k + 1]);
-                let s = (t - t0) / (t1 - t0);
-                values[k] + s * (values[k + 1] - values[k])
-            }
-        })
-        .collect()
-}
-
 /// The most samples rated (3 s at the standard's 10 kHz), so that memory
 /// stays bounded: the time warping keeps a band of 20 % of the samples for
 /// every sample (45 MB of traceback here, growing with the square of the
@@ -419,12 +398,6 @@ pub fn rate_sampled(
         &resample(times, reference, &grid),
         &resample(times, candidate, &grid),
     )))
-}
-
-/// The standard's 10 kHz grid over \[t0, t1\], the last point at t1 or before.
-pub fn grid_10khz(t0: f64, t1: f64) -> Vec<f64> {
-    let n = ((t1 - t0) * 1e4 + 1e-9).floor() as usize;
-    (0..=n).map(|k| t0 + k as f64 / 1e4).collect()
 }
 
 #[cfg(test)]
@@ -521,17 +494,6 @@ mod tests {
         // an early candidate shifts the other way
         let (shift, _) = phase_score(&t, &sine(1.0, -0.005));
         assert_eq!(shift, -50);
-    }
-
-    #[test]
-    fn resampling_is_linear_and_holds_the_ends() {
-        let t = [0.0, 1.0, 3.0];
-        let v = [0.0, 2.0, 6.0];
-        assert_eq!(
-            resample(&t, &v, &[-1.0, 0.5, 2.0, 3.0, 4.0]),
-            vec![0.0, 1.0, 4.0, 6.0, 6.0]
-        );
-        assert_eq!(grid_10khz(0.0, 0.001).len(), 11);
     }
 
     /// The warping as first written: the band's whole cost matrix kept, the

@@ -3,9 +3,9 @@
 //! cubic Hermite through the channel and its sampled derivative, or by a
 //! parabola where no derivative is sampled (v_cg3_rel).
 
+use super::OutputError;
 use super::interp::{Hermite, parabolic_peak};
 use super::{HistorySink, Sample};
-use super::OutputError;
 use serde::Serialize;
 
 /// The figures the CLI prints and `summary.json` holds per solver.

@@ -84,6 +84,12 @@ impl OutputGrid {
     }
 }
 
+/// The standard's 10 kHz grid over \[t0, t1\], the last point at t1 or before.
+pub fn grid_10khz(t0: f64, t1: f64) -> Vec<f64> {
+    let n = ((t1 - t0) * 1e4 + 1e-9).floor() as usize;
+    (0..=n).map(|k| t0 + k as f64 / 1e4).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

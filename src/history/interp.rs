@@ -114,9 +114,42 @@ pub fn parabolic_peak(t: [f64; 3], y: [f64; 3]) -> (f64, f64) {
     (t[1] + offset * h, peak)
 }
 
+/// Linear interpolation of (times, values) onto `grid` (both increasing);
+/// grid points outside the data take the end values.
+pub fn resample(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
+    let mut k = 0;
+    grid.iter()
+        .map(|&t| {
+            while k + 2 < times.len() && times[k + 1] < t {
+                k += 1;
+            }
+            if t <= times[0] {
+                values[0]
+            } else if t >= times[times.len() - 1] {
+                values[values.len() - 1]
+            } else {
+                let (t0, t1) = (times[k], times[k + 1]);
+                let s = (t - t0) / (t1 - t0);
+                values[k] + s * (values[k + 1] - values[k])
+            }
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn resampling_is_linear_and_holds_the_ends() {
+        let t = [0.0, 1.0, 3.0];
+        let v = [0.0, 2.0, 6.0];
+        assert_eq!(
+            resample(&t, &v, &[-1.0, 0.5, 2.0, 3.0, 4.0]),
+            vec![0.0, 1.0, 4.0, 6.0, 6.0]
+        );
+        assert_eq!(crate::history::grid_10khz(0.0, 0.001).len(), 11);
+    }
 
     #[test]
     fn val_reproduces_a_cubic_exactly() {

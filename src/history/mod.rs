@@ -8,13 +8,16 @@ mod figures;
 mod grid;
 pub mod interp;
 mod sample;
+mod state;
 mod unit;
 
 pub use channel::{Channel, TIME_COLUMN};
 pub use figures::{FigureAccumulator, KeyFigures};
-pub use grid::OutputGrid;
+pub use grid::{OutputGrid, grid_10khz};
+pub use interp::resample;
 pub use sample::Sample;
-pub use unit::Unit;
+pub use state::{Accelerations, State};
+pub use unit::{G, Unit};
 
 use std::path::{Path, PathBuf};
 

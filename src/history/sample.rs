@@ -1,7 +1,7 @@
-//! One row of a time history.
+//! One row of a time history (built from the model's state by
+//! `Sample::new`, in `crate::model`).
 
-use super::Channel;
-use crate::model::{Accelerations, Model, State};
+use super::{Accelerations, Channel, State};
 
 /// The model's state and the channels derived from it at one output time.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -22,23 +22,6 @@ pub struct Sample {
 }
 
 impl Sample {
-    /// A sample from a state and its accelerations (which each solver obtains
-    /// its own way); the derived channels use the one model's formulas.
-    pub fn new(model: &Model, t_s: f64, state: State, accelerations: Accelerations) -> Sample {
-        let (derived, head_accel) = model.derived_and_head_acceleration(&state, &accelerations);
-        Sample {
-            t_s,
-            state,
-            accelerations,
-            v_cg3_rel_m_per_s: derived.v_cg3_rel_m_per_s,
-            energy_j: derived.energy_j,
-            head_accel_m_per_s2: head_accel,
-            penetration_m: derived.penetration_m,
-            contact_force_n: derived.contact_force_n,
-            pulse_work_j: 0.0,
-        }
-    }
-
     /// The sample with the prescribed motion's work so far.
     pub fn with_pulse_work(mut self, work_j: f64) -> Sample {
         self.pulse_work_j = work_j;
@@ -62,8 +45,7 @@ impl Sample {
             Channel::HeadAx => self.head_accel_m_per_s2[0],
             Channel::HeadAy => self.head_accel_m_per_s2[1],
             Channel::HeadAG => {
-                self.head_accel_m_per_s2[0].hypot(self.head_accel_m_per_s2[1])
-                    / crate::injury::hic::G
+                self.head_accel_m_per_s2[0].hypot(self.head_accel_m_per_s2[1]) / super::G
             }
             Channel::Penetration => self.penetration_m,
             Channel::ContactForce => self.contact_force_n,
@@ -114,8 +96,17 @@ mod tests {
     #[test]
     fn the_first_non_finite_channel_is_the_one_the_channel_list_finds() {
         // every channel made non-finite in turn, through the field it reads
-        let model = Model::from_scenario(&crate::Scenario::built_in());
-        let clean = Sample::new(&model, 0.0, model.initial, Accelerations::default());
+        let clean = Sample {
+            t_s: 0.0,
+            state: State::default(),
+            accelerations: Accelerations::default(),
+            v_cg3_rel_m_per_s: 0.0,
+            energy_j: 0.0,
+            head_accel_m_per_s2: [0.0; 2],
+            penetration_m: 0.0,
+            contact_force_n: 0.0,
+            pulse_work_j: 0.0,
+        };
         assert_eq!(clean.first_non_finite(), None);
         let mut overflowing = clean;
         overflowing.head_accel_m_per_s2 = [1.5e308, 1.5e308];

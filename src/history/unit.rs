@@ -31,8 +31,8 @@ pub enum Unit {
     KNm,
 }
 
-/// Standard gravity \[m/s²\].
-const G0: f64 = 9.80665;
+/// Standard gravity \[m/s²\], for accelerations in g.
+pub const G: f64 = 9.80665;
 
 impl Unit {
     /// The unit of an ISO-MME `Unit` line, in the spellings of ISO/TS
@@ -124,7 +124,7 @@ impl Unit {
     /// The factor to the SI unit of the dimension.
     pub fn to_si(self) -> f64 {
         match self {
-            Unit::G => G0,
+            Unit::G => G,
             Unit::Mm | Unit::Ms => 1e-3,
             Unit::Um | Unit::Us => 1e-6,
             Unit::Cm => 1e-2,
@@ -172,7 +172,7 @@ mod tests {
         assert_eq!(Unit::from_suffix("head_a_g"), Some(Unit::G));
         assert_eq!(Unit::from_suffix("x1_m"), Some(Unit::M));
         assert_eq!(Unit::from_suffix("energy"), None);
-        assert_eq!(Unit::G.factor_to(Unit::MPerS2), Some(G0));
+        assert_eq!(Unit::G.factor_to(Unit::MPerS2), Some(G));
         assert_eq!(Unit::G.factor_to(Unit::M), None);
     }
 }

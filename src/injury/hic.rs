@@ -4,8 +4,7 @@
 
 use serde::Serialize;
 
-/// Standard gravity, for accelerations in g.
-pub const G: f64 = 9.80665;
+pub use crate::history::G;
 
 /// A HIC value and its window.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]

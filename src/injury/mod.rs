@@ -4,8 +4,7 @@ pub mod cfc;
 pub mod hic;
 pub mod tools;
 
-use crate::compare::iso18571::{grid_10khz, resample};
-use crate::history::Sample;
+use crate::history::{Sample, grid_10khz, resample};
 use cfc::Cfc;
 use hic::{G, HeadFigures};
 use serde::Serialize;

@@ -11,8 +11,8 @@
 
 use super::cfc::{Cfc, Coefficients};
 use super::hic::{G, HeadFigures};
-use crate::io::iso_mme::{self, Dataset, Encoding, MmeError, TextFile};
 use crate::history::Unit;
+use crate::io::iso_mme::{self, Dataset, Encoding, MmeError, TextFile};
 use crate::io::{
     CsvError, CsvSeries, CsvTime, OutputError, ReadError, ReadOptions, StatedClass, read_history,
     read_series, write_atomic, write_row,

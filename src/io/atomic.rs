@@ -343,7 +343,10 @@ fn locks_unsupported(e: &std::io::Error) -> bool {
 /// Whether a process with this id exists (a zombie counts until reaped).
 #[cfg(unix)]
 fn process_alive(pid: u32) -> bool {
-    let Some(pid) = i32::try_from(pid).ok().and_then(rustix::process::Pid::from_raw) else {
+    let Some(pid) = i32::try_from(pid)
+        .ok()
+        .and_then(rustix::process::Pid::from_raw)
+    else {
         return true; // not a pid this system hands out: leave it alone
     };
     // signal 0: only asks whether the process exists (EPERM: it does, as
@@ -617,7 +620,9 @@ mod tests {
 
         let target = dir.path().join("a.csv");
         let file = AtomicFile::create(&target).unwrap();
-        let temp = dir.path().join(format!(".a.csv.{}.tmp", std::process::id()));
+        let temp = dir
+            .path()
+            .join(format!(".a.csv.{}.tmp", std::process::id()));
         assert!(temp.is_file(), "{:?}", names(dir.path()));
         file.commit().unwrap();
         assert_eq!(mode(&target), mode(&plain_file));
@@ -640,7 +645,9 @@ mod tests {
     fn a_leftover_temporary_of_this_process_is_written_over() {
         let dir = tempfile::tempdir().unwrap();
         let target = dir.path().join("a.csv");
-        let temp = dir.path().join(format!(".a.csv.{}.tmp", std::process::id()));
+        let temp = dir
+            .path()
+            .join(format!(".a.csv.{}.tmp", std::process::id()));
         std::fs::write(&temp, "half").unwrap();
         write_atomic(&target, b"new").unwrap();
         assert_eq!(std::fs::read(&target).unwrap(), b"new");

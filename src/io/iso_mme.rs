@@ -2,6 +2,12 @@
 //! strict reader that turns a dataset into the same [`CsvSeries`] a CSV
 //! gives (times in s, each column's unit known).
 //!
+//! Hand-written because there is no maintained Rust crate for the format
+//! (the maintained readers are Python's, such as pyisomme), and because a
+//! lab's dataset is untrusted input: each count, channel number and file
+//! name from a header is checked here before it reaches an allocation or a
+//! path, which a general-purpose reader would not do for us.
+//!
 //! Layout: `<dir>/<test>.mme` (the test header), `<dir>/Channel/<test>.chn`
 //! (the channel list: `Name of channel 001 :<code> / <name>`, …) and
 //! `<dir>/Channel/<test>.001`, `.002`, … (one channel each: `Name :value`

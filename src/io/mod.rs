@@ -29,9 +29,7 @@ pub use atomic::{
     remove_stale_temporaries, replace_folder, write_atomic, write_set,
 };
 pub use iso_mme::{MmeError, MmeErrorKind, StatedClass};
-pub use ownership::{
-    Claim, Command, MARKER_FILE, Owner, claim, claim_file, not_an_input,
-};
+pub use ownership::{Claim, Command, MARKER_FILE, Owner, claim, claim_file, not_an_input};
 
 use std::fs::File;
 use std::io::Read;

@@ -10,12 +10,12 @@
 pub mod contact;
 mod equations;
 pub mod pulse;
-mod state;
 
+pub use crate::history::{Accelerations, State};
 pub use equations::Dynamics;
 pub use pulse::Pulse;
-pub use state::{Accelerations, State};
 
+use crate::history::Sample;
 use crate::scenario::{Scenario, VehicleMotion};
 use contact::law::{ContactLaw, response_by_rate};
 use contact::{ContactGeometry, Head, Panel};
@@ -114,6 +114,27 @@ pub struct Model {
     /// The compliant law acting while the head penetrates a panel; `None`:
     /// contact is detected but exerts no force.
     pub contact_law: Option<ContactLaw>,
+}
+
+/// The construction of a history's sample lives with the model, which
+/// derives its channels (the sample itself is data, in `crate::history`).
+impl Sample {
+    /// A sample from a state and its accelerations (which each solver obtains
+    /// its own way); the derived channels use the one model's formulas.
+    pub fn new(model: &Model, t_s: f64, state: State, accelerations: Accelerations) -> Sample {
+        let (derived, head_accel) = model.derived_and_head_acceleration(&state, &accelerations);
+        Sample {
+            t_s,
+            state,
+            accelerations,
+            v_cg3_rel_m_per_s: derived.v_cg3_rel_m_per_s,
+            energy_j: derived.energy_j,
+            head_accel_m_per_s2: head_accel,
+            penetration_m: derived.penetration_m,
+            contact_force_n: derived.contact_force_n,
+            pulse_work_j: 0.0,
+        }
+    }
 }
 
 impl Model {

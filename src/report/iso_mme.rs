@@ -27,10 +27,10 @@
 //! from the first sample; the filtered three on the 10 kHz grid the HIC in
 //! `summary.json` uses.
 
-use crate::io::iso_mme::{Header, MmeChannel, MmeTest};
 use crate::history::{Channel, Sample, Unit};
 use crate::injury::FilteredHead;
 use crate::injury::hic::G;
+use crate::io::iso_mme::{Header, MmeChannel, MmeTest};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// The most samples a channel of the export may hold, judged before the

@@ -5,12 +5,14 @@
 //! the tables allowed in a file are listed once below, next to the code that
 //! reads them.
 
+mod contact;
 mod error;
 pub mod limits;
 mod plan;
 mod pulse;
 mod reader;
 
+pub use contact::{ContactLaw, convex_counter_clockwise};
 pub use error::{ScenarioError, number};
 pub use plan::{AnalyticPlan, EnginePlan, RunPlan};
 pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
@@ -99,7 +101,7 @@ pub struct Scenario {
     pub panels: Vec<PanelSpec>,
     pub tolerance: Tolerances,
     /// The compliant contact law; `None`: no contact force.
-    pub contact: Option<crate::model::contact::law::ContactLaw>,
+    pub contact: Option<ContactLaw>,
     /// The files its loading read besides the scenario file (a pulse
     /// table, a dataset's files): inputs an output folder may not hold.
     pub read_files: Vec<std::path::PathBuf>,
@@ -658,7 +660,7 @@ impl Scenario {
                     ),
                 ));
             }
-            if let Err(rule) = crate::model::contact::Panel::new(name, &points_m) {
+            if let Err(rule) = convex_counter_clockwise(&points_m) {
                 return Err(p.invalid("points_m", format!("panel {name:?}: {rule}")));
             }
             panels.push(PanelSpec {
@@ -766,7 +768,7 @@ impl Scenario {
                         "must lie in (0, 1]: unloading never pushes harder than loading",
                     ));
                 }
-                Some(crate::model::contact::law::ContactLaw {
+                Some(ContactLaw {
                     stiffness_n_per_m: c
                         .require("stiffness_n_per_m", Rule::Range(limits::CONTACT_STIFFNESS))?,
                     exponent,

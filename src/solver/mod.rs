@@ -12,8 +12,8 @@ pub use analytic::AnalyticSolver;
 pub use engine::EngineSolver;
 
 use crate::history::{HistorySink, OutputGrid, Sample};
-use crate::model::contact::ContactEvent;
 use crate::io::OutputError;
+use crate::model::contact::ContactEvent;
 
 /// Which solver, as named on the command line and in outputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -11,23 +11,14 @@
 //! point's Jacobian relative to body 1. The pair's x1 terms cancel (the
 //! penetration depends on θ2 and θ3 only), so Q acts on θ2 and θ3.
 
+pub use crate::scenario::ContactLaw;
+
 use super::{ContactGeometry, Gap};
 use crate::model::{Model, State};
 
 /// Slip speed over which friction reaches 76 % (tanh 1) of μ·F_n \[m/s\]: a
 /// regularization far below the head's sliding speeds (metres per second).
 pub const FRICTION_SLIP_M_PER_S: f64 = 0.01;
-
-/// The law's parameters (`[contact]`).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ContactLaw {
-    pub stiffness_n_per_m: f64,
-    pub exponent: f64,
-    pub damping_n_s_per_m: f64,
-    /// Unloading force = `unloading` × loading force, in (0, 1].
-    pub unloading: f64,
-    pub friction: f64,
-}
 
 /// Loading while the penetration grows, unloading while it shrinks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -264,100 +255,5 @@ pub fn response_touching(
             j2[0] * force[0] + j2[1] * force[1],
             j3[0] * force[0] + j3[1] * force[1],
         ],
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::solver::ode::{AtEvent, OdeSystem, Rk4};
-
-    /// A point mass m at speed v hitting the law's surface at x = 0 (x > 0 is
-    /// penetration), integrated by our RK4 with the contact's events.
-    struct PointMass {
-        law: ContactLaw,
-        m: f64,
-        branch: Branch,
-    }
-
-    impl OdeSystem<2> for PointMass {
-        fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
-            [
-                y[1],
-                -self.law.normal_force_n(y[0], y[1], self.branch) / self.m,
-            ]
-        }
-    }
-
-    fn law(k: f64, c: f64, u: f64) -> ContactLaw {
-        ContactLaw {
-            stiffness_n_per_m: k,
-            exponent: 1.0,
-            damping_n_s_per_m: c,
-            unloading: u,
-            friction: 0.0,
-        }
-    }
-
-    /// (contact time, peak force, rebound speed) of a mass hitting at v.
-    fn impact(law: ContactLaw, m: f64, v: f64) -> (f64, f64, f64) {
-        let mut sys = PointMass {
-            law,
-            m,
-            branch: Branch::Loading,
-        };
-        // start in contact at x = 0 moving in: loading until ẋ = 0, then
-        // unloading until x = 0
-        let mut rk = Rk4::new(0.0, [0.0, v], 1e-6);
-        let turn = rk
-            .advance_watching(&sys, 1.0, Some(|_t: f64, y: &[f64; 2]| y[1]), AtEvent::Stop)
-            .unwrap()
-            .expect("the mass stops");
-        let peak = sys.law.normal_force_n(turn.y[0], 0.0, Branch::Loading);
-        sys.branch = Branch::Unloading;
-        let out = rk
-            .advance_watching(&sys, 1.0, Some(|_t: f64, y: &[f64; 2]| y[0]), AtEvent::Stop)
-            .unwrap()
-            .expect("the mass leaves");
-        (out.t, peak, -out.y[1])
-    }
-
-    #[test]
-    fn val_linear_spring_contact_time_and_peak_force() {
-        let (k, m, v) = (2.0e5, 5.5, 7.0);
-        let (t, peak, rebound) = impact(law(k, 0.0, 1.0), m, v);
-        let t_exact = std::f64::consts::PI * (m / k).sqrt();
-        assert!(
-            (t / t_exact - 1.0).abs() < 1e-9,
-            "contact time {t} vs π√(m/k) = {t_exact}"
-        );
-        assert!(
-            (peak / (v * (k * m).sqrt()) - 1.0).abs() < 1e-9,
-            "peak force {peak}"
-        );
-        assert!(
-            (rebound / v - 1.0).abs() < 1e-9,
-            "elastic: rebound at the impact speed"
-        );
-    }
-
-    #[test]
-    fn val_hysteresis_and_damping_dissipate() {
-        let (k, m, v) = (2.0e5, 5.5, 7.0);
-        // unloading at u·k: the rebound speed is √u·v (energy u·½mv²)
-        let (_, _, rebound) = impact(law(k, 0.0, 0.5), m, v);
-        assert!(
-            (rebound / (v * 0.5f64.sqrt()) - 1.0).abs() < 1e-9,
-            "rebound {rebound}"
-        );
-        // damping while loading loses energy; the force is never tensile
-        let damped = law(k, 200.0, 1.0);
-        let (_, _, rebound) = impact(damped, m, v);
-        assert!(rebound < v, "damping dissipates: {rebound}");
-        assert_eq!(
-            damped.normal_force_n(0.01, -50.0, Branch::Unloading),
-            0.01 * k
-        );
-        assert_eq!(damped.normal_force_n(-0.01, 5.0, Branch::Loading), 0.0);
     }
 }

@@ -1,4 +1,5 @@
-//! The generalized state of the model and its accelerations.
+//! The generalized state of the model and its accelerations: the data a
+//! [`super::Sample`] holds (the model computes them, in `crate::model`).
 
 /// Generalized coordinates q = (x1, θ2, θ3) and velocities q̇.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
