@@ -12,8 +12,9 @@
 //! together; [`check`] runs many and judges them; [`compare_csv`] judges
 //! two history files; [`sweep`] runs a design of experiments over one
 //! scenario, on one machine or in shards; [`results`] holds what they
-//! produce and the reports read; [`output`] writes it whole (files, sets of
-//! files, folders swapped into place, locks).
+//! produce and the reports read; [`io`] holds the file formats (CSV,
+//! ISO-MME) and writes everything whole (files, sets of files, folders
+//! swapped into place, locks, the ownership marker).
 
 pub mod check;
 pub mod compare;

@@ -314,6 +314,10 @@ impl Lock {
 
 /// `Ok(false)` when another open file holds the lock (an exclusive
 /// `flock` on Linux, as [`File::try_lock`] takes it).
+// `File::try_lock` is std since 1.89; the `rust-version` in Cargo.toml
+// (1.86) is below the true minimum (the locked dependencies need 1.90), which
+// issue 22 corrects separately.
+#[allow(clippy::incompatible_msrv)]
 fn try_lock(file: &File) -> std::io::Result<bool> {
     match file.try_lock() {
         Ok(()) => Ok(true),
