@@ -4,19 +4,28 @@
 /// Generalized coordinates q = (x1, θ2, θ3) and velocities q̇.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct State {
+    /// x1, body 1's (the car's) displacement \[m\].
     pub x1_m: f64,
+    /// θ2, the torso's angle from the vertical, forward positive \[rad\].
     pub theta2_rad: f64,
+    /// θ3, the neck/head's angle from the vertical, forward positive \[rad\].
     pub theta3_rad: f64,
+    /// ẋ1 \[m/s\].
     pub v1_m_per_s: f64,
+    /// θ̇2 \[rad/s\].
     pub omega2_rad_per_s: f64,
+    /// θ̇3 \[rad/s\].
     pub omega3_rad_per_s: f64,
 }
 
 /// Generalized accelerations q̈ = (a1, ε2, ε3).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Accelerations {
+    /// ẍ1 \[m/s²\].
     pub a1_m_per_s2: f64,
+    /// θ̈2 \[rad/s²\].
     pub eps2_rad_per_s2: f64,
+    /// θ̈3 \[rad/s²\].
     pub eps3_rad_per_s2: f64,
 }
 
@@ -45,6 +54,7 @@ impl State {
         }
     }
 
+    /// Every coordinate and velocity is finite.
     pub fn is_finite(&self) -> bool {
         self.to_array().iter().all(|x| x.is_finite())
     }

@@ -39,7 +39,9 @@ pub const MAX_CSV_BYTES: u64 = 64 * 1024 * 1024;
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {kind}", file.display())]
 pub struct CsvError {
+    /// The file read.
     pub file: PathBuf,
+    /// The rule broken, and where.
     pub kind: CsvErrorKind,
 }
 
@@ -179,7 +181,9 @@ pub struct CsvSeries {
 /// seconds.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CsvTime {
+    /// The column's name.
     pub name: String,
+    /// The factor of its unit to seconds.
     pub to_s: f64,
 }
 
@@ -548,6 +552,7 @@ impl AtomicCsv {
 }
 
 impl CsvHistory {
+    /// Starts `path` (under its temporary name) with the header.
     pub fn create(path: &Path) -> Result<CsvHistory, OutputError> {
         AtomicCsv::create(path, csv_header()).map(CsvHistory)
     }
@@ -598,6 +603,8 @@ pub fn panel_csv_header<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<Str
 }
 
 impl PanelCsv {
+    /// Starts `path` (under its temporary name) with the columns of the
+    /// panels `names`.
     pub fn create<'a>(
         path: &Path,
         names: impl IntoIterator<Item = &'a str>,

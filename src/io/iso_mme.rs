@@ -61,7 +61,9 @@ pub const SAME_AXIS_FRACTION: f64 = 1e-6;
 #[derive(Debug, thiserror::Error)]
 #[error("{}: {kind}", file.display())]
 pub struct MmeError {
+    /// The dataset's file read.
     pub file: PathBuf,
+    /// The rule broken, and where.
     pub kind: MmeErrorKind,
 }
 
@@ -245,10 +247,13 @@ const CP1252_80_9F: [char; 32] = [
 /// written (a byte-order mark, the encoding, the line ends).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TextFile {
+    /// The file as read.
     pub bytes: Vec<u8>,
     /// Without the byte-order mark.
     pub text: String,
+    /// It began with a UTF-8 byte-order mark.
     pub bom: bool,
+    /// How its bytes decode.
     pub encoding: Encoding,
     /// The first line ends in CR LF.
     pub crlf: bool,
@@ -302,6 +307,7 @@ impl TextFile {
 /// `Name<padding>:value` lines, in file order.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Header {
+    /// (name, value), trimmed.
     pub lines: Vec<(String, String)>,
 }
 
@@ -350,8 +356,11 @@ fn parse_header_line(line: &str) -> Option<(String, String)> {
 /// blank lines dropped.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChannelFile {
+    /// The `Name :value` lines.
     pub header: Header,
+    /// The 1-based line of each header line.
     pub header_line_numbers: Vec<usize>,
+    /// (1-based line, trimmed text) of each value line.
     pub values: Vec<(usize, String)>,
 }
 
@@ -445,12 +454,19 @@ impl StatedClass {
 /// not know the spelling `unit_text`) and the filter class.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StatedChannel {
+    /// The channel's code in the list.
     pub code: String,
+    /// Its channel file.
     pub file: PathBuf,
+    /// Its time axis \[s\].
     pub times: Vec<f64>,
+    /// Its values, in `unit_text`.
     pub values: Vec<f64>,
+    /// The `Unit` line as written.
     pub unit_text: String,
+    /// That unit, when the reader knows the spelling.
     pub unit: Option<Unit>,
+    /// The filter class it states.
     pub class: StatedClass,
 }
 
@@ -459,7 +475,9 @@ pub struct StatedChannel {
 pub struct StatedSeries {
     /// The `.mme` file.
     pub file: PathBuf,
+    /// The one time axis \[s\].
     pub times: Vec<f64>,
+    /// The channels, in the order asked.
     pub channels: Vec<StatedChannel>,
 }
 
@@ -488,7 +506,9 @@ impl StatedSeries {
 /// One entry of the channel list.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ListedChannel {
+    /// The channel's code.
     pub code: String,
+    /// The channel's name, after ` / ` in the list.
     pub name: String,
     /// `Channel/<test>.NNN`.
     pub file: PathBuf,
@@ -1089,13 +1109,17 @@ pub fn read_dataset(path: &Path, codes: &[String]) -> Result<CsvSeries, MmeError
 pub struct MmeChannel {
     /// The 16-character ISO code.
     pub code: String,
+    /// The channel's name.
     pub name: String,
     /// The values' unit, as written.
     pub unit: Unit,
     /// `0` unfiltered, else the CFC class.
     pub cfc: &'static str,
+    /// The time of the first sample \[s\].
     pub t0_s: f64,
+    /// The sampling interval \[s\].
     pub dt_s: f64,
+    /// The samples, in `unit`.
     pub values: Vec<f64>,
 }
 
@@ -1103,9 +1127,13 @@ pub struct MmeChannel {
 /// and the channels. Every channel file also gets `Data source`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MmeTest {
+    /// The files' stem.
     pub name: String,
+    /// The `.mme` file's lines.
     pub header: Header,
+    /// Every channel file's `Data source`.
     pub data_source: String,
+    /// The channels, numbered 001, 002, … in this order.
     pub channels: Vec<MmeChannel>,
 }
 

@@ -16,8 +16,10 @@
 //!   kind named rather than read.
 
 pub mod atomic;
+/// Time-history CSVs, read and written.
 pub mod csv;
 pub mod iso_mme;
+/// The ownership marker.
 pub mod ownership;
 
 pub use self::csv::{
@@ -163,7 +165,9 @@ pub fn read_capped_text(path: &Path, cap: u64) -> std::io::Result<String> {
 /// time axis).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct ReadOptions {
+    /// A CSV's time column.
     pub time: CsvTime,
+    /// A dataset's channel codes to read.
     pub channels: Vec<String>,
 }
 
@@ -206,7 +210,9 @@ pub struct ColumnInfo {
 /// stated), and what each column states.
 #[derive(Clone, Debug, PartialEq)]
 pub struct History {
+    /// The values.
     pub series: CsvSeries,
+    /// What each column states, in `series.columns` order.
     pub info: Vec<ColumnInfo>,
     /// Read from an ISO-MME dataset.
     pub dataset: bool,

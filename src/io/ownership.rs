@@ -34,6 +34,7 @@ pub enum Command {
 }
 
 impl Command {
+    /// Every command that writes a folder.
     pub const ALL: [Command; 5] = [
         Command::Run,
         Command::Check,
@@ -62,11 +63,14 @@ impl Command {
 /// reads (which the folder must neither be nor hold).
 #[derive(Clone, Copy, Debug)]
 pub struct Owner<'a> {
+    /// The command writing.
     pub command: Command,
+    /// The files and folders it reads.
     pub inputs: &'a [&'a Path],
 }
 
 impl<'a> Owner<'a> {
+    /// `command`, reading `inputs`.
     pub fn new(command: Command, inputs: &'a [&'a Path]) -> Owner<'a> {
         Owner { command, inputs }
     }
@@ -103,9 +107,10 @@ fn resolved(path: &Path) -> PathBuf {
     }
 }
 
-/// How a folder is written: replaced whole ([`replace_folder`]: its own
-/// entry is swapped, so a symbolic link there is refused rather than
-/// replaced), or written into where it is (a check's, a comparison's or a
+/// How a folder is written: replaced whole
+/// ([`replace_folder`](super::atomic::replace_folder): its own entry is
+/// swapped, so a symbolic link there is refused rather than replaced), or
+/// written into where it is (a check's, a comparison's or a
 /// sweep's folder: a symbolic link to a folder is followed).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Claim {
