@@ -1,6 +1,9 @@
-//! The command line, clap only: what the user typed. Validation of the
-//! scenario itself happens in the library.
+//! The command line, clap only: what the user typed, and [`execute`], which
+//! hands each command to its function in [`crate::commands`]. Validation of
+//! the scenario itself happens in the domain.
 
+use crate::compare::outcome::Status;
+use crate::solver::Solvers;
 use clap::builder::TypedValueParser as _;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::num::NonZeroUsize;
@@ -20,10 +23,12 @@ use std::path::PathBuf;
 #[derive(Debug, Parser)]
 #[command(name = "occupant", version, about, long_about)]
 pub struct Cli {
+    /// The command.
     #[command(subcommand)]
     pub command: Command,
 }
 
+/// The commands, as typed.
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run one scenario with the analytic solver and the Rapier cross-check,
@@ -54,8 +59,8 @@ pub enum Command {
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
         /// Which solvers to run; `both` also compares them.
-        #[arg(long, value_enum, default_value_t = SolverChoice::Both)]
-        solver: SolverChoice,
+        #[arg(long, value_enum, default_value_t = Solvers::Both)]
+        solver: Solvers,
         /// Also write an ISO-MME 1.6 dataset per solver in
         /// DIR/<name>/iso-mme/<solver>/ (<name>.mme, Channel/<name>.chn,
         /// Channel/<name>.001, …; channel codes in README.md).
@@ -145,12 +150,12 @@ pub enum Command {
         /// (repeatable, once per channel). No channel has an absolute bound
         /// unless given here.
         #[arg(long = "max-abs", value_name = "NAME=VALUE[UNIT]", value_parser = parse_max_abs)]
-        max_abs: Vec<occupant::compare_csv::MaxAbs>,
+        max_abs: Vec<crate::commands::compare::MaxAbs>,
         /// Every other channel: max |difference| / max |reference| at most this.
-        #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_MAX_REL_TO_PEAK, value_parser = parse_positive)]
+        #[arg(long, value_name = "X", default_value_t = crate::scenario::DEFAULT_MAX_REL_TO_PEAK, value_parser = parse_positive)]
         max_rel_to_peak: f64,
         /// Least ISO/TS 18571 overall rating of every rated channel, in [0, 1].
-        #[arg(long, value_name = "X", default_value_t = occupant::scenario::DEFAULT_ISO18571_MIN, value_parser = parse_unit_interval)]
+        #[arg(long, value_name = "X", default_value_t = crate::scenario::DEFAULT_ISO18571_MIN, value_parser = parse_unit_interval)]
         iso18571_min: f64,
         /// Accept a candidate that covers only part of the reference's span:
         /// the span compared becomes a note instead of a failure.
@@ -239,7 +244,7 @@ pub enum Command {
             value_parser = clap::builder::PossibleValuesParser::new(["1000", "600", "180", "60"])
                 .map(|s| parse_cfc_class(&s).expect("one of the possible values"))
         )]
-        cfc: occupant::injury::cfc::Cfc,
+        cfc: crate::injury::cfc::Cfc,
         /// A channel to filter; repeat the flag for more (`--channel a
         /// --channel b`), each once, at least one.
         #[arg(long = "channel", value_name = "NAME", required = true)]
@@ -275,7 +280,7 @@ pub enum Command {
         /// Run only shard K of N: the runs whose index ≡ K − 1 (mod N).
         /// `occupant merge` joins the shards' folders.
         #[arg(long, value_name = "K/N", value_parser = parse_shard)]
-        shard: Option<occupant::sweep::Shard>,
+        shard: Option<crate::sweep::Shard>,
         /// Keep the rows an interrupted sweep already wrote and run the rest.
         #[arg(long)]
         resume: bool,
@@ -309,6 +314,7 @@ pub struct TimeArgs {
     pub time_unit: Option<TimeUnitChoice>,
 }
 
+/// `--time-unit`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum TimeUnitChoice {
     /// seconds
@@ -318,8 +324,9 @@ pub enum TimeUnitChoice {
 }
 
 impl TimeArgs {
-    pub fn csv_time(&self) -> occupant::history::CsvTime {
-        occupant::history::CsvTime::named(
+    /// The time column as the readers take it.
+    pub fn csv_time(&self) -> crate::history::CsvTime {
+        crate::history::CsvTime::named(
             &self.time_name,
             self.time_unit.map(|u| match u {
                 TimeUnitChoice::S => 1.0,
@@ -329,6 +336,7 @@ impl TimeArgs {
     }
 }
 
+/// `hic --unit`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum UnitChoice {
     /// standard gravities (9.80665 m/s²)
@@ -338,14 +346,14 @@ pub enum UnitChoice {
     MPerS2,
 }
 
-fn parse_cfc_class(s: &str) -> Result<occupant::injury::cfc::Cfc, String> {
-    occupant::injury::cfc::Cfc::from_class(s)
+fn parse_cfc_class(s: &str) -> Result<crate::injury::cfc::Cfc, String> {
+    crate::injury::cfc::Cfc::from_class(s)
         .ok_or_else(|| format!("{s:?} is not a channel class: use 1000, 600, 180 or 60"))
 }
 
 /// A channel class, or `none` for no filter.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct CfcOrNone(pub Option<occupant::injury::cfc::Cfc>);
+pub struct CfcOrNone(pub Option<crate::injury::cfc::Cfc>);
 
 fn parse_cfc(s: &str) -> Result<CfcOrNone, String> {
     if s == "none" {
@@ -362,7 +370,7 @@ fn parse_jobs(s: &str) -> Result<NonZeroUsize, String> {
         .map_err(|_| format!("{s:?} must be a whole number of at least 1"))
 }
 
-fn parse_shard(s: &str) -> Result<occupant::sweep::Shard, String> {
+fn parse_shard(s: &str) -> Result<crate::sweep::Shard, String> {
     s.parse()
 }
 
@@ -380,16 +388,80 @@ fn parse_unit_interval(s: &str) -> Result<f64, String> {
     }
 }
 
-fn parse_max_abs(s: &str) -> Result<occupant::compare_csv::MaxAbs, String> {
-    occupant::compare_csv::MaxAbs::parse(s)
+fn parse_max_abs(s: &str) -> Result<crate::commands::compare::MaxAbs, String> {
+    crate::commands::compare::MaxAbs::parse(s)
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SolverChoice {
-    /// the paper's equations of motion, by RK4 or DOP853 (`[analytic] method`)
-    Analytic,
-    /// Rapier multibody (rigid bodies, prismatic and revolute joints with springs)
-    Engine,
-    /// both, side by side, with the comparison
-    Both,
+/// Runs a command; `Ok(Status::Fail)` when a check or comparison is out of
+/// tolerance, `Ok(Status::Error)` when a case of a check errored (the check
+/// itself ran and reported it). Each command's typed error comes back as
+/// it is.
+pub fn execute(command: Command) -> Result<Status, Box<dyn std::error::Error>> {
+    use crate::commands;
+    Ok(match command {
+        Command::Run {
+            scenario,
+            out,
+            solver,
+            iso_mme,
+        } => commands::run::execute(scenario.as_deref(), &out, solver, iso_mme)?,
+        Command::Check {
+            paths,
+            out,
+            jobs,
+            iso_mme,
+        } => commands::check::execute(&paths, &out, jobs, iso_mme)?,
+        Command::Compare {
+            reference,
+            candidate,
+            channels,
+            time,
+            out,
+            max_abs,
+            max_rel_to_peak,
+            iso18571_min,
+            allow_partial,
+        } => commands::compare::execute(
+            &reference,
+            &candidate,
+            &time.csv_time(),
+            &channels,
+            &max_abs,
+            max_rel_to_peak,
+            iso18571_min,
+            allow_partial,
+            &out,
+        )?,
+        Command::Hic {
+            file,
+            channels,
+            unit,
+            time,
+            cfc,
+            json,
+        } => {
+            use crate::commands::hic::AccelUnit;
+            let unit = unit.map(|u| match u {
+                UnitChoice::G => AccelUnit::G,
+                UnitChoice::MPerS2 => AccelUnit::MPerS2,
+            });
+            let choice = commands::hic::hic_filter(cfc.map(|c| c.0));
+            commands::hic::execute(&file, &time.csv_time(), &channels, unit, choice, json)?
+        }
+        Command::Filter {
+            file,
+            time,
+            cfc,
+            channels,
+            output,
+        } => commands::filter::execute(&file, &time.csv_time(), cfc, &channels, &output)?,
+        Command::Sweep {
+            sweep,
+            out,
+            jobs,
+            shard,
+            resume,
+        } => commands::sweep::execute(&sweep, &out, jobs.map(|j| j as usize), shard, resume)?,
+        Command::Merge { parts, out } => commands::merge::execute(&parts, &out)?,
+    })
 }

@@ -3,30 +3,39 @@
 //! (RK4 on its Lagrange equations, and the Rapier physics engine) and
 //! compared.
 //!
-//! The flow: [`scenario`] (validated input) → [`model`] (the one model
-//! description both solvers are built from) → [`solver`] (analytic and
-//! engine, with [`model::contact`] detected and resolved the same way in both) →
-//! [`history`] (typed channels, samples, streaming sinks) → [`compare`]
-//! (differences, ISO/TS 18571, verdicts) and [`injury`] (CFC, HIC) →
-//! [`report`] (CSV, JSON, figures, CI reports). [`run`] ties one scenario
-//! together; [`check`] runs many and judges them; [`compare_csv`] judges
-//! two history files; [`sweep`] runs a design of experiments over one
-//! scenario, on one machine or in shards; [`results`] holds what they
-//! produce and the reports read; [`output`] writes it whole (files, sets of
-//! files, folders swapped into place, locks).
+//! The core, lowest layer first: [`history`] (typed channels, samples,
+//! streaming sinks) → [`injury`] (CFC, HIC) → [`io`] and [`output`] (the
+//! file gate, whole writes, folders, locks) → [`scenario`] (validated
+//! input) → [`model`] (the one model description both solvers are built
+//! from) → [`solver`] (analytic and engine, with [`model::contact`]
+//! detected and resolved the same way in both) → [`compare`] (differences,
+//! ISO/TS 18571, verdicts, the outcomes of judged cases) → [`simulate`]
+//! (one run of a scenario in memory: the solvers in lockstep, their
+//! results and comparison, the verdict) → [`sweep`] (a design of
+//! experiments over one scenario, on one machine or in shards). [`error`]
+//! shows an error on one line.
+//!
+//! With the `cli` feature (default): `report` (CSV, JSON, figures, CI
+//! reports), `commands` (one module per command: what it writes and
+//! prints) and `cli` (the command line). Without it the core builds with
+//! neither clap, indicatif nor plotters:
+//! `occupant = { version = "0.1", default-features = false }`.
 
-pub mod check;
+#[cfg(feature = "cli")]
+pub mod cli;
+#[cfg(feature = "cli")]
+pub mod commands;
 pub mod compare;
-pub mod compare_csv;
+pub mod error;
 pub mod history;
 pub mod injury;
 pub mod io;
 pub mod model;
 pub mod output;
+#[cfg(feature = "cli")]
 pub mod report;
-pub mod results;
-pub mod run;
 pub mod scenario;
+pub mod simulate;
 pub mod solver;
 pub mod sweep;
 

@@ -7,8 +7,8 @@ mod common;
 use common::{analytic_samples, assert_close, engine_samples};
 use occupant::Model;
 use occupant::model::contact::ContactEvent;
-use occupant::run::solve;
 use occupant::scenario::{PanelSpec, Scenario};
+use occupant::simulate::solve;
 use occupant::solver::{AnalyticSolver, Solver, SolverKind};
 use std::path::Path;
 
@@ -379,14 +379,14 @@ fn regress_two_panels_both_push() {
     );
     // and by every criterion `check` judges (today's main: FAIL, θ3 at 3.6
     // times its tolerance, the panel that acted switching mid-contact)
-    let run = occupant::run::simulate(
+    let run = occupant::simulate::simulate(
         &s,
-        occupant::run::Selection::Both,
+        occupant::solver::Solvers::Both,
         None,
-        occupant::run::Keep::Histories,
+        occupant::simulate::Keep::Histories,
     )
     .unwrap();
-    let verdict = occupant::run::judge(
+    let verdict = occupant::simulate::judge(
         &s,
         Path::new("two_at_once.toml"),
         &run.results,

@@ -11,8 +11,8 @@ use assert_cmd::Command;
 use common::paper_text;
 use occupant::Model;
 use occupant::history::{Channel, Sample};
-use occupant::run::solve;
 use occupant::scenario::{AnalyticMethod, Scenario};
+use occupant::simulate::solve;
 use occupant::solver::{self, SolverKind};
 use std::path::Path;
 

@@ -8,8 +8,8 @@ mod common;
 use common::{analytic_samples, assert_close};
 use occupant::Model;
 use occupant::model::contact::law::penetration;
-use occupant::run::solve;
 use occupant::scenario::Scenario;
+use occupant::simulate::solve;
 use occupant::solver::SolverKind;
 use std::path::Path;
 

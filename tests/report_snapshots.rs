@@ -7,10 +7,10 @@
 
 use occupant::compare::ChannelComparison;
 use occupant::compare::iso18571::{Grade, Rating};
+use occupant::compare::outcome::{Case, CaseError, JudgedCase, Outcome, Status};
 use occupant::compare::verdict::CaseVerdict;
 use occupant::model::contact::ContactEvent;
 use occupant::report::check::{channel_table, junit, summary_table};
-use occupant::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use occupant::scenario::Tolerances;
 use std::path::Path;
 
@@ -60,7 +60,7 @@ fn contact(t_s: f64, closing: f64) -> ContactEvent {
 
 /// Three cases: one within every tolerance, one with a channel past its
 /// absolute tolerance and a contact too late, one whose run failed.
-fn outcome() -> CheckReport {
+fn outcome() -> Outcome {
     let criteria = Tolerances {
         max_abs: vec![("theta3_rad".into(), 5e-4)],
         max_rel_to_peak: 5e-4,
@@ -108,18 +108,18 @@ fn outcome() -> CheckReport {
         )),
     );
     let judged = |verdict| {
-        CaseOutcome::Judged(JudgedCase {
+        Case::Judged(JudgedCase {
             verdict,
             figures: vec!["fig4_x1.svg".into()],
         })
     };
-    let errored = CaseOutcome::Errored(CaseError {
+    let errored = Case::Errored(CaseError {
         name: "diverging".into(),
         source: "scenarios/diverging.toml".into(),
         message: "analytic solver: the state is non-finite at t = 0.003 s <&>".into(),
     });
-    CheckReport {
-        title: occupant::results::CHECK_TITLE,
+    Outcome {
+        title: occupant::compare::outcome::CHECK_TITLE,
         cases: vec![judged(good), judged(bad), errored],
     }
 }
@@ -140,7 +140,7 @@ fn snapshot(name: &str, actual: &str) {
 fn regress_markdown_tables() {
     let outcome = outcome();
     let mut text = summary_table(&outcome.cases);
-    for case in outcome.cases.iter().filter_map(CaseOutcome::verdict) {
+    for case in outcome.cases.iter().filter_map(Case::verdict) {
         text.push('\n');
         text.push_str(&channel_table(case));
     }
@@ -155,7 +155,7 @@ fn regress_junit_xml() {
 #[test]
 fn verdicts_of_the_fixed_comparison() {
     let o = outcome();
-    let statuses: Vec<Status> = o.cases.iter().map(CaseOutcome::status).collect();
+    let statuses: Vec<Status> = o.cases.iter().map(Case::status).collect();
     assert_eq!(statuses, [Status::Pass, Status::Fail, Status::Error]);
     assert_eq!(
         o.status(),

@@ -10,8 +10,9 @@ use common::assert_close;
 use occupant::history::{Channel, Sample};
 use occupant::model::Model;
 use occupant::model::contact::law::{penetration, response_by_rate};
-use occupant::run::{Keep, Selection, simulate};
 use occupant::scenario::Scenario;
+use occupant::simulate::{Keep, simulate};
+use occupant::solver::Solvers;
 use std::path::{Path, PathBuf};
 use tempfile::TempDir;
 
@@ -127,7 +128,7 @@ fn scenario(text: &str) -> Scenario {
 
 /// Both solvers' histories at the output times.
 fn histories(s: &Scenario) -> (Vec<Sample>, Vec<Sample>) {
-    let mut h = simulate(s, Selection::Both, None, Keep::Histories)
+    let mut h = simulate(s, Solvers::Both, None, Keep::Histories)
         .expect("the run succeeds")
         .histories;
     let engine = h.pop().unwrap();
@@ -211,7 +212,7 @@ fn val_contact_force_off_the_cg_does_work_not_energy_in_both_solvers() {
         // error about F·v·dt/2 at the kink, 0.02 J).
         let mut fine = s.clone();
         fine.simulation.output_interval_s = 1e-6;
-        let a_fine = simulate(&fine, Selection::Analytic, None, Keep::Histories)
+        let a_fine = simulate(&fine, Solvers::Analytic, None, Keep::Histories)
             .unwrap()
             .histories
             .remove(0);
@@ -415,7 +416,7 @@ fn regress_no_contact_is_reported_after_the_end_of_the_run() {
             ("simulation.output_interval_s", "1e-5"),
         ],
     ));
-    let r = simulate(&s, Selection::Both, None, Keep::Figures)
+    let r = simulate(&s, Solvers::Both, None, Keep::Figures)
         .unwrap()
         .results;
     for (name, result) in [("analytic", r.analytic), ("engine", r.engine)] {
@@ -439,7 +440,7 @@ fn val_the_hic_does_not_depend_on_the_output_interval() {
             "paper_impact",
             &[("simulation.output_interval_s", interval)],
         ));
-        let r = simulate(&s, Selection::Both, None, Keep::Histories).unwrap();
+        let r = simulate(&s, Solvers::Both, None, Keep::Histories).unwrap();
         let rows = r.histories[0].len();
         (
             r.results.analytic.unwrap().injury.unwrap(),

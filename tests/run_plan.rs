@@ -805,11 +805,11 @@ fn pulse_angles(
     s.head = None;
     s.panels.clear();
     s.analytic.method = method;
-    occupant::run::simulate(
+    occupant::simulate::simulate(
         &s,
-        occupant::run::Selection::Analytic,
+        occupant::solver::Solvers::Analytic,
         None,
-        occupant::run::Keep::Histories,
+        occupant::simulate::Keep::Histories,
     )
     .map(|sim| sim.histories[0].clone())
     .map_err(|e| e.to_string())

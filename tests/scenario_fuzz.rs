@@ -13,9 +13,10 @@
 //! are.
 
 use occupant::model::Model;
-use occupant::run::{Keep, Selection, simulate};
 use occupant::scenario::{Scenario, ScenarioError};
+use occupant::simulate::{Keep, simulate};
 use occupant::solver::SolverKind;
+use occupant::solver::Solvers;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 use std::collections::BTreeSet;
@@ -238,9 +239,9 @@ fn every_mutated_scenario_loads_or_is_refused_cleanly() {
                             short.analytic.dt_s = short.analytic.dt_s.min(short.simulation.t_end_s);
                             short.engine.dt_s = short.engine.dt_s.min(short.simulation.t_end_s);
                             let selection = if loaded.get() % 20 == 0 {
-                                Selection::Both
+                                Solvers::Both
                             } else {
-                                Selection::Analytic
+                                Solvers::Analytic
                             };
                             if let Err(e) = simulate(&short, selection, None, Keep::Figures) {
                                 let m = e.to_string();

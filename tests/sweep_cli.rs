@@ -699,7 +699,7 @@ fn the_example_sweep_loads_and_check_does_not_take_it_for_a_scenario() {
     assert_eq!(s.len(), 45, "3 × 3 × 5 runs");
     s.validate(occupant::sweep::Shard::WHOLE)
         .expect("every run of the example is valid");
-    let files = occupant::check::scenario_files(&[root.join("scenarios")]).unwrap();
+    let files = occupant::commands::check::scenario_files(&[root.join("scenarios")]).unwrap();
     assert!(!files.is_empty());
     assert!(
         files

@@ -4,9 +4,12 @@
 
 pub mod coverage;
 pub mod iso18571;
+pub mod outcome;
+pub mod results;
 pub mod verdict;
 
 pub use coverage::{Coverage, CoverageError};
+pub use results::{Comparison, Results};
 
 use crate::history::{Channel, Sample};
 use crate::injury::InjuryFigures;

@@ -2,7 +2,6 @@
 
 pub mod cfc;
 pub mod hic;
-pub mod tools;
 
 use crate::compare::iso18571::{grid_10khz, resample};
 use crate::history::Sample;

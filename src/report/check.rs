@@ -6,9 +6,9 @@
 
 use super::animation::{ANIMATION_FILE, Animation};
 use super::summary::ScenarioFile;
+use crate::compare::outcome::{Case, CaseError, JudgedCase, Outcome, Status};
 use crate::compare::verdict::{CaseVerdict, ChannelVerdict, LimitKind};
 use crate::output::{OutputError, remove_files, write_set};
-use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use serde::Serialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -49,14 +49,14 @@ fn cell(s: &str) -> String {
 
 /// The one-row-per-case table; an errored case has a row with its verdict
 /// and no figures.
-pub fn summary_table(cases: &[CaseOutcome]) -> String {
+pub fn summary_table(cases: &[Case]) -> String {
     let mut out = String::new();
     out.push_str("| case | contact t ref. [ms] | contact t cand. [ms] | Δt [s] | closing speed ref. [m/s] | closing speed cand. [m/s] | worst channel: error / tolerance | lowest ISO 18571 | verdict |\n");
     out.push_str("|---|---|---|---|---|---|---|---|---|\n");
     for outcome in cases {
         let case = match outcome {
-            CaseOutcome::Judged(j) => &j.verdict,
-            CaseOutcome::Errored(e) => {
+            Case::Judged(j) => &j.verdict,
+            Case::Errored(e) => {
                 let _ = writeln!(
                     out,
                     "| {} | – | – | – | – | – | – | – | {} |",
@@ -242,7 +242,7 @@ fn case_failures(case: &CaseVerdict) -> String {
 }
 
 /// "pass (3 cases: 3 passed, 0 failed, 0 errored)".
-fn verdict_line(report: &CheckReport) -> String {
+fn verdict_line(report: &Outcome) -> String {
     format!(
         "{} ({} case{}: {})",
         status_word(report.status()),
@@ -276,7 +276,7 @@ fn span_text(c: &crate::compare::Coverage) -> String {
     text
 }
 
-fn heading(report: &CheckReport) -> String {
+fn heading(report: &Outcome) -> String {
     format!("# {}: {}\n\n", report.title, verdict_line(report))
 }
 
@@ -286,7 +286,7 @@ fn error_paragraph(e: &CaseError) -> String {
 }
 
 /// `report.md`; figures linked relative to the report.
-pub fn markdown(report: &CheckReport) -> String {
+pub fn markdown(report: &Outcome) -> String {
     let mut out = heading(report);
     out.push_str(&summary_table(&report.cases));
     for outcome in &report.cases {
@@ -294,8 +294,8 @@ pub fn markdown(report: &CheckReport) -> String {
             verdict: case,
             figures,
         } = match outcome {
-            CaseOutcome::Judged(j) => j,
-            CaseOutcome::Errored(e) => {
+            Case::Judged(j) => j,
+            Case::Errored(e) => {
                 let _ = write!(
                     out,
                     "\n## {}: {}\n\n{}",
@@ -348,12 +348,12 @@ pub fn markdown(report: &CheckReport) -> String {
 /// case table, and for every case that did not pass its failing channels or
 /// its error. No figures: GitHub cannot show images linked by relative
 /// paths, and they are in `report.html`.
-pub fn step_summary(report: &CheckReport) -> String {
+pub fn step_summary(report: &Outcome) -> String {
     let mut out = format!("## {}: {}\n\n", report.title, verdict_line(report));
     out.push_str(&summary_table(&report.cases));
     for outcome in &report.cases {
         match outcome {
-            CaseOutcome::Judged(JudgedCase { verdict: case, .. }) if !case.pass => {
+            Case::Judged(JudgedCase { verdict: case, .. }) if !case.pass => {
                 let _ = writeln!(
                     out,
                     "\n### {}: {}\n\n{} against {}; source: {}\n",
@@ -388,7 +388,7 @@ pub fn step_summary(report: &CheckReport) -> String {
                     let _ = writeln!(out, "- {f}");
                 }
             }
-            CaseOutcome::Errored(e) => {
+            Case::Errored(e) => {
                 let _ = write!(
                     out,
                     "\n### {}: {}\n\n{}",
@@ -397,7 +397,7 @@ pub fn step_summary(report: &CheckReport) -> String {
                     error_paragraph(e)
                 );
             }
-            CaseOutcome::Judged(_) => {}
+            Case::Judged(_) => {}
         }
     }
     let _ = writeln!(
@@ -414,7 +414,7 @@ fn escape_xml(s: &str) -> String {
 /// `junit.xml`: a test suite per case, a test case per channel (and one for
 /// the contact and one for the impact), failures with their figures; an
 /// errored case is a suite with one test case `run` holding an `<error>`.
-pub fn junit(report: &CheckReport) -> String {
+pub fn junit(report: &Outcome) -> String {
     let tests_of = |c: &CaseVerdict| {
         c.channels.len() + usize::from(c.contact.is_some()) + usize::from(c.injury.is_some())
     };
@@ -431,7 +431,7 @@ pub fn junit(report: &CheckReport) -> String {
     let failed: usize = report
         .cases
         .iter()
-        .filter_map(CaseOutcome::verdict)
+        .filter_map(Case::verdict)
         .map(failures_of)
         .sum();
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -443,8 +443,8 @@ pub fn junit(report: &CheckReport) -> String {
     );
     for outcome in &report.cases {
         let case = match outcome {
-            CaseOutcome::Judged(j) => &j.verdict,
-            CaseOutcome::Errored(e) => {
+            Case::Judged(j) => &j.verdict,
+            Case::Errored(e) => {
                 let name = escape_xml(&e.name);
                 let _ = writeln!(
                     out,
@@ -531,7 +531,7 @@ fn html_table(markdown: &str) -> String {
 /// `report.html`: self-contained, every figure inline, read from
 /// `out_dir/<case>/<figure>` for exactly the figures each case wrote (a
 /// figure that cannot be read is an error, not a silent gap).
-pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError> {
+pub fn html(report: &Outcome, out_dir: &Path) -> Result<String, OutputError> {
     let mut out =         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>TITLE</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail, td.error { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\np.error { color: #b00; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\ndiv.animation svg { max-width: 720px; height: auto; border: 1px solid #ddd; }\ninput.animation-slider { width: 600px; }\n</style>\n</head>\n<body>\n"
         .replacen("TITLE", &escape_xml(report.title), 1);
     let title = heading(report);
@@ -546,8 +546,8 @@ pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError>
             verdict: case,
             figures,
         } = match outcome {
-            CaseOutcome::Judged(j) => j,
-            CaseOutcome::Errored(e) => {
+            Case::Judged(j) => j,
+            Case::Errored(e) => {
                 let _ = writeln!(
                     out,
                     "<h2 id=\"{0}\">{0}: {1}</h2>\n<p class=\"error\">{2}</p>",
@@ -663,18 +663,18 @@ struct CheckSummary<'a> {
 }
 
 /// `summary.json`: every figure, verdict and error.
-pub fn summary_json(report: &CheckReport) -> String {
+pub fn summary_json(report: &Outcome) -> String {
     let cases = report
         .cases
         .iter()
         .map(|c| match c {
-            CaseOutcome::Judged(j) => CaseSummary::Judged {
+            Case::Judged(j) => CaseSummary::Judged {
                 status: c.status().name(),
                 verdict: &j.verdict,
                 file: ScenarioFile::existing(Path::new(&j.verdict.source)),
                 figures: &j.figures,
             },
-            CaseOutcome::Errored(e) => CaseSummary::Errored {
+            Case::Errored(e) => CaseSummary::Errored {
                 status: c.status().name(),
                 name: &e.name,
                 source: &e.source,
@@ -703,7 +703,7 @@ pub fn remove_reports(out_dir: &Path) -> Result<(), OutputError> {
 
 /// Writes the four reports into `out_dir` as one set: the old set is
 /// removed first, and the new one is there whole or not at all.
-pub fn write_check_reports(report: &CheckReport, out_dir: &Path) -> Result<(), OutputError> {
+pub fn write_check_reports(report: &Outcome, out_dir: &Path) -> Result<(), OutputError> {
     let md = markdown(report);
     let html = html(report, out_dir)?;
     let junit = junit(report);
@@ -722,7 +722,7 @@ pub fn write_check_reports(report: &CheckReport, out_dir: &Path) -> Result<(), O
 
 /// Appends the [`step_summary`] to `path` (what `$GITHUB_STEP_SUMMARY`
 /// names).
-pub fn append_step_summary(path: &Path, report: &CheckReport) -> Result<(), OutputError> {
+pub fn append_step_summary(path: &Path, report: &Outcome) -> Result<(), OutputError> {
     use std::io::Write as _;
     std::fs::OpenOptions::new()
         .create(true)

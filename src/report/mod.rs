@@ -9,4 +9,5 @@ pub mod iso_mme;
 pub mod plots;
 pub mod poses;
 pub mod summary;
+pub mod sweep;
 pub mod table;

@@ -1,11 +1,12 @@
 //! `summary.json`: one serde record per run, unit-suffixed keys.
 
+use crate::compare::Comparison;
 use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
 use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
 use crate::model::contact::ContactEvent;
-use crate::results::{Comparison, SolverResult};
 use crate::scenario::{AnalyticMethod, Scenario};
+use crate::solver::SolverResult;
 use serde::Serialize;
 use std::path::Path;
 

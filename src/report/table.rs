@@ -3,10 +3,10 @@
 //! `occupant check` and `compare` the verdicts.
 
 use super::summary::{RunSummary, SolverSummary};
+use crate::compare::outcome::{Case, Outcome};
 use crate::compare::verdict::CaseVerdict;
 use crate::history::KeyFigures;
 use crate::model::contact::ContactEvent;
-use crate::results::{CaseOutcome, CheckReport};
 use std::fmt::Write;
 
 fn never_or(x: Option<f64>, scale: f64, digits: usize) -> String {
@@ -205,12 +205,12 @@ pub fn comparison(summary: &RunSummary) -> String {
 /// The verdict of a check: a line per case (pass, FAIL or ERROR, in the
 /// order given), every failure and error, and a closing line counting
 /// them: `3 passed, 1 failed, 1 errored`.
-pub fn check_report(report: &CheckReport) -> String {
+pub fn check_report(report: &Outcome) -> String {
     let mut out = String::new();
     for outcome in &report.cases {
         let case = match outcome {
-            CaseOutcome::Judged(j) => &j.verdict,
-            CaseOutcome::Errored(e) => {
+            Case::Judged(j) => &j.verdict,
+            Case::Errored(e) => {
                 let _ = writeln!(out, "{:<5} {:<24} ({})", "ERROR", e.name, e.source);
                 let _ = writeln!(out, "      {}", e.message);
                 continue;

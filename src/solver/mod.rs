@@ -15,14 +15,17 @@ use crate::history::{HistorySink, OutputGrid, Sample};
 use crate::model::contact::ContactEvent;
 use crate::output::OutputError;
 
-/// Which solver, as named on the command line and in outputs.
+/// One solver, as named in outputs, errors and file names.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum SolverKind {
+    /// The paper's equations of motion, by RK4 or DOP853.
     Analytic,
+    /// The Rapier multibody.
     Engine,
 }
 
 impl SolverKind {
+    /// `analytic` or `engine`.
     pub const fn name(self) -> &'static str {
         match self {
             SolverKind::Analytic => "analytic",
@@ -37,6 +40,79 @@ impl SolverKind {
             SolverKind::Engine => "engine.dt_s",
         }
     }
+}
+
+/// Which solvers a run uses: the one selection of `run --solver`, a sweep
+/// file's `solvers` and the library's [`simulate`](crate::simulate::simulate).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum Solvers {
+    /// the paper's equations of motion, by RK4 or DOP853 (`[analytic] method`)
+    Analytic,
+    /// Rapier multibody (rigid bodies, prismatic and revolute joints with springs)
+    Engine,
+    /// both, side by side, with the comparison
+    Both,
+}
+
+impl Solvers {
+    /// The solvers that run, analytic first.
+    pub fn kinds(self) -> &'static [SolverKind] {
+        match self {
+            Solvers::Analytic => &[SolverKind::Analytic],
+            Solvers::Engine => &[SolverKind::Engine],
+            Solvers::Both => &[SolverKind::Analytic, SolverKind::Engine],
+        }
+    }
+
+    /// The selection of one solver.
+    pub fn only(kind: SolverKind) -> Solvers {
+        match kind {
+            SolverKind::Analytic => Solvers::Analytic,
+            SolverKind::Engine => Solvers::Engine,
+        }
+    }
+
+    /// The selection by its name in files and on the command line.
+    pub fn named(name: &str) -> Option<Solvers> {
+        [Solvers::Analytic, Solvers::Engine, Solvers::Both]
+            .into_iter()
+            .find(|s| s.name() == name)
+    }
+
+    /// `analytic`, `engine` or `both`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Solvers::Analytic => "analytic",
+            Solvers::Engine => "engine",
+            Solvers::Both => "both",
+        }
+    }
+
+    /// The analytic solver runs.
+    pub fn analytic(self) -> bool {
+        self != Solvers::Engine
+    }
+
+    /// The engine runs.
+    pub fn engine(self) -> bool {
+        self != Solvers::Analytic
+    }
+}
+
+/// What one solver produced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolverResult {
+    /// The key figures of its history.
+    pub figures: crate::history::KeyFigures,
+    /// The head's first contact with a panel, if any.
+    pub contact: Option<ContactEvent>,
+    /// Under a `[contact]` law: HIC and the impact's figures.
+    pub injury: Option<crate::injury::InjuryFigures>,
+    /// The engine with Richardson extrapolation: where it stopped
+    /// extrapolating (its pair parted) and went on with the run at dt/2
+    /// alone; `None` when it held throughout (and for one run).
+    pub richardson_stop: Option<RichardsonStop>,
 }
 
 /// What a failed integration should change: a fixed step, or DOP853's

@@ -111,30 +111,3 @@ impl SweepError {
         }
     }
 }
-
-/// At the binary's boundary a sweep error is one of `run`'s: output errors
-/// stay typed, the rest become an input error on the same path with the
-/// same message.
-impl From<SweepError> for crate::run::Error {
-    fn from(e: SweepError) -> Self {
-        match e {
-            SweepError::Output(o) => crate::run::Error::Output(o),
-            SweepError::Syntax {
-                file,
-                line,
-                column,
-                message,
-            } => crate::run::Error::Input {
-                path: PathBuf::from(format!("{}:{line}:{column}", file.display())),
-                message: format!("TOML syntax error: {message}"),
-            },
-            other => {
-                let path = other.path().to_owned();
-                let text = crate::sweep::one_line(&other);
-                let prefix = format!("{}: ", path.display());
-                let message = text.strip_prefix(&prefix).unwrap_or(&text).to_owned();
-                crate::run::Error::Input { path, message }
-            }
-        }
-    }
-}

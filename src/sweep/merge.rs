@@ -16,7 +16,7 @@ use super::design::{Design, Range, Spacing};
 use super::file::{self, Solvers};
 use super::rows::{self, ERROR, OK, RowReader};
 use super::summary::{SweepSummary, Timing};
-use super::{REPORT_FILE, RUNS_FILE, SUMMARY_FILE, Shard, SweepError};
+use super::{RUNS_FILE, SUMMARY_FILE, Shard, SweepError};
 use crate::output::{AtomicFile, Lock, OutputError, write_atomic};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -338,8 +338,19 @@ impl Rows {
 }
 
 /// Merges the shards in `parts` (each a `<out>/<name>/` folder) into
-/// `<out_dir>/<name>/`.
+/// `<out_dir>/<name>/`: `runs.csv` and `summary.json`, no report (see
+/// [`merge_with_report`]).
 pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepError> {
+    merge_with_report(parts, out_dir, &|_, _| Ok(()))
+}
+
+/// [`merge`], with the report written by `report` as an unsharded sweep
+/// writes it (`occupant merge`).
+pub fn merge_with_report(
+    parts: &[PathBuf],
+    out_dir: &Path,
+    report: super::runner::WriteReport<'_>,
+) -> Result<MergeOutcome, SweepError> {
     let started = Instant::now();
     if parts.is_empty() {
         return Err(refuse(out_dir, "no part to merge"));
@@ -494,7 +505,7 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         error,
         ..base
     };
-    super::report::write(&folder, &summary)?;
+    report(&folder, &summary)?;
     summary.timing = Timing {
         // the parts ran side by side: the longest part is the wall time
         elapsed_s: most(|t| t.elapsed_s) + started.elapsed().as_secs_f64(),
@@ -509,6 +520,5 @@ pub fn merge(parts: &[PathBuf], out_dir: &Path) -> Result<MergeOutcome, SweepErr
         parts: Some(timings),
     };
     write_atomic(&folder.join(SUMMARY_FILE), summary.to_json().as_bytes())?;
-    debug_assert!(folder.join(REPORT_FILE).exists());
     Ok(MergeOutcome { folder, summary })
 }

@@ -6,18 +6,17 @@
 //! parameters; the [`design`] says which values run i takes; [`vary`]
 //! writes them into the base scenario's TOML and validates the result as any
 //! scenario; every run of the folder is validated before the first one
-//! starts. The runs go through [`run::solve`] (figures
+//! starts. The runs go through [`simulate::solve`] (figures
 //! only, nothing written, no history kept) in a rayon pool, and their rows
 //! ([`rows`]) are appended to `runs.csv` in run order as they finish
-//! ([`runner`]). [`summary`] and [`report`] are written last, from
-//! `runs.csv` itself, so a merge ([`merge`]) of shards writes the same bytes.
+//! ([`runner`]). [`summary`] and the report (rendered by the command) are
+//! written last, from `runs.csv` itself, so a merge ([`merge`]) of shards writes the same bytes.
 
 pub mod design;
 mod error;
 pub mod file;
 pub mod fingerprint;
 pub mod merge;
-pub mod report;
 pub mod rows;
 pub mod runner;
 pub mod summary;
@@ -26,10 +25,10 @@ pub mod vary;
 pub use error::SweepError;
 pub use file::{Solvers, SweepFile};
 pub use fingerprint::Fingerprint;
-pub use runner::{Options, Progress, SweepOutcome, sweep};
+pub use runner::{Options, Progress, SweepOutcome, WriteReport, sweep, sweep_with_report};
 
-use crate::run::{self, Keep, Selection};
 use crate::scenario::{Scenario, ScenarioError};
+use crate::simulate::{self, Keep};
 use crate::solver::SolverKind;
 use design::Design;
 use file::Values;
@@ -47,7 +46,7 @@ pub const FIGURES_DIR: &str = "figures";
 
 /// An error and its causes on one line (a row's `message`).
 pub fn one_line(e: &dyn std::error::Error) -> String {
-    crate::results::error_chain(e)
+    crate::error::error_chain(e)
         .split_whitespace()
         .collect::<Vec<_>>()
         .join(" ")
@@ -287,40 +286,46 @@ impl Sweep {
 }
 
 /// A run of `scenario` with the selected solvers: the figures only, as
-/// [`run::solve`] computes them for `occupant run` (no file written, no
+/// [`simulate::solve`] computes them for `occupant run` (no file written, no
 /// history kept); with both, the engine judged against the analytic
 /// solver as `occupant check` judges it.
 pub fn outcome_of(scenario: &Scenario, solvers: Solvers) -> Outcome {
     let result = match solvers {
-        Solvers::Analytic => run::solve(scenario, SolverKind::Analytic).map(|a| Outcome::Ok {
+        Solvers::Analytic => simulate::solve(scenario, SolverKind::Analytic).map(|a| Outcome::Ok {
             analytic: Some(a),
             engine: None,
             pass: None,
         }),
-        Solvers::Engine => run::solve(scenario, SolverKind::Engine).map(|e| Outcome::Ok {
+        Solvers::Engine => simulate::solve(scenario, SolverKind::Engine).map(|e| Outcome::Ok {
             analytic: None,
             engine: Some(e),
             pass: None,
         }),
         Solvers::Both => {
             // the engine judged by the one judge `run` and `check` use
-            let judged = run::simulate(scenario, Selection::Both, None, Keep::Histories)
-                .map_err(run::Error::from)
-                .and_then(|s| {
-                    let verdict = run::judge(
-                        scenario,
-                        &scenario.file,
-                        &s.results,
-                        &s.histories[0],
-                        &s.histories[1],
-                    )?;
-                    Ok(Outcome::Ok {
-                        analytic: s.results.analytic,
-                        engine: s.results.engine,
-                        pass: Some(verdict.pass),
-                    })
-                });
-            return judged.unwrap_or_else(|e| Outcome::Error(one_line(&e)));
+            let judged = simulate::simulate(
+                scenario,
+                crate::solver::Solvers::Both,
+                None,
+                Keep::Histories,
+            )
+            .map_err(|e| one_line(&e))
+            .and_then(|s| {
+                let verdict = simulate::judge(
+                    scenario,
+                    &scenario.file,
+                    &s.results,
+                    &s.histories[0],
+                    &s.histories[1],
+                )
+                .map_err(|e| one_line(&e))?;
+                Ok(Outcome::Ok {
+                    analytic: s.results.analytic,
+                    engine: s.results.engine,
+                    pass: Some(verdict.pass),
+                })
+            });
+            return judged.unwrap_or_else(Outcome::Error);
         }
     };
     result.unwrap_or_else(|e| Outcome::Error(one_line(&e)))

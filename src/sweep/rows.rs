@@ -3,7 +3,7 @@
 //! shortest text that reads back to the same f64, as in the histories).
 
 use super::file::Solvers;
-use crate::run::SolverResult;
+use crate::solver::SolverResult;
 
 /// A figure of one solver's run, under its name in `runs.csv`. They are the
 /// figures of the run's `summary.json` (`peak_head_g` is its

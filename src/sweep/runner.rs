@@ -92,9 +92,24 @@ fn resume_error(path: &Path, message: impl Into<String>) -> SweepError {
     }
 }
 
-/// Runs the sweep (or its shard) and writes `runs.csv`, `summary.json` and
-/// the report into `<out>/<name>/`.
+/// Writes a sweep's report into its folder, from the complete `runs.csv`
+/// and the summary, before the summary's timing is written: the command
+/// gives the renderer (`report::sweep::write`); the core renders nothing.
+pub type WriteReport<'a> = &'a dyn Fn(&Path, &SweepSummary) -> Result<(), SweepError>;
+
+/// Runs the sweep (or its shard) and writes `runs.csv` and `summary.json`
+/// into `<out>/<name>/`; no report (see [`sweep_with_report`]).
 pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutcome, SweepError> {
+    sweep_with_report(options, progress, &|_, _| Ok(()))
+}
+
+/// [`sweep`], with the report written by `report` when the rows are
+/// complete (`occupant sweep`'s `report.html` and its figures).
+pub fn sweep_with_report(
+    options: &Options,
+    progress: &dyn Fn(Progress),
+    report: WriteReport<'_>,
+) -> Result<SweepOutcome, SweepError> {
     let started = Instant::now();
     let sweep = Sweep::load(&options.sweep)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
@@ -185,7 +200,7 @@ pub fn sweep(options: &Options, progress: &dyn Fn(Progress)) -> Result<SweepOutc
     summary.complete = tally.rows == total;
     summary.ok = tally.ok;
     summary.error = tally.error;
-    super::report::write(&folder, &summary)?;
+    report(&folder, &summary)?;
     summary.timing = Timing {
         elapsed_s: started.elapsed().as_secs_f64(),
         running_s,

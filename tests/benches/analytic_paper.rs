@@ -13,8 +13,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use occupant::Model;
 use occupant::history::{HistorySink, Sample};
 use occupant::output::OutputError;
-use occupant::run::solve;
 use occupant::scenario::{AnalyticMethod, Scenario};
+use occupant::simulate::solve;
 use occupant::solver::{self, SolverKind};
 use std::hint::black_box;
 

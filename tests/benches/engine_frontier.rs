@@ -4,7 +4,7 @@
 //!
 //! For each scenario the analytic solver runs once, as the scenario sets it,
 //! as the reference; then the engine runs at every setting of the grid and
-//! is judged as `occupant check` judges it (`run::judge`, the scenario's
+//! is judged as `occupant check` judges it (`simulate::judge`, the scenario's
 //! `[tolerance]`): the worst channel's error over its tolerance (and which
 //! channel), θ3's largest difference in rad, under a contact law the HIC15
 //! and peak head acceleration relative differences, and whether the whole
@@ -28,10 +28,9 @@
 //! nothing.
 
 use occupant::history::Sample;
-use occupant::results::SolverResult;
-use occupant::run::{self, Keep, Selection};
 use occupant::scenario::Scenario;
-use occupant::solver::RunError;
+use occupant::simulate::{self, Keep};
+use occupant::solver::{RunError, SolverResult, Solvers};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -182,7 +181,7 @@ fn main() {
 /// Every setting of the grid on one scenario, its costs relative to the
 /// default and its Pareto front marked.
 fn scenario_rows(scenario: &Scenario, file: &Path, dts: &[f64]) -> Vec<Row> {
-    let reference = run::simulate(scenario, Selection::Analytic, None, Keep::Histories)
+    let reference = simulate::simulate(scenario, Solvers::Analytic, None, Keep::Histories)
         .unwrap_or_else(|e| panic!("{}: analytic reference: {e}", scenario.name));
     let reference_result = reference
         .results
@@ -270,7 +269,7 @@ fn measure(
     let mut last = None;
     for _ in 0..TIMED_RUNS {
         let start = Instant::now();
-        match run::simulate(&s, Selection::Engine, None, Keep::Histories) {
+        match simulate::simulate(&s, Solvers::Engine, None, Keep::Histories) {
             Ok(sim) => {
                 costs.push(start.elapsed().as_secs_f64());
                 last = Some(sim);
@@ -283,8 +282,8 @@ fn measure(
     let sim = last.expect("the engine ran");
     let engine = sim.results.engine.clone().expect("the engine ran");
     let engine_history = &sim.histories[0];
-    let results = run::pair((reference.0.clone(), reference.1), (engine, engine_history));
-    let verdict = match run::judge(&s, file, &results, reference.1, engine_history) {
+    let results = simulate::pair((reference.0.clone(), reference.1), (engine, engine_history));
+    let verdict = match simulate::judge(&s, file, &results, reference.1, engine_history) {
         Ok(v) => v,
         Err(e) => return Outcome::Failed(e.to_string()),
     };

@@ -7,8 +7,8 @@
 //! there: Richardson at 1.25e-5 s, 1 substep).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use occupant::run::solve;
 use occupant::scenario::Scenario;
+use occupant::simulate::solve;
 use occupant::solver::SolverKind;
 use std::hint::black_box;
 

@@ -3,10 +3,10 @@
 //! channel pair, one scenario's whole check, and the reports of a check.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use occupant::check::check_scenario;
+use occupant::commands::check::check_scenario;
 use occupant::compare::iso18571::rate;
+use occupant::compare::outcome::{Case, Outcome};
 use occupant::report::check::write_check_reports;
-use occupant::results::{CaseOutcome, CheckReport};
 use occupant::scenario::Scenario;
 use std::hint::black_box;
 use std::path::Path;
@@ -27,9 +27,9 @@ fn reports(c: &mut Criterion) {
         b.iter(|| check_scenario(&scenario, Path::new("paper.toml"), dir.path()).unwrap())
     });
     let case = check_scenario(&scenario, Path::new("paper.toml"), dir.path()).unwrap();
-    let report = CheckReport {
-        title: occupant::results::CHECK_TITLE,
-        cases: vec![CaseOutcome::Judged(case)],
+    let report = Outcome {
+        title: occupant::compare::outcome::CHECK_TITLE,
+        cases: vec![Case::Judged(case)],
     };
     group.bench_function("check_paper_reports", |b| {
         b.iter(|| write_check_reports(black_box(&report), dir.path()).unwrap())

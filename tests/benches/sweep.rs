@@ -2,13 +2,13 @@
 //! sweep executed and their rows written (to memory), as `occupant sweep`
 //! runs them after validation. `sweep_paper`: the paper scenario with its
 //! panel, no contact law; `sweep_paper_impact`: `paper_impact`, through the
-//! impact with the HIC. `*/solve_only`: the same runs' `run::solve` alone,
+//! impact with the HIC. `*/solve_only`: the same runs' `simulate::solve` alone,
 //! on scenarios built beforehand, one thread: what the sweep adds is the
 //! difference to `jobs_1`. `sweep_validate_*`: building and validating
 //! every run's scenario, the pass made before anything runs.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use occupant::run::solve;
+use occupant::simulate::solve;
 use occupant::solver::SolverKind;
 use occupant::sweep::{Shard, Sweep, runner::run_rows};
 use std::hint::black_box;

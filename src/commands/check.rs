@@ -1,5 +1,5 @@
 //! `occupant check`: cases run, compared, judged against their tolerances,
-//! and reported for CI (`occupant compare` is in [`crate::compare_csv`]).
+//! and reported for CI (`occupant compare` is in [`super::compare`]).
 //!
 //! Exit-code contract (see `main.rs`): 0 when every case is within its
 //! tolerances, 1 when any is not, 2 when any case errored or the check could
@@ -7,13 +7,15 @@
 //! that cannot be written) is reported as errored beside the others; only
 //! invalid input (a scenario file, the paths) stops a check before it runs.
 
+use super::Error;
+use super::run;
+use crate::compare::outcome::{Case, CaseError, JudgedCase, Outcome, Status};
 use crate::history::{Channel, Sample};
 use crate::output::{Command, Lock, OnError, OutputError, Owner, write_atomic};
-use crate::report::plots;
-pub use crate::results::CheckOutcome;
-use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase};
-use crate::run::{self, Error, Keep, Selection};
+use crate::report::{plots, table};
 use crate::scenario::Scenario;
+use crate::simulate::Keep;
+use crate::solver::{SolverResult, Solvers};
 use rayon::prelude::*;
 use std::num::NonZeroUsize;
 use std::path::{Path, PathBuf};
@@ -97,7 +99,7 @@ pub fn check(
     out_dir: &Path,
     jobs: NonZeroUsize,
     progress: &(dyn Fn(&str) + Sync),
-) -> Result<CheckReport, Error> {
+) -> Result<Outcome, Error> {
     check_exporting(paths, out_dir, jobs, false, progress)
 }
 
@@ -110,7 +112,7 @@ pub fn check_exporting(
     jobs: NonZeroUsize,
     iso_mme: bool,
     progress: &(dyn Fn(&str) + Sync),
-) -> Result<CheckReport, Error> {
+) -> Result<Outcome, Error> {
     let files = scenario_files(paths)?;
     // Every file is read, validated and held against the solvers' limits
     // before anything runs.
@@ -121,7 +123,7 @@ pub fn check_exporting(
         // the scenario's own run plan, as `occupant run` resolves it
         let loaded = Scenario::load(&f).and_then(|s| {
             let model = crate::model::Model::from_scenario(&s);
-            crate::solver::limits::check(&s, &model, Selection::Both.kinds())?;
+            crate::solver::limits::check(&s, &model, Solvers::Both.kinds())?;
             if iso_mme {
                 crate::report::iso_mme::check_export_size(&s)?;
             }
@@ -177,8 +179,8 @@ pub fn check_exporting(
             })
             .collect::<Vec<_>>()
     });
-    let report = CheckReport {
-        title: crate::results::CHECK_TITLE,
+    let report = Outcome {
+        title: crate::compare::outcome::CHECK_TITLE,
         cases,
     };
     crate::report::check::write_check_reports(&report, out_dir)?;
@@ -188,9 +190,9 @@ pub fn check_exporting(
 /// One case, never an error: a run that fails is an errored case (its old
 /// folder removed, so nothing of an earlier check stands beside this
 /// check's report). A panic is caught and reported the same way.
-fn check_case(scenario: &Scenario, source: &Path, out_dir: &Path, iso_mme: bool) -> CaseOutcome {
+fn check_case(scenario: &Scenario, source: &Path, out_dir: &Path, iso_mme: bool) -> Case {
     let errored = |e: &dyn std::error::Error| {
-        CaseOutcome::Errored(CaseError::new(
+        Case::Errored(CaseError::new(
             &scenario.name,
             &source.display().to_string(),
             e,
@@ -200,7 +202,7 @@ fn check_case(scenario: &Scenario, source: &Path, out_dir: &Path, iso_mme: bool)
         judge_scenario(scenario, source, out_dir, OnError::RemoveOld, iso_mme)
     }));
     match run {
-        Ok(Ok(judged)) => CaseOutcome::Judged(judged),
+        Ok(Ok(judged)) => Case::Judged(judged),
         Ok(Err(e)) => errored(&e),
         Err(panic) => {
             let what = panic
@@ -245,14 +247,14 @@ fn judge_scenario(
             scenario,
             source,
             folder,
-            Selection::Both,
+            Solvers::Both,
             Keep::Histories,
             iso_mme,
             &|_| {},
         )?;
         let (analytic, engine) = (&histories[0], &histories[1]);
-        let verdict = run::judge(scenario, source, &results, analytic, engine)?;
-        let contact_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
+        let verdict = crate::simulate::judge(scenario, source, &results, analytic, engine)?;
+        let contact_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.contact.clone());
         let ca = contact_of(&results.analytic);
         // The figures in reading order: the paper's, the poses (written by
         // `write_run`), the differences, the head's acceleration.
@@ -276,7 +278,7 @@ fn judge_scenario(
             plots::PAPER_FIGURES.len() + 1,
             crate::report::animation::ANIMATION_FILE.to_owned(),
         );
-        let injury_of = |r: &Option<run::SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
+        let injury_of = |r: &Option<SolverResult>| r.as_ref().and_then(|r| r.injury.clone());
         if let (Some(a), Some(e)) = (injury_of(&results.analytic), injury_of(&results.engine)) {
             write_head_figure(folder, analytic, engine, &a, &e)?;
             figures.push(plots::HEAD_FIGURE.to_owned());
@@ -335,4 +337,36 @@ fn write_head_figure(
         .map_err(|m| figure_error(folder, plots::HEAD_FIGURE, m))?;
     write_atomic(&folder.join(plots::HEAD_FIGURE), svg.as_bytes())?;
     Ok(())
+}
+
+/// `occupant check`: checks the scenarios named by `paths` into `out`,
+/// `jobs` at a time (default: one per core), prints each errored case and
+/// the counts, appends the step summary; the status is the worst case's.
+pub fn execute(
+    paths: &[PathBuf],
+    out: &Path,
+    jobs: Option<NonZeroUsize>,
+    iso_mme: bool,
+) -> Result<Status, Error> {
+    let files = scenario_files(paths)?;
+    let bar = super::progress::scenarios_bar(files.len() as u64);
+    let jobs = jobs.unwrap_or_else(default_jobs);
+    let outcome = check_exporting(paths, out, jobs, iso_mme, &|name| {
+        bar.set_message(name.to_owned());
+        bar.inc(1);
+    })?;
+    bar.finish_and_clear();
+    for case in &outcome.cases {
+        if let Case::Errored(e) = case {
+            eprintln!("error: {} ({}): {}", e.name, e.source, e.message);
+        }
+    }
+    super::append_step_summary(&outcome);
+    println!(
+        "wrote {}",
+        out.join(crate::report::check::MARKDOWN_FILE).display()
+    );
+    // the closing line counts the cases
+    print!("{}", table::check_report(&outcome));
+    Ok(outcome.status())
 }

@@ -1,76 +1,32 @@
-//! One run of a scenario, end to end: model → solvers (in lockstep on the
-//! output grid) → histories → comparison → summary. The folder
-//! `<out>/<name>/` is built whole under a temporary name and swapped into
-//! place only after everything succeeded ([`crate::output::replace_folder`]).
+//! One run of a scenario in memory: the model built, the selected solvers
+//! advanced in lockstep on the output grid, each one's history streamed to
+//! a CSV (when given a folder) or kept, their figures and comparison
+//! accumulated, and the engine judged against the analytic solver. The
+//! core of `occupant run`, `check` and `sweep`, and what a library user
+//! calls ([`solve`], [`simulate`]); the commands write the rest
+//! (`commands::run`).
 
 use crate::compare::verdict::CaseVerdict;
-use crate::compare::{ComparisonAccumulator, ContactComparison, InjuryComparison};
+use crate::compare::{
+    Comparison, ComparisonAccumulator, ContactComparison, InjuryComparison, Results,
+};
 use crate::history::{CsvHistory, FigureAccumulator, OutputGrid, PanelCsv, Sample};
 use crate::injury::InjuryAccumulator;
 use crate::model::Model;
-use crate::output::{OnError, OutputError};
-use crate::report::summary::{RunSummary, SolverSummary};
-pub use crate::results::{Comparison, Results, SolverResult};
-use crate::scenario::{Scenario, ScenarioError};
-use crate::solver::{EngineSolver, RunError, Solver, SolverKind};
+use crate::scenario::Scenario;
+use crate::solver::{EngineSolver, RunError, Solver, SolverKind, SolverResult, Solvers};
 use std::path::{Path, PathBuf};
 
-/// Anything that can stop `occupant run`.
+/// Why the engine cannot be judged against the analytic solver: a run
+/// without both solvers, or histories that do not cover each other.
 #[derive(Debug, thiserror::Error)]
-pub enum Error {
-    #[error(transparent)]
-    Scenario(#[from] ScenarioError),
-    #[error(transparent)]
-    Run(#[from] RunError),
-    #[error(transparent)]
-    Output(#[from] OutputError),
-    /// Any other input that cannot be used: a path, a CSV file.
-    #[error("{path}: {message}")]
-    Input { path: PathBuf, message: String },
-    /// Several inputs that cannot be used, each named with its own error
-    /// (`occupant check` reads every file before it stops).
-    #[error("{}", several(.0))]
-    Several(Vec<Error>),
-    /// The worker threads of a check could not be started.
-    #[error("cannot start {jobs} worker threads: {message}")]
-    Threads { jobs: usize, message: String },
+#[error("{}: {message}", .path.display())]
+pub struct JudgeError {
+    /// The scenario's source.
+    pub path: PathBuf,
+    /// The rule broken.
+    pub message: String,
 }
-
-fn several(errors: &[Error]) -> String {
-    let mut s = format!("{} inputs cannot be used:", errors.len());
-    for e in errors {
-        s.push_str("\n  ");
-        s.push_str(&crate::results::error_chain(e));
-    }
-    s
-}
-
-/// Which solvers a run uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Selection {
-    Analytic,
-    Engine,
-    Both,
-}
-
-impl Selection {
-    pub fn kinds(self) -> &'static [SolverKind] {
-        match self {
-            Selection::Analytic => &[SolverKind::Analytic],
-            Selection::Engine => &[SolverKind::Engine],
-            Selection::Both => &[SolverKind::Analytic, SolverKind::Engine],
-        }
-    }
-}
-
-/// File names inside `<out>/<name>/`.
-pub const SUMMARY_FILE: &str = "summary.json";
-pub const COMPARISON_FILE: &str = "comparison.csv";
-pub const POSES_FILE: &str = "poses.svg";
-
-/// The folder of the ISO-MME datasets inside `<out>/<name>/`: one per
-/// solver, `iso-mme/<solver>/`.
-pub const ISO_MME_FOLDER: &str = "iso-mme";
 
 /// The history file of a solver.
 pub fn history_file(kind: SolverKind) -> String {
@@ -98,22 +54,12 @@ pub struct Simulated {
     pub csvs: Vec<CsvHistory>,
     /// The per-panel contact histories (two or more panels under a law).
     pub panel_csvs: Vec<PanelCsv>,
-    /// Per selected solver, in [`Selection::kinds`] order; empty unless kept.
+    /// Per selected solver, in [`Solvers::kinds`] order; empty unless kept.
     pub histories: Vec<Vec<Sample>>,
     /// Per selected solver, the head acceleration of every sample (the
     /// output grid refined to 10 kHz under a contact law), from which the
     /// CFC 1000 channels are computed as the HIC is; empty unless kept.
     pub heads: Vec<InjuryAccumulator>,
-}
-
-/// What a run wrote.
-#[derive(Debug)]
-pub struct RunOutcome {
-    pub folder: PathBuf,
-    pub summary: RunSummary,
-    /// When both solvers ran: the verdict `check` would give, the engine
-    /// against the analytic solver by the scenario's `[tolerance]`.
-    pub verdict: Option<CaseVerdict>,
 }
 
 /// The engine judged against the analytic solver by the scenario's
@@ -126,8 +72,8 @@ pub fn judge(
     results: &Results,
     analytic: &[Sample],
     engine: &[Sample],
-) -> Result<CaseVerdict, Error> {
-    let input = |message: String| Error::Input {
+) -> Result<CaseVerdict, JudgeError> {
+    let input = |message: String| JudgeError {
         path: source.to_owned(),
         message,
     };
@@ -218,11 +164,11 @@ fn make_solver<'m>(
 /// written (benchmarks, tests, sweeps).
 pub fn simulate(
     scenario: &Scenario,
-    selection: Selection,
+    solvers: Solvers,
     folder: Option<&Path>,
     keep: Keep,
 ) -> Result<Simulated, RunError> {
-    simulate_reporting(scenario, selection, folder, keep, &|_| {})
+    simulate_reporting(scenario, solvers, folder, keep, &|_| {})
 }
 
 /// How often [`simulate_reporting`] reports its progress, in samples.
@@ -232,13 +178,13 @@ const PROGRESS_EVERY: usize = 512;
 /// 1) every few hundred samples: what a long run shows its user.
 pub fn simulate_reporting(
     scenario: &Scenario,
-    selection: Selection,
+    solvers: Solvers,
     folder: Option<&Path>,
     keep: Keep,
     progress: &dyn Fn(f64),
 ) -> Result<Simulated, RunError> {
     let model = Model::from_scenario(scenario);
-    let kinds = selection.kinds();
+    let kinds = solvers.kinds();
     crate::solver::limits::check(scenario, &model, kinds)?;
     // Under a contact law the solvers sample at 10 kHz or finer whatever
     // the output interval, so the injury figures do not depend on it; only
@@ -446,218 +392,10 @@ pub fn pair(analytic: (SolverResult, &[Sample]), engine: (SolverResult, &[Sample
 
 /// The results of one solver, nothing written.
 pub fn solve(scenario: &Scenario, kind: SolverKind) -> Result<SolverResult, RunError> {
-    let selection = match kind {
-        SolverKind::Analytic => Selection::Analytic,
-        SolverKind::Engine => Selection::Engine,
-    };
-    let results = simulate(scenario, selection, None, Keep::Figures)?.results;
+    let results = simulate(scenario, Solvers::only(kind), None, Keep::Figures)?.results;
     Ok(match kind {
         SolverKind::Analytic => results.analytic,
         SolverKind::Engine => results.engine,
     }
     .expect("the selected solver ran"))
-}
-
-/// Runs a scenario and writes into `<out_dir>/<name>/`: a history per solver,
-/// `comparison.csv` when both ran, `poses.svg` and `summary.json`. The
-/// folder is replaced as a whole, so it holds this run's files and nothing
-/// else (no output of another solver selection, contact setting or command
-/// survives); a failed run leaves the old folder as it was. Refused while
-/// another process writes the same folder. Stale temporaries of dead
-/// processes in `out_dir` are removed first. `source` names where the
-/// scenario came from.
-pub fn run_scenario(
-    scenario: &Scenario,
-    source: &Path,
-    out_dir: &Path,
-    selection: Selection,
-    iso_mme: bool,
-    progress: &dyn Fn(f64),
-) -> Result<RunOutcome, Error> {
-    let folder = out_dir.join(&scenario.name);
-    // A scenario beyond the solvers' limits is refused before anything is
-    // created (simulate checks again, for every other caller).
-    let model = Model::from_scenario(scenario);
-    crate::solver::limits::check(scenario, &model, selection.kinds())?;
-    if iso_mme {
-        crate::report::iso_mme::check_export_size(scenario)?;
-    }
-    crate::output::remove_stale_temporaries(out_dir, None);
-    // Both solvers: the histories are kept for the verdict `check` would
-    // give (printed, never the exit status).
-    let keep = if selection == Selection::Both {
-        Keep::Histories
-    } else {
-        Keep::Figures
-    };
-    // the scenario and what it read (a pulse table inside the folder
-    // would be deleted with it)
-    let inputs: Vec<&Path> = std::iter::once(source)
-        .chain(scenario.read_files.iter().map(PathBuf::as_path))
-        .collect();
-    let owner = crate::output::Owner::new(crate::output::Command::Run, &inputs);
-    in_folder(&folder, &owner, |folder| {
-        let (summary, results, histories) =
-            write_run(scenario, source, folder, selection, keep, iso_mme, progress)?;
-        let verdict = match histories.as_slice() {
-            [analytic, engine] if keep == Keep::Histories => {
-                Some(judge(scenario, source, &results, analytic, engine)?)
-            }
-            _ => None,
-        };
-        Ok((summary, verdict))
-    })
-    .map(|(summary, verdict)| RunOutcome {
-        folder,
-        summary,
-        verdict,
-    })
-}
-
-/// Runs and writes everything `occupant run` writes into `folder` (which
-/// exists, and is empty: the temporary folder of [`in_folder`]); returns the
-/// summary and what [`simulate`] produced. With `iso_mme`, also an ISO-MME
-/// dataset per solver in `iso-mme/<solver>/` ([`crate::report::iso_mme`]):
-/// the histories are then kept in memory whatever `keep` says, as the
-/// dataset's channel files need every sample of a channel at once.
-pub fn write_run(
-    scenario: &Scenario,
-    source: &Path,
-    folder: &Path,
-    selection: Selection,
-    keep: Keep,
-    iso_mme: bool,
-    progress: &dyn Fn(f64),
-) -> Result<(RunSummary, Results, Vec<Vec<Sample>>), Error> {
-    let keep = if iso_mme { Keep::Histories } else { keep };
-    let Simulated {
-        results,
-        csvs,
-        panel_csvs,
-        histories,
-        heads,
-    } = simulate_reporting(scenario, selection, Some(folder), keep, progress)?;
-    let summary = RunSummary::new(
-        scenario,
-        source,
-        results
-            .analytic
-            .clone()
-            .map(|r| SolverSummary::analytic(scenario, r)),
-        results
-            .engine
-            .clone()
-            .map(|r| SolverSummary::engine(scenario, r)),
-        results.comparison.clone(),
-    );
-    // Everything is computed before anything is renamed into place.
-    let json = summary.to_json();
-    let poses_svg = poses_figure(scenario, &results)?;
-    let comparison_csv = results
-        .comparison
-        .as_ref()
-        .map(|c| crate::report::comparison::to_csv(&c.channels))
-        .transpose()
-        .map_err(|e| OutputError::new(&folder.join(COMPARISON_FILE), e))?;
-    for csv in csvs {
-        csv.finish()?;
-    }
-    for csv in panel_csvs {
-        csv.finish()?;
-    }
-    if let Some(text) = comparison_csv {
-        crate::output::write_atomic(&folder.join(COMPARISON_FILE), text.as_bytes())?;
-    }
-    crate::output::write_atomic(&folder.join(POSES_FILE), poses_svg.as_bytes())?;
-    crate::output::write_atomic(&folder.join(SUMMARY_FILE), json.as_bytes())?;
-    if iso_mme {
-        for ((kind, history), head) in selection.kinds().iter().zip(&histories).zip(&heads) {
-            let info = crate::report::iso_mme::RunInfo {
-                scenario: &scenario.name,
-                source: &source.display().to_string(),
-                solver: kind.name(),
-                output_interval_s: scenario.simulation.output_interval_s,
-            };
-            let test = crate::report::iso_mme::run_dataset(&info, history, &head.filtered_axes());
-            crate::history::iso_mme::write_dataset(
-                &folder.join(ISO_MME_FOLDER).join(kind.name()),
-                &test,
-            )?;
-        }
-    }
-    Ok((summary, results, histories))
-}
-
-/// Fig. 3: the analytic poses up to the analytic contact (or the engine's,
-/// when only the engine ran), else to the end of the run.
-fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error> {
-    let model = Model::from_scenario(scenario);
-    let contact = [&results.analytic, &results.engine]
-        .into_iter()
-        .flatten()
-        .find_map(|r| r.contact.as_ref());
-    // drawn by the analytic solver when it ran, else by the engine: a run
-    // of one solver never depends on the other
-    let kind = if results.analytic.is_some() {
-        SolverKind::Analytic
-    } else {
-        SolverKind::Engine
-    };
-    let t_last = match contact {
-        Some(c) => c.t_s,
-        None => [&results.analytic, &results.engine]
-            .into_iter()
-            .flatten()
-            .map(|r| r.figures.t_end_s)
-            .fold(0.0, f64::max),
-    };
-    let title = match contact {
-        Some(c) => format!(
-            "{}: poses up to contact with {} at {:.2} ms ({} solver)",
-            scenario.name,
-            c.panel,
-            c.t_s * 1e3,
-            kind.name()
-        ),
-        None => format!(
-            "{}: poses up to {:.1} ms, {} ({} solver)",
-            scenario.name,
-            t_last * 1e3,
-            if scenario.panels.is_empty() {
-                "no panels"
-            } else {
-                "no contact"
-            },
-            kind.name()
-        ),
-    };
-    let mut solver: Box<dyn Solver + '_> = match kind {
-        SolverKind::Analytic => crate::solver::analytic::solver(&model, &scenario.analytic, false),
-        SolverKind::Engine => Box::new(EngineSolver::new(
-            &model,
-            &scenario.engine,
-            crate::report::poses::grid(t_last),
-            false,
-        )),
-    };
-    let poses = crate::report::poses::poses(solver.as_mut(), t_last).map_err(RunError::from)?;
-    crate::report::poses::svg(&model, &poses, &title).map_err(|e| {
-        Error::Output(OutputError::new(
-            &std::path::PathBuf::from(POSES_FILE),
-            std::io::Error::other(e),
-        ))
-    })
-}
-
-/// Replaces `folder` as a whole by what `work` writes into the (empty,
-/// temporary) folder it is given; a failure leaves the old folder as it was
-/// and no trace of the new one. Refused while another process writes the
-/// same folder, and when the folder is not `owner`'s to replace. See
-/// [`crate::output::replace_folder`].
-pub fn in_folder<T>(
-    folder: &Path,
-    owner: &crate::output::Owner<'_>,
-    work: impl FnOnce(&Path) -> Result<T, Error>,
-) -> Result<T, Error> {
-    crate::output::replace_folder(folder, owner, OnError::KeepOld, work)
 }

@@ -16,10 +16,12 @@
 //! layout); scatter plots show at most about [`MAX_SCATTER`] points; heat
 //! maps accumulate every run, by cell.
 
-use super::rows::{ENGINE_PREFIX, ERROR, Figure, MESSAGE_COLUMN, OK, PASS_COLUMN, STATUS_COLUMN};
-use super::summary::SweepSummary;
-use super::{FIGURES_DIR, REPORT_FILE, RUNS_FILE, SweepError};
 use crate::output::{OutputError, write_atomic};
+use crate::sweep::rows::{
+    ENGINE_PREFIX, ERROR, Figure, MESSAGE_COLUMN, OK, PASS_COLUMN, STATUS_COLUMN,
+};
+use crate::sweep::summary::SweepSummary;
+use crate::sweep::{FIGURES_DIR, REPORT_FILE, RUNS_FILE, SweepError};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;

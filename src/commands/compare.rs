@@ -14,6 +14,7 @@
 
 use crate::compare::coverage::{Coverage, CoverageError};
 use crate::compare::iso18571::{self, RatingError};
+use crate::compare::outcome::{COMPARE_TITLE, Case, JudgedCase, Outcome, Status};
 use crate::compare::verdict::CaseVerdict;
 use crate::compare::{SeriesComparison, iso18571_applies};
 use crate::history::iso_mme::{self, Dataset};
@@ -22,7 +23,6 @@ use crate::history::{
 };
 use crate::output::{Command, OutputError, Owner, write_atomic};
 use crate::report::{escape, plots};
-use crate::results::{COMPARE_TITLE, CaseOutcome, CheckReport, JudgedCase};
 use crate::scenario::Tolerances;
 use std::path::{Path, PathBuf};
 
@@ -343,7 +343,7 @@ pub fn compare_files(
     max_abs: &[MaxAbs],
     criteria: &Tolerances,
     out_dir: &Path,
-) -> Result<CheckReport, CompareError> {
+) -> Result<Outcome, CompareError> {
     check_flags(channels, max_abs)?;
     let options = |names: Vec<String>| ReadOptions {
         time: time.clone(),
@@ -530,13 +530,56 @@ pub fn compare_files(
         None,
     )
     .with_coverage(coverage);
-    let report = CheckReport {
+    let report = Outcome {
         title: COMPARE_TITLE,
-        cases: vec![CaseOutcome::Judged(JudgedCase {
+        cases: vec![Case::Judged(JudgedCase {
             verdict: case,
             figures: files,
         })],
     };
     crate::report::check::write_check_reports(&report, out_dir)?;
     Ok(report)
+}
+
+/// `occupant compare`: compares `candidate` against `reference` (see
+/// [`compare_files`]) with the flags' criteria only (no default absolute
+/// bound for another file's channels), prints the notes and the counts,
+/// appends the step summary; the status is the comparison's.
+#[allow(clippy::too_many_arguments)]
+pub fn execute(
+    reference: &Path,
+    candidate: &Path,
+    time: &CsvTime,
+    channels: &[String],
+    max_abs: &[MaxAbs],
+    max_rel_to_peak: f64,
+    iso18571_min: f64,
+    allow_partial: bool,
+    out: &Path,
+) -> Result<Status, CompareError> {
+    let criteria = Tolerances {
+        max_abs: Vec::new(),
+        max_rel_to_peak,
+        iso18571_min,
+        allow_partial,
+        ..Default::default()
+    };
+    let outcome = compare_files(
+        reference, candidate, time, channels, max_abs, &criteria, out,
+    )?;
+    for note in outcome
+        .cases
+        .iter()
+        .filter_map(Case::verdict)
+        .flat_map(|c| c.notes())
+    {
+        eprintln!("note: {note}");
+    }
+    super::append_step_summary(&outcome);
+    println!(
+        "wrote {}",
+        out.join(crate::report::check::MARKDOWN_FILE).display()
+    );
+    print!("{}", crate::report::table::check_report(&outcome));
+    Ok(outcome.status())
 }
