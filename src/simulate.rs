@@ -43,7 +43,9 @@ pub fn panel_history_file(kind: SolverKind) -> String {
 /// plots) or only streams them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Keep {
+    /// The figures only: every sample streams by.
     Figures,
+    /// Every written sample of each solver, and the head accelerations.
     Histories,
 }
 

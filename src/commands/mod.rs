@@ -21,10 +21,13 @@ use std::path::{Path, PathBuf};
 /// Anything that can stop `occupant run` or `occupant check`.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
+    /// A scenario file that cannot be used.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
+    /// A solver that failed, or a scenario beyond its limits.
     #[error(transparent)]
     Run(#[from] RunError),
+    /// An output that cannot be written.
     #[error(transparent)]
     Output(#[from] OutputError),
     /// The engine could not be judged against the analytic solver.
@@ -32,14 +35,24 @@ pub enum Error {
     Judge(#[from] JudgeError),
     /// Any other input that cannot be used: a path, a CSV file.
     #[error("{path}: {message}")]
-    Input { path: PathBuf, message: String },
+    Input {
+        /// The input.
+        path: PathBuf,
+        /// Why it cannot be used.
+        message: String,
+    },
     /// Several inputs that cannot be used, each named with its own error
     /// (`occupant check` reads every file before it stops).
     #[error("{}", several(.0))]
     Several(Vec<Error>),
     /// The worker threads of a check could not be started.
     #[error("cannot start {jobs} worker threads: {message}")]
-    Threads { jobs: usize, message: String },
+    Threads {
+        /// The threads asked for.
+        jobs: usize,
+        /// Why they could not start.
+        message: String,
+    },
 }
 
 fn several(errors: &[Error]) -> String {

@@ -29,7 +29,9 @@ pub const ISO_MME_FOLDER: &str = "iso-mme";
 /// What a run wrote.
 #[derive(Debug)]
 pub struct RunOutcome {
+    /// `<out>/<name>/`.
     pub folder: PathBuf,
+    /// What `summary.json` holds.
     pub summary: RunSummary,
     /// When both solvers ran: the verdict `check` would give, the engine
     /// against the analytic solver by the scenario's `[tolerance]`.
