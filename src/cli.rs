@@ -2,6 +2,10 @@
 //! hands each command to its function in [`crate::commands`]. Validation of
 //! the scenario itself happens in the domain.
 
+// The doc comments below are clap's `--help` text, written for the
+// terminal (`[tolerance]`, `DIR/<name>/`), not for rustdoc.
+#![allow(rustdoc::broken_intra_doc_links, rustdoc::invalid_html_tags)]
+
 use crate::compare::outcome::Status;
 use crate::solver::Solvers;
 use clap::builder::TypedValueParser as _;

@@ -96,7 +96,7 @@ pub fn run_scenario(
 
 /// Runs and writes everything `occupant run` writes into `folder` (which
 /// exists, and is empty: the temporary folder of [`in_folder`]); returns the
-/// summary and what [`simulate`] produced. With `iso_mme`, also an ISO-MME
+/// summary and what [`simulate`](crate::simulate::simulate) produced. With `iso_mme`, also an ISO-MME
 /// dataset per solver in `iso-mme/<solver>/` ([`crate::report::iso_mme`]):
 /// the histories are then kept in memory whatever `keep` says, as the
 /// dataset's channel files need every sample of a channel at once.
