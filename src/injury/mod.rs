@@ -2,7 +2,6 @@
 
 pub mod cfc;
 pub mod hic;
-pub mod tools;
 
 use crate::history::{Sample, grid_10khz, resample};
 use cfc::Cfc;
