@@ -10,6 +10,7 @@ use occupant::compare::iso18571::{Grade, Rating};
 use occupant::compare::verdict::CaseVerdict;
 use occupant::model::contact::ContactEvent;
 use occupant::report::check::{channel_table, junit, summary_table};
+use occupant::report::markdown;
 use occupant::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use occupant::scenario::Tolerances;
 use std::path::Path;
@@ -139,10 +140,10 @@ fn snapshot(name: &str, actual: &str) {
 #[test]
 fn regress_markdown_tables() {
     let outcome = outcome();
-    let mut text = summary_table(&outcome.cases);
+    let mut text = markdown::table(&summary_table(&outcome.cases));
     for case in outcome.cases.iter().filter_map(CaseOutcome::verdict) {
         text.push('\n');
-        text.push_str(&channel_table(case));
+        text.push_str(&markdown::table(&channel_table(case)));
     }
     snapshot("report_tables.md", &text);
 }

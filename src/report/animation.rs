@@ -8,6 +8,7 @@
 use crate::history::Sample;
 use crate::model::Model;
 use crate::model::contact::ContactEvent;
+use maud::{Markup, PreEscaped, html};
 use serde::{Deserialize, Serialize};
 
 /// The file a checked case writes its animation to.
@@ -216,71 +217,89 @@ pub const SCRIPT: &str = r#"<script>
 /// The case's animation as inline HTML: an SVG of the panels, the two
 /// occupants (analytic solid, engine dashed) and the contact points, a
 /// slider, and the data. `id` tells cases apart.
-pub fn html(animation: &Animation, id: &str) -> String {
+pub fn html(animation: &Animation, id: &str) -> Markup {
     let (x0, x1, y0, y1) = animation.bounds();
     let (w, h) = (x1 - x0, y1 - y0);
     let px_w = 720.0;
     let px_h = (px_w * h / w).clamp(200.0, 900.0);
-    let esc = super::escape::xml;
-    let mut svg = format!(
-        "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"animation-view\" width=\"{px_w:.0}\" height=\"{px_h:.0}\" viewBox=\"{:.4} {:.4} {:.4} {:.4}\" preserveAspectRatio=\"xMidYMid meet\">\n<rect x=\"{:.4}\" y=\"{:.4}\" width=\"{w:.4}\" height=\"{h:.4}\" fill=\"white\" stroke=\"#999\" stroke-width=\"0.002\"/>\n",
-        x0, -y1, w, h, x0, -y1
-    );
     const PANEL_COLORS: [&str; 3] = ["#c81e1e", "#dc7800", "#8c28a0"];
-    for (i, p) in animation.panels.iter().enumerate() {
-        let color = PANEL_COLORS[i % PANEL_COLORS.len()];
-        let points: Vec<String> = p
-            .points_m
-            .iter()
-            .map(|q| format!("{},{}", q[0], -q[1]))
-            .collect();
-        svg.push_str(&format!(
-            "<polygon class=\"panel\" points=\"{}\" fill=\"{color}\" fill-opacity=\"0.25\" stroke=\"{color}\" stroke-width=\"0.004\"><title>panel {}</title></polygon>\n",
-            points.join(" "),
-            esc(&p.name)
-        ));
-    }
-    for (solver, color, dash) in [
-        ("analytic", "#143caa", ""),
-        ("engine", "#f09632", " stroke-dasharray=\"0.012 0.008\""),
-    ] {
-        svg.push_str(&format!(
-            "<g class=\"{solver}\"><polyline points=\"0,0\" fill=\"none\" stroke=\"{color}\" stroke-width=\"0.008\"{dash}/>"
-        ));
-        if let Some(r) = animation.head_radius_m {
-            svg.push_str(&format!(
-                "<circle cx=\"0\" cy=\"0\" r=\"{r}\" fill=\"none\" stroke=\"{color}\" stroke-width=\"0.004\"{dash}/>"
-            ));
-        }
-        svg.push_str("</g>\n");
-    }
-    for (solver, mark, color) in [
-        ("analytic", &animation.analytic_contact, "#143caa"),
-        ("engine", &animation.engine_contact, "#f09632"),
-    ] {
-        if let Some(m) = mark {
-            svg.push_str(&format!(
-                "<circle class=\"contact-{solver}\" cx=\"{}\" cy=\"{}\" r=\"0.012\" fill=\"{color}\" stroke=\"black\" stroke-width=\"0.002\" visibility=\"hidden\"><title>{solver} contact with {} at {:.3} ms</title></circle>\n",
-                m.point_m[0],
-                -m.point_m[1],
-                esc(&m.panel),
-                m.t_s * 1e3
-            ));
-        }
-    }
-    svg.push_str("</svg>\n");
+    let solvers = [
+        ("analytic", "#143caa", None, &animation.analytic_contact),
+        (
+            "engine",
+            "#f09632",
+            Some("0.012 0.008"),
+            &animation.engine_contact,
+        ),
+    ];
     let contact_text = |name: &str, m: &Option<ContactMark>| match m {
         Some(m) => format!("{name}: contact with {} at {:.3} ms", m.panel, m.t_s * 1e3),
         None => format!("{name}: no contact"),
     };
     let frames = animation.analytic.len().max(1);
-    // `</` cannot end the script early: JSON never needs it escaped
-    let data = animation.to_json().replace("</", "<\\/");
-    format!(
-        "<div class=\"animation\" id=\"animation-{id}\">\n<p>The occupant moving: analytic solid, engine dashed; {}; {}. The slider moves a cursor on this case's figures.</p>\n{svg}<p><input type=\"range\" class=\"animation-slider\" min=\"0\" max=\"{}\" value=\"0\" step=\"1\" aria-label=\"time\"> <span class=\"animation-time\"></span></p>\n<script type=\"application/json\" class=\"animation-data\">{}</script>\n</div>\n",
-        esc(&contact_text("analytic", &animation.analytic_contact)),
-        esc(&contact_text("engine", &animation.engine_contact)),
-        frames - 1,
-        data.trim_end()
-    )
+    // JSON inside <script>: a `<` only ever stands in a string, where
+    // `\u003c` means the same, so nothing in the data can end the script
+    let data = animation.to_json().trim_end().replace('<', "\\u003c");
+    html! {
+        div class="animation" id=(format!("animation-{id}")) {
+            "\n"
+            p {
+                "The occupant moving: analytic solid, engine dashed; "
+                (contact_text("analytic", &animation.analytic_contact)) "; "
+                (contact_text("engine", &animation.engine_contact))
+                ". The slider moves a cursor on this case's figures."
+            }
+            "\n"
+            svg xmlns="http://www.w3.org/2000/svg" class="animation-view"
+                width=(format!("{px_w:.0}")) height=(format!("{px_h:.0}"))
+                viewBox=(format!("{x0:.4} {:.4} {w:.4} {h:.4}", -y1))
+                preserveAspectRatio="xMidYMid meet" {
+                "\n"
+                rect x=(format!("{x0:.4}")) y=(format!("{:.4}", -y1)) width=(format!("{w:.4}"))
+                    height=(format!("{h:.4}")) fill="white" stroke="#999" stroke-width="0.002" {}
+                "\n"
+                @for (i, p) in animation.panels.iter().enumerate() {
+                    @let color = PANEL_COLORS[i % PANEL_COLORS.len()];
+                    @let points = p.points_m.iter().map(|q| format!("{},{}", q[0], -q[1])).collect::<Vec<_>>().join(" ");
+                    polygon class="panel" points=(points) fill=(color) fill-opacity="0.25"
+                        stroke=(color) stroke-width="0.004" {
+                        title { "panel " (p.name) }
+                    }
+                    "\n"
+                }
+                @for (solver, color, dash, _) in &solvers {
+                    g class=(solver) {
+                        polyline points="0,0" fill="none" stroke=(color) stroke-width="0.008"
+                            stroke-dasharray=[dash] {}
+                        @if let Some(r) = animation.head_radius_m {
+                            circle cx="0" cy="0" r=(r) fill="none" stroke=(color)
+                                stroke-width="0.004" stroke-dasharray=[dash] {}
+                        }
+                    }
+                    "\n"
+                }
+                @for (solver, color, _, mark) in &solvers {
+                    @if let Some(m) = mark {
+                        circle class=(format!("contact-{solver}")) cx=(m.point_m[0])
+                            cy=(-m.point_m[1]) r="0.012" fill=(color) stroke="black"
+                            stroke-width="0.002" visibility="hidden" {
+                            title { (solver) " contact with " (m.panel) " at " (format!("{:.3}", m.t_s * 1e3)) " ms" }
+                        }
+                        "\n"
+                    }
+                }
+            }
+            "\n"
+            p {
+                input type="range" class="animation-slider" min="0" max=(frames - 1) value="0"
+                    step="1" aria-label="time";
+                " "
+                span class="animation-time" {}
+            }
+            "\n"
+            script type="application/json" class="animation-data" { (PreEscaped(data)) }
+            "\n"
+        }
+        "\n"
+    }
 }

@@ -1,38 +1,37 @@
 //! The reports of `occupant check` and `occupant compare`: `report.md`,
 //! `report.html` (self-contained, figures inline), `junit.xml` and
 //! `summary.json`, written as one set; and the step summary for GitHub
-//! (`$GITHUB_STEP_SUMMARY`). They only read the outcomes, and show exactly
+//! (`$GITHUB_STEP_SUMMARY`). This module fills the [report
+//! model](super::model) once from the outcomes; the renderers write the
+//! four files from it. The reports only read the outcomes, and show exactly
 //! the figures each case says it wrote, never what a folder happens to hold.
 
 use super::animation::{ANIMATION_FILE, Animation};
+use super::model::{
+    Block, Cell, Document, DocumentKind, Figure, FigureBody, Report, Section, Table, TestCase,
+    TestOutcome, TestSuite, TestSuites, Text,
+};
 use super::summary::ScenarioFile;
+use super::{html, json, junit, markdown};
 use crate::compare::verdict::{CaseVerdict, ChannelVerdict, LimitKind};
 use crate::output::{OutputError, remove_files, write_set};
 use crate::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use serde::Serialize;
-use std::fmt::Write;
 use std::path::Path;
 
-pub const MARKDOWN_FILE: &str = "report.md";
-pub const HTML_FILE: &str = "report.html";
-pub const JUNIT_FILE: &str = "junit.xml";
-pub const SUMMARY_FILE: &str = "summary.json";
+pub use super::model::status_word;
+
+/// `report.md`.
+pub const MARKDOWN_FILE: &str = markdown::FILE;
+/// `report.html`.
+pub const HTML_FILE: &str = html::FILE;
+/// `junit.xml`.
+pub const JUNIT_FILE: &str = junit::FILE;
+/// `summary.json`.
+pub const SUMMARY_FILE: &str = json::FILE;
 
 /// The four reports, one set.
 pub const REPORT_FILES: [&str; 4] = [MARKDOWN_FILE, HTML_FILE, JUNIT_FILE, SUMMARY_FILE];
-
-fn verdict_word(pass: bool) -> &'static str {
-    if pass { "pass" } else { "FAIL" }
-}
-
-/// As the tables and headings show a status.
-pub fn status_word(status: Status) -> &'static str {
-    match status {
-        Status::Pass => "pass",
-        Status::Fail => "FAIL",
-        Status::Error => "ERROR",
-    }
-}
 
 fn ms(t: Option<f64>) -> String {
     t.map_or_else(|| "–".to_owned(), |t| format!("{:.4}", t * 1e3))
@@ -42,27 +41,22 @@ fn num(x: Option<f64>, digits: usize) -> String {
     x.map_or_else(|| "–".to_owned(), |x| format!("{x:.digits$}"))
 }
 
-/// Text for a Markdown table cell: no pipes, no line breaks.
-fn cell(s: &str) -> String {
-    super::escape::markdown_cell(s)
+fn header(names: &[&str]) -> Vec<String> {
+    names.iter().map(|&h| h.to_owned()).collect()
 }
 
 /// The one-row-per-case table; an errored case has a row with its verdict
 /// and no figures.
-pub fn summary_table(cases: &[CaseOutcome]) -> String {
-    let mut out = String::new();
-    out.push_str("| case | contact t ref. [ms] | contact t cand. [ms] | Δt [s] | closing speed ref. [m/s] | closing speed cand. [m/s] | worst channel: error / tolerance | lowest ISO 18571 | verdict |\n");
-    out.push_str("|---|---|---|---|---|---|---|---|---|\n");
+pub fn summary_table(cases: &[CaseOutcome]) -> Table {
+    let mut rows = Vec::new();
     for outcome in cases {
         let case = match outcome {
             CaseOutcome::Judged(j) => &j.verdict,
             CaseOutcome::Errored(e) => {
-                let _ = writeln!(
-                    out,
-                    "| {} | – | – | – | – | – | – | – | {} |",
-                    cell(&e.name),
-                    status_word(Status::Error)
-                );
+                let mut row = vec![Cell::new(e.name.as_str())];
+                row.extend((0..7).map(|_| Cell::new("–")));
+                row.push(Cell::verdict(Status::Error));
+                rows.push(row);
                 continue;
             }
         };
@@ -77,32 +71,40 @@ pub fn summary_table(cases: &[CaseOutcome]) -> String {
             |w| {
                 format!(
                     "{}: {:.3e} / {:.1e} ({:.2})",
-                    cell(&w.comparison.channel),
-                    w.error,
-                    w.tolerance,
-                    w.error_to_tolerance
+                    w.comparison.channel, w.error, w.tolerance, w.error_to_tolerance
                 )
             },
         );
         let lowest = case.lowest_rating().map_or_else(
             || "–".to_owned(),
-            |(c, r)| format!("{:.4} {} ({})", r.overall, r.grade.name(), cell(c)),
+            |(c, r)| format!("{:.4} {} ({c})", r.overall, r.grade.name()),
         );
-        let _ = writeln!(
-            out,
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
-            cell(&case.name),
-            ms(reference.map(|c| c.t_s)),
-            ms(candidate.map(|c| c.t_s)),
-            dt,
-            num(reference.map(|c| c.closing_speed_m_per_s), 4),
-            num(candidate.map(|c| c.closing_speed_m_per_s), 4),
-            worst,
-            lowest,
-            verdict_word(case.pass)
-        );
+        rows.push(vec![
+            Cell::new(case.name.as_str()),
+            Cell::new(ms(reference.map(|c| c.t_s))),
+            Cell::new(ms(candidate.map(|c| c.t_s))),
+            Cell::new(dt),
+            Cell::new(num(reference.map(|c| c.closing_speed_m_per_s), 4)),
+            Cell::new(num(candidate.map(|c| c.closing_speed_m_per_s), 4)),
+            Cell::new(worst),
+            Cell::new(lowest),
+            Cell::verdict(Status::from_pass(case.pass)),
+        ]);
     }
-    out
+    Table {
+        header: header(&[
+            "case",
+            "contact t ref. [ms]",
+            "contact t cand. [ms]",
+            "Δt [s]",
+            "closing speed ref. [m/s]",
+            "closing speed cand. [m/s]",
+            "worst channel: error / tolerance",
+            "lowest ISO 18571",
+            "verdict",
+        ]),
+        rows,
+    }
 }
 
 fn tolerance_text(c: &ChannelVerdict) -> String {
@@ -113,48 +115,105 @@ fn tolerance_text(c: &ChannelVerdict) -> String {
 }
 
 /// One case's channel table.
-pub fn channel_table(case: &CaseVerdict) -> String {
-    let mut out = String::new();
-    out.push_str("| channel | unit | max \\|diff\\| | at t [ms] | rel. to peak | RMS diff | tolerance | error / tol. | ISO 18571 R | Z | E_P | E_M | E_S | grade | verdict |\n");
-    out.push_str("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
-    for c in &case.channels {
-        let k = &c.comparison;
-        let iso =
-            |f: fn(&crate::compare::iso18571::Rating) -> f64| num(c.iso18571.as_ref().map(f), 4);
-        let _ = writeln!(
-            out,
-            "| {} | {} | {:.3e} | {:.2} | {:.2e} | {:.3e} | {} | {:.2} | {} | {} | {} | {} | {} | {} | {} |",
-            cell(&k.channel),
-            cell(&k.unit),
-            k.max_abs_diff,
-            k.t_max_abs_diff_s * 1e3,
-            k.max_abs_diff_rel_to_peak,
-            k.rms_diff,
-            tolerance_text(c),
-            c.error_to_tolerance,
-            iso(|r| r.overall),
-            iso(|r| r.corridor),
-            iso(|r| r.phase),
-            iso(|r| r.magnitude),
-            iso(|r| r.slope),
-            c.iso18571.as_ref().map_or("–", |r| r.grade.name()),
-            verdict_word(c.pass)
-        );
+pub fn channel_table(case: &CaseVerdict) -> Table {
+    let rows = case
+        .channels
+        .iter()
+        .map(|c| {
+            let k = &c.comparison;
+            let iso = |f: fn(&crate::compare::iso18571::Rating) -> f64| {
+                Cell::new(num(c.iso18571.as_ref().map(f), 4))
+            };
+            vec![
+                Cell::new(k.channel.as_str()),
+                Cell::new(k.unit.as_str()),
+                Cell::new(format!("{:.3e}", k.max_abs_diff)),
+                Cell::new(format!("{:.2}", k.t_max_abs_diff_s * 1e3)),
+                Cell::new(format!("{:.2e}", k.max_abs_diff_rel_to_peak)),
+                Cell::new(format!("{:.3e}", k.rms_diff)),
+                Cell::new(tolerance_text(c)),
+                Cell::new(format!("{:.2}", c.error_to_tolerance)),
+                iso(|r| r.overall),
+                iso(|r| r.corridor),
+                iso(|r| r.phase),
+                iso(|r| r.magnitude),
+                iso(|r| r.slope),
+                Cell::new(c.iso18571.as_ref().map_or("–", |r| r.grade.name())),
+                Cell::verdict(Status::from_pass(c.pass)),
+            ]
+        })
+        .collect();
+    Table {
+        header: header(&[
+            "channel",
+            "unit",
+            "max |diff|",
+            "at t [ms]",
+            "rel. to peak",
+            "RMS diff",
+            "tolerance",
+            "error / tol.",
+            "ISO 18571 R",
+            "Z",
+            "E_P",
+            "E_M",
+            "E_S",
+            "grade",
+            "verdict",
+        ]),
+        rows,
     }
-    out
+}
+
+/// The channels of a case that failed, with the columns that say why (the
+/// step summary's table).
+fn failing_channel_table(case: &CaseVerdict) -> Option<Table> {
+    let rows: Vec<Vec<Cell>> = case
+        .channels
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| {
+            let k = &c.comparison;
+            vec![
+                Cell::new(k.channel.as_str()),
+                Cell::new(k.unit.as_str()),
+                Cell::new(format!("{:.3e}", k.max_abs_diff)),
+                Cell::new(format!("{:.2}", k.t_max_abs_diff_s * 1e3)),
+                Cell::new(tolerance_text(c)),
+                Cell::new(format!("{:.2}", c.error_to_tolerance)),
+                Cell::new(num(c.iso18571.as_ref().map(|r| r.overall), 4)),
+                Cell::new(c.iso18571.as_ref().map_or("–", |r| r.grade.name())),
+            ]
+        })
+        .collect();
+    (!rows.is_empty()).then(|| Table {
+        header: header(&[
+            "failing channel",
+            "unit",
+            "max |diff|",
+            "at t [ms]",
+            "tolerance",
+            "error / tol.",
+            "ISO 18571 R",
+            "grade",
+        ]),
+        rows,
+    })
 }
 
 /// One case's impact figures, reference against candidate.
-pub fn injury_table(case: &CaseVerdict) -> String {
-    let Some(i) = &case.injury else {
-        return String::new();
-    };
+pub fn injury_table(case: &CaseVerdict) -> Option<Table> {
+    let i = case.injury.as_ref()?;
     let (r, c, d) = (&i.reference, &i.candidate, &i.difference);
-    let mut out = String::from(
-        "| impact | reference | candidate | difference | tolerance |\n|---|---|---|---|---|\n",
-    );
+    let mut rows = Vec::new();
     let mut row = |what: &str, a: String, b: String, diff: String, tol: String| {
-        let _ = writeln!(out, "| {what} | {a} | {b} | {diff} | {tol} |");
+        rows.push(vec![
+            Cell::new(what),
+            Cell::new(a),
+            Cell::new(b),
+            Cell::new(diff),
+            Cell::new(tol),
+        ]);
     };
     let hic_tol = format!("{:.1e} rel.", i.hic_tolerance_rel);
     row(
@@ -225,20 +284,16 @@ pub fn injury_table(case: &CaseVerdict) -> String {
         "–".into(),
         "–".into(),
     );
-    out
-}
-
-fn case_failures(case: &CaseVerdict) -> String {
-    let failures = case.failures();
-    if failures.is_empty() {
-        return String::new();
-    }
-    let mut out = String::from("Failures:\n\n");
-    for f in failures {
-        let _ = writeln!(out, "- {f}");
-    }
-    out.push('\n');
-    out
+    Some(Table {
+        header: header(&[
+            "impact",
+            "reference",
+            "candidate",
+            "difference",
+            "tolerance",
+        ]),
+        rows,
+    })
 }
 
 /// "pass (3 cases: 3 passed, 0 failed, 0 errored)".
@@ -277,361 +332,228 @@ fn span_text(c: &crate::compare::Coverage) -> String {
 }
 
 fn heading(report: &CheckReport) -> String {
-    format!("# {}: {}\n\n", report.title, verdict_line(report))
+    format!("{}: {}", report.title, verdict_line(report))
 }
 
 /// An errored case's paragraph: where it came from and what stopped it.
-fn error_paragraph(e: &CaseError) -> String {
-    format!("Error (source: {}): {}\n", e.source, e.message)
+fn error_paragraph(e: &CaseError) -> Block {
+    Block::Error(Text::plain(format!(
+        "Error (source: {}): {}",
+        e.source, e.message
+    )))
 }
 
-/// `report.md`; figures linked relative to the report.
-pub fn markdown(report: &CheckReport) -> String {
-    let mut out = heading(report);
-    out.push_str(&summary_table(&report.cases));
-    for outcome in &report.cases {
-        let JudgedCase {
-            verdict: case,
-            figures,
-        } = match outcome {
-            CaseOutcome::Judged(j) => j,
-            CaseOutcome::Errored(e) => {
-                let _ = write!(
-                    out,
-                    "\n## {}: {}\n\n{}",
-                    e.name,
-                    status_word(Status::Error),
-                    error_paragraph(e)
-                );
-                continue;
-            }
-        };
-        let _ = write!(
-            out,
-            "\n## {}: {}\n\n{} against {}; source: {}\n\n",
-            case.name,
-            verdict_word(case.pass),
-            case.candidate,
-            case.reference,
-            case.source
-        );
-        if let Some(c) = &case.coverage {
-            let _ = writeln!(out, "{}\n", span_text(c));
-        }
-        if let Some(note) = &case.iso18571_note {
-            let _ = writeln!(out, "Note: {note}.\n");
-        }
-        out.push_str(&channel_table(case));
-        out.push('\n');
-        let injury = injury_table(case);
-        if !injury.is_empty() {
-            out.push_str(&injury);
-            out.push('\n');
-        }
-        out.push_str(&case_failures(case));
-        for figure in figures {
-            if figure == ANIMATION_FILE {
-                let _ = writeln!(
-                    out,
-                    "[{figure}]({}/{figure}) (the occupant moving, both solvers: in `{HTML_FILE}`)\n",
-                    case.name
-                );
-            } else {
-                let _ = writeln!(out, "![{figure}]({}/{figure})", case.name);
-            }
-        }
+/// What was compared, against what, from where.
+fn case_paragraph(case: &CaseVerdict) -> Block {
+    Block::Paragraph(Text::plain(format!(
+        "{} against {}; source: {}",
+        case.candidate, case.reference, case.source
+    )))
+}
+
+/// A judged case's section: what was compared, the notes, the tables, the
+/// failures and the figures (read from `out_dir/<case>/<figure>` for
+/// exactly the figures the case wrote: one that cannot be read is an
+/// error, not a silent gap).
+fn judged_section(judged: &JudgedCase, out_dir: &Path) -> Result<Section, OutputError> {
+    let JudgedCase {
+        verdict: case,
+        figures,
+    } = judged;
+    let mut blocks = vec![case_paragraph(case)];
+    if let Some(c) = &case.coverage {
+        blocks.push(Block::Note(Text::plain(span_text(c))));
     }
-    out
+    if let Some(note) = &case.iso18571_note {
+        blocks.push(Block::Note(Text::plain(format!("Note: {note}."))));
+    }
+    blocks.push(Block::Table(channel_table(case)));
+    if let Some(injury) = injury_table(case) {
+        blocks.push(Block::Table(injury));
+    }
+    let failures = case.failures();
+    if !failures.is_empty() {
+        blocks.push(Block::Failures(
+            failures.into_iter().map(str::to_owned).collect(),
+        ));
+    }
+    let folder = out_dir.join(&case.name);
+    for figure in figures {
+        let path = folder.join(figure);
+        let text = std::fs::read_to_string(&path).map_err(|e| OutputError::new(&path, e))?;
+        let body = if figure == ANIMATION_FILE {
+            let animation = Animation::from_json(&text).map_err(|e| {
+                OutputError::new(
+                    &path,
+                    std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+                )
+            })?;
+            FigureBody::Animation {
+                animation: Box::new(animation),
+                id: case.name.clone(),
+            }
+        } else {
+            FigureBody::Svg(text)
+        };
+        blocks.push(Block::Figure(Figure {
+            file: format!("{}/{figure}", case.name),
+            caption: figure.clone(),
+            body,
+        }));
+    }
+    Ok(Section {
+        heading: case.name.clone(),
+        status: Some(Status::from_pass(case.pass)),
+        id: Some(case.name.clone()),
+        blocks,
+    })
 }
 
-/// The step summary for GitHub (`$GITHUB_STEP_SUMMARY`): the verdict, the
+fn errored_section(e: &CaseError) -> Section {
+    Section {
+        heading: e.name.clone(),
+        status: Some(Status::Error),
+        id: Some(e.name.clone()),
+        blocks: vec![error_paragraph(e)],
+    }
+}
+
+/// The document of `report.md` and `report.html`: the verdict, the case
+/// table, a section per case.
+pub fn document(report: &CheckReport, out_dir: &Path) -> Result<Document, OutputError> {
+    let sections = report
+        .cases
+        .iter()
+        .map(|outcome| match outcome {
+            CaseOutcome::Judged(j) => judged_section(j, out_dir),
+            CaseOutcome::Errored(e) => Ok(errored_section(e)),
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Document {
+        title: report.title.to_owned(),
+        heading: heading(report),
+        kind: DocumentKind::Verdicts,
+        blocks: vec![Block::Table(summary_table(&report.cases))],
+        sections,
+        closing: Vec::new(),
+    })
+}
+
+/// The step summary's document (`$GITHUB_STEP_SUMMARY`): the verdict, the
 /// case table, and for every case that did not pass its failing channels or
 /// its error. No figures: GitHub cannot show images linked by relative
 /// paths, and they are in `report.html`.
-pub fn step_summary(report: &CheckReport) -> String {
-    let mut out = format!("## {}: {}\n\n", report.title, verdict_line(report));
-    out.push_str(&summary_table(&report.cases));
+pub fn step_summary_document(report: &CheckReport) -> Document {
+    let mut sections = Vec::new();
     for outcome in &report.cases {
         match outcome {
             CaseOutcome::Judged(JudgedCase { verdict: case, .. }) if !case.pass => {
-                let _ = writeln!(
-                    out,
-                    "\n### {}: {}\n\n{} against {}; source: {}\n",
-                    case.name,
-                    verdict_word(case.pass),
-                    case.candidate,
-                    case.reference,
-                    case.source
-                );
-                let failing: Vec<&ChannelVerdict> =
-                    case.channels.iter().filter(|c| !c.pass).collect();
-                if !failing.is_empty() {
-                    out.push_str("| failing channel | unit | max \\|diff\\| | at t [ms] | tolerance | error / tol. | ISO 18571 R | grade |\n|---|---|---|---|---|---|---|---|\n");
-                    for c in failing {
-                        let k = &c.comparison;
-                        let _ = writeln!(
-                            out,
-                            "| {} | {} | {:.3e} | {:.2} | {} | {:.2} | {} | {} |",
-                            cell(&k.channel),
-                            cell(&k.unit),
-                            k.max_abs_diff,
-                            k.t_max_abs_diff_s * 1e3,
-                            tolerance_text(c),
-                            c.error_to_tolerance,
-                            num(c.iso18571.as_ref().map(|r| r.overall), 4),
-                            c.iso18571.as_ref().map_or("–", |r| r.grade.name()),
-                        );
-                    }
-                    out.push('\n');
+                let mut blocks = vec![case_paragraph(case)];
+                if let Some(table) = failing_channel_table(case) {
+                    blocks.push(Block::Table(table));
                 }
-                for f in case.failures() {
-                    let _ = writeln!(out, "- {f}");
+                let failures = case.failures();
+                if !failures.is_empty() {
+                    blocks.push(Block::List(
+                        failures.into_iter().map(str::to_owned).collect(),
+                    ));
                 }
+                sections.push(Section {
+                    heading: case.name.clone(),
+                    status: Some(Status::Fail),
+                    id: None,
+                    blocks,
+                });
             }
-            CaseOutcome::Errored(e) => {
-                let _ = write!(
-                    out,
-                    "\n### {}: {}\n\n{}",
-                    e.name,
-                    status_word(Status::Error),
-                    error_paragraph(e)
-                );
-            }
+            CaseOutcome::Errored(e) => sections.push(Section {
+                id: None,
+                ..errored_section(e)
+            }),
             CaseOutcome::Judged(_) => {}
         }
     }
-    let _ = writeln!(
-        out,
-        "\nEvery channel table and figure is in `{HTML_FILE}` beside `{MARKDOWN_FILE}` in the check's output folder."
-    );
-    out
+    Document {
+        title: report.title.to_owned(),
+        heading: heading(report),
+        kind: DocumentKind::Verdicts,
+        blocks: vec![Block::Table(summary_table(&report.cases))],
+        sections,
+        closing: vec![Block::Paragraph(
+            Text::plain("Every channel table and figure is in ")
+                .code(HTML_FILE)
+                .and(" beside ")
+                .code(MARKDOWN_FILE)
+                .and(" in the check's output folder."),
+        )],
+    }
 }
 
-fn escape_xml(s: &str) -> String {
-    super::escape::xml(s)
+/// The step summary as Markdown, its heading at level 2 (the step summary
+/// of a job holds other steps' too).
+pub fn step_summary(report: &CheckReport) -> String {
+    markdown::render(&step_summary_document(report), 2)
 }
 
-/// `junit.xml`: a test suite per case, a test case per channel (and one for
-/// the contact and one for the impact), failures with their figures; an
-/// errored case is a suite with one test case `run` holding an `<error>`.
+/// JUnit's view: a test suite per case, a test case per channel (and one
+/// for the contact and one for the impact), failures with their figures;
+/// an errored case is a suite with one test case `run` holding an error.
+pub fn test_suites(report: &CheckReport) -> TestSuites {
+    let suites = report
+        .cases
+        .iter()
+        .map(|outcome| match outcome {
+            CaseOutcome::Judged(j) => {
+                let case = &j.verdict;
+                let test = |name: &str, failures: &[String]| TestCase {
+                    classname: format!("occupant.{}", case.name),
+                    name: name.to_owned(),
+                    outcome: TestOutcome::of_failures(failures),
+                };
+                let mut cases: Vec<TestCase> = case
+                    .channels
+                    .iter()
+                    .map(|c| test(&c.comparison.channel, &c.failures))
+                    .collect();
+                if let Some(contact) = &case.contact {
+                    cases.push(test("contact", &contact.failures));
+                }
+                if let Some(injury) = &case.injury {
+                    cases.push(test("injury", &injury.failures));
+                }
+                TestSuite {
+                    name: case.name.clone(),
+                    cases,
+                }
+            }
+            CaseOutcome::Errored(e) => TestSuite {
+                name: e.name.clone(),
+                cases: vec![TestCase {
+                    classname: format!("occupant.{}", e.name),
+                    name: "run".to_owned(),
+                    outcome: TestOutcome::Errored {
+                        message: e.message.clone(),
+                        detail: format!("source: {}", e.source),
+                    },
+                }],
+            },
+        })
+        .collect();
+    TestSuites {
+        name: report.title.to_owned(),
+        suites,
+    }
+}
+
+/// `junit.xml` of a check.
 pub fn junit(report: &CheckReport) -> String {
-    let tests_of = |c: &CaseVerdict| {
-        c.channels.len() + usize::from(c.contact.is_some()) + usize::from(c.injury.is_some())
-    };
-    let failures_of = |c: &CaseVerdict| {
-        c.channels.iter().filter(|x| !x.pass).count()
-            + usize::from(c.contact.as_ref().is_some_and(|x| !x.pass))
-            + usize::from(c.injury.as_ref().is_some_and(|x| !x.pass))
-    };
-    let total: usize = report
-        .cases
-        .iter()
-        .map(|c| c.verdict().map_or(1, tests_of))
-        .sum();
-    let failed: usize = report
-        .cases
-        .iter()
-        .filter_map(CaseOutcome::verdict)
-        .map(failures_of)
-        .sum();
-    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    let _ = writeln!(
-        out,
-        "<testsuites name=\"{}\" tests=\"{total}\" failures=\"{failed}\" errors=\"{}\">",
-        escape_xml(report.title),
-        report.errored()
-    );
-    for outcome in &report.cases {
-        let case = match outcome {
-            CaseOutcome::Judged(j) => &j.verdict,
-            CaseOutcome::Errored(e) => {
-                let name = escape_xml(&e.name);
-                let _ = writeln!(
-                    out,
-                    "  <testsuite name=\"{name}\" tests=\"1\" failures=\"0\" errors=\"1\">\n    <testcase classname=\"occupant.{name}\" name=\"run\">\n      <error message=\"{}\" type=\"error\">{}\nsource: {}</error>\n    </testcase>\n  </testsuite>",
-                    escape_xml(&e.message),
-                    escape_xml(&e.message),
-                    escape_xml(&e.source)
-                );
-                continue;
-            }
-        };
-        let _ = writeln!(
-            out,
-            "  <testsuite name=\"{}\" tests=\"{}\" failures=\"{}\" errors=\"0\">",
-            escape_xml(&case.name),
-            tests_of(case),
-            failures_of(case)
-        );
-        let mut testcase = |name: &str, failures: &[String]| {
-            let _ = write!(
-                out,
-                "    <testcase classname=\"occupant.{}\" name=\"{}\"",
-                escape_xml(&case.name),
-                escape_xml(name)
-            );
-            if failures.is_empty() {
-                out.push_str("/>\n");
-            } else {
-                let _ = writeln!(
-                    out,
-                    ">\n      <failure message=\"{}\" type=\"tolerance\">{}</failure>\n    </testcase>",
-                    escape_xml(&failures[0]),
-                    escape_xml(&failures.join("\n"))
-                );
-            }
-        };
-        for c in &case.channels {
-            testcase(&c.comparison.channel, &c.failures);
-        }
-        if let Some(contact) = &case.contact {
-            testcase("contact", &contact.failures);
-        }
-        if let Some(injury) = &case.injury {
-            testcase("injury", &injury.failures);
-        }
-        out.push_str("  </testsuite>\n");
-    }
-    out.push_str("</testsuites>\n");
-    out
+    junit::render(&test_suites(report))
 }
-
-/// Markdown table → HTML table (the tables above are simple: no pipes in
-/// cells but the escaped ones).
-fn html_table(markdown: &str) -> String {
-    let mut out = String::from("<table>\n");
-    for (i, line) in markdown.lines().enumerate() {
-        if i == 1 {
-            continue; // the |---| rule
-        }
-        let cells: Vec<String> = line
-            .trim()
-            .trim_matches('|')
-            .replace("\\|", "\u{1}")
-            .split('|')
-            .map(|c| escape_xml(c.trim()).replace('\u{1}', "|"))
-            .collect();
-        let tag = if i == 0 { "th" } else { "td" };
-        out.push_str("<tr>");
-        for c in cells {
-            let class = match c.as_str() {
-                "FAIL" => " class=\"fail\"",
-                "pass" => " class=\"pass\"",
-                "ERROR" => " class=\"error\"",
-                _ => "",
-            };
-            let _ = write!(out, "<{tag}{class}>{c}</{tag}>");
-        }
-        out.push_str("</tr>\n");
-    }
-    out.push_str("</table>\n");
-    out
-}
-
-/// `report.html`: self-contained, every figure inline, read from
-/// `out_dir/<case>/<figure>` for exactly the figures each case wrote (a
-/// figure that cannot be read is an error, not a silent gap).
-pub fn html(report: &CheckReport, out_dir: &Path) -> Result<String, OutputError> {
-    let mut out =         "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>TITLE</title>\n<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.fail, td.error { color: #b00; font-weight: bold; }\ntd.pass { color: #070; }\np.error { color: #b00; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 720px; height: auto; }\ndiv.animation svg { max-width: 720px; height: auto; border: 1px solid #ddd; }\ninput.animation-slider { width: 600px; }\n</style>\n</head>\n<body>\n"
-        .replacen("TITLE", &escape_xml(report.title), 1);
-    let title = heading(report);
-    let _ = writeln!(
-        out,
-        "<h1>{}</h1>",
-        escape_xml(title.trim_start_matches("# ").trim())
-    );
-    out.push_str(&html_table(&summary_table(&report.cases)));
-    for outcome in &report.cases {
-        let JudgedCase {
-            verdict: case,
-            figures,
-        } = match outcome {
-            CaseOutcome::Judged(j) => j,
-            CaseOutcome::Errored(e) => {
-                let _ = writeln!(
-                    out,
-                    "<h2 id=\"{0}\">{0}: {1}</h2>\n<p class=\"error\">{2}</p>",
-                    escape_xml(&e.name),
-                    status_word(Status::Error),
-                    escape_xml(error_paragraph(e).trim())
-                );
-                continue;
-            }
-        };
-        let _ = writeln!(
-            out,
-            "<section class=\"case\">\n<h2 id=\"{0}\">{0}: {1}</h2>\n<p>{2} against {3}; source: {4}</p>",
-            escape_xml(&case.name),
-            verdict_word(case.pass),
-            escape_xml(&case.candidate),
-            escape_xml(&case.reference),
-            escape_xml(&case.source)
-        );
-        if let Some(c) = &case.coverage {
-            let _ = writeln!(
-                out,
-                "<p class=\"coverage\">{}</p>",
-                escape_xml(&span_text(c))
-            );
-        }
-        if let Some(note) = &case.iso18571_note {
-            let _ = writeln!(out, "<p class=\"coverage\">Note: {}.</p>", escape_xml(note));
-        }
-        out.push_str(&html_table(&channel_table(case)));
-        let injury = injury_table(case);
-        if !injury.is_empty() {
-            out.push_str(&html_table(&injury));
-        }
-        let failures = case.failures();
-        if !failures.is_empty() {
-            out.push_str("<ul class=\"failures\">\n");
-            for f in failures {
-                let _ = writeln!(out, "<li>{}</li>", escape_xml(f));
-            }
-            out.push_str("</ul>\n");
-        }
-        let folder = out_dir.join(&case.name);
-        for figure in figures {
-            let path = folder.join(figure);
-            let svg = std::fs::read_to_string(&path).map_err(|e| OutputError::new(&path, e))?;
-            if figure == ANIMATION_FILE {
-                let animation = Animation::from_json(&svg).map_err(|e| {
-                    OutputError::new(
-                        &path,
-                        std::io::Error::new(std::io::ErrorKind::InvalidData, e),
-                    )
-                })?;
-                out.push_str(&super::animation::html(&animation, &escape_xml(&case.name)));
-                continue;
-            }
-            let _ = writeln!(
-                out,
-                "<figure data-file=\"{}/{}\">{}<figcaption>{}</figcaption></figure>",
-                escape_xml(&case.name),
-                escape_xml(figure),
-                svg,
-                escape_xml(figure)
-            );
-        }
-        out.push_str("</section>\n");
-    }
-    // On load, count the figures the browser laid out with a non-empty box
-    // and record it on <body>: what a headless browser test reads back.
-    out.push_str(RENDER_CHECK);
-    out.push_str(super::animation::SCRIPT);
-    out.push_str("</body>\n</html>\n");
-    Ok(out)
-}
-
-/// Marks `<body data-figures="N" data-figures-rendered="M">` once the page
-/// has loaded; no network, no external script.
-const RENDER_CHECK: &str = "<script>\nwindow.addEventListener('load', function () {\n  var figures = document.querySelectorAll('figure svg');\n  var rendered = 0;\n  figures.forEach(function (svg) {\n    var box = svg.getBoundingClientRect();\n    var drawn = svg.querySelectorAll('polyline, path, line, polygon, circle, rect').length;\n    if (box.width > 0 && box.height > 0 && drawn > 0) { rendered += 1; }\n  });\n  document.body.setAttribute('data-figures', String(figures.length));\n  document.body.setAttribute('data-figures-rendered', String(rendered));\n});\n</script>\n";
 
 /// One case in `summary.json`: `"status"` first, then the verdict and the
 /// figures, or the error.
-#[derive(Serialize)]
+#[derive(Clone, Debug, Serialize)]
 #[serde(untagged)]
-enum CaseSummary<'a> {
+pub enum CaseRecord<'a> {
     Judged {
         status: &'static str,
         #[serde(flatten)]
@@ -651,30 +573,32 @@ enum CaseSummary<'a> {
     },
 }
 
-#[derive(Serialize)]
-struct CheckSummary<'a> {
-    tool: String,
-    status: &'static str,
-    pass: bool,
-    passed: usize,
-    failed: usize,
-    errored: usize,
-    cases: Vec<CaseSummary<'a>>,
+/// `summary.json` of a check or a comparison: every figure, verdict and
+/// error.
+#[derive(Clone, Debug, Serialize)]
+pub struct CheckRecord<'a> {
+    pub tool: String,
+    pub status: &'static str,
+    pub pass: bool,
+    pub passed: usize,
+    pub failed: usize,
+    pub errored: usize,
+    pub cases: Vec<CaseRecord<'a>>,
 }
 
-/// `summary.json`: every figure, verdict and error.
-pub fn summary_json(report: &CheckReport) -> String {
+/// The record of `summary.json`.
+pub fn record(report: &CheckReport) -> CheckRecord<'_> {
     let cases = report
         .cases
         .iter()
         .map(|c| match c {
-            CaseOutcome::Judged(j) => CaseSummary::Judged {
+            CaseOutcome::Judged(j) => CaseRecord::Judged {
                 status: c.status().name(),
                 verdict: &j.verdict,
                 file: ScenarioFile::existing(Path::new(&j.verdict.source)),
                 figures: &j.figures,
             },
-            CaseOutcome::Errored(e) => CaseSummary::Errored {
+            CaseOutcome::Errored(e) => CaseRecord::Errored {
                 status: c.status().name(),
                 name: &e.name,
                 source: &e.source,
@@ -683,7 +607,7 @@ pub fn summary_json(report: &CheckReport) -> String {
             },
         })
         .collect();
-    serde_json::to_string_pretty(&CheckSummary {
+    CheckRecord {
         tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
         status: report.status().name(),
         pass: report.pass(),
@@ -691,9 +615,20 @@ pub fn summary_json(report: &CheckReport) -> String {
         failed: report.failed(),
         errored: report.errored(),
         cases,
+    }
+}
+
+/// The report model of a check or a comparison, filled once: the document,
+/// the test suites and the record (figures read from `out_dir`).
+pub fn model<'a>(
+    report: &'a CheckReport,
+    out_dir: &Path,
+) -> Result<Report<CheckRecord<'a>>, OutputError> {
+    Ok(Report {
+        document: document(report, out_dir)?,
+        tests: test_suites(report),
+        record: record(report),
     })
-    .expect("verdicts serialize")
-        + "\n"
 }
 
 /// Removes the reports of an earlier check or comparison from `out_dir`.
@@ -704,10 +639,11 @@ pub fn remove_reports(out_dir: &Path) -> Result<(), OutputError> {
 /// Writes the four reports into `out_dir` as one set: the old set is
 /// removed first, and the new one is there whole or not at all.
 pub fn write_check_reports(report: &CheckReport, out_dir: &Path) -> Result<(), OutputError> {
-    let md = markdown(report);
-    let html = html(report, out_dir)?;
-    let junit = junit(report);
-    let json = summary_json(report);
+    let model = model(report, out_dir)?;
+    let md = markdown::render(&model.document, 1);
+    let html = html::render(&model.document);
+    let junit = junit::render(&model.tests);
+    let json = json::render(&model.record).expect("verdicts serialize");
     remove_reports(out_dir)?;
     write_set(
         out_dir,

@@ -1,28 +1,123 @@
-//! Names from outside (CSV column names, file paths) made safe where they
-//! are written: in a Markdown table cell, in XML/HTML text or attributes,
-//! and as a file name. Used by every report; nothing here knows a report.
+//! Names from outside (CSV column names, file paths, messages) made safe
+//! where they are written: in Markdown text and table cells, in XML text or
+//! attributes, in a link's address, and as a file name. Used by every
+//! renderer; nothing here knows a report. (HTML is escaped by its template
+//! crate, maud.)
 
-/// Text for one Markdown table cell: `|` and `\` escaped (GitHub's rule for
-/// a pipe inside a cell), line breaks and other control characters shown
-/// as a space, so the cell can neither end early nor break the row.
+/// Text for one Markdown table cell: [`markdown_text`], and `|` escaped
+/// too (GitHub's rule for a pipe inside a cell), so the cell can neither
+/// end early nor break the row.
 pub fn markdown_cell(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '\\' => out.push_str("\\\\"),
-            '|' => out.push_str("\\|"),
-            c if c.is_control() => out.push(' '),
-            c => out.push(c),
+    markdown_escape(text, Context::Cell)
+}
+
+/// Plain text for Markdown (a heading, a paragraph, a list item) that
+/// renders as itself: line breaks and other control characters shown as a
+/// space; `\`, `` ` ``, `*`, `~`, `$`, `<` always backslash-escaped; `_`
+/// unless inside a word (`theta3_rad` stays as it is: an underscore
+/// between letters or digits never emphasizes); `&` before a letter, digit
+/// or `#` (an entity); `]` before `(` or `[` (a link, an image); and at the
+/// start, what would open a block (`#`, `>`, `-`, `+`, `=`, `[`, `1.`,
+/// `1)`) and leading spaces (a code block). What it leaves alone cannot
+/// change how the text renders, so ordinary names and messages keep their
+/// bytes.
+pub fn markdown_text(text: &str) -> String {
+    markdown_escape(text, Context::Start)
+}
+
+/// [`markdown_text`] for text that goes on after other text on its line
+/// (what opens a block only matters at the start).
+pub fn markdown_text_continued(text: &str) -> String {
+    markdown_escape(text, Context::Inline)
+}
+
+/// [`markdown_text_continued`] for a link's text: every `[` and `]`
+/// escaped too, so the text cannot end the link early.
+pub fn markdown_link_text(text: &str) -> String {
+    markdown_escape(text, Context::Link)
+}
+
+/// Where escaped Markdown text goes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Context {
+    /// A table cell: no block opens there, but a pipe ends it.
+    Cell,
+    /// The start of a heading, paragraph or list item.
+    Start,
+    /// Further along a line.
+    Inline,
+    /// Between a link's brackets.
+    Link,
+}
+
+fn markdown_escape(text: &str, context: Context) -> String {
+    let cell = context == Context::Cell;
+    let chars: Vec<char> = text
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let word = |i: Option<usize>| {
+        i.and_then(|i| chars.get(i))
+            .is_some_and(|c| c.is_alphanumeric())
+    };
+    // the digits of an ordered-list marker at the start: `12.` / `12)`
+    let list_digits = chars.iter().take_while(|c| c.is_ascii_digit()).count();
+    let list_marker =
+        list_digits > 0 && list_digits <= 9 && matches!(chars.get(list_digits), Some('.' | ')'));
+    let mut out = String::with_capacity(text.len() + 8);
+    let mut leading = true;
+    for (i, &c) in chars.iter().enumerate() {
+        let at_start = leading && context == Context::Start;
+        if at_start && c == ' ' {
+            out.push_str("&#32;");
+            continue;
+        }
+        leading = false;
+        let escape = match c {
+            '\\' | '`' | '*' | '~' | '$' | '<' => true,
+            '|' => cell,
+            '_' => !(word(i.checked_sub(1)) && word(Some(i + 1))),
+            '&' => chars
+                .get(i + 1)
+                .is_some_and(|n| n.is_ascii_alphanumeric() || *n == '#'),
+            '[' | ']' if context == Context::Link => true,
+            ']' => matches!(chars.get(i + 1), Some('(' | '[')),
+            '#' | '>' | '-' | '+' | '=' | '[' => at_start,
+            '.' | ')' => context == Context::Start && list_marker && i == list_digits,
+            _ => false,
+        };
+        if escape {
+            out.push('\\');
+        }
+        out.push(c);
+    }
+    out
+}
+
+/// A relative path for a Markdown link's address: every byte other than
+/// ASCII letters, digits, `-`, `.`, `_`, `~` and `/` percent-encoded, so
+/// the address cannot end early (a space, a parenthesis) or carry markup.
+pub fn markdown_url(path: &str) -> String {
+    let mut out = String::with_capacity(path.len());
+    for b in path.bytes() {
+        if b.is_ascii_alphanumeric() || matches!(b, b'-' | b'.' | b'_' | b'~' | b'/') {
+            out.push(char::from(b));
+        } else {
+            out.push_str(&format!("%{b:02X}"));
         }
     }
     out
 }
 
-/// Text for XML or HTML content and attribute values.
+/// Text for XML content and attribute values: markup escaped, and the
+/// characters XML 1.0 cannot hold at all (control characters other than
+/// tab and line breaks) shown as U+FFFD.
 pub fn xml(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
+            '\t' | '\n' | '\r' => out.push(c),
+            c if c.is_control() || matches!(c, '\u{FFFE}' | '\u{FFFF}') => out.push('\u{FFFD}'),
             '&' => out.push_str("&amp;"),
             '<' => out.push_str("&lt;"),
             '>' => out.push_str("&gt;"),
@@ -34,16 +129,25 @@ pub fn xml(text: &str) -> String {
     out
 }
 
+/// [`xml`] for an attribute value: tab and line breaks too as character
+/// references, which a parser keeps (it turns literal ones into spaces).
+pub fn xml_attr(text: &str) -> String {
+    xml(text)
+        .replace('\t', "&#9;")
+        .replace('\n', "&#10;")
+        .replace('\r', "&#13;")
+}
+
 /// The longest file stem [`file_stems`] derives from a name, in bytes
 /// (ASCII): far below every file system's 255, with room for a suffix.
 pub const MAX_STEM: usize = 64;
 
-/// FNV-1a, 32 bits: a stable short tag of a name (not for security; only
-/// to keep two names apart that sanitize alike).
+/// A stable short tag of a name: the first 32 bits of its SHA-256 (only to
+/// keep two names apart that sanitize alike).
 fn tag(name: &str) -> u32 {
-    name.bytes().fold(0x811c_9dc5u32, |h, b| {
-        (h ^ u32::from(b)).wrapping_mul(0x0100_0193)
-    })
+    use sha2::Digest as _;
+    let digest = sha2::Sha256::digest(name.as_bytes());
+    u32::from_be_bytes([digest[0], digest[1], digest[2], digest[3]])
 }
 
 /// One file stem per name, safe and unique, in the order given:

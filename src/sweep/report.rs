@@ -1,5 +1,7 @@
 //! The sweep's report: `report.html` (self-contained) and its SVG figures
-//! under `figures/`, made from `runs.csv` and the summary alone, so that a
+//! under `figures/`, made from `runs.csv` and the summary alone (filled
+//! into the [report model](crate::report::model), rendered by
+//! [`crate::report::html`]), so that a
 //! merge of shards writes the same bytes as the unsharded sweep. Nothing
 //! in it depends on timing.
 //!
@@ -20,6 +22,7 @@ use super::rows::{ENGINE_PREFIX, ERROR, Figure, MESSAGE_COLUMN, OK, PASS_COLUMN,
 use super::summary::SweepSummary;
 use super::{FIGURES_DIR, REPORT_FILE, RUNS_FILE, SweepError};
 use crate::output::{OutputError, write_atomic};
+use crate::report::model::{self, Block, Cell, CellStatus, Document, DocumentKind, Section, Table};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -302,7 +305,8 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
         *name = format!("{stem}.svg");
     }
     let sensitivity = sensitivity(&keys, &columns, &g.sample);
-    let html = html(summary, &g, &keys, &columns, &sensitivity, &svgs);
+    let html =
+        crate::report::html::render(&document(summary, &g, &keys, &columns, &sensitivity, &svgs));
     if !svgs.is_empty() {
         std::fs::create_dir_all(&dir).map_err(|e| OutputError::new(&dir, e))?;
     }
@@ -420,13 +424,6 @@ fn sensitivity(keys: &[String], columns: &[Column], sample: &[Sampled]) -> Vec<S
         .collect()
 }
 
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
-
 /// A number to 4 significant digits, for heat maps.
 fn short(x: f64) -> String {
     let m = x.abs();
@@ -453,29 +450,21 @@ fn show(x: f64) -> String {
     }
 }
 
-fn html(
+/// The sweep's report as the report model: the runs, the headline, the
+/// parameters, the sensitivity, the failed runs and the figures.
+fn document(
     summary: &SweepSummary,
     g: &Gathered,
     keys: &[String],
     columns: &[Column],
     sensitivity: &[Sensitivity],
     svgs: &[(String, String)],
-) -> String {
-    let mut out =
-        String::from("<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n");
-    let _ = writeln!(
-        out,
-        "<title>occupant sweep {}</title>",
-        escape(&summary.sweep)
-    );
-    out.push_str("<style>\nbody { font-family: sans-serif; margin: 2em; }\ntable { border-collapse: collapse; margin: 1em 0; font-size: 0.85em; }\nth, td { border: 1px solid #bbb; padding: 0.2em 0.5em; text-align: right; }\nth { background: #eee; }\ntd.top { background: #fde68a; font-weight: bold; }\np.headline { font-size: 1.2em; }\nfigure { display: inline-block; margin: 0.5em; }\nfigure svg { max-width: 560px; height: auto; }\n</style>\n</head>\n<body>\n");
-    let _ = writeln!(out, "<h1>Sweep {}</h1>", escape(&summary.sweep));
-    let _ = writeln!(
-        out,
-        "<p>Base scenario {}; solvers: {}; design: {}{}; {} runs: {} ok, {} error{}.</p>",
-        escape(&summary.base),
-        escape(&summary.solvers),
-        escape(&summary.design),
+) -> Document {
+    let mut blocks = vec![Block::Paragraph(model::Text::plain(format!(
+        "Base scenario {}; solvers: {}; design: {}{}; {} runs: {} ok, {} error{}.",
+        summary.base,
+        summary.solvers,
+        summary.design,
         match (summary.samples, summary.seed) {
             (Some(n), Some(seed)) => format!(" ({n} samples, seed {seed})"),
             _ => String::new(),
@@ -491,7 +480,7 @@ fn html(
         } else {
             String::new()
         }
-    );
+    )))];
     // the headline: what drives the HIC (or, without a contact law, the
     // closing speed at the contact)
     let found = |names: &[&str]| -> Vec<&Sensitivity> {
@@ -506,118 +495,149 @@ fn html(
     }
     for s in headlines {
         if let Some(p) = s.top {
-            let _ = writeln!(
-                out,
-                "<p class=\"headline\"><b>{}</b> is driven most by <b>{}</b> (Spearman ρ = {:.3} over {} runs).</p>",
-                escape(&s.figure),
-                escape(&keys[p]),
-                s.rho[p].unwrap_or(f64::NAN),
-                s.runs
-            );
+            blocks.push(Block::Headline(
+                model::Text::default()
+                    .strong(s.figure.as_str())
+                    .and(" is driven most by ")
+                    .strong(keys[p].as_str())
+                    .and(format!(
+                        " (Spearman ρ = {:.3} over {} runs).",
+                        s.rho[p].unwrap_or(f64::NAN),
+                        s.runs
+                    )),
+            ));
         }
     }
-    out.push_str("<h2>Parameters</h2>\n<table>\n<tr><th>key</th><th>values</th></tr>\n");
-    for p in &summary.parameters {
-        let values = match (&p.values, p.from, p.to) {
-            (Some(v), _, _) if v.len() <= 12 => {
-                v.iter().map(|x| show(*x)).collect::<Vec<_>>().join(", ")
-            }
-            (Some(v), _, _) => format!(
-                "{} values from {} to {}",
-                v.len(),
-                show(v[0]),
-                show(v[v.len() - 1])
-            ),
-            (None, Some(a), Some(b)) => format!(
-                "{} to {} ({})",
-                show(a),
-                show(b),
-                p.spacing.as_deref().unwrap_or("linear")
-            ),
-            _ => String::new(),
-        };
-        let _ = writeln!(
-            out,
-            "<tr><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td></tr>",
-            escape(&p.key),
-            values
-        );
-    }
-    out.push_str("</table>\n");
-    let _ = writeln!(
-        out,
-        "<h2>Sensitivity</h2>\n<p>Spearman's rank correlation of each parameter with each figure, over {} ok runs{}. The most influential parameter (largest |ρ|) is highlighted.</p>",
-        g.sample.len(),
-        if (g.sample.len() as u64) < g.ok {
-            format!(
-                " (a pseudo-random subset of the {} ok runs, chosen by run index)",
-                g.ok
-            )
-        } else {
-            String::new()
-        }
-    );
-    out.push_str("<table>\n<tr><th>figure</th>");
-    for k in keys {
-        let _ = write!(out, "<th>{}</th>", escape(k));
-    }
-    out.push_str("<th>most influential</th><th>runs</th></tr>\n");
-    for s in sensitivity {
-        let _ = write!(
-            out,
-            "<tr><td style=\"text-align:left\">{}</td>",
-            escape(&s.figure)
-        );
-        for (p, r) in s.rho.iter().enumerate() {
-            let class = if s.top == Some(p) {
-                " class=\"top\""
-            } else {
-                ""
-            };
-            match r {
-                Some(r) => {
-                    let _ = write!(out, "<td{class}>{r:.3}</td>");
+    let mut sections = Vec::new();
+    let section = |heading: &str, blocks: Vec<Block>| Section {
+        heading: heading.to_owned(),
+        status: None,
+        id: None,
+        blocks,
+    };
+
+    let parameters = summary
+        .parameters
+        .iter()
+        .map(|p| {
+            let values = match (&p.values, p.from, p.to) {
+                (Some(v), _, _) if v.len() <= 12 => {
+                    v.iter().map(|x| show(*x)).collect::<Vec<_>>().join(", ")
                 }
-                None => out.push_str("<td>–</td>"),
+                (Some(v), _, _) => format!(
+                    "{} values from {} to {}",
+                    v.len(),
+                    show(v[0]),
+                    show(v[v.len() - 1])
+                ),
+                (None, Some(a), Some(b)) => format!(
+                    "{} to {} ({})",
+                    show(a),
+                    show(b),
+                    p.spacing.as_deref().unwrap_or("linear")
+                ),
+                _ => String::new(),
+            };
+            vec![Cell::new(p.key.as_str()).left(), Cell::new(values).left()]
+        })
+        .collect();
+    sections.push(section(
+        "Parameters",
+        vec![Block::Table(Table {
+            header: vec!["key".to_owned(), "values".to_owned()],
+            rows: parameters,
+        })],
+    ));
+
+    let mut header = vec!["figure".to_owned()];
+    header.extend(keys.iter().cloned());
+    header.extend(["most influential".to_owned(), "runs".to_owned()]);
+    let rows = sensitivity
+        .iter()
+        .map(|s| {
+            let mut row = vec![Cell::new(s.figure.as_str()).left()];
+            for (p, r) in s.rho.iter().enumerate() {
+                row.push(match r {
+                    Some(r) if s.top == Some(p) => {
+                        Cell::new(format!("{r:.3}")).marked(CellStatus::Top)
+                    }
+                    Some(r) => Cell::new(format!("{r:.3}")),
+                    None => Cell::new("–"),
+                });
             }
-        }
-        let _ = writeln!(
-            out,
-            "<td style=\"text-align:left\">{}</td><td>{}</td></tr>",
-            s.top.map_or("–".to_owned(), |p| escape(&keys[p])),
-            s.runs
-        );
-    }
-    out.push_str("</table>\n");
+            row.push(Cell::new(s.top.map_or("–", |p| keys[p].as_str())).left());
+            row.push(Cell::new(s.runs.to_string()));
+            row
+        })
+        .collect();
+    sections.push(section(
+        "Sensitivity",
+        vec![
+            Block::Paragraph(model::Text::plain(format!(
+                "Spearman's rank correlation of each parameter with each figure, over {} ok runs{}. The most influential parameter (largest |ρ|) is highlighted.",
+                g.sample.len(),
+                if (g.sample.len() as u64) < g.ok {
+                    format!(
+                        " (a pseudo-random subset of the {} ok runs, chosen by run index)",
+                        g.ok
+                    )
+                } else {
+                    String::new()
+                }
+            ))),
+            Block::Table(Table { header, rows }),
+        ],
+    ));
+
     if !g.errors.is_empty() {
-        let _ = writeln!(
-            out,
-            "<h2>Failed runs</h2>\n<p>{} runs failed; the first {} are listed.</p>\n<table>\n<tr><th>run</th><th>message</th></tr>",
-            g.error,
-            g.errors.len()
-        );
-        for (run, message) in &g.errors {
-            let _ = writeln!(
-                out,
-                "<tr><td>{run}</td><td style=\"text-align:left\">{}</td></tr>",
-                escape(message)
-            );
-        }
-        out.push_str("</table>\n");
+        sections.push(section(
+            "Failed runs",
+            vec![
+                Block::Paragraph(model::Text::plain(format!(
+                    "{} runs failed; the first {} are listed.",
+                    g.error,
+                    g.errors.len()
+                ))),
+                Block::Table(Table {
+                    header: vec!["run".to_owned(), "message".to_owned()],
+                    rows: g
+                        .errors
+                        .iter()
+                        .map(|(run, message)| {
+                            vec![
+                                Cell::new(run.to_string()),
+                                Cell::new(message.as_str()).left(),
+                            ]
+                        })
+                        .collect(),
+                }),
+            ],
+        ));
     }
-    let _ = writeln!(out, "<h2>Figures</h2>");
+
+    let mut figures = Vec::new();
     if columns.is_empty() || svgs.is_empty() {
-        out.push_str("<p>No ok run: nothing to plot.</p>\n");
+        figures.push(Block::Paragraph(model::Text::plain(
+            "No ok run: nothing to plot.",
+        )));
     }
     for (name, svg) in svgs {
-        let _ = writeln!(
-            out,
-            "<figure data-file=\"{FIGURES_DIR}/{0}\">{svg}<figcaption>{0}</figcaption></figure>",
-            escape(name)
-        );
+        figures.push(Block::Figure(model::Figure {
+            file: format!("{FIGURES_DIR}/{name}"),
+            caption: name.clone(),
+            body: model::FigureBody::Svg(svg.clone()),
+        }));
     }
-    out.push_str("</body>\n</html>\n");
-    out
+    sections.push(section("Figures", figures));
+
+    Document {
+        title: format!("occupant sweep {}", summary.sweep),
+        heading: format!("Sweep {}", summary.sweep),
+        kind: DocumentKind::Sweep,
+        blocks,
+        sections,
+        closing: Vec::new(),
+    }
 }
 
 /// A tick label: plain decimals at moderate magnitudes, else scientific.
