@@ -567,6 +567,56 @@ fn regress_hostile_channel_names_stay_inside_the_output_folder() {
     }
 }
 
+/// Regression: the datasets' names (their paths) went into `report.md`
+/// as they were, so a file named with markup, code or a link showed as
+/// markup (raw HTML on a page that renders Markdown). Read back by a
+/// CommonMark parser, the report now holds the names as text, and
+/// `report.html` holds them escaped.
+#[test]
+fn regress_dataset_names_are_markdown_escaped_in_report_md() {
+    use pulldown_cmark::{Event, Options, Parser, Tag, TagEnd};
+    let dir = tempfile::tempdir().unwrap();
+    let hostile = "<script>alert(1)<b> `a` *b* _c_ [l](u) ~~s~~ | &amp;\n# h";
+    let reference = sine(dir.path(), &format!("ref {hostile}.csv"), 200);
+    let candidate = sine(dir.path(), &format!("    > cand {hostile}.csv"), 200);
+    let run = compare(dir.path(), &reference, &candidate, &[]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let md = text(dir.path().join("cmp/report.md"));
+    let options = Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH | Options::ENABLE_GFM;
+    let mut paragraphs = Vec::new();
+    let mut current = String::new();
+    for event in Parser::new_ext(&md, options) {
+        match event {
+            Event::Start(Tag::Paragraph | Tag::Heading { .. } | Tag::TableCell | Tag::Item) => {
+                current.clear()
+            }
+            Event::End(TagEnd::Paragraph) => paragraphs.push(current.clone()),
+            Event::Text(t) => current.push_str(&t),
+            Event::Html(h) | Event::InlineHtml(h) => panic!("HTML from a name: {h}\n{md}"),
+            Event::Code(c) => panic!("code from a name: {c}\n{md}"),
+            Event::Start(
+                t @ (Tag::Emphasis
+                | Tag::Strong
+                | Tag::Strikethrough
+                | Tag::Link { .. }
+                | Tag::BlockQuote(_)
+                | Tag::CodeBlock(_)),
+            ) => panic!("{t:?} from a name\n{md}"),
+            _ => {}
+        }
+    }
+    let shown = |p: &Path| p.display().to_string().replace('\n', " ");
+    let (r, c) = (shown(&reference), shown(&candidate));
+    let expected = format!("{c} against {r}; source: {c} against {r}");
+    assert!(
+        paragraphs.contains(&expected),
+        "{expected:?} not in {paragraphs:#?}"
+    );
+    let html = text(dir.path().join("cmp/report.html"));
+    assert!(!html.contains("<script>alert"), "the name's script is text");
+    assert!(html.contains("&gt; cand &lt;script&gt;alert(1)&lt;b&gt; `a`"));
+}
+
 /// Item 9: everything is checked before anything is written. Before:
 /// `--channel b` missing from the candidate exited 2 and left `a.svg`.
 #[test]

@@ -109,14 +109,17 @@ pub fn markdown_url(path: &str) -> String {
     out
 }
 
-/// Text for XML content and attribute values: markup escaped, and the
-/// characters XML 1.0 cannot hold at all (control characters other than
-/// tab and line breaks) shown as U+FFFD.
+/// Text for XML content and attribute values: markup escaped, a carriage
+/// return as a character reference, and the characters XML 1.0 cannot hold
+/// at all (control characters other than tab and line breaks) shown as
+/// U+FFFD.
 pub fn xml(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {
-            '\t' | '\n' | '\r' => out.push(c),
+            // a parser reads a literal CR as a line break: keep it a CR
+            '\r' => out.push_str("&#13;"),
+            '\t' | '\n' => out.push(c),
             c if c.is_control() || matches!(c, '\u{FFFE}' | '\u{FFFF}') => out.push('\u{FFFD}'),
             '&' => out.push_str("&amp;"),
             '<' => out.push_str("&lt;"),
@@ -132,10 +135,7 @@ pub fn xml(text: &str) -> String {
 /// [`xml`] for an attribute value: tab and line breaks too as character
 /// references, which a parser keeps (it turns literal ones into spaces).
 pub fn xml_attr(text: &str) -> String {
-    xml(text)
-        .replace('\t', "&#9;")
-        .replace('\n', "&#10;")
-        .replace('\r', "&#13;")
+    xml(text).replace('\t', "&#9;").replace('\n', "&#10;")
 }
 
 /// The longest file stem [`file_stems`] derives from a name, in bytes
@@ -226,6 +226,56 @@ mod tests {
         let row = format!("| {} | {} |", markdown_cell("x|y"), markdown_cell("|"));
         let unescaped = row.replace("\\\\", "").replace("\\|", "");
         assert_eq!(unescaped.matches('|').count(), 3, "{row}");
+    }
+
+    #[test]
+    fn val_a_file_stem_tag_is_the_sha256_prefix_of_the_name() {
+        // `printf '%s' 'a|b' | sha256sum` → 0eab8a0a…; '../../../escaped' → e9d20ae4…
+        assert_eq!(file_stems(&["a|b"]), ["a_b-0eab8a0a"]);
+        assert_eq!(file_stems(&["../../../escaped"]), ["escaped-e9d20ae4"]);
+    }
+
+    #[test]
+    fn ordinary_names_and_messages_keep_their_bytes_in_markdown() {
+        for text in [
+            "theta3_rad",
+            "omega3_rad_per_s",
+            "contact t ref. [ms]",
+            "peak head acceleration [g]",
+            "theta3_rad: max |difference| 1.600e-2 rad > tolerance 5.0e-4, worst at t = 0.0612 s",
+            "a: judge it by an absolute bound: --max-abs a=VALUE (compare) or [tolerance] max_abs = { a = VALUE } (check)",
+            "Compared span: 0–0.0099 s of the reference's 0–0.0199 s",
+            "/tmp/x/scenarios/paper_impact.toml",
+        ] {
+            assert_eq!(markdown_text(text), text);
+        }
+        assert_eq!(markdown_cell("max |diff|"), "max \\|diff\\|");
+        assert_eq!(markdown_cell("-1.800e-6"), "-1.800e-6");
+    }
+
+    #[test]
+    fn regress_markdown_syntax_in_a_name_is_escaped() {
+        assert_eq!(markdown_text("<b>x</b>"), "\\<b>x\\</b>");
+        assert_eq!(
+            markdown_text("`x` *y* _z_ ~s~ $m$"),
+            "\\`x\\` \\*y\\* \\_z\\_ \\~s\\~ \\$m\\$"
+        );
+        assert_eq!(markdown_text("[l](u) ![i](v)"), "\\[l\\](u) ![i\\](v)");
+        assert_eq!(markdown_text("a &amp; b & c"), "a \\&amp; b & c");
+        assert_eq!(markdown_text("# h"), "\\# h");
+        assert_eq!(markdown_text("12. x"), "12\\. x");
+        assert_eq!(markdown_text("  x"), "&#32;&#32;x");
+        assert_eq!(markdown_text("a\nb"), "a b");
+        assert_eq!(markdown_text_continued("# h"), "# h");
+        assert_eq!(markdown_cell("# h"), "# h", "no block opens in a cell");
+        assert_eq!(markdown_link_text("a]b[c"), "a\\]b\\[c");
+        assert_eq!(markdown_url("a b/(c).svg"), "a%20b/%28c%29.svg");
+    }
+
+    #[test]
+    fn regress_xml_holds_only_what_xml_can() {
+        assert_eq!(xml("a\u{1}b\rc\td\ne"), "a\u{FFFD}b&#13;c\td\ne");
+        assert_eq!(xml_attr("a\nb\tc"), "a&#10;b&#9;c");
     }
 
     #[test]
