@@ -414,6 +414,47 @@ fn regress_a_partial_candidate_fails_unless_allowed() {
     assert!(md.contains("0–0.0199 s): complete."), "{md}");
 }
 
+/// Regression: a partial span failed the comparison (exit 1, "FAIL" in
+/// `report.md`) while `junit.xml` counted no failure, so a CI that reads
+/// JUnit showed the gate green.
+#[test]
+fn regress_a_partial_span_fails_in_junit_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = sine(dir.path(), "r.csv", 200);
+    let half = sine(dir.path(), "c.csv", 100);
+    let run = compare(dir.path(), &reference, &half, &[]);
+    assert_eq!(run.status.code(), Some(1), "{}", stderr(&run));
+    let xml = text(dir.path().join("cmp/junit.xml"));
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let root = doc.root_element();
+    assert_eq!(root.attribute("failures"), Some("1"), "{xml}");
+    let coverage = doc
+        .descendants()
+        .find(|n| n.has_tag_name("testcase") && n.attribute("name") == Some("coverage"))
+        .expect("a test case for the span compared");
+    let failure = coverage
+        .children()
+        .find(|n| n.has_tag_name("failure"))
+        .unwrap();
+    assert!(
+        failure
+            .attribute("message")
+            .unwrap()
+            .contains("compared over 0–0.0099 s only"),
+        "{xml}"
+    );
+    // allowed: the span's test case passes; complete: it has none
+    let run = compare(dir.path(), &reference, &half, &["--allow-partial"]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let xml = text(dir.path().join("cmp/junit.xml"));
+    assert!(xml.contains("name=\"coverage\"/>"), "{xml}");
+    assert!(xml.contains("failures=\"0\" errors=\"0\">"), "{xml}");
+    let run = compare(dir.path(), &reference, &reference, &[]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let xml = text(dir.path().join("cmp/junit.xml"));
+    assert!(!xml.contains("coverage"), "{xml}");
+}
+
 /// Item 4: a zero reference is judged honestly. Before: a reference zero
 /// throughout had a relative error of 0, whatever the candidate.
 #[test]

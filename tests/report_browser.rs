@@ -156,3 +156,50 @@ fn the_animation_slider_moves_the_pose_and_the_cursor() {
     assert_eq!((v0.as_str(), v1.as_str()), ("visible", "visible"));
     assert!(x1 > x0 + 100.0, "the cursor moved on in time: {x0} -> {x1}");
 }
+
+/// A comparison of datasets and channels whose names hold markup: the
+/// browser builds no element from them (the page's scripts are its own
+/// two, no `<b>` or `<img>` appears) and shows them as text.
+#[test]
+#[ignore = "needs Chromium; .ci/run installs it and runs this test"]
+fn hostile_names_build_no_element_in_the_browser() {
+    let dir = tempfile::tempdir().unwrap();
+    let hostile =
+        "<script>document.title='owned'<b>x<img src=x onerror=alert(1)> \" onload=\"y `c` |";
+    let csv = format!(
+        "t_s,{}\n{}",
+        format!("\"{}\"", hostile.replace('"', "\"\"")),
+        (0..200)
+            .map(|k| format!("{},{}\n", k as f64 / 1e4, (k as f64 * 0.01).sin()))
+            .collect::<String>()
+    );
+    let reference = dir
+        .path()
+        .join(format!("ref {}.csv", hostile.replace('/', "∕")));
+    std::fs::write(&reference, &csv).unwrap();
+    let out = dir.path().join("out");
+    Command::cargo_bin("occupant")
+        .unwrap()
+        .arg("compare")
+        .args([&reference, &reference])
+        .arg("--out")
+        .arg(&out)
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .assert()
+        .code(0);
+    let page = out.join("report.html");
+    let dom = dump_dom(&page, &dir.path().join("profile"));
+    assert!(
+        dom.contains("<title>occupant compare</title>"),
+        "the title is the page's"
+    );
+    assert_eq!(dom.matches("<script").count(), 2, "only the page's scripts");
+    assert!(
+        !dom.contains("<b>") && !dom.contains("<img"),
+        "no element from a name"
+    );
+    assert!(
+        dom.contains("&lt;script&gt;document.title='owned'&lt;b&gt;x&lt;img"),
+        "the names shown as text"
+    );
+}

@@ -467,6 +467,8 @@ fn regress_hostile_names_are_escaped_in_html() {
     assert!(!page.contains("<b>"), "a name's markup is text");
     assert!(!page.contains("<http"), "{page}");
     let escaped = "&lt;script&gt;alert(1)&lt;/script&gt;";
+    // a backslash is one backslash (the Markdown re-parse doubled it)
+    assert!(page.contains("item &amp;amp; \\ $x$"), "{page}");
     // the case heading and anchor, the table cells, the datasets, the
     // failures, the error, the panel in the animation, the figure's label
     for what in [
@@ -573,7 +575,7 @@ fn regress_hostile_names_are_escaped_in_junit() {
 }
 
 #[test]
-fn regress_hostile_names_are_escaped_in_json() {
+fn hostile_names_round_trip_in_json() {
     let dir = tempfile::tempdir().unwrap();
     let report = hostile_report(dir.path());
     let text = json::render(&check::record(&report)).unwrap();

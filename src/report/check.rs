@@ -495,8 +495,10 @@ pub fn step_summary(report: &CheckReport) -> String {
 }
 
 /// JUnit's view: a test suite per case, a test case per channel (and one
-/// for the contact and one for the impact), failures with their figures;
-/// an errored case is a suite with one test case `run` holding an error.
+/// each for the contact and the impact when judged, and for the span
+/// compared when it is partial),
+/// failures with their figures; an errored case is a suite with one test
+/// case `run` holding an error.
 pub fn test_suites(report: &CheckReport) -> TestSuites {
     let suites = report
         .cases
@@ -519,6 +521,13 @@ pub fn test_suites(report: &CheckReport) -> TestSuites {
                 }
                 if let Some(injury) = &case.injury {
                     cases.push(test("injury", &injury.failures));
+                }
+                // a partial span fails the case (unless allowed): JUnit
+                // must say so too; a complete span needs no test case
+                if let Some(coverage) = case.coverage.as_ref().filter(|c| !c.complete) {
+                    let failures: Vec<String> =
+                        coverage.failure().map(str::to_owned).into_iter().collect();
+                    cases.push(test("coverage", &failures));
                 }
                 TestSuite {
                     name: case.name.clone(),
