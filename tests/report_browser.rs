@@ -167,8 +167,8 @@ fn hostile_names_build_no_element_in_the_browser() {
     let hostile =
         "<script>document.title='owned'<b>x<img src=x onerror=alert(1)> \" onload=\"y `c` |";
     let csv = format!(
-        "t_s,{}\n{}",
-        format!("\"{}\"", hostile.replace('"', "\"\"")),
+        "t_s,\"{}\"\n{}",
+        hostile.replace('"', "\"\""),
         (0..200)
             .map(|k| format!("{},{}\n", k as f64 / 1e4, (k as f64 * 0.01).sin()))
             .collect::<String>()

@@ -563,21 +563,31 @@ pub fn junit(report: &CheckReport) -> String {
 #[derive(Clone, Debug, Serialize)]
 #[serde(untagged)]
 pub enum CaseRecord<'a> {
+    /// A case that ran and was judged.
     Judged {
+        /// `pass` or `fail`.
         status: &'static str,
+        /// The verdict, its fields at this level.
         #[serde(flatten)]
         verdict: &'a CaseVerdict,
         /// The case's file (absolute path, SHA-256), when it is one.
         #[serde(skip_serializing_if = "Option::is_none")]
         file: Option<ScenarioFile>,
+        /// The figures the case wrote, relative to its folder.
         figures: &'a [String],
     },
+    /// A case that did not run to a verdict.
     Errored {
+        /// `error`.
         status: &'static str,
+        /// The case's name.
         name: &'a str,
+        /// Where it came from, as given.
         source: &'a str,
+        /// The case's file (absolute path, SHA-256), when it is one.
         #[serde(skip_serializing_if = "Option::is_none")]
         file: Option<ScenarioFile>,
+        /// The error and its causes, on one line.
         error: &'a str,
     },
 }
@@ -586,12 +596,19 @@ pub enum CaseRecord<'a> {
 /// error.
 #[derive(Clone, Debug, Serialize)]
 pub struct CheckRecord<'a> {
+    /// `occupant <version>`.
     pub tool: String,
+    /// `pass`, `fail` or `error`: the worst case's.
     pub status: &'static str,
+    /// Every case passed.
     pub pass: bool,
+    /// Cases that passed.
     pub passed: usize,
+    /// Cases that failed.
     pub failed: usize,
+    /// Cases that errored.
     pub errored: usize,
+    /// Every case, in the order given.
     pub cases: Vec<CaseRecord<'a>>,
 }
 

@@ -165,3 +165,58 @@ fn figure(f: &Figure) -> Markup {
         FigureBody::Animation { animation, id } => super::animation::html(animation, id),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::model::Text;
+
+    #[test]
+    fn a_sweep_page_escapes_keys_messages_and_captions() {
+        let hostile = "<script>x</script> \" onload=\"y";
+        let doc = Document {
+            title: format!("occupant sweep {hostile}"),
+            heading: format!("Sweep {hostile}"),
+            kind: DocumentKind::Sweep,
+            blocks: vec![Block::Headline(
+                Text::default()
+                    .strong(hostile)
+                    .and(" is driven most by ")
+                    .strong("k"),
+            )],
+            sections: vec![Section {
+                heading: "Failed runs".into(),
+                status: None,
+                id: None,
+                blocks: vec![
+                    Block::Table(Table {
+                        header: vec!["run".into(), hostile.into()],
+                        rows: vec![vec![
+                            Cell::new("1"),
+                            Cell::new(hostile).left().marked(CellStatus::Top),
+                        ]],
+                    }),
+                    Block::Figure(Figure {
+                        file: format!("figures/{hostile}"),
+                        caption: hostile.into(),
+                        body: FigureBody::Svg("<svg></svg>".into()),
+                    }),
+                ],
+            }],
+            closing: vec![],
+        };
+        let page = render(&doc);
+        let e = "&lt;script&gt;x&lt;/script&gt; &quot; onload=&quot;y";
+        assert_eq!(page.matches("<script").count(), 0, "{page}");
+        for what in [
+            format!("<title>occupant sweep {e}</title>"),
+            format!("<h1>Sweep {e}</h1>"),
+            format!("<p class=\"headline\"><b>{e}</b> is driven most by <b>k</b></p>"),
+            format!("<th>{e}</th>"),
+            format!("<td class=\"top\" style=\"text-align:left\">{e}</td>"),
+            format!("<figure data-file=\"figures/{e}\"><svg></svg><figcaption>{e}</figcaption>"),
+        ] {
+            assert!(page.contains(&what), "{what} not in {page}");
+        }
+    }
+}

@@ -34,6 +34,7 @@ pub struct Document {
     pub kind: DocumentKind,
     /// What comes before the first section (a summary table, a headline).
     pub blocks: Vec<Block>,
+    /// The sections, in order (a check's cases, in the order given).
     pub sections: Vec<Section>,
     /// What comes after the last section.
     pub closing: Vec<Block>,
@@ -59,6 +60,7 @@ pub struct Section {
     /// An anchor: the section is one case (`<section class="case">` with
     /// `<h2 id="…">` in HTML).
     pub id: Option<String>,
+    /// The section's blocks, in order.
     pub blocks: Vec<Block>,
 }
 
@@ -74,11 +76,13 @@ pub enum Block {
     Error(Text),
     /// A sentence to read first (a sweep's "X is driven most by Y").
     Headline(Text),
+    /// A table of typed cells.
     Table(Table),
     /// Every failure of a case ("Failures:" and a list in Markdown).
     Failures(Vec<String>),
     /// A plain bulleted list.
     List(Vec<String>),
+    /// A figure: inline in HTML, linked in Markdown.
     Figure(Figure),
 }
 
@@ -89,6 +93,7 @@ pub struct Text(pub Vec<Span>);
 /// A run of inline text.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Span {
+    /// As it is.
     Plain(String),
     /// Emphasized (`**…**` in Markdown, `<b>` in HTML).
     Strong(String),
@@ -137,7 +142,9 @@ impl From<&str> for Text {
 /// A table: a header row and rows of cells.
 #[derive(Clone, Debug, Default)]
 pub struct Table {
+    /// The column headings.
     pub header: Vec<String>,
+    /// The rows, each a cell per column.
     pub rows: Vec<Vec<Cell>>,
 }
 
@@ -145,8 +152,11 @@ pub struct Table {
 /// aligned in HTML.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cell {
+    /// Plain text (escaped by each renderer).
     pub text: String,
+    /// What the cell is marked as, if anything.
     pub status: Option<CellStatus>,
+    /// How the cell is aligned.
     pub align: Align,
 }
 
@@ -212,6 +222,7 @@ impl From<Status> for CellStatus {
 pub enum Align {
     /// The style sheet's (numbers: right).
     Default,
+    /// Text.
     Left,
 }
 
@@ -223,6 +234,7 @@ pub struct Figure {
     pub file: String,
     /// The caption (the file's name).
     pub caption: String,
+    /// What it shows.
     pub body: FigureBody,
 }
 
@@ -234,7 +246,9 @@ pub enum FigureBody {
     /// The occupant moving: played in HTML; a link in Markdown. `id`
     /// tells the animations of a page apart.
     Animation {
+        /// The poses and the geometry.
         animation: Box<Animation>,
+        /// The case's name.
         id: String,
     },
 }
@@ -251,14 +265,18 @@ pub fn status_word(status: Status) -> &'static str {
 /// JUnit's view: a test suite per case.
 #[derive(Clone, Debug)]
 pub struct TestSuites {
+    /// The report's title (`occupant check`).
     pub name: String,
+    /// A suite per case, in order.
     pub suites: Vec<TestSuite>,
 }
 
 /// One case's test suite.
 #[derive(Clone, Debug)]
 pub struct TestSuite {
+    /// The case's name.
     pub name: String,
+    /// Its judged items, in order.
     pub cases: Vec<TestCase>,
 }
 
@@ -266,20 +284,26 @@ pub struct TestSuite {
 /// run of a case that errored.
 #[derive(Clone, Debug)]
 pub struct TestCase {
+    /// `occupant.<case>`.
     pub classname: String,
+    /// The item: a channel's name, `contact`, `injury`, `coverage`, `run`.
     pub name: String,
+    /// How it ended.
     pub outcome: TestOutcome,
 }
 
 /// How a test case ended.
 #[derive(Clone, Debug)]
 pub enum TestOutcome {
+    /// Within every tolerance.
     Passed,
     /// Out of tolerance: every failure message, at least one.
     Failed(Vec<String>),
     /// Did not run to a verdict: the message and the detail under it.
     Errored {
+        /// The error and its causes, on one line.
         message: String,
+        /// Where it came from (`source: <file>`).
         detail: String,
     },
 }

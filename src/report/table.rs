@@ -6,7 +6,7 @@ use super::summary::{RunSummary, SolverSummary};
 use crate::compare::verdict::CaseVerdict;
 use crate::history::KeyFigures;
 use crate::model::contact::ContactEvent;
-use crate::results::{CaseOutcome, CheckReport};
+use crate::results::{CaseOutcome, CheckReport, Status};
 use std::fmt::Write;
 
 fn never_or(x: Option<f64>, scale: f64, digits: usize) -> String {
@@ -211,7 +211,13 @@ pub fn check_report(report: &CheckReport) -> String {
         let case = match outcome {
             CaseOutcome::Judged(j) => &j.verdict,
             CaseOutcome::Errored(e) => {
-                let _ = writeln!(out, "{:<5} {:<24} ({})", "ERROR", e.name, e.source);
+                let _ = writeln!(
+                    out,
+                    "{:<5} {:<24} ({})",
+                    super::model::status_word(Status::Error),
+                    e.name,
+                    e.source
+                );
                 let _ = writeln!(out, "      {}", e.message);
                 continue;
             }
@@ -248,7 +254,7 @@ fn case_line(case: &CaseVerdict) -> String {
         let _ = writeln!(
             out,
             "{:<5} {:<24} {worst}{lowest}",
-            if case.pass { "pass" } else { "FAIL" },
+            super::model::status_word(Status::from_pass(case.pass)),
             case.name
         );
         for failure in case.failures() {
