@@ -414,6 +414,47 @@ fn regress_a_partial_candidate_fails_unless_allowed() {
     assert!(md.contains("0–0.0199 s): complete."), "{md}");
 }
 
+/// Regression: a partial span failed the comparison (exit 1, "FAIL" in
+/// `report.md`) while `junit.xml` counted no failure, so a CI that reads
+/// JUnit showed the gate green.
+#[test]
+fn regress_a_partial_span_fails_in_junit_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = sine(dir.path(), "r.csv", 200);
+    let half = sine(dir.path(), "c.csv", 100);
+    let run = compare(dir.path(), &reference, &half, &[]);
+    assert_eq!(run.status.code(), Some(1), "{}", stderr(&run));
+    let xml = text(dir.path().join("cmp/junit.xml"));
+    let doc = roxmltree::Document::parse(&xml).unwrap();
+    let root = doc.root_element();
+    assert_eq!(root.attribute("failures"), Some("1"), "{xml}");
+    let coverage = doc
+        .descendants()
+        .find(|n| n.has_tag_name("testcase") && n.attribute("name") == Some("coverage"))
+        .expect("a test case for the span compared");
+    let failure = coverage
+        .children()
+        .find(|n| n.has_tag_name("failure"))
+        .unwrap();
+    assert!(
+        failure
+            .attribute("message")
+            .unwrap()
+            .contains("compared over 0–0.0099 s only"),
+        "{xml}"
+    );
+    // allowed: the span's test case passes; complete: it has none
+    let run = compare(dir.path(), &reference, &half, &["--allow-partial"]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let xml = text(dir.path().join("cmp/junit.xml"));
+    assert!(xml.contains("name=\"coverage\"/>"), "{xml}");
+    assert!(xml.contains("failures=\"0\" errors=\"0\">"), "{xml}");
+    let run = compare(dir.path(), &reference, &reference, &[]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let xml = text(dir.path().join("cmp/junit.xml"));
+    assert!(!xml.contains("coverage"), "{xml}");
+}
+
 /// Item 4: a zero reference is judged honestly. Before: a reference zero
 /// throughout had a relative error of 0, whatever the candidate.
 #[test]
@@ -565,6 +606,56 @@ fn regress_hostile_channel_names_stay_inside_the_output_folder() {
     for f in &figures {
         assert!(md.contains(&format!("(compare/{f})")), "{f}: {md}");
     }
+}
+
+/// Regression: the datasets' names (their paths) went into `report.md`
+/// as they were, so a file named with markup, code or a link showed as
+/// markup (raw HTML on a page that renders Markdown). Read back by a
+/// CommonMark parser, the report now holds the names as text, and
+/// `report.html` holds them escaped.
+#[test]
+fn regress_dataset_names_are_markdown_escaped_in_report_md() {
+    use pulldown_cmark::{Event, Options, Parser, Tag, TagEnd};
+    let dir = tempfile::tempdir().unwrap();
+    let hostile = "<script>alert(1)<b> `a` *b* _c_ [l](u) ~~s~~ | &amp;\n# h";
+    let reference = sine(dir.path(), &format!("ref {hostile}.csv"), 200);
+    let candidate = sine(dir.path(), &format!("    > cand {hostile}.csv"), 200);
+    let run = compare(dir.path(), &reference, &candidate, &[]);
+    assert_eq!(run.status.code(), Some(0), "{}", stderr(&run));
+    let md = text(dir.path().join("cmp/report.md"));
+    let options = Options::ENABLE_TABLES | Options::ENABLE_STRIKETHROUGH | Options::ENABLE_GFM;
+    let mut paragraphs = Vec::new();
+    let mut current = String::new();
+    for event in Parser::new_ext(&md, options) {
+        match event {
+            Event::Start(Tag::Paragraph | Tag::Heading { .. } | Tag::TableCell | Tag::Item) => {
+                current.clear()
+            }
+            Event::End(TagEnd::Paragraph) => paragraphs.push(current.clone()),
+            Event::Text(t) => current.push_str(&t),
+            Event::Html(h) | Event::InlineHtml(h) => panic!("HTML from a name: {h}\n{md}"),
+            Event::Code(c) => panic!("code from a name: {c}\n{md}"),
+            Event::Start(
+                t @ (Tag::Emphasis
+                | Tag::Strong
+                | Tag::Strikethrough
+                | Tag::Link { .. }
+                | Tag::BlockQuote(_)
+                | Tag::CodeBlock(_)),
+            ) => panic!("{t:?} from a name\n{md}"),
+            _ => {}
+        }
+    }
+    let shown = |p: &Path| p.display().to_string().replace('\n', " ");
+    let (r, c) = (shown(&reference), shown(&candidate));
+    let expected = format!("{c} against {r}; source: {c} against {r}");
+    assert!(
+        paragraphs.contains(&expected),
+        "{expected:?} not in {paragraphs:#?}"
+    );
+    let html = text(dir.path().join("cmp/report.html"));
+    assert!(!html.contains("<script>alert"), "the name's script is text");
+    assert!(html.contains("&gt; cand &lt;script&gt;alert(1)&lt;b&gt; `a`"));
 }
 
 /// Item 9: everything is checked before anything is written. Before:

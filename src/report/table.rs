@@ -3,7 +3,7 @@
 //! `occupant check` and `compare` the verdicts.
 
 use super::summary::{RunSummary, SolverSummary};
-use crate::compare::outcome::{Case, Outcome};
+use crate::compare::outcome::{Case, Outcome, Status};
 use crate::compare::verdict::CaseVerdict;
 use crate::history::KeyFigures;
 use crate::model::contact::ContactEvent;
@@ -211,7 +211,13 @@ pub fn check_report(report: &Outcome) -> String {
         let case = match outcome {
             Case::Judged(j) => &j.verdict,
             Case::Errored(e) => {
-                let _ = writeln!(out, "{:<5} {:<24} ({})", "ERROR", e.name, e.source);
+                let _ = writeln!(
+                    out,
+                    "{:<5} {:<24} ({})",
+                    super::model::status_word(Status::Error),
+                    e.name,
+                    e.source
+                );
                 let _ = writeln!(out, "      {}", e.message);
                 continue;
             }
@@ -248,7 +254,7 @@ fn case_line(case: &CaseVerdict) -> String {
         let _ = writeln!(
             out,
             "{:<5} {:<24} {worst}{lowest}",
-            if case.pass { "pass" } else { "FAIL" },
+            super::model::status_word(Status::from_pass(case.pass)),
             case.name
         );
         for failure in case.failures() {
