@@ -2,7 +2,7 @@
 //! an invariant (energy), the integrator's convergence order, closed forms
 //! (rigid occupant, linearized oscillations) and the equilibrium.
 
-mod common;
+use crate::common;
 
 use common::{analytic_samples, assert_close};
 use nalgebra::{Matrix3, SymmetricEigen};

@@ -2,7 +2,7 @@
 //! exit-code contract (0 within tolerance, 1 out of tolerance, 2 error) and
 //! what the reports hold. `occupant compare` is tested in `compare_cli.rs`.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use common::paper_text;

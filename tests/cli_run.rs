@@ -2,7 +2,7 @@
 //! writes, and how it refuses bad input (exit 2, one line naming the file,
 //! key, value and rule, no output folder created or changed).
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use common::{paper_text, paper_with};

@@ -3,7 +3,7 @@
 //! error), what the reports hold, and one regression test per bug fixed
 //! in the comparison gate, headed by what it pins.
 
-mod lab_fixtures;
+use crate::lab_fixtures;
 
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};

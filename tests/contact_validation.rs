@@ -2,7 +2,7 @@
 //! the analytic solver, the engine against it, and the kinematics of the
 //! contact against eq. 25.
 
-mod common;
+use crate::common;
 
 use common::{analytic_samples, assert_close, engine_samples};
 use occupant::Model;

@@ -12,8 +12,8 @@
 //! `-- --nocapture` to see it) and fails if fewer than
 //! [`MIN_RULES_REACHED`] are.
 
-mod common;
-mod lab_fixtures;
+use crate::common;
+use crate::lab_fixtures;
 
 use occupant::history::{CsvSeries, csv_header, read_csv_from, write_row};
 use occupant::report::escape::file_stems;

@@ -5,7 +5,7 @@
 //! and a pulse's kinks; the energy invariant, judged by the run's own guard;
 //! and the refusals of the scenario keys.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use common::paper_text;

@@ -3,7 +3,7 @@
 //! order, loses energy in proportion to its step, and meets the same closed
 //! forms and equilibrium as the analytic model.
 
-mod common;
+use crate::common;
 
 use common::{analytic_samples, assert_close, engine_samples, peak, worst_difference};
 use occupant::history::{Channel, Sample};

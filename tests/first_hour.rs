@@ -3,7 +3,7 @@
 //! the exit codes in `--help`, `filter -o -`, errors that name the path the
 //! user gave, and where a result came from (`summary.json`).
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use std::path::Path;

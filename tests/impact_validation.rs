@@ -3,7 +3,7 @@
 //! with it), the engine against the analytic solver on the paper impact, and
 //! the analytic solver's convergence through the impact.
 
-mod common;
+use crate::common;
 
 use common::{analytic_samples, assert_close};
 use occupant::Model;

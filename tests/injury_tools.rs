@@ -2,7 +2,7 @@
 //! the note's HIC test pulses, J211 filtering against the library's filter,
 //! and input validation that names the row or the key.
 
-mod lab_fixtures;
+use crate::lab_fixtures;
 
 use assert_cmd::Command;
 use occupant::injury::cfc::{Cfc, filter};

@@ -2,7 +2,7 @@
 //! `compare` read them back, a pulse table comes from one, and every rule
 //! of the reader is refused with exit 2 naming the file and the rule.
 
-mod lab_fixtures;
+use crate::lab_fixtures;
 
 use assert_cmd::Command;
 use occupant::history::iso_mme::{Header, MmeChannel, MmeTest, read_dataset, write_dataset};

@@ -3,7 +3,7 @@
 //! conserved energy, the energy balance with the prescribed motion's work,
 //! RK4's order, and the engine against the analytic solver.
 
-mod common;
+use crate::common;
 
 use common::{analytic_samples, assert_close, engine_samples};
 use occupant::history::{Channel, Sample};

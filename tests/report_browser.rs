@@ -1,7 +1,7 @@
 //! The HTML report in a real headless browser (Chromium): every figure is
 //! laid out with a non-empty box. Needs `chromium` on the PATH (or in
 //! `$CHROMIUM`); `.ci/run` installs it and runs this test explicitly:
-//! `cargo test --locked --test report_browser -- --ignored`.
+//! `cargo test --release --locked --test main report_browser:: -- --ignored`.
 
 use assert_cmd::Command;
 use std::path::Path;

@@ -3,7 +3,7 @@
 //! what a user sees, through the library where a figure is measured.
 //! Each test's head says what it pins: the failure before, and the rule now.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use common::assert_close;

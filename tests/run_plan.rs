@@ -2,7 +2,7 @@
 //! energy, long runs and errors, through the library and the real binary,
 //! in temporary directories.
 
-mod common;
+use crate::common;
 
 use assert_cmd::Command;
 use std::path::Path;

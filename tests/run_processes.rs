@@ -4,7 +4,7 @@
 //! removed; two runs of one scenario into one `--out`, started together,
 //! left folders mixing both (10 times in 120).
 
-mod common;
+use crate::common;
 
 use assert_cmd::cargo::CommandCargoExt;
 use common::paper_with;
