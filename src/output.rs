@@ -61,13 +61,14 @@ impl OutputError {
     }
 }
 
-/// The environment variable of the fault hook, read only by debug builds
-/// (the test binaries): a comma-separated list of `write:<file name>` (the
-/// file fails to be written, as on a full disk) and `swap:<folder name>`
-/// (the folder fails to be swapped into place). Release builds have no hook.
+/// The environment variable of the fault hook, for the tests: a
+/// comma-separated list of `write:<file name>` (the file fails to be
+/// written, as on a full disk) and `swap:<folder name>` (the folder fails to
+/// be swapped into place). Release builds keep it, since the test suite runs
+/// on the release build; it can only make a write fail, with a message that
+/// says it was simulated.
 pub const FAULT_ENV: &str = "OCCUPANT_TEST_FAULT";
 
-#[cfg(debug_assertions)]
 fn injected_fault(kind: &str, name: &str) -> Option<std::io::Error> {
     let spec = std::env::var(FAULT_ENV).ok()?;
     let wanted = format!("{kind}:{name}");
@@ -76,11 +77,6 @@ fn injected_fault(kind: &str, name: &str) -> Option<std::io::Error> {
             "no space left on device (simulated: {FAULT_ENV}={wanted})"
         ))
     })
-}
-
-#[cfg(not(debug_assertions))]
-fn injected_fault(_kind: &str, _name: &str) -> Option<std::io::Error> {
-    None
 }
 
 fn file_name_of(path: &Path) -> String {

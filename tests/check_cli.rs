@@ -378,10 +378,6 @@ fn regress_reports_show_only_the_figures_this_check_wrote() {
 /// Regression: a failing check kept the previous run's figures and a
 /// top-level `report.md` that still said "pass".
 #[test]
-#[cfg_attr(
-    not(debug_assertions),
-    ignore = "the fault hook exists in debug builds only"
-)]
 fn regress_a_failing_check_leaves_no_report_or_figure_claiming_a_pass() {
     let dir = scenarios(&[("paper.toml", paper_text())]);
     let input = dir.path().join("in");

@@ -805,10 +805,6 @@ fn regress_run_into_a_check_folder_is_refused_naming_check() {
 /// Regression: files were renamed into place one at a time, so a full disk
 /// at `summary.json` left the new CSVs beside no summary (or an old one).
 #[test]
-#[cfg_attr(
-    not(debug_assertions),
-    ignore = "the fault hook exists in debug builds only"
-)]
 fn regress_a_full_disk_at_the_summary_keeps_the_old_folder_whole() {
     let (_dir, out, result) = run_built_in();
     assert!(result.status.success(), "{result:?}");

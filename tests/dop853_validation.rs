@@ -320,3 +320,103 @@ fn regress_dop853_steps_over_a_jump_of_the_contact_force() {
         panic!("the run fails: {e}");
     }
 }
+
+/// The harmonic oscillator x'' = −ω²x of period 1 s from x = 1, v = 0:
+/// x = cos ωt, v = −ω sin ωt.
+const OMEGA: f64 = std::f64::consts::TAU;
+
+struct Oscillator;
+
+impl solver::ode::OdeSystem<2> for Oscillator {
+    fn derivative(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+        [y[1], -OMEGA * OMEGA * y[0]]
+    }
+}
+
+impl ode_solvers::System<f64, ode_solvers::Vector2<f64>> for Oscillator {
+    fn system(&self, _t: f64, y: &ode_solvers::Vector2<f64>, dy: &mut ode_solvers::Vector2<f64>) {
+        dy[0] = y[1];
+        dy[1] = -OMEGA * OMEGA * y[0];
+    }
+}
+
+/// The larger error of (x, v/ω) at `t` against the closed form.
+fn oscillator_error(t: f64, x: f64, v: f64) -> f64 {
+    let (sin, cos) = (OMEGA * t).sin_cos();
+    (x - cos).abs().max((v / OMEGA + sin).abs())
+}
+
+/// Our DOP853 against an independent implementation of the same method
+/// (`ode_solvers`' Dop853, from Hairer's code) on a closed-form problem:
+/// five periods of the harmonic oscillator at rtol 1e-10, atol 1e-12. Both
+/// end within 1e-8 of the closed form (the tolerance per step, accumulated
+/// over the steps), within 1e-8 of each other, and with step counts of the
+/// same order (within a factor of 2: the same method, controller and first
+/// step heuristic take nearly the same steps).
+#[test]
+fn val_dop853_against_ode_solvers_on_the_harmonic_oscillator() {
+    use solver::dop853::{Dop853, Dop853Settings};
+    use solver::ode::Integrator as _;
+    const T_END: f64 = 5.0;
+    const RTOL: f64 = 1e-10;
+    const ATOL: f64 = 1e-12;
+    const BOUND: f64 = 1e-8;
+
+    let mut ours = Dop853::new(
+        0.0,
+        [1.0, 0.0],
+        Dop853Settings {
+            rtol: RTOL,
+            atol: ATOL,
+            ..Dop853Settings::default()
+        },
+    );
+    ours.advance_to(&Oscillator, T_END).expect("integrates");
+    assert_eq!(ours.t(), T_END);
+    let [x, v] = *ours.y();
+    let (kept, rejected) = ours.step_counts();
+    let our_error = oscillator_error(T_END, x, v);
+
+    let mut theirs = ode_solvers::Dop853::new(
+        Oscillator,
+        0.0,
+        T_END,
+        T_END,
+        ode_solvers::Vector2::new(1.0, 0.0),
+        RTOL,
+        ATOL,
+    );
+    theirs.set_output(ode_solvers::OutputType::Sparse);
+    let stats = theirs.integrate().expect("ode_solvers integrates");
+    let (t_theirs, y_theirs) = (
+        *theirs.x_out().last().unwrap(),
+        *theirs.y_out().last().unwrap(),
+    );
+    assert!(
+        (t_theirs - T_END).abs() < 1e-12,
+        "ode_solvers ended at {t_theirs}"
+    );
+    let their_error = oscillator_error(T_END, y_theirs[0], y_theirs[1]);
+    eprintln!(
+        "ours: error {our_error:.2e}, {kept} kept + {rejected} rejected steps; \
+         ode_solvers: error {their_error:.2e}, {} accepted + {} rejected steps",
+        stats.accepted_steps, stats.rejected_steps
+    );
+
+    assert!(
+        our_error < BOUND,
+        "our DOP853 is {our_error:e} off the closed form"
+    );
+    assert!(
+        their_error < BOUND,
+        "ode_solvers is {their_error:e} off the closed form"
+    );
+    let between = (x - y_theirs[0]).abs().max((v - y_theirs[1]).abs() / OMEGA);
+    assert!(between < BOUND, "the two differ by {between:e}");
+    let ratio = kept as f64 / f64::from(stats.accepted_steps);
+    assert!(
+        (0.5..=2.0).contains(&ratio),
+        "kept steps: ours {kept}, ode_solvers {}",
+        stats.accepted_steps
+    );
+}

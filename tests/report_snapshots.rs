@@ -1,9 +1,11 @@
 //! Snapshot tests of the text reports for one fixed, hand-made comparison
 //! (a case that passes, one that fails, one that errored): the Markdown
-//! tables and the JUnit XML. The expected files are in
-//! `tests/snapshots/`; after an intended change of format, regenerate them
-//! with `UPDATE_SNAPSHOTS=1 cargo test --test report_snapshots` and review
-//! the diff before committing.
+//! tables and the JUnit XML, as insta snapshots. The expected files are
+//! `tests/snapshots/*.snap` (insta's header, then the report as written);
+//! after an intended change of format, rewrite them with
+//! `INSTA_UPDATE=always cargo test --release --locked --test main
+//! report_snapshots::` (or `cargo insta review`) and review the diff before
+//! committing. A mismatch fails and, outside CI, leaves a `.snap.new` beside.
 
 use occupant::compare::ChannelComparison;
 use occupant::compare::iso18571::{Grade, Rating};
@@ -12,7 +14,6 @@ use occupant::model::contact::ContactEvent;
 use occupant::report::check::{channel_table, junit, summary_table};
 use occupant::results::{CaseError, CaseOutcome, CheckReport, JudgedCase, Status};
 use occupant::scenario::Tolerances;
-use std::path::Path;
 
 fn comparison(channel: &str, unit: &str, max_abs_diff: f64, peak: f64) -> ChannelComparison {
     ChannelComparison {
@@ -124,16 +125,18 @@ fn outcome() -> CheckReport {
     }
 }
 
+/// Checks `actual` against `tests/snapshots/{name}.snap`. insta ignores
+/// trailing newlines when it compares, so the one newline each report ends
+/// with is checked here.
+#[track_caller]
 fn snapshot(name: &str, actual: &str) {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/snapshots")
-        .join(name);
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
-        std::fs::write(&path, actual).unwrap();
-    }
-    let expected = std::fs::read_to_string(&path)
-        .unwrap_or_else(|e| panic!("{}: {e} (UPDATE_SNAPSHOTS=1 writes it)", path.display()));
-    assert_eq!(actual, expected, "{name} differs from its snapshot");
+    assert!(
+        actual.ends_with('\n') && !actual.ends_with("\n\n"),
+        "{name} ends with one newline"
+    );
+    insta::with_settings!({ prepend_module_to_snapshot => false, omit_expression => true }, {
+        insta::assert_snapshot!(name, actual);
+    });
 }
 
 #[test]
@@ -144,12 +147,12 @@ fn regress_markdown_tables() {
         text.push('\n');
         text.push_str(&channel_table(case));
     }
-    snapshot("report_tables.md", &text);
+    snapshot("report_tables", &text);
 }
 
 #[test]
 fn regress_junit_xml() {
-    snapshot("junit.xml", &junit(&outcome()));
+    snapshot("junit", &junit(&outcome()));
 }
 
 #[test]

@@ -6,15 +6,10 @@
 
 use crate::common;
 
-use assert_cmd::cargo::CommandCargoExt;
 use common::paper_with;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn occupant() -> Command {
-    Command::cargo_bin("occupant").expect("binary is built")
-}
 
 /// The sorted names in a folder.
 fn names(dir: &Path) -> Vec<String> {
@@ -70,8 +65,25 @@ fn written_by(dir: &Path, pid: u32) -> bool {
     })
 }
 
+/// `occupant` with SIGINT at its default action, however the tests were
+/// started: a shell's background job or a `trap '' INT` starts them with
+/// SIGINT ignored, which every child inherits across `exec`, and `kill
+/// -INT` then never ended the run. GNU `env --default-signal=INT` resets
+/// it before it execs the binary (same process id).
+fn interruptible_occupant() -> Command {
+    let mut command = Command::new("env");
+    command
+        .arg("--default-signal=INT")
+        .arg(env!("CARGO_BIN_EXE_occupant"));
+    command
+}
+
 fn start_run(scenario: &Path, out: &Path, solver: &str) -> Child {
-    occupant()
+    run_command(interruptible_occupant(), scenario, out, solver)
+}
+
+fn run_command(mut command: Command, scenario: &Path, out: &Path, solver: &str) -> Child {
+    command
         .args([
             "run",
             scenario.to_str().unwrap(),
@@ -85,6 +97,31 @@ fn start_run(scenario: &Path, out: &Path, solver: &str) -> Child {
         .unwrap()
 }
 
+/// Kills `child` with `signal` once it has written into `out`, and checks
+/// the signal ended it with its temporaries left behind.
+fn kill_once_writing(mut child: Child, out: &Path, signal: &str) {
+    let start = Instant::now();
+    while !written_by(out, child.id()) {
+        assert!(
+            start.elapsed() < Duration::from_secs(60),
+            "the run never wrote into {}",
+            out.display()
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let status = Command::new("kill")
+        .args([format!("-{signal}"), child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(status.success(), "kill -{signal}");
+    let exit = child.wait().unwrap();
+    assert!(!exit.success(), "SIG{signal} ended the run: {exit:?}");
+    assert!(
+        !temporaries_under(out).is_empty(),
+        "the run killed by SIG{signal} left its temporaries"
+    );
+}
+
 #[test]
 fn regress_killed_runs_leave_temporaries_that_the_next_run_removes() {
     let dir = tempfile::tempdir().unwrap();
@@ -93,27 +130,8 @@ fn regress_killed_runs_leave_temporaries_that_the_next_run_removes() {
     let long = dir.path().join("long.toml");
     std::fs::write(&long, paper_with("t_end_s", "t_end_s = 5.0")).unwrap();
     for signal in ["KILL", "TERM", "INT"] {
-        let mut child = start_run(&long, &out, "both");
-        let start = Instant::now();
-        while !written_by(&out, child.id()) {
-            assert!(
-                start.elapsed() < Duration::from_secs(60),
-                "the run never wrote into {}",
-                out.display()
-            );
-            std::thread::sleep(Duration::from_millis(20));
-        }
-        let status = Command::new("kill")
-            .args([format!("-{signal}"), child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(status.success(), "kill -{signal}");
-        let exit = child.wait().unwrap();
-        assert!(!exit.success(), "SIG{signal} ended the run: {exit:?}");
-        assert!(
-            !temporaries_under(&out).is_empty(),
-            "the run killed by SIG{signal} left its temporaries"
-        );
+        let child = start_run(&long, &out, "both");
+        kill_once_writing(child, &out, signal);
     }
 
     // the next run into the same --out removes them, and finishes whole
@@ -137,6 +155,31 @@ fn regress_killed_runs_leave_temporaries_that_the_next_run_removes() {
             "summary.json"
         ]
     );
+}
+
+/// Regression: started with SIGINT ignored (a shell's background job, a
+/// `trap '' INT`, which every child inherits), the killed-runs test's
+/// `kill -INT` never ended its run, which went on to trip a guard. Here the
+/// run's parent ignores SIGINT on purpose, whatever this test's own state.
+#[test]
+fn regress_killed_runs_test_does_not_depend_on_how_it_was_started() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let long = dir.path().join("long.toml");
+    std::fs::write(&long, paper_with("t_end_s", "t_end_s = 5.0")).unwrap();
+    // sh ignores SIGINT, then execs what start_run would run
+    let mut ignoring = Command::new("sh");
+    ignoring
+        .args([
+            "-c",
+            "trap '' INT; exec \"$@\"",
+            "sh",
+            "env",
+            "--default-signal=INT",
+        ])
+        .arg(env!("CARGO_BIN_EXE_occupant"));
+    let child = run_command(ignoring, &long, &out, "both");
+    kill_once_writing(child, &out, "INT");
 }
 
 /// Whether a finished folder is one run's: the solvers in its summary are

@@ -4,7 +4,6 @@
 //! resumed, the refusals of bad sweep files and bad merges, and the exit
 //! codes (0 all ok, 1 a run failed, 2 invalid input).
 
-
 use assert_cmd::Command;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};

@@ -20,6 +20,13 @@
 //! - **E_S, slope**: the relative L1 difference of the smoothed derivatives
 //!   (central differences, a 9-point moving average), 1 at no difference,
 //!   0 at 200 %.
+//!
+//! **Why it is written here**: we know of no Rust crate that implements
+//! ISO/TS 18571 (its reference implementation is not a Rust library). The
+//! rating is small and every parameter above is the standard's, so it is
+//! written from the standard and checked against its published example
+//! (sin 20t against 1.3·sin 20t rates 0.713) and closed cases (identical
+//! curves rate 1; a pure shift scores through the phase term only).
 
 use serde::Serialize;
 

@@ -6,6 +6,14 @@
 //! the first sample's value (the recursion's history is filled with it), so a
 //! constant signal passes unchanged. Values differ between tools only near
 //! the ends; J211 asks for pre-event data ahead of the event.
+//!
+//! **Why it is written here**: the filter is the standard's own recipe (its
+//! coefficients from the CFC, the forward–backward passes, the start-up
+//! rule), a short recursion, and the figure a regulation judges depends
+//! on exactly these choices; a general filter-design crate would give a
+//! Butterworth of its own pre-warping and start-up, to be re-checked against
+//! J211 anyway. It is checked against the published coefficients and the
+//! exact response at DC and at the corner (this module's tests).
 
 /// The channel frequency classes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

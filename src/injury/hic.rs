@@ -1,6 +1,13 @@
 //! Head injury figures of a resultant head acceleration in g, sampled
 //! uniformly: HIC over all sub-windows up to a maximum length (exact, not
 //! just windows of the full length), the cumulative 3 ms figure, and the peak.
+//!
+//! **Why it is written here**: HIC is a short search over a prefix sum of the
+//! acceleration, and we know of no Rust crate that computes it; the exact
+//! search over all sub-windows (not just full-length ones) is where tools
+//! differ, so it is ours to state and test, against closed-form pulses (a
+//! square pulse's HIC is a^2.5·T; a half-sine's window is Chou and
+//! Nyquist's 0.164·T to 0.836·T).
 
 use serde::Serialize;
 

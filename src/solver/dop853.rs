@@ -24,6 +24,17 @@
 //!
 //! A step that makes the state non-finite is rejected and retried at a
 //! third of its size, as one whose error is too large.
+//!
+//! **Why it is written here**, not taken from a crate: the solver needs what
+//! the Rust ODE crates did not give together, on a fixed-size `[f64; N]` state
+//! behind the same [`Integrator`] seam as RK4: event location refined on the
+//! dense output (the head–panel contact), stops at a `horizon` where f has a
+//! kink (a pulse table's corner), a cap on the work with a typed failure
+//! naming the time, and rejection of non-finite steps. `ode_solvers`' Dop853,
+//! the nearest, runs to an end time on nalgebra vectors (a second nalgebra
+//! version beside ours) with a stop callback but no event root. The method is
+//! checked against it (`val_dop853_against_ode_solvers_…` in
+//! `tests/dop853_validation.rs`) and against closed forms.
 
 use super::ode::{AtEvent, EVENT_TOL, Event, Integrator, OdeFailure, OdeSystem, bracketed_root};
 

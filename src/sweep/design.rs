@@ -15,6 +15,12 @@
 //! permutation is a keyed Feistel network on the next power of four above
 //! `samples`, walked until it lands below `samples` (a bijection of
 //! `0..samples`, so the strata are hit exactly once by construction).
+//!
+//! **Why it is written here**: a sampling crate draws a whole design at
+//! once from its random-number generator; a sweep needs run i's values alone
+//! from `(seed, i)`, the same on every machine, version of a dependency and
+//! shard, for resumed and sharded sweeps to agree. The keyed permutation
+//! above gives that in a few lines, with no random-number crate.
 
 /// How a range's values are spaced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
