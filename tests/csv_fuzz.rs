@@ -213,7 +213,7 @@ fn check_loaded(s: &CsvSeries) -> Result<(), TestCaseError> {
         let _ = occupant::injury::cfc::filter(occupant::injury::cfc::Cfc::Cfc60, dt, first);
     }
     if let Some((name, first)) = s.columns.first()
-        && s.times.len() % 4 == 0
+        && s.times.len().is_multiple_of(4)
     {
         let _ = occupant::report::plots::pair_figure(name, &s.times, first, first);
     }

@@ -237,7 +237,7 @@ fn every_mutated_scenario_loads_or_is_refused_cleanly() {
                                 .min(short.simulation.t_end_s);
                             short.analytic.dt_s = short.analytic.dt_s.min(short.simulation.t_end_s);
                             short.engine.dt_s = short.engine.dt_s.min(short.simulation.t_end_s);
-                            let selection = if loaded.get() % 20 == 0 {
+                            let selection = if loaded.get().is_multiple_of(20) {
                                 Selection::Both
                             } else {
                                 Selection::Analytic

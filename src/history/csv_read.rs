@@ -274,13 +274,13 @@ impl<R: Read> Read for Bounded<R> {
 
 /// The kind of a CSV parser error, the bounded reader's stops unwrapped.
 fn parse_error(e: csv::Error, row: u64, limit: u64) -> CsvErrorKind {
-    if let csv::ErrorKind::Io(io) = e.kind() {
-        if let Some(stop) = io.get_ref().and_then(|s| s.downcast_ref::<Stop>()) {
-            return match stop {
-                Stop::TooLarge => CsvErrorKind::TooLargeWhileReading { limit },
-                Stop::Nul(offset) => CsvErrorKind::Binary { offset: *offset },
-            };
-        }
+    if let csv::ErrorKind::Io(io) = e.kind()
+        && let Some(stop) = io.get_ref().and_then(|s| s.downcast_ref::<Stop>())
+    {
+        return match stop {
+            Stop::TooLarge => CsvErrorKind::TooLargeWhileReading { limit },
+            Stop::Nul(offset) => CsvErrorKind::Binary { offset: *offset },
+        };
     }
     let message = e.to_string();
     match e.into_kind() {
