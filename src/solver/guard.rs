@@ -41,7 +41,7 @@
 //! [`RICHARDSON_SPREAD_RAD`]) and goes on with its run at dt/2 alone, that
 //! run is judged as one run at dt/2 from t = 0: the engine bound at dt/2,
 //! the springs' allowance at its substep, against its own lowest and
-//! highest energy ([`Guarded::judge_alone`]).
+//! highest energy (`Guarded::judge_alone`).
 //!
 //! An explicit contact step beyond its stability limit is refused before the
 //! run (`limits`).
