@@ -12,8 +12,8 @@
 //! `-- --nocapture` to see it) and fails if fewer than
 //! [`MIN_RULES_REACHED`] are.
 
-mod common;
-mod lab_fixtures;
+use crate::common;
+use crate::lab_fixtures;
 
 use occupant::history::csv_header;
 use occupant::io::{CsvSeries, read_csv_from, write_row};
@@ -214,7 +214,7 @@ fn check_loaded(s: &CsvSeries) -> Result<(), TestCaseError> {
         let _ = occupant::injury::cfc::filter(occupant::injury::cfc::Cfc::Cfc60, dt, first);
     }
     if let Some((name, first)) = s.columns.first()
-        && s.times.len() % 4 == 0
+        && s.times.len().is_multiple_of(4)
     {
         let _ = occupant::report::plots::pair_figure(name, &s.times, first, first);
     }
