@@ -15,6 +15,7 @@ use occupant::model::contact::ContactEvent;
 use occupant::report::check::{channel_table, junit, summary_table};
 use occupant::report::markdown;
 use occupant::scenario::Tolerances;
+use std::path::Path;
 
 fn comparison(channel: &str, unit: &str, max_abs_diff: f64, peak: f64) -> ChannelComparison {
     ChannelComparison {
