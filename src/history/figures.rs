@@ -138,9 +138,10 @@ impl FigureAccumulator {
         self.v_cg3.offer(previous.map(|p| p.v_cg3), latest.v_cg3);
         self.max_energy_dev_j = self
             .max_energy_dev_j
-            // under a pulse, the departure from the balance with the work
-            // the prescribed motion did (0 otherwise)
-            .max((s.energy_j - s.pulse_work_j - e0).abs());
+            // the departure from the balance E + D − W: the dampers'
+            // dissipation and, under a pulse, the prescribed motion's work
+            // (each 0 when absent)
+            .max((s.energy_balance_j() - e0).abs());
         self.last = Some(latest);
         self.rows += 1;
     }

@@ -19,6 +19,10 @@ pub struct Sample {
     /// occupant since t = 0 \[J\], what its energy balance is judged by (0
     /// otherwise). Not a channel of the histories.
     pub pulse_work_j: f64,
+    /// The energy the dampers (c01, c12, c23) have dissipated since t = 0
+    /// \[J\], D ≥ 0, integrated by each solver along its own trajectory: the
+    /// energy balance is E + D − W. 0 undamped. Not a channel.
+    pub damped_j: f64,
 }
 
 impl Sample {
@@ -36,6 +40,7 @@ impl Sample {
             penetration_m: derived.penetration_m,
             contact_force_n: derived.contact_force_n,
             pulse_work_j: 0.0,
+            damped_j: 0.0,
         }
     }
 
@@ -43,6 +48,18 @@ impl Sample {
     pub fn with_pulse_work(mut self, work_j: f64) -> Sample {
         self.pulse_work_j = work_j;
         self
+    }
+
+    /// The sample with the dampers' dissipation so far.
+    pub fn with_damped(mut self, damped_j: f64) -> Sample {
+        self.damped_j = damped_j;
+        self
+    }
+
+    /// The energy balance a run is judged by, E + D − W: constant for the
+    /// model without contact, whatever its dampers and pulse.
+    pub fn energy_balance_j(&self) -> f64 {
+        self.energy_j + self.damped_j - self.pulse_work_j
     }
 
     pub fn value(&self, channel: Channel) -> f64 {

@@ -66,6 +66,9 @@ pub struct Dynamics {
     base: super::BaseMotion,
     k12: f64,
     k23: f64,
+    /// The dampers (c01, c12, c23), when any is on: the paper's undamped
+    /// model takes no extra operation.
+    damping: Option<[f64; 3]>,
     g: f64,
 }
 
@@ -92,6 +95,11 @@ impl Model {
             base: self.base.clone(),
             k12: self.hip_stiffness_n_m_per_rad,
             k23: self.neck_stiffness_n_m_per_rad,
+            damping: self.is_damped().then_some([
+                self.front_damping_n_s_per_m,
+                self.hip_damping_n_m_s_per_rad,
+                self.neck_damping_n_m_s_per_rad,
+            ]),
             g: self.gravity_m_per_s2,
         }
     }
@@ -122,11 +130,22 @@ impl Dynamics {
             a12,          c.i2, a23,
             a13,          a23,  c.i3,
         );
-        let f = Vector3::new(
+        let mut f = Vector3::new(
             c.b2 * w2 * w2 * sin2 + c.b3 * w3 * w3 * sin3 + self.base.force_n(s.x1_m),
             c.c * w3 * w3 * sin32 + c.b2 * self.g * sin2 - self.k12 * s.theta2_rad + neck,
             -c.c * w2 * w2 * sin32 + c.b3 * self.g * sin3 - neck,
         );
+        if let Some([c01, c12, c23]) = self.damping {
+            // −∂R/∂q̇ of Rayleigh's R = ½c01·v1² + ½c12·ω2² + ½c23·(ω3 − ω2)²:
+            // each damper opposes its joint's relative rate, as the springs
+            // beside them oppose the relative angle
+            let neck_rate = c23 * (w3 - w2);
+            f += Vector3::new(
+                -c01 * s.v1_m_per_s,
+                -c12 * w2 + neck_rate,
+                -neck_rate,
+            );
+        }
         (a, f)
     }
 

@@ -104,6 +104,12 @@ pub struct Model {
     pub hip_stiffness_n_m_per_rad: f64,
     /// k23, on the relative angle θ3 − θ2.
     pub neck_stiffness_n_m_per_rad: f64,
+    /// c01, the front structure's damper on v1 \[N·s/m\] (0 under a pulse).
+    pub front_damping_n_s_per_m: f64,
+    /// c12, the hip's damper on ω2 \[N·m·s/rad\].
+    pub hip_damping_n_m_s_per_rad: f64,
+    /// c23, the neck's damper on ω3 − ω2 \[N·m·s/rad\].
+    pub neck_damping_n_m_s_per_rad: f64,
     /// Magnitude of gravity, acting along −y.
     pub gravity_m_per_s2: f64,
     /// State at t = 0.
@@ -147,6 +153,9 @@ impl Model {
             },
             hip_stiffness_n_m_per_rad: s.occupant.hip_stiffness_n_m_per_rad,
             neck_stiffness_n_m_per_rad: s.occupant.neck_stiffness_n_m_per_rad,
+            front_damping_n_s_per_m: s.vehicle.front_damping_n_s_per_m,
+            hip_damping_n_m_s_per_rad: s.occupant.hip_damping_n_m_s_per_rad,
+            neck_damping_n_m_s_per_rad: s.occupant.neck_damping_n_m_s_per_rad,
             gravity_m_per_s2: s.gravity_m_per_s2,
             initial: State {
                 x1_m: s.initial.x1_m,
@@ -231,6 +240,23 @@ impl Model {
     /// lengths l2, l3 where the paper misprints I2, I3).
     pub fn v_cg3_rel_m_per_s(&self, s: &State) -> f64 {
         self.derived(s).v_cg3_rel_m_per_s
+    }
+
+    /// Whether any of the dampers c01, c12, c23 is on.
+    pub fn is_damped(&self) -> bool {
+        self.front_damping_n_s_per_m > 0.0
+            || self.hip_damping_n_m_s_per_rad > 0.0
+            || self.neck_damping_n_m_s_per_rad > 0.0
+    }
+
+    /// The power the dampers dissipate at a state, c01·v1² + c12·ω2² +
+    /// c23·(ω3 − ω2)² ≥ 0 \[W\] (Rayleigh's dissipation function, twice):
+    /// what the energy balance E + D adds up, D = ∫ this dt.
+    pub fn damping_power_w(&self, s: &State) -> f64 {
+        let rel = s.omega3_rad_per_s - s.omega2_rad_per_s;
+        self.front_damping_n_s_per_m * s.v1_m_per_s * s.v1_m_per_s
+            + self.hip_damping_n_m_s_per_rad * s.omega2_rad_per_s * s.omega2_rad_per_s
+            + self.neck_damping_n_m_s_per_rad * rel * rel
     }
 
     /// Total energy T + V (paper eqs. 6 and 7), gravity's zero at the hip.

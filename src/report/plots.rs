@@ -589,6 +589,7 @@ mod tests {
                 penetration_m: 0.0,
                 contact_force_n: 0.0,
                 pulse_work_j: 0.0,
+                damped_j: 0.0,
             })
             .collect();
         let same = difference_figure(Channel::Penetration, &samples, &samples, None).unwrap();
@@ -665,6 +666,7 @@ mod tests {
                 penetration_m: 0.0,
                 contact_force_n: 0.0,
                 pulse_work_j: 0.0,
+                damped_j: 0.0,
             })
             .collect();
         for figure in &PAPER_FIGURES {

@@ -199,6 +199,9 @@ pub struct Vehicle {
     /// The speed at t = 0, when car and occupant move together.
     pub speed_m_per_s: f64,
     pub motion: VehicleMotion,
+    /// c01, the front structure's damper \[N·s/m\] (0 by default; none
+    /// under a `[pulse]`).
+    pub front_damping_n_s_per_m: f64,
 }
 
 /// How body 1 moves.
@@ -235,6 +238,10 @@ pub struct Occupant {
     pub head_length_m: f64,
     pub hip_stiffness_n_m_per_rad: f64,
     pub neck_stiffness_n_m_per_rad: f64,
+    /// c12, the hip's damper on θ2 \[N·m·s/rad\] (0 by default).
+    pub hip_damping_n_m_s_per_rad: f64,
+    /// c23, the neck's damper on θ3 − θ2 \[N·m·s/rad\] (0 by default).
+    pub neck_damping_n_m_s_per_rad: f64,
 }
 
 /// Initial state besides body 1's speed; every value defaults to 0.
@@ -409,12 +416,21 @@ impl Scenario {
 
         let v = root.required_table(
             "vehicle",
-            &["mass_kg", "front_stiffness_n_per_m", "speed_m_per_s"],
+            &[
+                "mass_kg",
+                "front_stiffness_n_per_m",
+                "front_damping_n_s_per_m",
+                "speed_m_per_s",
+            ],
         )?;
         let speed_m_per_s = v.require("speed_m_per_s", Rule::Range(limits::SPEED_M_PER_S))?;
         let motion = match pulse::parse(&root)? {
             Some(shape) => {
-                if let Some(key) = ["mass_kg", "front_stiffness_n_per_m"]
+                if let Some(key) = [
+                    "mass_kg",
+                    "front_stiffness_n_per_m",
+                    "front_damping_n_s_per_m",
+                ]
                     .into_iter()
                     .find(|k| v.has(k))
                 {
@@ -434,6 +450,7 @@ impl Scenario {
         let vehicle = Vehicle {
             speed_m_per_s,
             motion,
+            front_damping_n_s_per_m: v.number_or("front_damping_n_s_per_m", 0.0, Rule::NonNegative)?,
         };
 
         let o = root.required_table(
@@ -445,6 +462,8 @@ impl Scenario {
                 "head_length_m",
                 "hip_stiffness_n_m_per_rad",
                 "neck_stiffness_n_m_per_rad",
+                "hip_damping_n_m_s_per_rad",
+                "neck_damping_n_m_s_per_rad",
             ],
         )?;
         let occupant = Occupant {
@@ -456,6 +475,16 @@ impl Scenario {
                 .require("hip_stiffness_n_m_per_rad", Rule::Range(limits::STIFFNESS))?,
             neck_stiffness_n_m_per_rad: o
                 .require("neck_stiffness_n_m_per_rad", Rule::Range(limits::STIFFNESS))?,
+            hip_damping_n_m_s_per_rad: o.number_or(
+                "hip_damping_n_m_s_per_rad",
+                0.0,
+                Rule::NonNegative,
+            )?,
+            neck_damping_n_m_s_per_rad: o.number_or(
+                "neck_damping_n_m_s_per_rad",
+                0.0,
+                Rule::NonNegative,
+            )?,
         };
 
         let initial = match root.table(

@@ -89,6 +89,8 @@ struct Equations<'m> {
     touching: bool,
     /// Body 1's motion is prescribed.
     pulse: bool,
+    /// Any damper is on: the dissipation D is integrated.
+    damped: bool,
     /// The head's least effective mass on a panel, under a law \[kg\].
     contact_mass_kg: Option<f64>,
     /// The last kink of the pulse passed (0 before the first): a1 is taken
@@ -151,9 +153,12 @@ impl Equations<'_> {
     }
 }
 
-/// The integrated state: (q, q̇) and, under a pulse, the work W the
-/// prescribed motion has done on the occupant (Ẇ = λ·v1; 0 otherwise).
-const N: usize = 7;
+/// The integrated state: (q, q̇); under a pulse, the work W the
+/// prescribed motion has done on the occupant (Ẇ = λ·v1; 0 otherwise);
+/// and the energy D the dampers have dissipated (Ḋ = c01·v1² + c12·ω2² +
+/// c23·(ω3 − ω2)² ≥ 0; 0 undamped), integrated at the integrator's order
+/// alongside the motion.
+const N: usize = 8;
 
 fn state_of(y: &[f64; N]) -> State {
     State::from_array(&[y[0], y[1], y[2], y[3], y[4], y[5]])
@@ -177,6 +182,11 @@ impl OdeSystem<N> for Equations<'_> {
         } else {
             0.0
         };
+        let damping_power = if self.damped {
+            self.model.damping_power_w(&s)
+        } else {
+            0.0
+        };
         [
             y[3],
             y[4],
@@ -185,6 +195,7 @@ impl OdeSystem<N> for Equations<'_> {
             a.eps2_rad_per_s2,
             a.eps3_rad_per_s2,
             work_rate,
+            damping_power,
         ]
     }
 }
@@ -219,10 +230,10 @@ pub struct AnalyticSolver<'m, I: Integrator<N> = Rk4<N>> {
     generation: u64,
 }
 
-/// The initial state, work integral 0.
+/// The initial state, work and dissipation integrals 0.
 fn initial(model: &Model) -> [f64; N] {
     let y = model.initial.to_array();
-    [y[0], y[1], y[2], y[3], y[4], y[5], 0.0]
+    [y[0], y[1], y[2], y[3], y[4], y[5], 0.0, 0.0]
 }
 
 /// What an error of the analytic solver of `settings` tells the user to
@@ -302,6 +313,7 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
                 modes: vec![Mode::Free; panels],
                 touching: false,
                 pulse: model.base.pulse().is_some(),
+                damped: model.is_damped(),
                 contact_mass_kg: super::limits::least_contact_mass_kg(model),
                 segment_start: 0.0,
             },
@@ -653,7 +665,8 @@ impl<I: Integrator<N>> Solver for AnalyticSolver<'_, I> {
         }
         Ok(Some(
             Sample::new(self.model, t, state, accelerations)
-                .with_pulse_work(self.integrator.y()[6]),
+                .with_pulse_work(self.integrator.y()[6])
+                .with_damped(self.integrator.y()[7]),
         ))
     }
 }

@@ -6,9 +6,16 @@
 //! Each body's frame sits at its CG with the model's mass and rod inertia;
 //! there are no colliders, so nothing touches (contact is detected by our own
 //! parry queries, not by Rapier). The springs are joint motors toward
-//! position 0 with `MotorModel::ForceBased` (physical N/m and N·m/rad) and
-//! zero damping: k01 on the prismatic coordinate, k12 on the hip angle, k23 on
-//! the neck angle, which is exactly the relative angle θ3 − θ2.
+//! position 0 with `MotorModel::ForceBased` (physical N/m and N·m/rad): k01
+//! on the prismatic coordinate, k12 on the hip angle, k23 on the neck angle,
+//! which is exactly the relative angle θ3 − θ2. The same motors' damping
+//! carries the model's dampers, c01, c12 and c23 (0 unless the scenario sets
+//! them): Rapier's motor force −k·q − c·q̇ on the joint's own coordinate and
+//! rate is the model's −c12·ω2 at the hip and −c23·(ω3 − ω2) at the neck
+//! (the sign flip of the coordinates cancels in the product). The energy
+//! they dissipate, D, is integrated from the joints' rates at each step's
+//! ends (trapezoidal: c·q̇² at both ends, averaged), for the guard's
+//! balance E + D.
 //!
 //! **Why motors and not `set_spring`.** Both were measured on the paper
 //! scenario (4 substeps, max error against a fine RK4 over 0.1 s):
@@ -136,13 +143,21 @@ impl RapierOccupant {
             .local_anchor2(Vector::new(0.0, -d2)) // lower end of body 2
             .contacts_enabled(false)
             .motor_model(MotorModel::ForceBased)
-            .motor_position(0.0, model.hip_stiffness_n_m_per_rad, 0.0);
+            .motor_position(
+                0.0,
+                model.hip_stiffness_n_m_per_rad,
+                model.hip_damping_n_m_s_per_rad,
+            );
         let neck = RevoluteJointBuilder::new()
             .local_anchor1(Vector::new(0.0, l2 - d2)) // top of body 2
             .local_anchor2(Vector::new(0.0, -d3)) // lower end of body 3
             .contacts_enabled(false)
             .motor_model(MotorModel::ForceBased)
-            .motor_position(0.0, model.neck_stiffness_n_m_per_rad, 0.0);
+            .motor_position(
+                0.0,
+                model.neck_stiffness_n_m_per_rad,
+                model.neck_damping_n_m_s_per_rad,
+            );
         let inserted = |h: Option<MultibodyJointHandle>| {
             h.expect("a chain of new dynamic bodies forms a valid multibody")
         };
@@ -156,7 +171,7 @@ impl RapierOccupant {
                 let slide = PrismaticJointBuilder::new(Vector::X)
                     .contacts_enabled(false)
                     .motor_model(MotorModel::ForceBased)
-                    .motor_position(0.0, stiffness_n_per_m, 0.0);
+                    .motor_position(0.0, stiffness_n_per_m, model.front_damping_n_s_per_m);
                 (
                     Some(b1),
                     Some(inserted(world.insert_multibody_joint(ground, b1, slide))),
@@ -595,6 +610,8 @@ struct EngineRun<'m> {
     window: VecDeque<(f64, State)>,
     /// Under a pulse: the prescribed motion's work at each window state.
     works: VecDeque<f64>,
+    /// The dampers' dissipation D at each window state.
+    damped: VecDeque<f64>,
     /// The smooth piece of the motion the step to each window state was
     /// in: a new piece begins at every switch of the contact law.
     pieces: VecDeque<u32>,
@@ -679,6 +696,7 @@ impl<'m> EngineRun<'m> {
         EngineRun {
             model,
             works: VecDeque::from([0.0]),
+            damped: VecDeque::from([0.0]),
             pieces: VecDeque::from([0]),
             piece: 0,
             dynamics: model.dynamics(),
@@ -824,13 +842,24 @@ impl<'m> EngineRun<'m> {
             } else {
                 0.0
             };
+        // The dampers' dissipation over the step, by the trapezoid on the
+        // joints' rates at its ends (none undamped).
+        let damped = *self.damped.back().expect("one per window state")
+            + if self.model.is_damped() {
+                0.5 * (after.0 - before.0)
+                    * (self.model.damping_power_w(&before.1) + self.model.damping_power_w(&state))
+            } else {
+                0.0
+            };
         if self.window.len() == WINDOW {
             self.window.pop_front();
             self.works.pop_front();
+            self.damped.pop_front();
             self.pieces.pop_front();
         }
         self.window.push_back(after);
         self.works.push_back(work);
+        self.damped.push_back(damped);
         self.pieces.push_back(piece);
         if !law {
             self.watch_first_contact(before, after);
@@ -1143,10 +1172,13 @@ impl<'m> EngineRun<'m> {
         Some(stencil)
     }
 
-    /// State, accelerations and (under a pulse) the prescribed motion's
-    /// work at output time `t`; `None` when the run stopped at a contact
-    /// before it.
-    fn sample_at(&mut self, t: f64) -> Result<Option<(State, Accelerations, f64)>, SolveError> {
+    /// State, accelerations, (under a pulse) the prescribed motion's work
+    /// and the dampers' dissipation at output time `t`; `None` when the run
+    /// stopped at a contact before it.
+    fn sample_at(
+        &mut self,
+        t: f64,
+    ) -> Result<Option<(State, Accelerations, [f64; 2])>, SolveError> {
         // Step until `t` is in the window with the neighbours its difference
         // needs: two steps after it, or the end of its smooth piece.
         let (i, stencil) = loop {
@@ -1177,7 +1209,11 @@ impl<'m> EngineRun<'m> {
             eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
             eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
         };
-        Ok(Some((self.window[i].1, accelerations, self.works[i])))
+        Ok(Some((
+            self.window[i].1,
+            accelerations,
+            [self.works[i], self.damped[i]],
+        )))
     }
 }
 
@@ -1395,15 +1431,19 @@ impl Solver for EngineSolver<'_> {
             // (the run at dt is no longer stepped)
             let fine = half.sample_at(t_s)?;
             self.contact = parted.contact.clone().or_else(|| half.contact.clone());
-            return Ok(fine.map(|(state, acc, work)| {
-                Sample::new(self.model, t_s, state, acc).with_pulse_work(work)
+            return Ok(fine.map(|(state, acc, [work, damped])| {
+                Sample::new(self.model, t_s, state, acc)
+                    .with_pulse_work(work)
+                    .with_damped(damped)
             }));
         }
         let coarse = self.run.sample_at(t_s)?;
         let Some(half) = &mut self.half else {
             self.contact = self.run.contact.clone();
-            return Ok(coarse.map(|(state, acc, work)| {
-                Sample::new(self.model, t_s, state, acc).with_pulse_work(work)
+            return Ok(coarse.map(|(state, acc, [work, damped])| {
+                Sample::new(self.model, t_s, state, acc)
+                    .with_pulse_work(work)
+                    .with_damped(damped)
             }));
         };
         let fine = half.sample_at(t_s)?;
@@ -1441,14 +1481,14 @@ impl Solver for EngineSolver<'_> {
             (Some(c), Some(f)) if c.panel == f.panel => Some(extrapolate_contact(c, f)),
             (c, f) => f.clone().or_else(|| c.clone()),
         };
-        let (Some((s1, a1, w1)), Some((s2, a2, w2))) = (coarse, fine) else {
+        let (Some((s1, a1, [w1, d1])), Some((s2, a2, [w2, d2]))) = (coarse, fine) else {
             return Ok(None);
         };
         let (y1, y2) = (s1.to_array(), s2.to_array());
         let spread = (y2[1] - y1[1]).abs().max((y2[2] - y1[2]).abs());
         // the fine run's own energy balance, for the guard once it runs alone
         let derived = self.model.derived(&s2);
-        let balance = derived.energy_j - w2;
+        let balance = derived.energy_j + d2 - w2;
         let record = match self.fine_record {
             Some(r) => r.push(t_s, balance, derived.penetration_m),
             None => EnergyRecord::new(t_s, balance, derived.penetration_m),
@@ -1499,7 +1539,9 @@ impl Solver for EngineSolver<'_> {
                 self.contact = half.contact.clone();
             }
             return Ok(Some(
-                Sample::new(self.model, t_s, s2, a2).with_pulse_work(w2),
+                Sample::new(self.model, t_s, s2, a2)
+                    .with_pulse_work(w2)
+                    .with_damped(d2),
             ));
         }
         self.spread_rad = Some(self.spread_rad.unwrap_or(0.0).max(spread));
@@ -1510,7 +1552,9 @@ impl Solver for EngineSolver<'_> {
             eps3_rad_per_s2: extrapolate(a1.eps3_rad_per_s2, a2.eps3_rad_per_s2),
         };
         Ok(Some(
-            Sample::new(self.model, t_s, state, acc).with_pulse_work(extrapolate(w1, w2)),
+            Sample::new(self.model, t_s, state, acc)
+                .with_pulse_work(extrapolate(w1, w2))
+                .with_damped(extrapolate(d1, d2)),
         ))
     }
 }

@@ -13,6 +13,15 @@
 //! each solver integrates along its own trajectory (RK4 as a seventh state,
 //! the engine step by step).
 //!
+//! The dampers (`front_damping_n_s_per_m`, `hip_damping_n_m_s_per_rad`,
+//! `neck_damping_n_m_s_per_rad`) dissipate D = ∫ (c01·v1² + c12·ω2² +
+//! c23·(ω3 − ω2)²) dt ≥ 0, which each solver integrates too (the analytic
+//! one as an eighth state, at its own order; the engine from its joints'
+//! rates at each step's ends): the balance judged is E + D − W, which
+//! neither rises nor, where nothing else dissipates, falls. D is a quadrature
+//! of a power ≥ 0 (the engine's extrapolated with its Richardson pair); a D
+//! that is not finite is an error (`damped_j`).
+//!
 //! The guard tells a broken result (energy created: an instability, a force
 //! applied wrongly) from an inaccurate one, which the comparison's
 //! tolerances judge. Its bound is the solver's own error scale, relative to
@@ -210,9 +219,19 @@ impl<'m> Guarded<'m> {
             .contact_bound_j
             .max(self.contact_term_j(sample.penetration_m));
         let bound_j = self.base_bound_j + self.contact_bound_j;
-        // Under a pulse the prescribed motion feeds the occupant: what may
-        // not rise is the balance, the energy less that work.
-        let e = sample.energy_j - sample.pulse_work_j;
+        // Under a pulse the prescribed motion feeds the occupant, and the
+        // dampers take energy out: what may not rise (nor, in a model where
+        // nothing else dissipates, fall) is the balance E + D − W, the
+        // energy plus what the dampers dissipated less that work.
+        if !sample.damped_j.is_finite() {
+            return Err(SolveError::NonFiniteChannel {
+                solver,
+                t_s: sample.t_s,
+                channel: "damped_j",
+                step: self.step,
+            });
+        }
+        let e = sample.energy_balance_j();
         if self.conservative {
             match self.highest {
                 Some((high, since)) if high - e > bound_j + self.loss_rate_j_per_s * sample.t_s => {
