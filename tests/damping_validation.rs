@@ -142,7 +142,10 @@ fn torso_on_hip() -> Oscillator {
     s.occupant.neck_stiffness_n_m_per_rad = 1e-6;
     s.simulation.t_end_s = 3.0;
     let (m2, l2) = (s.occupant.torso_mass_kg, s.occupant.torso_length_m);
-    let (m3, k12) = (s.occupant.head_mass_kg, s.occupant.hip_stiffness_n_m_per_rad);
+    let (m3, k12) = (
+        s.occupant.head_mass_kg,
+        s.occupant.hip_stiffness_n_m_per_rad,
+    );
     let i2 = m2 * l2 * l2 / 3.0 + m3 * l2 * l2;
     let c12 = 2.0 * ZETA * (k12 * i2).sqrt();
     s.occupant.hip_damping_n_m_s_per_rad = c12;
@@ -285,7 +288,12 @@ fn balance_drift(scenario: &Scenario, samples: &[Sample]) -> (f64, f64) {
 #[test]
 fn val_damped_head_on_neck_decay_and_frequency_analytic() {
     let o = head_on_neck();
-    assert_oscillator(&o, &analytic_samples(&o.scenario), ANALYTIC_REL, "head, analytic");
+    assert_oscillator(
+        &o,
+        &analytic_samples(&o.scenario),
+        ANALYTIC_REL,
+        "head, analytic",
+    );
 }
 
 #[test]
@@ -297,19 +305,34 @@ fn val_damped_head_on_neck_decay_and_frequency_engine() {
 #[test]
 fn val_damped_torso_on_hip_decay_and_frequency_analytic() {
     let o = torso_on_hip();
-    assert_oscillator(&o, &analytic_samples(&o.scenario), ANALYTIC_REL, "torso, analytic");
+    assert_oscillator(
+        &o,
+        &analytic_samples(&o.scenario),
+        ANALYTIC_REL,
+        "torso, analytic",
+    );
 }
 
 #[test]
 fn val_damped_torso_on_hip_decay_and_frequency_engine() {
     let o = torso_on_hip();
-    assert_oscillator(&o, &engine_samples(&o.scenario), ENGINE_REL, "torso, engine");
+    assert_oscillator(
+        &o,
+        &engine_samples(&o.scenario),
+        ENGINE_REL,
+        "torso, engine",
+    );
 }
 
 #[test]
 fn val_damped_front_structure_decay_and_frequency_analytic() {
     let o = car_on_front();
-    assert_oscillator(&o, &analytic_samples(&o.scenario), ANALYTIC_REL, "car, analytic");
+    assert_oscillator(
+        &o,
+        &analytic_samples(&o.scenario),
+        ANALYTIC_REL,
+        "car, analytic",
+    );
 }
 
 #[test]
@@ -335,7 +358,10 @@ fn val_damped_front_structure_dissipation_is_the_energy_lost() {
         ("engine", engine_samples(&o.scenario), 1e-4),
     ] {
         let d = samples.last().unwrap().damped_j;
-        eprintln!("{what}: D {d} J vs exact {lost} J ({:.2e})", (d - lost).abs() / lost);
+        eprintln!(
+            "{what}: D {d} J vs exact {lost} J ({:.2e})",
+            (d - lost).abs() / lost
+        );
         assert!((d - lost).abs() <= rel * lost, "{what}: D {d} vs {lost}");
     }
 }
@@ -369,7 +395,10 @@ fn val_damped_paper_energy_plus_dissipation_constant_engine() {
     );
     assert!(d > 1e3, "the dampers dissipated {d} J");
     // the dampers add no error of their own beyond the springs'
-    assert!(drift <= 2.0 * drift0.max(1e-9), "{drift:.2e} vs {drift0:.2e}");
+    assert!(
+        drift <= 2.0 * drift0.max(1e-9),
+        "{drift:.2e} vs {drift0:.2e}"
+    );
 }
 
 /// The two solvers' D agree as their motions do, and the engine follows
@@ -386,8 +415,15 @@ fn val_engine_matches_analytic_damped_paper() {
         (Channel::Theta3, 2e-6),
     ] {
         let (diff, t, _, _) = worst_difference(&a, &e, channel);
-        eprintln!("{}: max |analytic − engine| {diff:.3e} at {t} s", channel.name());
-        assert!(diff <= tol, "{}: {diff:.3e} > {tol:.0e} at {t} s", channel.name());
+        eprintln!(
+            "{}: max |analytic − engine| {diff:.3e} at {t} s",
+            channel.name()
+        );
+        assert!(
+            diff <= tol,
+            "{}: {diff:.3e} > {tol:.0e} at {t} s",
+            channel.name()
+        );
     }
     let (da, de) = (a.last().unwrap().damped_j, e.last().unwrap().damped_j);
     eprintln!("D(t_end): analytic {da} J, engine {de} J");
@@ -395,7 +431,12 @@ fn val_engine_matches_analytic_damped_paper() {
     // and the dampers act: the car's rebound is slower than undamped
     let undamped = analytic_samples(&Scenario::built_in());
     let v_end = |h: &[Sample]| h.last().unwrap().state.v1_m_per_s;
-    assert!(v_end(&a) > v_end(&undamped), "{} vs {}", v_end(&a), v_end(&undamped));
+    assert!(
+        v_end(&a) > v_end(&undamped),
+        "{} vs {}",
+        v_end(&a),
+        v_end(&undamped)
+    );
 }
 
 /// Zero damping is the paper's model: the three keys at 0 give the paper's
@@ -464,12 +505,18 @@ fn regress_damping_keys_read() {
 fn regress_damping_keys_refused_when_negative_or_not_finite() {
     for (table_line, key) in [
         ("speed_m_per_s = 15.0", "front_damping_n_s_per_m"),
-        ("neck_stiffness_n_m_per_rad = 200.0", "hip_damping_n_m_s_per_rad"),
-        ("neck_stiffness_n_m_per_rad = 200.0", "neck_damping_n_m_s_per_rad"),
+        (
+            "neck_stiffness_n_m_per_rad = 200.0",
+            "hip_damping_n_m_s_per_rad",
+        ),
+        (
+            "neck_stiffness_n_m_per_rad = 200.0",
+            "neck_damping_n_m_s_per_rad",
+        ),
     ] {
         for bad in ["-1.0", "nan", "inf", "\"5\""] {
-            let text = common::paper_text()
-                .replace(table_line, &format!("{table_line}\n{key} = {bad}"));
+            let text =
+                common::paper_text().replace(table_line, &format!("{table_line}\n{key} = {bad}"));
             let err = parse(&text).expect_err(&format!("{key} = {bad} refused"));
             assert!(err.contains(key), "{key} = {bad}: {err}");
             if bad != "\"5\"" {
@@ -486,7 +533,11 @@ fn regress_front_damping_refused_with_a_pulse() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sled_half_sine.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     assert!(Scenario::parse(&text, &path).is_ok());
-    let with = text.replacen("[vehicle]\n", "[vehicle]\nfront_damping_n_s_per_m = 100.0\n", 1);
+    let with = text.replacen(
+        "[vehicle]\n",
+        "[vehicle]\nfront_damping_n_s_per_m = 100.0\n",
+        1,
+    );
     assert_ne!(with, text, "the scenario has a [vehicle] table");
     let err = Scenario::parse(&with, &path).unwrap_err().to_string();
     assert!(
@@ -504,7 +555,6 @@ fn regress_front_damping_refused_with_a_pulse() {
         assert!(d > 0.0, "{kind:?}: D = {d}");
     }
 }
-
 
 /// The engine alone (no Richardson) is first order in its step on the
 /// damper too: halving the step halves the decay rate's error (the

@@ -278,6 +278,7 @@ mod tests {
             penetration_m: 0.0,
             contact_force_n: 0.0,
             pulse_work_j: 0.0,
+            damped_j: 0.0,
         }
     }
 

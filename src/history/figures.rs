@@ -23,9 +23,14 @@ pub struct KeyFigures {
     pub energy_end_j: f64,
     /// E(t_end) − E(0).
     pub energy_change_j: f64,
-    /// max over the run of |E(t) − W(t) − E(0)| / |E(0)|, W the work of a
-    /// prescribed pulse (0 without one).
+    /// max over the run of |E(t) + D(t) − W(t) − E(0)| / |E(0)|, D what
+    /// the dampers dissipated and W the work of a prescribed pulse (each 0
+    /// without).
     pub energy_drift_rel: f64,
+    /// D(t_end), the energy the dampers dissipated over the run; absent
+    /// (not serialized) when they dissipated none (no damper set).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub energy_damped_j: Option<f64>,
     pub t_end_s: f64,
     pub rows: u64,
 }
@@ -112,6 +117,8 @@ pub struct FigureAccumulator {
     v_cg3: Peak,
     t_v1_zero_s: Option<f64>,
     max_energy_dev_j: f64,
+    /// D at the latest sample.
+    damped_j: f64,
 }
 
 /// Time resolution of refined crossings.
@@ -142,6 +149,7 @@ impl FigureAccumulator {
             // dissipation and, under a pulse, the prescribed motion's work
             // (each 0 when absent)
             .max((s.energy_balance_j() - e0).abs());
+        self.damped_j = s.damped_j;
         self.last = Some(latest);
         self.rows += 1;
     }
@@ -167,6 +175,7 @@ impl FigureAccumulator {
             } else {
                 self.max_energy_dev_j
             },
+            energy_damped_j: (self.damped_j != 0.0).then_some(self.damped_j),
             t_end_s: last.x1.t,
             rows: self.rows,
         })

@@ -140,11 +140,7 @@ impl Dynamics {
             // each damper opposes its joint's relative rate, as the springs
             // beside them oppose the relative angle
             let neck_rate = c23 * (w3 - w2);
-            f += Vector3::new(
-                -c01 * s.v1_m_per_s,
-                -c12 * w2 + neck_rate,
-                -neck_rate,
-            );
+            f += Vector3::new(-c01 * s.v1_m_per_s, -c12 * w2 + neck_rate, -neck_rate);
         }
         (a, f)
     }

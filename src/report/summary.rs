@@ -343,6 +343,10 @@ pub fn resolved(s: &Scenario) -> serde_json::Value {
         } => {
             vehicle["mass_kg"] = json!(mass_kg);
             vehicle["front_stiffness_n_per_m"] = json!(front_stiffness_n_per_m);
+            // the dampers (issue 23) only when set: an undamped summary is unchanged
+            if s.vehicle.front_damping_n_s_per_m > 0.0 {
+                vehicle["front_damping_n_s_per_m"] = json!(s.vehicle.front_damping_n_s_per_m);
+            }
         }
         VehicleMotion::Pulse(shape) => {
             pulse = match shape {
@@ -380,19 +384,28 @@ pub fn resolved(s: &Scenario) -> serde_json::Value {
     let o = &s.occupant;
     let i = &s.initial;
     let t = &s.tolerance;
+    let mut occupant = json!({
+        "torso_mass_kg": o.torso_mass_kg,
+        "torso_length_m": o.torso_length_m,
+        "head_mass_kg": o.head_mass_kg,
+        "head_length_m": o.head_length_m,
+        "hip_stiffness_n_m_per_rad": o.hip_stiffness_n_m_per_rad,
+        "neck_stiffness_n_m_per_rad": o.neck_stiffness_n_m_per_rad,
+    });
+    for (key, c) in [
+        ("hip_damping_n_m_s_per_rad", o.hip_damping_n_m_s_per_rad),
+        ("neck_damping_n_m_s_per_rad", o.neck_damping_n_m_s_per_rad),
+    ] {
+        if c > 0.0 {
+            occupant[key] = json!(c);
+        }
+    }
     json!({
         "name": s.name,
         "description": s.description,
         "vehicle": vehicle,
         "pulse": pulse,
-        "occupant": {
-            "torso_mass_kg": o.torso_mass_kg,
-            "torso_length_m": o.torso_length_m,
-            "head_mass_kg": o.head_mass_kg,
-            "head_length_m": o.head_length_m,
-            "hip_stiffness_n_m_per_rad": o.hip_stiffness_n_m_per_rad,
-            "neck_stiffness_n_m_per_rad": o.neck_stiffness_n_m_per_rad,
-        },
+        "occupant": occupant,
         "initial": {
             "x1_m": i.x1_m,
             "theta2_rad": i.theta2_rad,

@@ -431,8 +431,8 @@ impl Scenario {
                     "front_stiffness_n_per_m",
                     "front_damping_n_s_per_m",
                 ]
-                    .into_iter()
-                    .find(|k| v.has(k))
+                .into_iter()
+                .find(|k| v.has(k))
                 {
                     return Err(v.invalid(
                         key,
@@ -450,7 +450,11 @@ impl Scenario {
         let vehicle = Vehicle {
             speed_m_per_s,
             motion,
-            front_damping_n_s_per_m: v.number_or("front_damping_n_s_per_m", 0.0, Rule::NonNegative)?,
+            front_damping_n_s_per_m: v.number_or(
+                "front_damping_n_s_per_m",
+                0.0,
+                Rule::NonNegative,
+            )?,
         };
 
         let o = root.required_table(

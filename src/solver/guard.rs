@@ -335,6 +335,8 @@ mod tests {
     struct Replay {
         model: Model,
         energies: Vec<f64>,
+        /// The dampers' dissipation at each sample (0 when empty).
+        damped: Vec<f64>,
         nan_at: Option<usize>,
         k: usize,
     }
@@ -351,6 +353,7 @@ mod tests {
                 Accelerations::default(),
             );
             s.energy_j = self.energies[self.k];
+            s.damped_j = self.damped.get(self.k).copied().unwrap_or(0.0);
             if self.nan_at == Some(self.k) {
                 s.accelerations.eps3_rad_per_s2 = f64::NAN;
             }
@@ -366,6 +369,7 @@ mod tests {
         let replay = Replay {
             model: model.clone(),
             energies,
+            damped: Vec::new(),
             nan_at,
             k: 0,
         };
@@ -569,6 +573,52 @@ mod tests {
         // extrapolation showed: the rise counts from its own lowest
         let mut g = guarded(vec![e0, e0 - 1.0, e0 - 1.0, ok], e0 - 1.0 - fine_bound);
         assert!(run(&mut g, 4).is_err(), "judged from the fine run's lowest");
+    }
+
+    /// Pins issue 23's guard: what the dampers dissipated is counted, so a
+    /// damped model's loss is judged on E + D (which must neither fall nor
+    /// rise), and a gain of E + D is an error however much was dissipated.
+    #[test]
+    fn regress_guard_counts_damped_energy() {
+        let mut scenario = crate::Scenario::built_in();
+        scenario.occupant.neck_damping_n_m_s_per_rad = 1.0;
+        let model = Model::from_scenario(&scenario);
+        let s = model.energy_scale_j(&model.initial);
+        let e0 = model.energy_j(&model.initial);
+        let tiny = 0.5 * ANALYTIC_ENERGY_RISE_REL * s;
+        let replay = |energies: Vec<f64>, damped: Vec<f64>| {
+            let replay = Replay {
+                model: model.clone(),
+                energies,
+                damped,
+                nan_at: None,
+                k: 0,
+            };
+            Guarded::new(
+                Box::new(replay),
+                &model,
+                StepAdvice::fixed(SolverKind::Analytic, 1e-4),
+            )
+            .judging_loss(0.0)
+        };
+        // 100 J dissipated and 100 J gone from E: the balance holds
+        let mut g = replay(
+            vec![e0, e0 - 50.0, e0 - 100.0 + tiny],
+            vec![0.0, 50.0, 100.0],
+        );
+        assert!(run(&mut g, 3).is_ok());
+        // E fell by more than the dampers took: a loss nothing explains
+        let mut g = replay(vec![e0, e0 - 50.0, e0 - 100.0], vec![0.0, 50.0, 60.0]);
+        let text = run(&mut g, 3).unwrap_err().to_string();
+        assert!(text.contains("the energy fell by"), "{text}");
+        // E + D rose: energy created, whatever was dissipated
+        let mut g = replay(vec![e0, e0 - 50.0, e0 - 50.0], vec![0.0, 50.0, 51.0]);
+        let text = run(&mut g, 3).unwrap_err().to_string();
+        assert!(text.contains("the energy rose by"), "{text}");
+        // a dissipation that is not a number is an error naming it
+        let mut g = replay(vec![e0, e0], vec![0.0, f64::NAN]);
+        let text = run(&mut g, 2).unwrap_err().to_string();
+        assert!(text.contains("`damped_j`"), "{text}");
     }
 
     #[test]
