@@ -165,6 +165,14 @@ fn state_of(y: &[f64; N]) -> State {
 }
 
 impl OdeSystem<N> for Equations<'_> {
+    /// DOP853 controls its error on (q, q̇) and the pulse's work, as before
+    /// the dampers came: D (the last state) is a quadrature of the motion,
+    /// integrated at the method's order, and an undamped run takes the
+    /// same steps to the last bit.
+    fn error_controlled(&self) -> usize {
+        N - 1
+    }
+
     fn step_limit(&self, _t: f64, y: &[f64; N]) -> f64 {
         if self.touching {
             self.contact_step_limit(&state_of(y))

@@ -223,7 +223,8 @@ impl<const N: usize> Dop853<N> {
         let (t, y) = (self.front_t, &self.front_y);
         let max_step = self.settings.max_step.min(room);
         let (mut dnf, mut dny) = (0.0, 0.0);
-        for i in 0..N {
+        let controlled = system.error_controlled().min(N);
+        for i in 0..controlled {
             let sk = self.scale(y[i], 0.0);
             dnf += (f0[i] / sk).powi(2);
             dny += (y[i] / sk).powi(2);
@@ -237,7 +238,7 @@ impl<const N: usize> Dop853<N> {
         let y1: [f64; N] = std::array::from_fn(|i| y[i] + h0 * f0[i]);
         let f1 = system.derivative(t + h0, &y1);
         let mut der2 = 0.0;
-        for i in 0..N {
+        for i in 0..controlled {
             der2 += ((f1[i] - f0[i]) / self.scale(y[i], 0.0)).powi(2);
         }
         let der2 = der2.sqrt() / h0;
@@ -286,7 +287,10 @@ impl<const N: usize> Dop853<N> {
             }
             let y_new = combine(&y, h, &A[12], &k, 12);
             let (mut e5, mut e3) = (0.0, 0.0);
-            for i in 0..N {
+            // the states the error is controlled on (quadratures riding
+            // along, as the dampers' dissipation, are not)
+            let controlled = system.error_controlled().min(N);
+            for i in 0..controlled {
                 let sk = self.scale(y[i], y_new[i]);
                 let (mut d5, mut d3) = (0.0, 0.0);
                 for j in 0..12 {
@@ -300,7 +304,7 @@ impl<const N: usize> Dop853<N> {
                 d if d > 0.0 => d,
                 _ => 1.0,
             };
-            let err = h.abs() * e5 / (N as f64 * deno).sqrt();
+            let err = h.abs() * e5 / (controlled as f64 * deno).sqrt();
             if !err.is_finite() || !y_new.iter().all(|v| v.is_finite()) {
                 self.rejected += 1;
                 rejected = true;

@@ -14,6 +14,14 @@ pub trait OdeSystem<const N: usize> {
     fn step_limit(&self, _t: f64, _y: &[f64; N]) -> f64 {
         f64::INFINITY
     }
+
+    /// How many of the states, the first ones, an adaptive integrator
+    /// controls its error on: all by default; a system whose last states
+    /// are quadratures of the others (integrals riding along, which the
+    /// motion does not depend on) may leave them out.
+    fn error_controlled(&self) -> usize {
+        N
+    }
 }
 
 /// Why an integration stopped early.
