@@ -573,3 +573,70 @@ fn val_engine_damped_decay_first_order_alone() {
     let ratio = coarse / fine;
     assert!((ratio - 2.0).abs() <= 0.3, "ratio {ratio}");
 }
+
+/// DOP853 (the analytic default when no `dt_s` is given) carries the
+/// dampers too: the car's damped decay and frequency at its default
+/// tolerances, and E + D constant on the damped paper case (its dissipation
+/// is a quadrature riding along, outside its error control, integrated at
+/// its order).
+#[test]
+fn val_damped_front_structure_and_paper_dop853() {
+    let dop853 = |s: &Scenario| {
+        let model = Model::from_scenario(s);
+        let mut samples = Vec::new();
+        let mut solver = AnalyticSolver::dop853(&model, s.analytic.rtol, s.analytic.atol);
+        solver::run(&mut solver, &s.simulation.grid(), &mut [&mut samples]).expect("runs");
+        samples
+    };
+    let o = car_on_front();
+    assert_oscillator(&o, &dop853(&o.scenario), ANALYTIC_REL, "car, dop853");
+    let s = damped_paper();
+    let samples = dop853(&s);
+    let (drift, d) = balance_drift(&s, &samples);
+    eprintln!("dop853: max |E + D − E0| = {drift:.2e}·S, D(t_end) = {d:.1} J");
+    assert!(d > 1e3 && drift < 1e-9, "drift {drift:.2e}·S, D {d}");
+}
+
+/// Under a pulse (the sled's half-sine, without its panel) the balance is
+/// E + D − W: the dampers' D and the pulse's
+/// work W, each integrated by each solver, close it to the solver's
+/// accuracy (RK4: to 1e-11·S, far inside its guard bound 1e-6·S; the engine: within
+/// its guard bound 10 s⁻¹·dt·S).
+#[test]
+fn val_damped_pulse_balance_both_solvers() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/sled_half_sine.toml");
+    let mut s = Scenario::parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap();
+    s.occupant.hip_damping_n_m_s_per_rad = 16.0;
+    s.occupant.neck_damping_n_m_s_per_rad = 1.8;
+    // no panel: the contact law would dissipate too
+    s.panels.clear();
+    s.head = None;
+    s.contact = None;
+    s.engine = occupant::scenario::EngineSettings::default_for(false, s.simulation.t_end_s);
+    let model = Model::from_scenario(&s);
+    let scale = model.energy_scale_j(&model.initial);
+    for (kind, rel) in [
+        (SolverKind::Analytic, 1e-11),
+        (
+            SolverKind::Engine,
+            guard::ENGINE_ENERGY_RISE_REL_PER_S * s.engine.dt_s,
+        ),
+    ] {
+        let samples = guarded_samples(&s, kind).expect("the guard passes");
+        let b0 = samples[0].energy_balance_j();
+        let drift = samples
+            .iter()
+            .map(|x| (x.energy_balance_j() - b0).abs())
+            .fold(0.0, f64::max)
+            / scale;
+        let last = samples.last().unwrap();
+        eprintln!(
+            "{kind:?} under the pulse: max |E + D − W − E0| = {drift:.2e}·S, D {:.1} J, W {:.1} J",
+            last.damped_j, last.pulse_work_j
+        );
+        assert!(
+            last.damped_j > 0.0 && drift <= rel,
+            "{kind:?}: {drift:.2e}·S"
+        );
+    }
+}
