@@ -13,6 +13,7 @@ mod cli_run;
 mod compare_cli;
 mod contact_validation;
 mod csv_fuzz;
+mod damping_validation;
 mod dop853_validation;
 mod engine_validation;
 mod first_hour;

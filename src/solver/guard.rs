@@ -13,6 +13,15 @@
 //! each solver integrates along its own trajectory (RK4 as a seventh state,
 //! the engine step by step).
 //!
+//! The dampers (`front_damping_n_s_per_m`, `hip_damping_n_m_s_per_rad`,
+//! `neck_damping_n_m_s_per_rad`) dissipate D = ∫ (c01·v1² + c12·ω2² +
+//! c23·(ω3 − ω2)²) dt ≥ 0, which each solver integrates too (the analytic
+//! one as an eighth state, at its own order; the engine from its joints'
+//! rates at each step's ends): the balance judged is E + D − W, which
+//! neither rises nor, where nothing else dissipates, falls. D is a quadrature
+//! of a power ≥ 0 (the engine's extrapolated with its Richardson pair); a D
+//! that is not finite is an error (`damped_j`).
+//!
 //! The guard tells a broken result (energy created: an instability, a force
 //! applied wrongly) from an inaccurate one, which the comparison's
 //! tolerances judge. Its bound is the solver's own error scale, relative to
@@ -210,9 +219,19 @@ impl<'m> Guarded<'m> {
             .contact_bound_j
             .max(self.contact_term_j(sample.penetration_m));
         let bound_j = self.base_bound_j + self.contact_bound_j;
-        // Under a pulse the prescribed motion feeds the occupant: what may
-        // not rise is the balance, the energy less that work.
-        let e = sample.energy_j - sample.pulse_work_j;
+        // Under a pulse the prescribed motion feeds the occupant, and the
+        // dampers take energy out: what may not rise (nor, in a model where
+        // nothing else dissipates, fall) is the balance E + D − W, the
+        // energy plus what the dampers dissipated less that work.
+        if !sample.damped_j.is_finite() {
+            return Err(SolveError::NonFiniteChannel {
+                solver,
+                t_s: sample.t_s,
+                channel: "damped_j",
+                step: self.step,
+            });
+        }
+        let e = sample.energy_balance_j();
         if self.conservative {
             match self.highest {
                 Some((high, since)) if high - e > bound_j + self.loss_rate_j_per_s * sample.t_s => {
@@ -316,6 +335,8 @@ mod tests {
     struct Replay {
         model: Model,
         energies: Vec<f64>,
+        /// The dampers' dissipation at each sample (0 when empty).
+        damped: Vec<f64>,
         nan_at: Option<usize>,
         k: usize,
     }
@@ -332,6 +353,7 @@ mod tests {
                 Accelerations::default(),
             );
             s.energy_j = self.energies[self.k];
+            s.damped_j = self.damped.get(self.k).copied().unwrap_or(0.0);
             if self.nan_at == Some(self.k) {
                 s.accelerations.eps3_rad_per_s2 = f64::NAN;
             }
@@ -347,6 +369,7 @@ mod tests {
         let replay = Replay {
             model: model.clone(),
             energies,
+            damped: Vec::new(),
             nan_at,
             k: 0,
         };
@@ -550,6 +573,52 @@ mod tests {
         // extrapolation showed: the rise counts from its own lowest
         let mut g = guarded(vec![e0, e0 - 1.0, e0 - 1.0, ok], e0 - 1.0 - fine_bound);
         assert!(run(&mut g, 4).is_err(), "judged from the fine run's lowest");
+    }
+
+    /// Pins issue 23's guard: what the dampers dissipated is counted, so a
+    /// damped model's loss is judged on E + D (which must neither fall nor
+    /// rise), and a gain of E + D is an error however much was dissipated.
+    #[test]
+    fn regress_guard_counts_damped_energy() {
+        let mut scenario = crate::Scenario::built_in();
+        scenario.occupant.neck_damping_n_m_s_per_rad = 1.0;
+        let model = Model::from_scenario(&scenario);
+        let s = model.energy_scale_j(&model.initial);
+        let e0 = model.energy_j(&model.initial);
+        let tiny = 0.5 * ANALYTIC_ENERGY_RISE_REL * s;
+        let replay = |energies: Vec<f64>, damped: Vec<f64>| {
+            let replay = Replay {
+                model: model.clone(),
+                energies,
+                damped,
+                nan_at: None,
+                k: 0,
+            };
+            Guarded::new(
+                Box::new(replay),
+                &model,
+                StepAdvice::fixed(SolverKind::Analytic, 1e-4),
+            )
+            .judging_loss(0.0)
+        };
+        // 100 J dissipated and 100 J gone from E: the balance holds
+        let mut g = replay(
+            vec![e0, e0 - 50.0, e0 - 100.0 + tiny],
+            vec![0.0, 50.0, 100.0],
+        );
+        assert!(run(&mut g, 3).is_ok());
+        // E fell by more than the dampers took: a loss nothing explains
+        let mut g = replay(vec![e0, e0 - 50.0, e0 - 100.0], vec![0.0, 50.0, 60.0]);
+        let text = run(&mut g, 3).unwrap_err().to_string();
+        assert!(text.contains("the energy fell by"), "{text}");
+        // E + D rose: energy created, whatever was dissipated
+        let mut g = replay(vec![e0, e0 - 50.0, e0 - 50.0], vec![0.0, 50.0, 51.0]);
+        let text = run(&mut g, 3).unwrap_err().to_string();
+        assert!(text.contains("the energy rose by"), "{text}");
+        // a dissipation that is not a number is an error naming it
+        let mut g = replay(vec![e0, e0], vec![0.0, f64::NAN]);
+        let text = run(&mut g, 2).unwrap_err().to_string();
+        assert!(text.contains("`damped_j`"), "{text}");
     }
 
     #[test]
