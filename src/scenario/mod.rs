@@ -9,6 +9,7 @@ mod error;
 pub mod limits;
 mod plan;
 mod pulse;
+pub mod raw;
 mod reader;
 
 pub use error::{ScenarioError, number};
@@ -16,7 +17,8 @@ pub use plan::{AnalyticPlan, EnginePlan, RunPlan};
 pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
 
 use crate::history::Channel;
-use reader::{Rule, Section};
+pub use raw::{Leaf, RawScenario};
+use reader::{Rule, Section, field};
 use std::path::Path;
 
 /// The paper's case, compiled into the binary from `scenarios/paper.toml`.
@@ -355,80 +357,60 @@ impl Scenario {
 
     /// Parses and validates scenario text; `file` names it in errors.
     pub fn parse(text: &str, file: &Path) -> Result<Scenario, ScenarioError> {
-        let table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            let (line, column) = e
-                .span()
-                .map_or((1, 1), |span| line_column(text, span.start));
-            ScenarioError::Syntax {
-                file: file.to_owned(),
-                line,
-                column,
-                message: e.message().trim().to_owned(),
-            }
-        })?;
-        Scenario::from_table(&table, file).map_err(|e| at_panel_name(e, text))
+        let raw = RawScenario::parse(text, file)?;
+        Scenario::from_raw(&raw, file, Some(text))
     }
 
-    fn from_table(table: &toml::Table, file: &Path) -> Result<Scenario, ScenarioError> {
-        let root = Section::root(
-            file,
-            table,
-            &[
-                "name",
-                "description",
-                "vehicle",
-                "occupant",
-                "initial",
-                "environment",
-                "simulation",
-                "analytic",
-                "engine",
-                "head",
-                "panel",
-                "tolerance",
-                "contact",
-                "pulse",
-            ],
-        )?;
-        let name = root.require_string("name", "the output folder name")?;
+    /// Validates a raw scenario into a [`Scenario`]: every rule of the
+    /// key reference, in one pass. `text` is the file's text the values'
+    /// spans point into (for line and column in messages).
+    pub fn from_raw(
+        raw: &RawScenario,
+        file: &Path,
+        text: Option<&str>,
+    ) -> Result<Scenario, ScenarioError> {
+        let root = Section::new(file, text, "");
+        let name = root.require_string(field!(raw, name), "the output folder name")?;
         if name.is_empty()
             || name.len() > limits::MAX_NAME_CHARS
             || !name
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
         {
-            return Err(root.invalid(
-                "name",
+            return Err(root.invalid(field!(raw, name),
                 format!(
                     "must be 1 to {} characters, only letters, digits, '-' and '_' (it names the output folder)",
                     limits::MAX_NAME_CHARS
                 ),
             ));
         }
-        let description = root.string("description")?.map(str::to_owned);
+        let description = root.string(field!(raw, description))?.map(str::to_owned);
 
-        let v = root.required_table(
-            "vehicle",
-            &["mass_kg", "front_stiffness_n_per_m", "speed_m_per_s"],
+        let rv = root.required(&raw.vehicle, "vehicle")?;
+        let v = root.sub("vehicle");
+        let speed_m_per_s = v.require(
+            field!(rv, speed_m_per_s),
+            Rule::Range(limits::SPEED_M_PER_S),
         )?;
-        let speed_m_per_s = v.require("speed_m_per_s", Rule::Range(limits::SPEED_M_PER_S))?;
-        let motion = match pulse::parse(&root)? {
+        let motion = match pulse::parse(&root, raw)? {
             Some(shape) => {
-                if let Some(key) = ["mass_kg", "front_stiffness_n_per_m"]
+                if let Some(field) = [field!(rv, mass_kg), field!(rv, front_stiffness_n_per_m)]
                     .into_iter()
-                    .find(|k| v.has(k))
+                    .find(|f| f.0.is_some())
                 {
                     return Err(v.invalid(
-                        key,
+                        field,
                         "does not apply with a [pulse]: the pulse prescribes body 1's motion, so its mass and front structure play no part; with [pulse], [vehicle] holds only speed_m_per_s",
                     ));
                 }
                 VehicleMotion::Pulse(shape)
             }
             None => VehicleMotion::FrontStructure {
-                mass_kg: v.require("mass_kg", Rule::Range(limits::MASS_KG))?,
-                front_stiffness_n_per_m: v
-                    .require("front_stiffness_n_per_m", Rule::Range(limits::STIFFNESS))?,
+                mass_kg: v.require(field!(rv, mass_kg), Rule::Range(limits::MASS_KG))?,
+                front_stiffness_n_per_m: v.require(
+                    field!(rv, front_stiffness_n_per_m),
+                    Rule::Range(limits::STIFFNESS),
+                )?,
             },
         };
         let vehicle = Vehicle {
@@ -436,78 +418,60 @@ impl Scenario {
             motion,
         };
 
-        let o = root.required_table(
-            "occupant",
-            &[
-                "torso_mass_kg",
-                "torso_length_m",
-                "head_mass_kg",
-                "head_length_m",
-                "hip_stiffness_n_m_per_rad",
-                "neck_stiffness_n_m_per_rad",
-            ],
-        )?;
+        let ro = root.required(&raw.occupant, "occupant")?;
+        let o = root.sub("occupant");
         let occupant = Occupant {
-            torso_mass_kg: o.require("torso_mass_kg", Rule::Range(limits::MASS_KG))?,
-            torso_length_m: o.require("torso_length_m", Rule::Range(limits::LENGTH_M))?,
-            head_mass_kg: o.require("head_mass_kg", Rule::Range(limits::MASS_KG))?,
-            head_length_m: o.require("head_length_m", Rule::Range(limits::LENGTH_M))?,
-            hip_stiffness_n_m_per_rad: o
-                .require("hip_stiffness_n_m_per_rad", Rule::Range(limits::STIFFNESS))?,
-            neck_stiffness_n_m_per_rad: o
-                .require("neck_stiffness_n_m_per_rad", Rule::Range(limits::STIFFNESS))?,
-        };
-
-        let initial = match root.table(
-            "initial",
-            &[
-                "x1_m",
-                "theta2_rad",
-                "theta3_rad",
-                "omega2_rad_per_s",
-                "omega3_rad_per_s",
-            ],
-        )? {
-            None => Initial::default(),
-            Some(i) => Initial {
-                x1_m: i.number_or("x1_m", 0.0, Rule::Range(limits::X1_M))?,
-                theta2_rad: i.number_or("theta2_rad", 0.0, Rule::Range(limits::ANGLE_RAD))?,
-                theta3_rad: i.number_or("theta3_rad", 0.0, Rule::Range(limits::ANGLE_RAD))?,
-                omega2_rad_per_s: i.number_or(
-                    "omega2_rad_per_s",
-                    0.0,
-                    Rule::Range(limits::RATE_RAD_PER_S),
-                )?,
-                omega3_rad_per_s: i.number_or(
-                    "omega3_rad_per_s",
-                    0.0,
-                    Rule::Range(limits::RATE_RAD_PER_S),
-                )?,
-            },
-        };
-
-        let gravity_m_per_s2 = match root.table("environment", &["gravity_m_per_s2"])? {
-            None => DEFAULT_GRAVITY_M_PER_S2,
-            Some(e) => e.number_or(
-                "gravity_m_per_s2",
-                DEFAULT_GRAVITY_M_PER_S2,
-                Rule::Range(limits::GRAVITY_M_PER_S2),
+            torso_mass_kg: o.require(field!(ro, torso_mass_kg), Rule::Range(limits::MASS_KG))?,
+            torso_length_m: o.require(field!(ro, torso_length_m), Rule::Range(limits::LENGTH_M))?,
+            head_mass_kg: o.require(field!(ro, head_mass_kg), Rule::Range(limits::MASS_KG))?,
+            head_length_m: o.require(field!(ro, head_length_m), Rule::Range(limits::LENGTH_M))?,
+            hip_stiffness_n_m_per_rad: o.require(
+                field!(ro, hip_stiffness_n_m_per_rad),
+                Rule::Range(limits::STIFFNESS),
+            )?,
+            neck_stiffness_n_m_per_rad: o.require(
+                field!(ro, neck_stiffness_n_m_per_rad),
+                Rule::Range(limits::STIFFNESS),
             )?,
         };
 
-        let s = root.required_table(
-            "simulation",
-            &["t_end_s", "output_interval_s", "stop_at_contact"],
+        let ri = raw.initial.clone().unwrap_or_default();
+        let i = root.sub("initial");
+        let initial = Initial {
+            x1_m: i.number_or(field!(ri, x1_m), 0.0, Rule::Range(limits::X1_M))?,
+            theta2_rad: i.number_or(field!(ri, theta2_rad), 0.0, Rule::Range(limits::ANGLE_RAD))?,
+            theta3_rad: i.number_or(field!(ri, theta3_rad), 0.0, Rule::Range(limits::ANGLE_RAD))?,
+            omega2_rad_per_s: i.number_or(
+                field!(ri, omega2_rad_per_s),
+                0.0,
+                Rule::Range(limits::RATE_RAD_PER_S),
+            )?,
+            omega3_rad_per_s: i.number_or(
+                field!(ri, omega3_rad_per_s),
+                0.0,
+                Rule::Range(limits::RATE_RAD_PER_S),
+            )?,
+        };
+
+        let re = raw.environment.clone().unwrap_or_default();
+        let e = root.sub("environment");
+        let gravity_m_per_s2 = e.number_or(
+            field!(re, gravity_m_per_s2),
+            DEFAULT_GRAVITY_M_PER_S2,
+            Rule::Range(limits::GRAVITY_M_PER_S2),
         )?;
-        let t_end_s = s.require("t_end_s", Rule::Range(limits::T_END_S))?;
+
+        let rs = root.required(&raw.simulation, "simulation")?;
+        let s = root.sub("simulation");
+        let t_end_s = s.require(field!(rs, t_end_s), Rule::Range(limits::T_END_S))?;
         let output_interval_s = s.number_or(
-            "output_interval_s",
+            field!(rs, output_interval_s),
             DEFAULT_OUTPUT_INTERVAL_S,
             Rule::Range(limits::STEP_S),
         )?;
         if output_interval_s > t_end_s {
             return Err(s.invalid(
-                "output_interval_s",
+                field!(rs, output_interval_s),
                 format!("must not exceed simulation.t_end_s = {t_end_s}"),
             ));
         }
@@ -515,8 +479,7 @@ impl Scenario {
         // count could overflow (2e9 s at 1e-10 s is 2e19 rows).
         let rows = (t_end_s / output_interval_s).ceil() + 1.0;
         if rows > MAX_ROWS as f64 {
-            return Err(s.invalid(
-                "output_interval_s",
+            return Err(s.invalid(field!(rs, output_interval_s),
                 format!(
                     "gives {rows:.0} output rows over t_end_s = {t_end_s}; at most {MAX_ROWS} are allowed"
                 ),
@@ -525,7 +488,7 @@ impl Scenario {
         let simulation = Simulation {
             t_end_s,
             output_interval_s,
-            stop_at_contact: s.bool_or("stop_at_contact", false)?,
+            stop_at_contact: s.bool_or(field!(rs, stop_at_contact), false)?,
         };
 
         let default_analytic = AnalyticSettings {
@@ -534,29 +497,30 @@ impl Scenario {
             rtol: DEFAULT_ANALYTIC_RTOL,
             atol: DEFAULT_ANALYTIC_ATOL,
         };
-        let analytic = match root.table("analytic", &["method", "dt_s", "rtol", "atol"])? {
-            None => default_analytic,
-            Some(a) => {
-                let named = match a.string("method")? {
+        let ra = raw.analytic.clone().unwrap_or_default();
+        let a = root.sub("analytic");
+        let analytic = {
+            {
+                let named = match a.string(field!(ra, method))? {
                     None => None,
                     Some("rk4") => Some(AnalyticMethod::Rk4),
                     Some("dop853") => Some(AnalyticMethod::Dop853),
                     Some(_) => {
-                        return Err(a.invalid(
-                            "method",
+                        return Err(a.invalid(field!(ra, method),
                             "must be \"rk4\" (fixed step dt_s) or \"dop853\" (adaptive, tolerances rtol and atol)",
                         ));
                     }
                 };
-                let tolerance_key = ["rtol", "atol"].into_iter().find(|k| a.has(k));
+                let tolerance_key = [field!(ra, rtol), field!(ra, atol)]
+                    .into_iter()
+                    .find(|f| f.0.is_some());
                 // The method is resolved here, once, for every command: the
                 // one named, else the one the keys given belong to (RK4 for
                 // `dt_s`, DOP853 for `rtol` / `atol`), else the default.
                 // A key the method would ignore is refused, not silently dropped.
-                let method = match (named, a.has("dt_s"), tolerance_key) {
+                let method = match (named, ra.dt_s.is_some(), tolerance_key) {
                     (Some(AnalyticMethod::Dop853), true, _) => {
-                        return Err(a.invalid(
-                            "dt_s",
+                        return Err(a.invalid(field!(ra, dt_s),
                             "is RK4's fixed step, and method = \"dop853\" chooses its own steps: remove it and set rtol / atol instead, or use method = \"rk4\"",
                         ));
                     }
@@ -577,30 +541,42 @@ impl Scenario {
                     (None, false, Some(_)) => AnalyticMethod::Dop853,
                     (None, false, None) => DEFAULT_ANALYTIC_METHOD,
                 };
-                let dt_s =
-                    a.number_or("dt_s", default_analytic.dt_s, Rule::Range(limits::STEP_S))?;
+                let dt_s = a.number_or(
+                    field!(ra, dt_s),
+                    default_analytic.dt_s,
+                    Rule::Range(limits::STEP_S),
+                )?;
                 if dt_s > t_end_s {
                     return Err(a.invalid(
-                        "dt_s",
+                        field!(ra, dt_s),
                         format!("must not exceed simulation.t_end_s = {t_end_s}"),
                     ));
                 }
                 AnalyticSettings {
                     dt_s,
                     method,
-                    rtol: a.number_or("rtol", DEFAULT_ANALYTIC_RTOL, Rule::Range(limits::RTOL))?,
-                    atol: a.number_or("atol", DEFAULT_ANALYTIC_ATOL, Rule::Range(limits::ATOL))?,
+                    rtol: a.number_or(
+                        field!(ra, rtol),
+                        DEFAULT_ANALYTIC_RTOL,
+                        Rule::Range(limits::RTOL),
+                    )?,
+                    atol: a.number_or(
+                        field!(ra, atol),
+                        DEFAULT_ANALYTIC_ATOL,
+                        Rule::Range(limits::ATOL),
+                    )?,
                 }
             }
         };
 
-        let head = match root.table("head", &["radius_m", "center_from_neck_m"])? {
+        let head = match &raw.head {
             None => None,
-            Some(h) => {
-                let center = h.require("center_from_neck_m", Rule::NonNegative)?;
+            Some(rh) => {
+                let h = root.sub("head");
+                let center = h.require(field!(rh, center_from_neck_m), Rule::NonNegative)?;
                 if center > occupant.head_length_m {
                     return Err(h.invalid(
-                        "center_from_neck_m",
+                        field!(rh, center_from_neck_m),
                         format!(
                             "must lie on body 3: within [0, occupant.head_length_m = {}]",
                             occupant.head_length_m
@@ -608,16 +584,24 @@ impl Scenario {
                     ));
                 }
                 Some(HeadSpec {
-                    radius_m: h.require("radius_m", Rule::Range(limits::HEAD_RADIUS_M))?,
+                    radius_m: h
+                        .require(field!(rh, radius_m), Rule::Range(limits::HEAD_RADIUS_M))?,
                     center_from_neck_m: center,
                 })
             }
         };
         let mut panels: Vec<PanelSpec> = Vec::new();
-        let panel_tables = root.tables("panel", &["name", "points_m"])?;
+        let panel_tables = raw.panel.as_deref().unwrap_or_default();
         if panel_tables.len() > limits::MAX_PANELS {
-            return Err(root.invalid(
+            return Err(root.invalid_shown(
                 "panel",
+                reader::show(&toml::Value::Array(vec![
+                    toml::Value::Table(
+                        toml::Table::new()
+                    );
+                    panel_tables.len()
+                ])),
+                None,
                 format!(
                     "{} panels: at most {} are allowed",
                     panel_tables.len(),
@@ -625,18 +609,23 @@ impl Scenario {
                 ),
             ));
         }
-        for p in panel_tables {
-            let name = p.require_string("name", "the panel's name, unique in the scenario")?;
+        for (index, rp) in panel_tables.iter().enumerate() {
+            let p = root.sub(&format!("panel[{index}]"));
+            let name =
+                p.require_string(field!(rp, name), "the panel's name, unique in the scenario")?;
             if !is_panel_name(name) {
-                return Err(p.invalid("name", PANEL_NAME_RULE));
+                return Err(p.invalid(field!(rp, name), PANEL_NAME_RULE));
             }
             if panels.iter().any(|q| q.name == name) {
-                return Err(p.invalid("name", "another panel has this name: names must be unique"));
+                return Err(p.invalid(
+                    field!(rp, name),
+                    "another panel has this name: names must be unique",
+                ));
             }
-            let points_m = p.points("points_m")?;
+            let points_m = p.points(field!(rp, points_m))?;
             if points_m.len() > limits::MAX_PANEL_POINTS {
                 return Err(p.invalid(
-                    "points_m",
+                    field!(rp, points_m),
                     format!(
                         "panel {name:?} has {} points: at most {} are allowed",
                         points_m.len(),
@@ -650,8 +639,7 @@ impl Scenario {
                 .enumerate()
                 .find(|(_, q)| q[0].abs() > reach || q[1].abs() > reach)
             {
-                return Err(p.invalid(
-                    "points_m",
+                return Err(p.invalid(field!(rp, points_m),
                     format!(
                         "panel {name:?}: point {i} [{}, {}] is more than {reach} m from the hip in x or y: panels sit in the car",
                         q[0], q[1]
@@ -659,7 +647,7 @@ impl Scenario {
                 ));
             }
             if let Err(rule) = crate::model::contact::Panel::new(name, &points_m) {
-                return Err(p.invalid("points_m", format!("panel {name:?}: {rule}")));
+                return Err(p.invalid(field!(rp, points_m), format!("panel {name:?}: {rule}")));
             }
             panels.push(PanelSpec {
                 name: name.to_owned(),
@@ -675,29 +663,27 @@ impl Scenario {
             });
         }
 
-        let tolerance = match root.table(
-            "tolerance",
-            &[
-                "max_abs",
-                "max_rel_to_peak",
-                "contact_time_s",
-                "closing_speed_rel",
-                "iso18571_min",
-                "hic_rel",
-                "peak_head_accel_rel",
-                "contact_duration_s",
-                "allow_partial",
-            ],
-        )? {
+        let tolerance = match &raw.tolerance {
             None => Tolerances::default(),
-            Some(t) => {
+            Some(rt) => {
+                let t = root.sub("tolerance");
                 let names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
                 // Each entry overrides its own channel's bound; the defaults
                 // of the channels it does not name stay.
                 let mut max_abs = default_max_abs();
-                if let Some(m) = t.table("max_abs", &names)? {
+                if let Some(rm) = &rt.max_abs {
+                    let m = t.sub("max_abs");
+                    if let Some(unknown) = rm.keys().find(|k| !names.contains(&k.as_str())) {
+                        return Err(ScenarioError::UnknownKey {
+                            file: file.to_owned(),
+                            key: format!("tolerance.max_abs.{unknown}"),
+                            allowed: names.join(", "),
+                        });
+                    }
                     for channel in Channel::ALL {
-                        if let Some(v) = m.optional(channel.name(), Rule::Positive)? {
+                        if let Some(v) =
+                            m.optional((rm.get(channel.name()), channel.name()), Rule::Positive)?
+                        {
                             match max_abs.iter_mut().find(|(c, _)| c == channel.name()) {
                                 Some(entry) => entry.1 = v,
                                 None => max_abs.push((channel.name().to_owned(), v)),
@@ -708,75 +694,81 @@ impl Scenario {
                 Tolerances {
                     max_abs,
                     max_rel_to_peak: t.number_or(
-                        "max_rel_to_peak",
+                        field!(rt, max_rel_to_peak),
                         DEFAULT_MAX_REL_TO_PEAK,
                         Rule::Positive,
                     )?,
                     contact_time_s: t.number_or(
-                        "contact_time_s",
+                        field!(rt, contact_time_s),
                         DEFAULT_CONTACT_TIME_S,
                         Rule::Positive,
                     )?,
                     closing_speed_rel: t.number_or(
-                        "closing_speed_rel",
+                        field!(rt, closing_speed_rel),
                         DEFAULT_CLOSING_SPEED_REL,
                         Rule::Positive,
                     )?,
-                    iso18571_min: t.number_in("iso18571_min", DEFAULT_ISO18571_MIN, 0.0, 1.0)?,
-                    hic_rel: t.number_or("hic_rel", DEFAULT_HIC_REL, Rule::Positive)?,
+                    iso18571_min: t.number_in(
+                        field!(rt, iso18571_min),
+                        DEFAULT_ISO18571_MIN,
+                        0.0,
+                        1.0,
+                    )?,
+                    hic_rel: t.number_or(field!(rt, hic_rel), DEFAULT_HIC_REL, Rule::Positive)?,
                     peak_head_accel_rel: t.number_or(
-                        "peak_head_accel_rel",
+                        field!(rt, peak_head_accel_rel),
                         DEFAULT_PEAK_HEAD_ACCEL_REL,
                         Rule::Positive,
                     )?,
                     contact_duration_s: t.number_or(
-                        "contact_duration_s",
+                        field!(rt, contact_duration_s),
                         DEFAULT_CONTACT_DURATION_S,
                         Rule::Positive,
                     )?,
-                    allow_partial: t.bool_or("allow_partial", false)?,
+                    allow_partial: t.bool_or(field!(rt, allow_partial), false)?,
                 }
             }
         };
 
-        let contact = match root.table(
-            "contact",
-            &[
-                "stiffness_n_per_m",
-                "exponent",
-                "damping_n_s_per_m",
-                "unloading",
-                "friction",
-            ],
-        )? {
+        let contact = match &raw.contact {
             None => None,
-            Some(c) => {
+            Some(rc) => {
+                let c = root.sub("contact");
                 if panels.is_empty() {
                     return Err(c.invalid(
-                        "stiffness_n_per_m",
+                        field!(rc, stiffness_n_per_m),
                         "a [contact] law needs at least one [[panel]] to act on",
                     ));
                 }
-                let exponent =
-                    c.number_or("exponent", 1.0, Rule::Range(limits::CONTACT_EXPONENT))?;
-                let unloading = c.number_or("unloading", 1.0, Rule::Positive)?;
+                let exponent = c.number_or(
+                    field!(rc, exponent),
+                    1.0,
+                    Rule::Range(limits::CONTACT_EXPONENT),
+                )?;
+                let unloading = c.number_or(field!(rc, unloading), 1.0, Rule::Positive)?;
                 if unloading > 1.0 {
                     return Err(c.invalid(
-                        "unloading",
+                        field!(rc, unloading),
                         "must lie in (0, 1]: unloading never pushes harder than loading",
                     ));
                 }
                 Some(crate::model::contact::law::ContactLaw {
-                    stiffness_n_per_m: c
-                        .require("stiffness_n_per_m", Rule::Range(limits::CONTACT_STIFFNESS))?,
+                    stiffness_n_per_m: c.require(
+                        field!(rc, stiffness_n_per_m),
+                        Rule::Range(limits::CONTACT_STIFFNESS),
+                    )?,
                     exponent,
                     damping_n_s_per_m: c.number_or(
-                        "damping_n_s_per_m",
+                        field!(rc, damping_n_s_per_m),
                         0.0,
                         Rule::Range(limits::CONTACT_DAMPING),
                     )?,
                     unloading,
-                    friction: c.number_or("friction", 0.0, Rule::Range(limits::FRICTION))?,
+                    friction: c.number_or(
+                        field!(rc, friction),
+                        0.0,
+                        Rule::Range(limits::FRICTION),
+                    )?,
                 })
             }
         };
@@ -784,25 +776,27 @@ impl Scenario {
         // The engine's defaults depend on whether a law acts: see
         // `EngineSettings::default_for`.
         let defaults = EngineSettings::default_for(contact.is_some(), t_end_s);
-        let engine = match root.table("engine", &["dt_s", "substeps", "richardson"])? {
-            None => defaults,
-            Some(e) => {
-                let dt_s = e.number_or("dt_s", defaults.dt_s, Rule::Range(limits::STEP_S))?;
+        let rn = raw.engine.clone().unwrap_or_default();
+        let n = root.sub("engine");
+        let engine = {
+            {
+                let dt_s =
+                    n.number_or(field!(rn, dt_s), defaults.dt_s, Rule::Range(limits::STEP_S))?;
                 if dt_s > t_end_s {
-                    return Err(e.invalid(
-                        "dt_s",
+                    return Err(n.invalid(
+                        field!(rn, dt_s),
                         format!("must not exceed simulation.t_end_s = {t_end_s}"),
                     ));
                 }
                 EngineSettings {
                     dt_s,
-                    substeps: e.integer_in(
-                        "substeps",
+                    substeps: n.integer_in(
+                        field!(rn, substeps),
                         defaults.substeps,
                         1,
                         MAX_ENGINE_SUBSTEPS,
                     )?,
-                    richardson: e.bool_or("richardson", defaults.richardson)?,
+                    richardson: n.bool_or(field!(rn, richardson), defaults.richardson)?,
                 }
             }
         };
@@ -903,56 +897,6 @@ fn is_panel_name(name: &str) -> bool {
             .all(|c| c.is_ascii_alphanumeric() || matches!(c, ' ' | '-' | '_' | '.'))
 }
 
-/// A refused panel name, placed at its line and column in `text` (the
-/// error unchanged when its place cannot be found).
-fn at_panel_name(e: ScenarioError, text: &str) -> ScenarioError {
-    let ScenarioError::Invalid {
-        file,
-        key,
-        value,
-        rule,
-    } = e
-    else {
-        return e;
-    };
-    let index = key
-        .strip_prefix("panel[")
-        .and_then(|k| k.strip_suffix("].name"))
-        .and_then(|i| i.parse::<usize>().ok());
-    #[derive(serde::Deserialize)]
-    struct Panels {
-        #[serde(default)]
-        panel: Vec<PanelName>,
-    }
-    #[derive(serde::Deserialize)]
-    struct PanelName {
-        name: Option<toml::Spanned<toml::Value>>,
-    }
-    let span = index.filter(|_| rule == PANEL_NAME_RULE).and_then(|i| {
-        let panels: Panels = toml::from_str(text).ok()?;
-        Some(panels.panel.get(i)?.name.as_ref()?.span())
-    });
-    match span {
-        Some(span) => {
-            let (line, column) = line_column(text, span.start);
-            ScenarioError::InvalidAt {
-                file,
-                line,
-                column,
-                key,
-                value,
-                rule,
-            }
-        }
-        None => ScenarioError::Invalid {
-            file,
-            key,
-            value,
-            rule,
-        },
-    }
-}
-
 /// The largest denominator [`injury_ratio`] looks for: sampling at 1e-6 s
 /// at the finest.
 pub const MAX_INJURY_RATIO_DENOMINATOR: u64 = 100;
@@ -968,14 +912,6 @@ pub fn injury_ratio(output_interval_s: f64) -> Option<(u64, u64)> {
         let p = (r * q as f64).round();
         (p >= 1.0 && (r * q as f64 - p).abs() <= 1e-9 * p).then_some((p as u64, q))
     })
-}
-
-/// 1-based line and column (in characters) of a byte offset.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
 }
 
 #[cfg(test)]
@@ -1097,7 +1033,7 @@ mod tests {
 
     #[test]
     fn line_column_counts_from_one() {
-        assert_eq!(line_column("ab\ncd", 4), (2, 2));
-        assert_eq!(line_column("ab", 0), (1, 1));
+        assert_eq!(reader::line_column("ab\ncd", 4), (2, 2));
+        assert_eq!(reader::line_column("ab", 0), (1, 1));
     }
 }

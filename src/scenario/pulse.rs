@@ -3,7 +3,8 @@
 
 use super::ScenarioError;
 use super::limits;
-use super::reader::{Rule, Section};
+use super::raw::{KeyTable, RawPulse, RawScenario};
+use super::reader::{Rule, Section, field};
 
 /// The pulse's shape, as the scenario gives it (decelerations as positive
 /// peaks; the table as the car's acceleration along +x).
@@ -37,31 +38,20 @@ impl PulseShape {
     }
 }
 
-/// The keys `[pulse]` may hold; which apply depends on `shape`.
-const KEYS: [&str; 11] = [
-    "shape",
-    "peak_deceleration_g",
-    "peak_deceleration_m_per_s2",
-    "duration_s",
-    "rise_s",
-    "plateau_s",
-    "fall_s",
-    "file",
-    "column",
-    "unit",
-    "cfc",
-];
-
 /// Standard gravity, for `peak_deceleration_g` and tables in g.
 pub const G: f64 = 9.80665;
 
 /// Reads `[pulse]` if present.
-pub(super) fn parse(root: &Section<'_>) -> Result<Option<PulseShape>, ScenarioError> {
-    let Some(p) = root.table("pulse", &KEYS)? else {
+pub(super) fn parse(
+    root: &Section<'_>,
+    raw: &RawScenario,
+) -> Result<Option<PulseShape>, ScenarioError> {
+    let Some(rp) = &raw.pulse else {
         return Ok(None);
     };
+    let p = root.sub("pulse");
     let shape = p.require_string(
-        "shape",
+        field!(rp, shape),
         "one of \"half_sine\", \"haversine\", \"trapezoid\", \"table\"",
     )?;
     let own: &[&str] = match shape {
@@ -80,14 +70,17 @@ pub(super) fn parse(root: &Section<'_>) -> Result<Option<PulseShape>, ScenarioEr
         "table" => &["file", "column", "unit", "cfc"],
         _ => {
             return Err(p.invalid(
-                "shape",
+                field!(rp, shape),
                 "must be one of \"half_sine\", \"haversine\", \"trapezoid\", \"table\"",
             ));
         }
     };
-    if let Some(key) = KEYS[1..].iter().find(|k| p.has(k) && !own.contains(k)) {
+    if let Some(key) = RawPulse::KEYS[1..]
+        .iter()
+        .find(|k| rp.get(k).is_some() && !own.contains(k))
+    {
         return Err(p.invalid(
-            key,
+            (rp.get(key), key),
             format!(
                 "does not apply to shape = \"{shape}\" (its keys: {})",
                 own.join(", ")
@@ -95,14 +88,15 @@ pub(super) fn parse(root: &Section<'_>) -> Result<Option<PulseShape>, ScenarioEr
         ));
     }
     let peak = || -> Result<f64, ScenarioError> {
-        match (p.has("peak_deceleration_g"), p.has("peak_deceleration_m_per_s2")) {
-            (true, false) => Ok(p.require("peak_deceleration_g", Rule::Range(limits::PULSE_PEAK_G))? * G),
-            (false, true) => p.require(
-                "peak_deceleration_m_per_s2",
-                Rule::Range(limits::PULSE_PEAK_M_PER_S2),
-            ),
+        let (g, si) = (
+            field!(rp, peak_deceleration_g),
+            field!(rp, peak_deceleration_m_per_s2),
+        );
+        match (g.0.is_some(), si.0.is_some()) {
+            (true, false) => Ok(p.require(g, Rule::Range(limits::PULSE_PEAK_G))? * G),
+            (false, true) => p.require(si, Rule::Range(limits::PULSE_PEAK_M_PER_S2)),
             (true, true) => Err(p.invalid(
-                "peak_deceleration_m_per_s2",
+                si,
                 "give exactly one of peak_deceleration_g and peak_deceleration_m_per_s2",
             )),
             (false, false) => Err(p.missing_key(
@@ -114,19 +108,28 @@ pub(super) fn parse(root: &Section<'_>) -> Result<Option<PulseShape>, ScenarioEr
     Ok(Some(match shape {
         "half_sine" => PulseShape::HalfSine {
             peak_m_per_s2: peak()?,
-            duration_s: p.require("duration_s", Rule::Range(limits::PULSE_DURATION_S))?,
+            duration_s: p.require(
+                field!(rp, duration_s),
+                Rule::Range(limits::PULSE_DURATION_S),
+            )?,
         },
         "haversine" => PulseShape::Haversine {
             peak_m_per_s2: peak()?,
-            duration_s: p.require("duration_s", Rule::Range(limits::PULSE_DURATION_S))?,
+            duration_s: p.require(
+                field!(rp, duration_s),
+                Rule::Range(limits::PULSE_DURATION_S),
+            )?,
         },
         "trapezoid" => {
-            let part = |k: &str| p.require(k, Rule::Range(limits::PULSE_PART_S));
-            let (rise_s, plateau_s, fall_s) =
-                (part("rise_s")?, part("plateau_s")?, part("fall_s")?);
+            let part = |f| p.require(f, Rule::Range(limits::PULSE_PART_S));
+            let (rise_s, plateau_s, fall_s) = (
+                part(field!(rp, rise_s))?,
+                part(field!(rp, plateau_s))?,
+                part(field!(rp, fall_s))?,
+            );
             if rise_s + plateau_s + fall_s <= 0.0 {
                 return Err(p.invalid(
-                    "plateau_s",
+                    field!(rp, plateau_s),
                     "rise_s + plateau_s + fall_s must be > 0: the pulse must last",
                 ));
             }
@@ -137,16 +140,16 @@ pub(super) fn parse(root: &Section<'_>) -> Result<Option<PulseShape>, ScenarioEr
                 fall_s,
             }
         }
-        _ => read_table(&p, t_end_of(root))?,
+        _ => read_table(&p, rp, t_end_of(raw))?,
     }))
 }
 
 /// A `table` pulse: the CSV named by `file` (relative to the scenario
 /// file), its `column` (default `a1_m_per_s2`) in `unit`, filtered by `cfc`
 /// first if asked.
-fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> {
+fn read_table(p: &Section<'_>, rp: &RawPulse, t_end: f64) -> Result<PulseShape, ScenarioError> {
     let name = p.require_string(
-        "file",
+        field!(rp, file),
         "the table's CSV file, relative to the scenario file",
     )?;
     // Relative to the scenario file, both to decide what it is (a dataset's
@@ -158,44 +161,49 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
         .unwrap_or(std::path::Path::new("."))
         .join(name);
     let dataset = crate::history::iso_mme::is_dataset(&path);
-    let column = p.string("column")?.unwrap_or(if dataset {
+    let column = p.string(field!(rp, column))?.unwrap_or(if dataset {
         "10VEHC0000CGACX0"
     } else {
         "a1_m_per_s2"
     });
-    let scale = match p.string("unit")? {
+    let scale = match p.string(field!(rp, unit))? {
         // a dataset's channel carries its unit, converted when read
         Some(_) if dataset => {
-            return Err(p.invalid(
-                "unit",
+            return Err(p.invalid(field!(rp, unit),
                 "is not taken with an ISO-MME dataset (`file` ending in .mme): its channel carries its own unit",
             ));
         }
         None => 1.0,
         Some("m_per_s2") => 1.0,
         Some("g") => G,
-        Some(_) => return Err(p.invalid("unit", "must be \"m_per_s2\" or \"g\" (9.80665 m/s²)")),
+        Some(_) => {
+            return Err(p.invalid(
+                field!(rp, unit),
+                "must be \"m_per_s2\" or \"g\" (9.80665 m/s²)",
+            ));
+        }
     };
     const CFC_RULE: &str = "must be \"none\" or a channel class: 60, 180, 600 or 1000";
-    let cfc = match p.value("cfc") {
+    let cfc = match rp.cfc.as_ref().map(|l| &l.value) {
         None => None,
         Some(toml::Value::String(s)) if s == "none" => None,
-        Some(toml::Value::String(s)) => {
-            Some(crate::injury::cfc::Cfc::from_class(s).ok_or_else(|| p.invalid("cfc", CFC_RULE))?)
-        }
+        Some(toml::Value::String(s)) => Some(
+            crate::injury::cfc::Cfc::from_class(s)
+                .ok_or_else(|| p.invalid(field!(rp, cfc), CFC_RULE))?,
+        ),
         Some(toml::Value::Integer(i)) => Some(
             crate::injury::cfc::Cfc::from_class(&i.to_string())
-                .ok_or_else(|| p.invalid("cfc", CFC_RULE))?,
+                .ok_or_else(|| p.invalid(field!(rp, cfc), CFC_RULE))?,
         ),
-        Some(_) => return Err(p.invalid("cfc", CFC_RULE)),
+        Some(_) => return Err(p.invalid(field!(rp, cfc), CFC_RULE)),
     };
     // the path once: a reader's error names it already
     let table_error = |message: String| {
         let shown = path.display().to_string();
         if message.starts_with(&shown) {
-            p.invalid("file", message)
+            p.invalid(field!(rp, file), message)
         } else {
-            p.invalid("file", format!("{shown}: {message}"))
+            p.invalid(field!(rp, file), format!("{shown}: {message}"))
         }
     };
     let series = if dataset {
@@ -203,7 +211,7 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
             .map_err(|e| table_error(e.to_string()))?;
         if series.unit_of(column) != Some(crate::history::Unit::MPerS2) {
             return Err(p.invalid(
-                "column",
+                field!(rp, column),
                 format!(
                     "{}: channel `{column}` is not an acceleration",
                     path.display()
@@ -216,7 +224,7 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
     };
     let values = series
         .column(column)
-        .map_err(|e| p.invalid("column", e.to_string()))?;
+        .map_err(|e| p.invalid(field!(rp, column), e.to_string()))?;
     let t0 = series.times[0];
     if t0 > 0.0 {
         return Err(table_error(format!(
@@ -225,19 +233,22 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
     }
     let mut values: Vec<f64> = values.iter().map(|a| a * scale).collect();
     if let Some(cfc) = cfc {
-        let period = series
-            .uniform_period()
-            .map_err(|e| p.invalid("cfc", format!("filtering needs uniform sampling: {e}")))?;
+        let period = series.uniform_period().map_err(|e| {
+            p.invalid(
+                field!(rp, cfc),
+                format!("filtering needs uniform sampling: {e}"),
+            )
+        })?;
         // the rule of `occupant filter`: a sampling too slow for the class
         // is refused, never filtered into a wrong or unstable pulse
         let filter = crate::injury::cfc::checked(cfc, period)
-            .map_err(|slow| p.invalid("cfc", format!("{}: {slow}", path.display())))?;
+            .map_err(|slow| p.invalid(field!(rp, cfc), format!("{}: {slow}", path.display())))?;
         values = filter.filter(&values);
     }
     let bound = limits::PULSE_PEAK_M_PER_S2.hi;
     if let Some((row, a)) = values.iter().enumerate().find(|(_, a)| a.abs() > bound) {
         return Err(p.invalid(
-            "column",
+            field!(rp, column),
             format!(
                 "{}: row {}: {column} = {a} m/s² is beyond ±{bound:e} m/s² (a thousand g)",
                 path.display(),
@@ -261,10 +272,15 @@ fn read_table(p: &Section<'_>, t_end: f64) -> Result<PulseShape, ScenarioError> 
 /// The run's end as the scenario gives it, for the rows a table needs; the
 /// largest allowed when absent or not a number (`[simulation]`'s own
 /// reading reports that).
-fn t_end_of(root: &Section<'_>) -> f64 {
-    root.value("simulation")
-        .and_then(|s| s.get("t_end_s"))
-        .and_then(|t| t.as_float().or_else(|| t.as_integer().map(|i| i as f64)))
+fn t_end_of(raw: &RawScenario) -> f64 {
+    raw.simulation
+        .as_ref()
+        .and_then(|s| s.t_end_s.as_ref())
+        .and_then(|t| {
+            t.value
+                .as_float()
+                .or_else(|| t.value.as_integer().map(|i| i as f64))
+        })
         .filter(|t| t.is_finite() && *t > 0.0)
         .map_or(limits::T_END_S.hi, |t| t.min(limits::T_END_S.hi))
 }

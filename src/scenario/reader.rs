@@ -1,23 +1,39 @@
-//! A typed reader over one parsed TOML table that knows its dotted path, so
-//! every error it raises names the file, the key, the value and the rule.
+//! Typed reading of one table's [`Leaf`] values: every error it raises
+//! names the file (with the value's line and column when the value comes
+//! from the file), the dotted key, the value and the rule.
 //!
-//! Each table is opened with the full list of keys it allows: an unknown key
-//! is reported before anything is read from the table, since a misspelt key
-//! is the likeliest cause of a "missing" one.
+//! Unknown keys never get here: the raw structs deny them when the file is
+//! deserialized ([`super::raw`]).
 
 use super::ScenarioError;
+use super::raw::Leaf;
 use std::path::Path;
-use toml::{Table, Value};
+use toml::Value;
 
+/// One key of a table: its value, if given, and its name. Made by
+/// [`field!`](crate::scenario::field) from a raw struct's field, so the
+/// key is spelled once, by the field.
+pub(crate) type Field<'a> = (Option<&'a Leaf>, &'a str);
+
+/// The [`Field`] of a raw struct's field: `field!(raw, mass_kg)`.
+macro_rules! field {
+    ($raw:expr, $name:ident) => {
+        ($raw.$name.as_ref(), stringify!($name))
+    };
+}
+pub(crate) use field;
+
+/// One table being validated.
 pub(crate) struct Section<'a> {
     file: &'a Path,
+    /// The scenario text the values' spans point into.
+    text: Option<&'a str>,
     path: String,
-    table: &'a Table,
 }
 
 /// How a value is shown in a message: TOML-like, strings quoted, cut to
 /// [`MAX_QUOTED_CHARS`](super::error::MAX_QUOTED_CHARS).
-fn show(value: &Value) -> String {
+pub(crate) fn show(value: &Value) -> String {
     super::error::quoted(&show_whole(value))
 }
 
@@ -37,16 +53,28 @@ fn show_whole(value: &Value) -> String {
     }
 }
 
+/// 1-based line and column (in characters) of a byte offset.
+pub(crate) fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = text.get(..offset.min(text.len())).unwrap_or(text);
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
 impl<'a> Section<'a> {
-    /// Opens the top-level table.
-    pub fn root(file: &'a Path, table: &'a Table, allowed: &[&str]) -> Result<Self, ScenarioError> {
-        let section = Section {
+    /// The table at dotted `path` (`""` for the top level) of the scenario
+    /// `file`, whose text (when known) the values' spans point into.
+    pub fn new(file: &'a Path, text: Option<&'a str>, path: &str) -> Self {
+        Section {
             file,
-            path: String::new(),
-            table,
-        };
-        section.check_keys(allowed)?;
-        Ok(section)
+            text,
+            path: path.to_owned(),
+        }
+    }
+
+    /// The table `key` below this one (`panel[i]` for an array's item).
+    pub fn sub(&self, key: &str) -> Section<'a> {
+        Section::new(self.file, self.text, &self.key(key))
     }
 
     fn key(&self, key: &str) -> String {
@@ -57,29 +85,41 @@ impl<'a> Section<'a> {
         }
     }
 
-    fn check_keys(&self, allowed: &[&str]) -> Result<(), ScenarioError> {
-        match self.table.keys().find(|k| !allowed.contains(&k.as_str())) {
-            Some(unknown) => Err(ScenarioError::UnknownKey {
-                file: self.file.to_owned(),
-                key: self.key(unknown),
-                allowed: allowed.join(", "),
-            }),
-            None => Ok(()),
+    /// An error about `value` shown as given, at `key`, placed at `span`.
+    pub fn invalid_shown(
+        &self,
+        key: &str,
+        value: String,
+        span: Option<&std::ops::Range<usize>>,
+        rule: impl Into<String>,
+    ) -> ScenarioError {
+        let (file, key, rule) = (self.file.to_owned(), self.key(key), rule.into());
+        match (self.text, span) {
+            (Some(text), Some(span)) => {
+                let (line, column) = line_column(text, span.start);
+                ScenarioError::InvalidAt {
+                    file,
+                    line,
+                    column,
+                    key,
+                    value,
+                    rule,
+                }
+            }
+            _ => ScenarioError::Invalid {
+                file,
+                key,
+                value,
+                rule,
+            },
         }
     }
 
-    /// An error about the value stored at `key`.
-    pub fn invalid(&self, key: &str, rule: impl Into<String>) -> ScenarioError {
-        let value = self
-            .table
-            .get(key)
-            .map_or_else(|| "(default)".to_owned(), show);
-        ScenarioError::Invalid {
-            file: self.file.to_owned(),
-            key: self.key(key),
-            value,
-            rule: rule.into(),
-        }
+    /// An error about the value of `field`.
+    pub fn invalid(&self, field: Field<'_>, rule: impl Into<String>) -> ScenarioError {
+        let (leaf, key) = field;
+        let value = leaf.map_or_else(|| "(default)".to_owned(), |l| show(&l.value));
+        self.invalid_shown(key, value, leaf.and_then(|l| l.span.as_ref()), rule)
     }
 
     /// The scenario file these values come from.
@@ -87,22 +127,8 @@ impl<'a> Section<'a> {
         self.file
     }
 
-    /// Whether `key` is given.
-    pub fn has(&self, key: &str) -> bool {
-        self.table.contains_key(key)
-    }
-
     /// An error for a required key that is absent.
     pub fn missing_key(&self, key: &str, rule: &str) -> ScenarioError {
-        self.missing(key, rule)
-    }
-
-    /// The raw value at `key`, if any.
-    pub fn value(&self, key: &str) -> Option<&'a Value> {
-        self.table.get(key)
-    }
-
-    fn missing(&self, key: &str, rule: &str) -> ScenarioError {
         let rule = super::error::quoted(rule);
         ScenarioError::Missing {
             file: self.file.to_owned(),
@@ -111,58 +137,20 @@ impl<'a> Section<'a> {
         }
     }
 
-    /// An optional sub-table; `None` when absent.
-    pub fn table(&self, key: &str, allowed: &[&str]) -> Result<Option<Section<'a>>, ScenarioError> {
-        match self.table.get(key) {
-            None => Ok(None),
-            Some(Value::Table(table)) => {
-                let section = Section {
-                    file: self.file,
-                    path: self.key(key),
-                    table,
-                };
-                section.check_keys(allowed)?;
-                Ok(Some(section))
-            }
-            Some(_) => Err(self.invalid(key, "must be a table")),
-        }
-    }
-
-    /// An optional array of tables (`[[key]]`), each opened with `allowed`;
-    /// the i-th is named `key[i]` in messages.
-    pub fn tables(&self, key: &str, allowed: &[&str]) -> Result<Vec<Section<'a>>, ScenarioError> {
-        let items = match self.table.get(key) {
-            None => return Ok(Vec::new()),
-            Some(Value::Array(items)) => items,
-            Some(_) => {
-                return Err(self.invalid(key, format!("must be an array of tables ([[{key}]])")));
-            }
-        };
-        items
-            .iter()
-            .enumerate()
-            .map(|(i, item)| match item {
-                Value::Table(table) => {
-                    let section = Section {
-                        file: self.file,
-                        path: format!("{}[{i}]", self.key(key)),
-                        table,
-                    };
-                    section.check_keys(allowed)?;
-                    Ok(section)
-                }
-                _ => Err(self.invalid(key, format!("must be an array of tables ([[{key}]])"))),
-            })
-            .collect()
+    /// A required table, as `table` holds it.
+    pub fn required<'t, T>(&self, table: &'t Option<T>, key: &str) -> Result<&'t T, ScenarioError> {
+        table
+            .as_ref()
+            .ok_or_else(|| self.missing_key(key, "a required table"))
     }
 
     /// A required list of finite 2-D points, `[[x, y], ...]`.
-    pub fn points(&self, key: &str) -> Result<Vec<[f64; 2]>, ScenarioError> {
+    pub fn points(&self, field: Field<'_>) -> Result<Vec<[f64; 2]>, ScenarioError> {
         const RULE: &str = "must be an array of [x, y] pairs of finite numbers";
-        let items = match self.table.get(key) {
-            None => return Err(self.missing(key, RULE)),
+        let items = match field.0.map(|l| &l.value) {
+            None => return Err(self.missing_key(field.1, RULE)),
             Some(Value::Array(items)) => items,
-            Some(_) => return Err(self.invalid(key, RULE)),
+            Some(_) => return Err(self.invalid(field, RULE)),
         };
         let number = |v: &Value| match v {
             Value::Float(x) if x.is_finite() => Some(*x),
@@ -175,75 +163,70 @@ impl<'a> Section<'a> {
             .map(|(i, item)| match item {
                 Value::Array(xy) if xy.len() == 2 => match (number(&xy[0]), number(&xy[1])) {
                     (Some(x), Some(y)) => Ok([x, y]),
-                    _ => Err(self.invalid(key, format!("point {i} {}: {RULE}", show(item)))),
+                    _ => Err(self.invalid(field, format!("point {i} {}: {RULE}", show(item)))),
                 },
-                _ => Err(self.invalid(key, format!("point {i} {}: {RULE}", show(item)))),
+                _ => Err(self.invalid(field, format!("point {i} {}: {RULE}", show(item)))),
             })
             .collect()
     }
 
-    /// A required sub-table.
-    pub fn required_table(
-        &self,
-        key: &str,
-        allowed: &[&str],
-    ) -> Result<Section<'a>, ScenarioError> {
-        self.table(key, allowed)?
-            .ok_or_else(|| self.missing(key, "a required table"))
-    }
-
-    fn number(&self, key: &str) -> Result<Option<f64>, ScenarioError> {
-        match self.table.get(key) {
+    fn number(&self, field: Field<'_>) -> Result<Option<f64>, ScenarioError> {
+        match field.0.map(|l| &l.value) {
             None => Ok(None),
             Some(Value::Float(x)) => Ok(Some(*x)),
             // Integers are accepted where a number is wanted (`mass_kg = 1000`).
             Some(Value::Integer(i)) => Ok(Some(*i as f64)),
-            Some(_) => Err(self.invalid(key, "must be a number")),
+            Some(_) => Err(self.invalid(field, "must be a number")),
         }
     }
 
-    fn checked(&self, key: &str, x: f64, rule: Rule) -> Result<f64, ScenarioError> {
+    fn checked(&self, field: Field<'_>, x: f64, rule: Rule) -> Result<f64, ScenarioError> {
         if rule.admits(x) {
             Ok(x)
         } else {
-            Err(self.invalid(key, rule.describe()))
+            Err(self.invalid(field, rule.describe()))
         }
     }
 
     /// A required number obeying `rule`.
-    pub fn require(&self, key: &str, rule: Rule) -> Result<f64, ScenarioError> {
+    pub fn require(&self, field: Field<'_>, rule: Rule) -> Result<f64, ScenarioError> {
         let x = self
-            .number(key)?
-            .ok_or_else(|| self.missing(key, &rule.describe()))?;
-        self.checked(key, x, rule)
+            .number(field)?
+            .ok_or_else(|| self.missing_key(field.1, &rule.describe()))?;
+        self.checked(field, x, rule)
     }
 
     /// An optional number obeying `rule`.
-    pub fn optional(&self, key: &str, rule: Rule) -> Result<Option<f64>, ScenarioError> {
-        self.number(key)?
-            .map(|x| self.checked(key, x, rule))
+    pub fn optional(&self, field: Field<'_>, rule: Rule) -> Result<Option<f64>, ScenarioError> {
+        self.number(field)?
+            .map(|x| self.checked(field, x, rule))
             .transpose()
     }
 
     /// An optional number in \[lo, hi\], else `default`.
     pub fn number_in(
         &self,
-        key: &str,
+        field: Field<'_>,
         default: f64,
         lo: f64,
         hi: f64,
     ) -> Result<f64, ScenarioError> {
-        match self.number(key)? {
+        match self.number(field)? {
             None => Ok(default),
             Some(x) if x.is_finite() && (lo..=hi).contains(&x) => Ok(x),
-            Some(_) => Err(self.invalid(key, format!("must be a number from {lo:e} to {hi:e}"))),
+            Some(_) => Err(self.invalid(field, format!("must be a number from {lo:e} to {hi:e}"))),
         }
     }
 
     /// An optional number obeying `rule`, else `default`.
-    pub fn number_or(&self, key: &str, default: f64, rule: Rule) -> Result<f64, ScenarioError> {
-        match self.number(key)? {
-            Some(x) => self.checked(key, x, rule),
+    pub fn number_or(
+        &self,
+        field: Field<'_>,
+        default: f64,
+        rule: Rule,
+    ) -> Result<f64, ScenarioError> {
+        match self.number(field)? {
+            Some(x) => self.checked(field, x, rule),
             None => Ok(default),
         }
     }
@@ -251,39 +234,46 @@ impl<'a> Section<'a> {
     /// An optional integer in `lo..=hi`, else `default`.
     pub fn integer_in(
         &self,
-        key: &str,
+        field: Field<'_>,
         default: u32,
         lo: u32,
         hi: u32,
     ) -> Result<u32, ScenarioError> {
-        match self.table.get(key) {
+        match field.0.map(|l| &l.value) {
             None => Ok(default),
             Some(Value::Integer(i)) if (i64::from(lo)..=i64::from(hi)).contains(i) => Ok(*i as u32),
-            Some(_) => Err(self.invalid(key, format!("must be a whole number from {lo} to {hi}"))),
+            Some(_) => {
+                Err(self.invalid(field, format!("must be a whole number from {lo} to {hi}")))
+            }
         }
     }
 
     /// An optional boolean, else `default`.
-    pub fn bool_or(&self, key: &str, default: bool) -> Result<bool, ScenarioError> {
-        match self.table.get(key) {
+    pub fn bool_or(&self, field: Field<'_>, default: bool) -> Result<bool, ScenarioError> {
+        match field.0.map(|l| &l.value) {
             None => Ok(default),
             Some(Value::Boolean(b)) => Ok(*b),
-            Some(_) => Err(self.invalid(key, "must be true or false")),
+            Some(_) => Err(self.invalid(field, "must be true or false")),
         }
     }
 
     /// An optional string.
-    pub fn string(&self, key: &str) -> Result<Option<&'a str>, ScenarioError> {
-        match self.table.get(key) {
+    pub fn string<'v>(&self, field: Field<'v>) -> Result<Option<&'v str>, ScenarioError> {
+        match field.0.map(|l| &l.value) {
             None => Ok(None),
             Some(Value::String(s)) => Ok(Some(s)),
-            Some(_) => Err(self.invalid(key, "must be a string")),
+            Some(_) => Err(self.invalid(field, "must be a string")),
         }
     }
 
     /// A required string.
-    pub fn require_string(&self, key: &str, rule: &str) -> Result<&'a str, ScenarioError> {
-        self.string(key)?.ok_or_else(|| self.missing(key, rule))
+    pub fn require_string<'v>(
+        &self,
+        field: Field<'v>,
+        rule: &str,
+    ) -> Result<&'v str, ScenarioError> {
+        self.string(field)?
+            .ok_or_else(|| self.missing_key(field.1, rule))
     }
 }
 

@@ -1,0 +1,682 @@
+//! The scenario file as written: serde structs that deny unknown keys, one
+//! per table, each key a [`Leaf`] (its TOML value and its place in the
+//! file). [`super::validate`] turns a [`RawScenario`] into a [`super::Scenario`];
+//! a sweep sets a [`Leaf`] by its dotted path ([`RawScenario::leaf_mut`])
+//! and validates again, with no TOML text written or parsed.
+//!
+//! Each key is written once, here: its field (the name in the file), its
+//! doc comment (unit, default and rule), which `keys::reference_markdown`
+//! turns into `docs/reference/scenario-keys.md`, and its place in
+//! [`RawScenario::leaf_mut`]. A value's type is checked by the validation,
+//! which knows the rule to name (a string where a number is wanted is
+//! "`vehicle.mass_kg` = "heavy": must be a number", not a serde message).
+
+use super::ScenarioError;
+use super::reader::line_column;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::ops::Range;
+use std::path::Path;
+
+/// One value as the file gives it, or as a sweep set it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Leaf {
+    /// The value, of whatever TOML type the file gave.
+    pub value: toml::Value,
+    /// Its byte range in the scenario file; `None` for a value a sweep set.
+    pub span: Option<Range<usize>>,
+}
+
+impl Leaf {
+    /// A number set by a sweep: whole numbers as integers (an integer is
+    /// taken wherever a number is wanted, and integer keys such as
+    /// `engine.substeps` need one), everything else as a float.
+    pub fn number(value: f64) -> Leaf {
+        const EXACT: f64 = 9_007_199_254_740_992.0; // 2^53
+        let value = if value.fract() == 0.0
+            && value.abs() <= EXACT
+            && !(value == 0.0 && value.is_sign_negative())
+        {
+            toml::Value::Integer(value as i64)
+        } else {
+            toml::Value::Float(value)
+        };
+        Leaf { value, span: None }
+    }
+}
+
+impl<'de> Deserialize<'de> for Leaf {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Leaf, D::Error> {
+        let spanned = toml::Spanned::<toml::Value>::deserialize(d)?;
+        Ok(Leaf {
+            span: Some(spanned.span()),
+            value: spanned.into_inner(),
+        })
+    }
+}
+
+impl Serialize for Leaf {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.value.serialize(s)
+    }
+}
+
+/// One table's keys and their documentation, for messages and the key
+/// reference.
+pub trait KeyTable {
+    /// The keys the table allows, in the order of the reference.
+    const KEYS: &'static [&'static str];
+    /// Each key's doc comment (unit, default, rule), in the order of `KEYS`.
+    const DOCS: &'static [&'static str];
+    /// The value at `key`, when the table knows the key.
+    fn leaf_mut(&mut self, key: &str) -> Option<&mut Option<Leaf>>;
+    /// The value the file gives at `key`, if any.
+    fn get(&self, key: &str) -> Option<&Leaf>;
+}
+
+/// A table whose every key is a [`Leaf`]: its struct, its `KEYS` and `DOCS`
+/// from the fields' names and doc comments, and `leaf_mut`.
+macro_rules! leaf_table {
+    ($(#[doc = $tdoc:literal])* $name:ident { $($(#[doc = $doc:literal])* $field:ident,)* }) => {
+        $(#[doc = $tdoc])*
+        #[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct $name {
+            $(
+                $(#[doc = $doc])*
+                #[serde(default, skip_serializing_if = "Option::is_none")]
+                pub $field: Option<Leaf>,
+            )*
+        }
+
+        impl KeyTable for $name {
+            const KEYS: &'static [&'static str] = &[$(stringify!($field)),*];
+            const DOCS: &'static [&'static str] = &[$(concat!($($doc, "\n"),*)),*];
+            fn leaf_mut(&mut self, key: &str) -> Option<&mut Option<Leaf>> {
+                match key {
+                    $(stringify!($field) => Some(&mut self.$field),)*
+                    _ => None,
+                }
+            }
+            fn get(&self, key: &str) -> Option<&Leaf> {
+                match key {
+                    $(stringify!($field) => self.$field.as_ref(),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+leaf_table! {
+    /// `[vehicle]`: body 1 (car, legs and pelvis).
+    RawVehicle {
+        /// kg. Required without `[pulse]`, refused with one. From 0.001 to 1e18: the
+        /// engine treats a heavier body as immovable.
+        mass_kg,
+        /// N/m, the front structure's linear spring. Required without `[pulse]`,
+        /// refused with one. From 1e-6 to 1e12.
+        front_stiffness_n_per_m,
+        /// m/s, the speed at t = 0, when car and occupant move together. Required.
+        /// From 0 to 100.
+        speed_m_per_s,
+    }
+}
+
+leaf_table! {
+    /// `[occupant]`: body 2 (torso) and body 3 (neck and head), every key required.
+    RawOccupant {
+        /// kg. From 0.001 to 1e18.
+        torso_mass_kg,
+        /// m, hip to neck. From 0.001 to 100.
+        torso_length_m,
+        /// kg. From 0.001 to 1e18.
+        head_mass_kg,
+        /// m, neck to the head's centre of mass. From 0.001 to 100.
+        head_length_m,
+        /// N·m/rad, the hip's torsion spring. From 1e-6 to 1e12.
+        hip_stiffness_n_m_per_rad,
+        /// N·m/rad, the neck's torsion spring. From 1e-6 to 1e12.
+        neck_stiffness_n_m_per_rad,
+    }
+}
+
+leaf_table! {
+    /// `[initial]`: the state at t = 0 besides body 1's speed.
+    RawInitial {
+        /// m, body 1's displacement. Default 0; within ±10.
+        x1_m,
+        /// rad, the torso's angle from upright. Default 0; within ±1000.
+        theta2_rad,
+        /// rad, the head's angle from upright. Default 0; within ±1000.
+        theta3_rad,
+        /// rad/s. Default 0; within ±1000.
+        omega2_rad_per_s,
+        /// rad/s. Default 0; within ±1000.
+        omega3_rad_per_s,
+    }
+}
+
+leaf_table! {
+    /// `[environment]`.
+    RawEnvironment {
+        /// m/s². Default 9.81 (the paper's); from 0 to 981.
+        gravity_m_per_s2,
+    }
+}
+
+leaf_table! {
+    /// `[simulation]`: the time span and the output sampling.
+    RawSimulation {
+        /// s, the run's end. Required; from 1e-6 to 10000.
+        t_end_s,
+        /// s, the interval of the written histories. Default 1e-4 (10 kHz); from 1e-9
+        /// to 10000, at most `t_end_s`, at most 1e7 rows; under a `[contact]` law p/q
+        /// of 1e-4 s with q at most 100.
+        output_interval_s,
+        /// true or false: end both runs at the head's first contact with a panel.
+        /// Default false; refused under a `[contact]` law.
+        stop_at_contact,
+    }
+}
+
+leaf_table! {
+    /// `[analytic]`: how the analytic solver integrates the equations of motion.
+    RawAnalytic {
+        /// "rk4" (fixed step `dt_s`) or "dop853" (adaptive, `rtol` and `atol`). Default:
+        /// RK4 when `dt_s` is given, DOP853 when `rtol` or `atol` is, else DOP853.
+        method,
+        /// s, RK4's step. Default 1e-4 (at most `t_end_s`); from 1e-9 to 10000, at most
+        /// `simulation.t_end_s`; refused with method = "dop853".
+        dt_s,
+        /// DOP853's relative tolerance. Default 1e-11; from 1e-14 to 1e-2; refused with
+        /// method = "rk4".
+        rtol,
+        /// DOP853's absolute tolerance. Default 1e-13; from 1e-16 to 1; refused with
+        /// method = "rk4".
+        atol,
+    }
+}
+
+leaf_table! {
+    /// `[engine]`: the Rapier cross-check.
+    RawEngine {
+        /// s, Rapier's step. Default 1e-4, or 1.25e-5 under a `[contact]` law (at most
+        /// `t_end_s`); from 1e-9 to 10000, at most `simulation.t_end_s`.
+        dt_s,
+        /// Solver substeps per step, a whole number. Default 4, or 1 under a
+        /// `[contact]` law; from 1 to 64.
+        substeps,
+        /// true or false: combine runs at dt and dt/2 as 2·y(dt/2) − y(dt). Default true.
+        richardson,
+    }
+}
+
+leaf_table! {
+    /// `[head]`: the head as a circle on body 3; required with `[[panel]]`.
+    RawHead {
+        /// m. Required; from 0.001 to 10.
+        radius_m,
+        /// m, from the neck along body 3. Required; from 0 to `occupant.head_length_m`.
+        center_from_neck_m,
+    }
+}
+
+leaf_table! {
+    /// `[[panel]]`: a convex polygon fixed to body 1 (x forward, y up, origin at the hip).
+    RawPanel {
+        /// The panel's name, unique in the scenario. Required; 1 to 64 characters, not
+        /// all blank, only ASCII letters, digits, space, '-', '_' and '.'.
+        name,
+        /// m, the corners `[[x, y], ...]` in body 1's frame. Required; 3 to 64 points, a
+        /// convex polygon, each within 10 m of the hip, clear of the occupant at t = 0.
+        points_m,
+    }
+}
+
+leaf_table! {
+    /// `[contact]`: the compliant head–panel law; needs a `[[panel]]`.
+    RawContact {
+        /// N/m^exponent. Required; from 1e-6 to 1e12.
+        stiffness_n_per_m,
+        /// The force's power of the penetration. Default 1; from 1 to 10.
+        exponent,
+        /// N·s/m. Default 0; from 0 to 1e12.
+        damping_n_s_per_m,
+        /// The unloading force's fraction of the loading one. Default 1; in (0, 1].
+        unloading,
+        /// Coulomb friction coefficient. Default 0; from 0 to 10.
+        friction,
+    }
+}
+
+leaf_table! {
+    /// `[pulse]`: body 1's motion prescribed by the car's deceleration.
+    RawPulse {
+        /// "half_sine", "haversine", "trapezoid" or "table". Required.
+        shape,
+        /// g (9.80665 m/s²). half_sine, haversine, trapezoid: exactly one of this and
+        /// `peak_deceleration_m_per_s2`; > 0 and under 1000.
+        peak_deceleration_g,
+        /// m/s². half_sine, haversine, trapezoid: exactly one of this and
+        /// `peak_deceleration_g`; > 0 and under 1e4.
+        peak_deceleration_m_per_s2,
+        /// s. half_sine, haversine: required, > 0 and at most 10.
+        duration_s,
+        /// s. trapezoid: required, from 0 to 10.
+        rise_s,
+        /// s. trapezoid: required, from 0 to 10; rise + plateau + fall > 0.
+        plateau_s,
+        /// s. trapezoid: required, from 0 to 10.
+        fall_s,
+        /// table: required, a CSV file (`t_s` and the column) or an ISO-MME dataset
+        /// (`.mme`), relative to the scenario file.
+        file,
+        /// table: the column or channel. Default `a1_m_per_s2` (a CSV) or
+        /// `10VEHC0000CGACX0` (a dataset).
+        column,
+        /// table, CSV only: "m_per_s2" (default) or "g".
+        unit,
+        /// table: "none" (default) or a channel class filtering the column first: 60,
+        /// 180, 600 or 1000.
+        cfc,
+    }
+}
+
+/// `[tolerance]`: what `occupant check` accepts between the engine and the
+/// analytic solver.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTolerance {
+    /// A bound per channel (by column name, in its unit), e.g. `{ head_a_g = 0.5 }`;
+    /// each overrides its own channel's default (x1_m 1e-4, v1_m_per_s 5e-3,
+    /// theta2_rad 2e-4, theta3_rad 5e-4); > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_abs: Option<BTreeMap<String, Leaf>>,
+    /// Every other channel's bound on max |difference| / max |reference|. Default
+    /// 5e-4; > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_rel_to_peak: Option<Leaf>,
+    /// s, |first contact time difference|. Default 1e-5; > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_time_s: Option<Leaf>,
+    /// |closing speed difference| / reference. Default 2e-3; > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub closing_speed_rel: Option<Leaf>,
+    /// Least ISO/TS 18571 overall rating of every rated channel. Default 0.94; from
+    /// 0 to 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub iso18571_min: Option<Leaf>,
+    /// Under a `[contact]` law: |HIC15 and HIC36 difference| / reference. Default
+    /// 0.02; > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub hic_rel: Option<Leaf>,
+    /// |peak head acceleration difference| / reference. Default 0.02; > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_head_accel_rel: Option<Leaf>,
+    /// s, |contact duration difference|. Default 1e-4; > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact_duration_s: Option<Leaf>,
+    /// true or false: a candidate that does not cover the reference's span is a
+    /// note, not a failure. Default false.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub allow_partial: Option<Leaf>,
+}
+
+impl KeyTable for RawTolerance {
+    const KEYS: &'static [&'static str] = &[
+        "max_abs",
+        "max_rel_to_peak",
+        "contact_time_s",
+        "closing_speed_rel",
+        "iso18571_min",
+        "hic_rel",
+        "peak_head_accel_rel",
+        "contact_duration_s",
+        "allow_partial",
+    ];
+    const DOCS: &'static [&'static str] = &[
+        "A bound per channel (by column name, in its unit), e.g. `{ head_a_g = 0.5 }`; each overrides its own channel's default (x1_m 1e-4, v1_m_per_s 5e-3, theta2_rad 2e-4, theta3_rad 5e-4); > 0.",
+        "Every other channel's bound on max |difference| / max |reference|. Default 5e-4; > 0.",
+        "s, |first contact time difference|. Default 1e-5; > 0.",
+        "|closing speed difference| / reference. Default 2e-3; > 0.",
+        "Least ISO/TS 18571 overall rating of every rated channel. Default 0.94; from 0 to 1.",
+        "Under a `[contact]` law: |HIC15 and HIC36 difference| / reference. Default 0.02; > 0.",
+        "|peak head acceleration difference| / reference. Default 0.02; > 0.",
+        "s, |contact duration difference|. Default 1e-4; > 0.",
+        "true or false: a candidate that does not cover the reference's span is a note, not a failure. Default false.",
+    ];
+    fn leaf_mut(&mut self, key: &str) -> Option<&mut Option<Leaf>> {
+        Some(match key {
+            "max_rel_to_peak" => &mut self.max_rel_to_peak,
+            "contact_time_s" => &mut self.contact_time_s,
+            "closing_speed_rel" => &mut self.closing_speed_rel,
+            "iso18571_min" => &mut self.iso18571_min,
+            "hic_rel" => &mut self.hic_rel,
+            "peak_head_accel_rel" => &mut self.peak_head_accel_rel,
+            "contact_duration_s" => &mut self.contact_duration_s,
+            "allow_partial" => &mut self.allow_partial,
+            _ => return None,
+        })
+    }
+    fn get(&self, key: &str) -> Option<&Leaf> {
+        match key {
+            "max_rel_to_peak" => self.max_rel_to_peak.as_ref(),
+            "contact_time_s" => self.contact_time_s.as_ref(),
+            "closing_speed_rel" => self.closing_speed_rel.as_ref(),
+            "iso18571_min" => self.iso18571_min.as_ref(),
+            "hic_rel" => self.hic_rel.as_ref(),
+            "peak_head_accel_rel" => self.peak_head_accel_rel.as_ref(),
+            "contact_duration_s" => self.contact_duration_s.as_ref(),
+            "allow_partial" => self.allow_partial.as_ref(),
+            _ => None,
+        }
+    }
+}
+
+/// A whole scenario file as written.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawScenario {
+    /// The output folder's name. Required; 1 to 64 characters, only letters, digits,
+    /// '-' and '_'.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<Leaf>,
+    /// Free text for reports. Optional.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<Leaf>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<RawVehicle>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub occupant: Option<RawOccupant>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial: Option<RawInitial>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub environment: Option<RawEnvironment>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub simulation: Option<RawSimulation>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub analytic: Option<RawAnalytic>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub engine: Option<RawEngine>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub head: Option<RawHead>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub panel: Option<Vec<RawPanel>>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<RawTolerance>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contact: Option<RawContact>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pulse: Option<RawPulse>,
+}
+
+impl RawScenario {
+    /// The top-level keys a file may hold.
+    pub const KEYS: &'static [&'static str] = &[
+        "name",
+        "description",
+        "vehicle",
+        "occupant",
+        "initial",
+        "environment",
+        "simulation",
+        "analytic",
+        "engine",
+        "head",
+        "panel",
+        "tolerance",
+        "contact",
+        "pulse",
+    ];
+
+    /// The keys the table at `table` (a top-level key; `tolerance.max_abs`)
+    /// allows, for messages; `None` when there is no such table.
+    pub fn keys_of(table: &str) -> Option<Vec<&'static str>> {
+        Some(match table {
+            "" => Self::KEYS.to_vec(),
+            "vehicle" => RawVehicle::KEYS.to_vec(),
+            "occupant" => RawOccupant::KEYS.to_vec(),
+            "initial" => RawInitial::KEYS.to_vec(),
+            "environment" => RawEnvironment::KEYS.to_vec(),
+            "simulation" => RawSimulation::KEYS.to_vec(),
+            "analytic" => RawAnalytic::KEYS.to_vec(),
+            "engine" => RawEngine::KEYS.to_vec(),
+            "head" => RawHead::KEYS.to_vec(),
+            "panel" => RawPanel::KEYS.to_vec(),
+            "tolerance" => RawTolerance::KEYS.to_vec(),
+            "tolerance.max_abs" => crate::history::Channel::ALL
+                .iter()
+                .map(|c| c.name())
+                .collect(),
+            "contact" => RawContact::KEYS.to_vec(),
+            "pulse" => RawPulse::KEYS.to_vec(),
+            _ => return None,
+        })
+    }
+
+    /// The value at a dotted path of one table and one key
+    /// (`occupant.neck_stiffness_n_m_per_rad`, `tolerance.max_abs.head_a_g`);
+    /// `Ok(None)` when the file leaves the key out. `Err` holds the unknown
+    /// key's dotted path and the keys allowed beside it.
+    pub fn leaf(&self, path: &[&str]) -> Result<Option<Leaf>, (String, String)> {
+        let mut copy = self.clone();
+        Ok(match copy.slot(path)? {
+            Slot::Leaf(leaf) => leaf.clone(),
+            Slot::Channel(map, channel) => map.get(&channel).cloned(),
+        })
+    }
+
+    /// Sets the value at a dotted path (see [`leaf`](Self::leaf)), making
+    /// the table when the file left it out.
+    pub fn set(&mut self, path: &[&str], value: Leaf) -> Result<(), (String, String)> {
+        match self.slot(path)? {
+            Slot::Leaf(leaf) => *leaf = Some(value),
+            Slot::Channel(map, channel) => {
+                map.insert(channel, value);
+            }
+        }
+        Ok(())
+    }
+
+    fn slot(&mut self, path: &[&str]) -> Result<Slot<'_>, (String, String)> {
+        fn of<'a, T: KeyTable + Default>(table: &'a mut Option<T>, key: &str) -> Option<Slot<'a>> {
+            table
+                .get_or_insert_with(T::default)
+                .leaf_mut(key)
+                .map(Slot::Leaf)
+        }
+        // the unknown key is the first part of the path below the deepest
+        // table the scenario knows
+        let unknown = |path: &[&str]| {
+            (0..path.len())
+                .rev()
+                .find_map(|i| {
+                    let allowed = Self::keys_of(&path[..i].join("."))?;
+                    Some((path[..=i].join("."), allowed.join(", ")))
+                })
+                .unwrap_or_default()
+        };
+        let found = match path {
+            ["name"] => Some(Slot::Leaf(&mut self.name)),
+            ["description"] => Some(Slot::Leaf(&mut self.description)),
+            ["vehicle", k] => of(&mut self.vehicle, k),
+            ["occupant", k] => of(&mut self.occupant, k),
+            ["initial", k] => of(&mut self.initial, k),
+            ["environment", k] => of(&mut self.environment, k),
+            ["simulation", k] => of(&mut self.simulation, k),
+            ["analytic", k] => of(&mut self.analytic, k),
+            ["engine", k] => of(&mut self.engine, k),
+            ["head", k] => of(&mut self.head, k),
+            ["contact", k] => of(&mut self.contact, k),
+            ["pulse", k] => of(&mut self.pulse, k),
+            ["tolerance", "max_abs", channel]
+                if crate::history::Channel::ALL
+                    .iter()
+                    .any(|c| c.name() == *channel) =>
+            {
+                let map = self
+                    .tolerance
+                    .get_or_insert_with(RawTolerance::default)
+                    .max_abs
+                    .get_or_insert_with(BTreeMap::new);
+                Some(Slot::Channel(map, (*channel).to_owned()))
+            }
+            ["tolerance", k] => of(&mut self.tolerance, k),
+            _ => None,
+        };
+        found.ok_or_else(|| unknown(path))
+    }
+}
+
+/// Where a dotted path's value lives.
+enum Slot<'a> {
+    Leaf(&'a mut Option<Leaf>),
+    Channel(&'a mut BTreeMap<String, Leaf>, String),
+}
+
+impl RawScenario {
+    /// Parses scenario text into its raw structs; `file` names it in errors.
+    /// A syntax error, an unknown key or a table of the wrong shape is an
+    /// error naming the file and its line and column (the key and the keys
+    /// allowed beside an unknown one); values are checked by the validation.
+    pub fn parse(text: &str, file: &Path) -> Result<RawScenario, ScenarioError> {
+        let root = toml::de::DeTable::parse(text).map_err(|e| {
+            let (line, column) = e
+                .span()
+                .map_or((1, 1), |span| line_column(text, span.start));
+            ScenarioError::Syntax {
+                file: file.to_owned(),
+                line,
+                column,
+                message: e.message().trim().to_owned(),
+            }
+        })?;
+        let de = toml::de::Deserializer::from(root.clone());
+        RawScenario::deserialize(de).map_err(|e| shape_error(&e, root.get_ref(), text, file))
+    }
+}
+
+/// The error of a file that parses but does not fit the raw structs: an
+/// unknown key, or a table (or array of tables) given as something else.
+fn shape_error(
+    e: &toml::de::Error,
+    root: &toml::de::DeTable<'_>,
+    text: &str,
+    file: &Path,
+) -> ScenarioError {
+    let at = e.span().map_or(0, |s| s.start);
+    let (line, column) = line_column(text, at);
+    let mut path = Vec::new();
+    path_at(root, at, &mut path);
+    let key = path
+        .iter()
+        .map(|p| match p {
+            Part::Key(k) => format!(".{k}"),
+            Part::Index(i) => format!("[{i}]"),
+        })
+        .collect::<String>()
+        .trim_start_matches('.')
+        .to_owned();
+    let message = e.message();
+    if let Some(rest) = message.strip_prefix("unknown field `") {
+        let name = rest.split('`').next().unwrap_or_default();
+        // the key's table: the path without its last key (and index)
+        let table: Vec<&str> = path
+            .iter()
+            .filter_map(|p| match p {
+                Part::Key(k) => Some(k.as_str()),
+                Part::Index(_) => None,
+            })
+            .collect();
+        let table = table
+            .split_last()
+            .map_or(String::new(), |(_, t)| t.join("."));
+        let key = if key.ends_with(name) {
+            key
+        } else if key.is_empty() {
+            name.to_owned()
+        } else {
+            format!("{key}.{name}")
+        };
+        return ScenarioError::UnknownKey {
+            file: file.to_owned(),
+            key,
+            allowed: RawScenario::keys_of(&table)
+                .map(|k| k.join(", "))
+                .unwrap_or_default(),
+        };
+    }
+    let top = match path.first() {
+        Some(Part::Key(k)) => k.as_str(),
+        _ => "",
+    };
+    let rule = if top == "panel" {
+        "must be an array of tables ([[panel]])".to_owned()
+    } else if path.len() == 1 && RawScenario::keys_of(top).is_some() {
+        "must be a table".to_owned()
+    } else {
+        message.trim().to_owned()
+    };
+    // as the user wrote it: the value's text, cut
+    let value = e
+        .span()
+        .and_then(|s| text.get(s))
+        .map_or_else(String::new, |v| super::error::quoted(v.trim()));
+    let key = if top == "panel" {
+        "panel".to_owned()
+    } else {
+        key
+    };
+    ScenarioError::InvalidAt {
+        file: file.to_owned(),
+        line,
+        column,
+        key,
+        value,
+        rule,
+    }
+}
+
+enum Part {
+    Key(String),
+    Index(usize),
+}
+
+/// The keys (and array indices) down to the deepest value or key whose
+/// span holds `at` (tables and arrays of tables are searched whatever
+/// their own span: an array of tables is spread over the file).
+fn path_at(table: &toml::de::DeTable<'_>, at: usize, path: &mut Vec<Part>) {
+    if let Some(found) = table_path_at(table, at) {
+        path.extend(found);
+    }
+}
+
+fn table_path_at(table: &toml::de::DeTable<'_>, at: usize) -> Option<Vec<Part>> {
+    table.iter().find_map(|(key, value)| {
+        let here = || Part::Key(key.get_ref().to_string());
+        if key.span().contains(&at) {
+            return Some(vec![here()]);
+        }
+        match value_path_at(value.get_ref(), at) {
+            Some(mut below) => {
+                below.insert(0, here());
+                Some(below)
+            }
+            None => value.span().contains(&at).then(|| vec![here()]),
+        }
+    })
+}
+
+fn value_path_at(value: &toml::de::DeValue<'_>, at: usize) -> Option<Vec<Part>> {
+    match value {
+        toml::de::DeValue::Table(t) => table_path_at(t, at),
+        toml::de::DeValue::Array(items) => items.iter().enumerate().find_map(|(i, v)| {
+            let mut below =
+                value_path_at(v.get_ref(), at).or_else(|| v.span().contains(&at).then(Vec::new))?;
+            below.insert(0, Part::Index(i));
+            Some(below)
+        }),
+        _ => None,
+    }
+}
