@@ -227,7 +227,7 @@ impl Sweep {
 
     /// The scenario of run `index` as TOML text (what `occupant run` would
     /// be given to reproduce the run).
-    pub fn scenario_text(&self, index: u64) -> String {
+    pub fn scenario_text(&self, index: u64) -> Result<String, ScenarioError> {
         self.base.varied_text(&self.targets, &self.point(index))
     }
 

@@ -1,18 +1,23 @@
-//! Varying the base scenario: a parameter's value is written into the base
-//! scenario's parsed TOML at its dotted key (or moves every point of a named
-//! panel), and the result is validated by [`Scenario::parse`], the same code
-//! path as any scenario file, so every rule of `scenarios/README.md` applies
-//! to every run.
+//! Varying the base scenario: a parameter's value is set on the base's raw
+//! structs at its dotted key (or moves every point of a named panel), and
+//! the result is validated by [`Scenario::from_raw`], the validation of any
+//! scenario file, so every rule of the key reference applies to every run.
+//! No TOML text is written or parsed per run.
 
-use crate::scenario::{Scenario, ScenarioError, limits::MAX_SCENARIO_BYTES};
+use crate::scenario::{Leaf, RawScenario, Scenario, ScenarioError, limits::MAX_SCENARIO_BYTES};
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
-/// The base scenario: its parsed TOML, which every run edits.
+/// The base scenario: its raw structs, which every run varies.
 #[derive(Clone, Debug)]
 pub struct Base {
     /// Where it was read from; the varied scenarios' messages name it.
     pub path: PathBuf,
+    /// Its text, which the raw values' spans point into.
+    pub text: String,
+    /// The file as its raw structs.
+    pub raw: RawScenario,
+    /// The file as a TOML table, which parameters are resolved against.
     pub table: Table,
     /// The table written back as TOML (no comments): what the fingerprint
     /// of the sweep covers.
@@ -28,34 +33,49 @@ impl Base {
                 source,
             }
         })?;
-        // the scenario's own parser reports syntax and rules with lines
-        Scenario::parse(&text, path)?;
+        // the scenario's own reader reports syntax and rules with lines
+        let raw = RawScenario::parse(&text, path)?;
+        Scenario::from_raw(&raw, path, Some(&text))?;
         let table: Table = text
             .parse()
             .expect("the scenario parser accepted this TOML");
         let canonical = toml::to_string(&table).expect("a TOML table serializes");
         Ok(Base {
             path: path.to_owned(),
+            text,
+            raw,
             table,
             canonical,
         })
     }
 
-    /// The base with `values[i]` written at `targets[i]`, validated.
+    /// The base's raw structs with `values[i]` set at `targets[i]`.
+    pub fn varied(&self, targets: &[Target], values: &[f64]) -> Result<RawScenario, ScenarioError> {
+        let mut raw = self.raw.clone();
+        for (target, value) in targets.iter().zip(values) {
+            target
+                .apply(&mut raw, *value)
+                .map_err(|(key, allowed)| ScenarioError::UnknownKey {
+                    file: self.path.clone(),
+                    key,
+                    allowed,
+                })?;
+        }
+        Ok(raw)
+    }
+
+    /// The base with `values[i]` set at `targets[i]`, validated.
     pub fn vary(&self, targets: &[Target], values: &[f64]) -> Result<Scenario, ScenarioError> {
-        Scenario::parse(&self.varied_text(targets, values), &self.path)
+        Scenario::from_raw(&self.varied(targets, values)?, &self.path, Some(&self.text))
     }
 
     /// The varied scenario as TOML text, for `occupant run` on one run:
-    /// the base with the varied keys written, nothing else changed, so the
-    /// run plan (analytic method, steps, tolerances, output grid) is the one
+    /// the base with the varied keys set, nothing else changed, so the run
+    /// plan (analytic method, steps, tolerances, output grid) is the one
     /// `occupant run` resolves from that text, to the bit.
-    pub fn varied_text(&self, targets: &[Target], values: &[f64]) -> String {
-        let mut table = self.table.clone();
-        for (target, value) in targets.iter().zip(values) {
-            target.apply(&mut table, *value);
-        }
-        toml::to_string(&table).expect("a TOML table serializes")
+    pub fn varied_text(&self, targets: &[Target], values: &[f64]) -> Result<String, ScenarioError> {
+        let raw = self.varied(targets, values)?;
+        Ok(toml::to_string(&raw).expect("a raw scenario serializes"))
     }
 }
 
@@ -77,18 +97,6 @@ fn kind(value: &Value) -> &'static str {
         Value::Datetime(_) => "a date",
         Value::Array(_) => "an array",
         Value::Table(_) => "a table",
-    }
-}
-
-/// A value as TOML holds it: whole numbers as integers (the reader takes
-/// an integer wherever a number is wanted, and integer keys such as
-/// `engine.substeps` need one), everything else as a float.
-fn toml_number(value: f64) -> Value {
-    const EXACT: f64 = 9_007_199_254_740_992.0; // 2^53
-    if value.fract() == 0.0 && value.abs() <= EXACT && !(value == 0.0 && value.is_sign_negative()) {
-        Value::Integer(value as i64)
-    } else {
-        Value::Float(value)
     }
 }
 
@@ -163,30 +171,22 @@ impl Target {
         Ok(Target::Key(path))
     }
 
-    /// Writes `value` into `table` (resolved against the same base).
-    pub fn apply(&self, table: &mut Table, value: f64) {
+    /// Sets `value` on `raw` (resolved against the same base); `Err`
+    /// names a key the scenario does not know and the keys allowed beside it.
+    pub fn apply(&self, raw: &mut RawScenario, value: f64) -> Result<(), (String, String)> {
         match self {
             Target::Key(path) => {
-                let (leaf, tables) = path.split_last().expect("a key has a name");
-                let mut t = table;
-                for part in tables {
-                    let entry = t
-                        .entry(part.clone())
-                        .or_insert_with(|| Value::Table(Table::new()));
-                    t = entry
-                        .as_table_mut()
-                        .expect("resolved: the path's tables are tables");
-                }
-                t.insert(leaf.clone(), toml_number(value));
+                let path: Vec<&str> = path.iter().map(String::as_str).collect();
+                raw.set(&path, Leaf::number(value))
             }
             Target::PanelShift { index, axis } => {
-                let panel = table
-                    .get_mut("panel")
-                    .and_then(Value::as_array_mut)
+                let points = raw
+                    .panel
+                    .as_mut()
                     .and_then(|panels| panels.get_mut(*index))
-                    .and_then(Value::as_table_mut)
+                    .and_then(|panel| panel.points_m.as_mut())
                     .expect("resolved: the panel exists");
-                if let Some(Value::Array(points)) = panel.get_mut("points_m") {
+                if let Value::Array(points) = &mut points.value {
                     for point in points.iter_mut() {
                         if let Some(c) = point.as_array_mut().and_then(|xy| xy.get_mut(*axis)) {
                             let x = match c {
@@ -199,6 +199,7 @@ impl Target {
                         }
                     }
                 }
+                Ok(())
             }
         }
     }
@@ -212,30 +213,46 @@ mod tests {
         crate::scenario::BUILT_IN_PAPER.parse().unwrap()
     }
 
+    fn raw() -> RawScenario {
+        RawScenario::parse(crate::scenario::BUILT_IN_PAPER, Path::new("paper.toml")).unwrap()
+    }
+
+    fn value(raw: &RawScenario, path: &[&str]) -> Value {
+        raw.leaf(path).unwrap().unwrap().value
+    }
+
     #[test]
     fn a_key_is_written_at_its_dotted_path() {
         let base = paper();
         let t = Target::resolve("occupant.neck_stiffness_n_m_per_rad", &base).unwrap();
-        let mut table = base.clone();
-        t.apply(&mut table, 400.0);
+        let mut raw = raw();
+        let key = ["occupant", "neck_stiffness_n_m_per_rad"];
+        t.apply(&mut raw, 400.0).unwrap();
+        assert_eq!(value(&raw, &key).as_integer(), Some(400));
+        t.apply(&mut raw, 412.5).unwrap();
+        assert_eq!(value(&raw, &key).as_float(), Some(412.5));
+        // a table the base leaves out is made
+        let t = Target::resolve("initial.theta2_rad", &base).unwrap();
+        t.apply(&mut raw, 0.25).unwrap();
         assert_eq!(
-            table["occupant"]["neck_stiffness_n_m_per_rad"].as_integer(),
-            Some(400)
+            value(&raw, &["initial", "theta2_rad"]).as_float(),
+            Some(0.25)
         );
-        t.apply(&mut table, 412.5);
-        assert_eq!(
-            table["occupant"]["neck_stiffness_n_m_per_rad"].as_float(),
-            Some(412.5)
-        );
+        // a key the scenario does not know is named, with its table's keys
+        let t = Target::resolve("occupant.neck_stifness", &base).unwrap();
+        let (key, allowed) = t.apply(&mut raw, 1.0).unwrap_err();
+        assert_eq!(key, "occupant.neck_stifness");
+        assert!(allowed.contains("neck_stiffness_n_m_per_rad"), "{allowed}");
     }
 
     #[test]
     fn a_panel_shift_moves_every_point() {
         let base = paper();
         let t = Target::resolve("panel.instrument_panel.dx_m", &base).unwrap();
-        let mut table = base.clone();
-        t.apply(&mut table, -0.05);
-        let points = table["panel"][0]["points_m"].as_array().unwrap();
+        let mut raw = raw();
+        t.apply(&mut raw, -0.05).unwrap();
+        let points = raw.panel.as_ref().unwrap()[0].points_m.as_ref().unwrap();
+        let points = points.value.as_array().unwrap();
         let x: Vec<f64> = points.iter().map(|p| p[0].as_float().unwrap()).collect();
         assert_eq!(x, vec![0.55 - 0.05, 0.80 - 0.05, 0.80 - 0.05, 0.55 - 0.05]);
         let y: Vec<f64> = points.iter().map(|p| p[1].as_float().unwrap()).collect();
