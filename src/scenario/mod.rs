@@ -12,7 +12,7 @@ mod pulse;
 pub mod raw;
 mod reader;
 
-pub use error::{ScenarioError, number};
+pub use error::{ScenarioError, number, quoted};
 pub use plan::{AnalyticPlan, EnginePlan, RunPlan};
 pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
 

@@ -79,26 +79,26 @@ pub trait KeyTable {
 macro_rules! leaf_table {
     ($(#[doc = $tdoc:literal])* $name:ident { $($(#[doc = $doc:literal])* $field:ident,)* }) => {
         $(#[doc = $tdoc])*
-        #[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
+        #[derive(Clone, Debug, Default, PartialEq, ::serde::Deserialize, ::serde::Serialize)]
         #[serde(deny_unknown_fields)]
         pub struct $name {
             $(
                 $(#[doc = $doc])*
                 #[serde(default, skip_serializing_if = "Option::is_none")]
-                pub $field: Option<Leaf>,
+                pub $field: Option<$crate::scenario::raw::Leaf>,
             )*
         }
 
-        impl KeyTable for $name {
+        impl $crate::scenario::raw::KeyTable for $name {
             const KEYS: &'static [&'static str] = &[$(stringify!($field)),*];
             const DOCS: &'static [&'static str] = &[$(concat!($($doc, "\n"),*)),*];
-            fn leaf_mut(&mut self, key: &str) -> Option<&mut Option<Leaf>> {
+            fn leaf_mut(&mut self, key: &str) -> Option<&mut Option<$crate::scenario::raw::Leaf>> {
                 match key {
                     $(stringify!($field) => Some(&mut self.$field),)*
                     _ => None,
                 }
             }
-            fn get(&self, key: &str) -> Option<&Leaf> {
+            fn get(&self, key: &str) -> Option<&$crate::scenario::raw::Leaf> {
                 match key {
                     $(stringify!($field) => self.$field.as_ref(),)*
                     _ => None,
@@ -107,6 +107,7 @@ macro_rules! leaf_table {
         }
     };
 }
+pub(crate) use leaf_table;
 
 leaf_table! {
     /// `[vehicle]`: body 1 (car, legs and pelvis).
@@ -541,20 +542,88 @@ impl RawScenario {
     /// error naming the file and its line and column (the key and the keys
     /// allowed beside an unknown one); values are checked by the validation.
     pub fn parse(text: &str, file: &Path) -> Result<RawScenario, ScenarioError> {
-        let root = toml::de::DeTable::parse(text).map_err(|e| {
-            let (line, column) = e
-                .span()
-                .map_or((1, 1), |span| line_column(text, span.start));
-            ScenarioError::Syntax {
-                file: file.to_owned(),
+        parse_raw(text, RawScenario::keys_of, "panel").map_err(|e| e.of_scenario(file))
+    }
+}
+
+/// What keeps a TOML file from its raw structs, before any value is
+/// checked (the scenario and the sweep file alike).
+#[derive(Debug, PartialEq)]
+pub enum ShapeError {
+    /// Not TOML.
+    Syntax {
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    /// A key the table does not allow.
+    UnknownKey { key: String, allowed: String },
+    /// A table (or array of tables) given as something else.
+    Invalid {
+        line: usize,
+        column: usize,
+        key: String,
+        value: String,
+        rule: String,
+    },
+}
+
+impl ShapeError {
+    /// As an error of the scenario `file`.
+    pub fn of_scenario(self, file: &Path) -> ScenarioError {
+        let file = file.to_owned();
+        match self {
+            ShapeError::Syntax {
                 line,
                 column,
-                message: e.message().trim().to_owned(),
+                message,
+            } => ScenarioError::Syntax {
+                file,
+                line,
+                column,
+                message,
+            },
+            ShapeError::UnknownKey { key, allowed } => {
+                ScenarioError::UnknownKey { file, key, allowed }
             }
-        })?;
-        let de = toml::de::Deserializer::from(root.clone());
-        RawScenario::deserialize(de).map_err(|e| shape_error(&e, root.get_ref(), text, file))
+            ShapeError::Invalid {
+                line,
+                column,
+                key,
+                value,
+                rule,
+            } => ScenarioError::InvalidAt {
+                file,
+                line,
+                column,
+                key,
+                value,
+                rule,
+            },
+        }
     }
+}
+
+/// Parses `text` into the raw structs `T`. `keys_of` names the keys each
+/// table allows (by dotted path, `""` the top level) for an unknown key's
+/// message; `array` is the top-level key that holds an array of tables.
+pub fn parse_raw<T: serde::de::DeserializeOwned>(
+    text: &str,
+    keys_of: fn(&str) -> Option<Vec<&'static str>>,
+    array: &str,
+) -> Result<T, ShapeError> {
+    let root = toml::de::DeTable::parse(text).map_err(|e| {
+        let (line, column) = e
+            .span()
+            .map_or((1, 1), |span| line_column(text, span.start));
+        ShapeError::Syntax {
+            line,
+            column,
+            message: e.message().trim().to_owned(),
+        }
+    })?;
+    let de = toml::de::Deserializer::from(root.clone());
+    T::deserialize(de).map_err(|e| shape_error(&e, root.get_ref(), text, keys_of, array))
 }
 
 /// The error of a file that parses but does not fit the raw structs: an
@@ -563,8 +632,9 @@ fn shape_error(
     e: &toml::de::Error,
     root: &toml::de::DeTable<'_>,
     text: &str,
-    file: &Path,
-) -> ScenarioError {
+    keys_of: fn(&str) -> Option<Vec<&'static str>>,
+    array: &str,
+) -> ShapeError {
     let at = e.span().map_or(0, |s| s.start);
     let (line, column) = line_column(text, at);
     let mut path = Vec::new();
@@ -599,21 +669,18 @@ fn shape_error(
         } else {
             format!("{key}.{name}")
         };
-        return ScenarioError::UnknownKey {
-            file: file.to_owned(),
+        return ShapeError::UnknownKey {
             key,
-            allowed: RawScenario::keys_of(&table)
-                .map(|k| k.join(", "))
-                .unwrap_or_default(),
+            allowed: keys_of(&table).map(|k| k.join(", ")).unwrap_or_default(),
         };
     }
     let top = match path.first() {
         Some(Part::Key(k)) => k.as_str(),
         _ => "",
     };
-    let rule = if top == "panel" {
-        "must be an array of tables ([[panel]])".to_owned()
-    } else if path.len() == 1 && RawScenario::keys_of(top).is_some() {
+    let rule = if top == array {
+        format!("must be an array of tables ([[{array}]])")
+    } else if path.len() == 1 && keys_of(top).is_some() {
         "must be a table".to_owned()
     } else {
         message.trim().to_owned()
@@ -623,13 +690,8 @@ fn shape_error(
         .span()
         .and_then(|s| text.get(s))
         .map_or_else(String::new, |v| super::error::quoted(v.trim()));
-    let key = if top == "panel" {
-        "panel".to_owned()
-    } else {
-        key
-    };
-    ScenarioError::InvalidAt {
-        file: file.to_owned(),
+    let key = if top == array { array.to_owned() } else { key };
+    ShapeError::Invalid {
         line,
         column,
         key,

@@ -42,6 +42,17 @@ pub enum SweepError {
         value: String,
         rule: String,
     },
+    /// [`Invalid`](Self::Invalid) at the value's place in the file (a
+    /// table given as something else).
+    #[error("{file}:{line}:{column}: `{key}` = {value}: {rule}")]
+    InvalidAt {
+        file: PathBuf,
+        line: usize,
+        column: usize,
+        key: String,
+        value: String,
+        rule: String,
+    },
     /// A `[[parameter]]` that breaks a rule of the sweep file.
     #[error("{file}: parameter[{index}] `{key}`: {rule}")]
     Parameter {
@@ -101,6 +112,7 @@ impl SweepError {
             | SweepError::UnknownKey { file, .. }
             | SweepError::Missing { file, .. }
             | SweepError::Invalid { file, .. }
+            | SweepError::InvalidAt { file, .. }
             | SweepError::Parameter { file, .. }
             | SweepError::Base { file, .. }
             | SweepError::Value { file, .. }

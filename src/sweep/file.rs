@@ -6,8 +6,9 @@
 use super::SweepError;
 use super::design::{Design, Range, Spacing, range_values};
 use crate::scenario::number;
+use crate::scenario::raw::{KeyTable, Leaf, ShapeError, leaf_table, parse_raw};
 use std::path::{Path, PathBuf};
-use toml::{Table, Value};
+use toml::Value;
 
 /// The most runs a sweep may hold: 1e8 is about six hours at 5 000 runs/s;
 /// a larger count is almost always a slip (`steps = 1e6` on three axes).
@@ -128,16 +129,76 @@ pub struct SweepFile {
     pub design: Design,
 }
 
-const ROOT_KEYS: [&str; 7] = [
-    "name",
-    "base",
-    "solvers",
-    "design",
-    "samples",
-    "seed",
-    "parameter",
-];
-const PARAMETER_KEYS: [&str; 6] = ["key", "values", "from", "to", "steps", "spacing"];
+/// A sweep file as written.
+#[derive(Clone, Debug, Default, PartialEq, serde::Deserialize, serde::Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawSweep {
+    /// The sweep's name, which names its output folder. Required.
+    #[serde(default)]
+    pub name: Option<Leaf>,
+    /// The scenario file every run varies, relative to the sweep file. Required.
+    #[serde(default)]
+    pub base: Option<Leaf>,
+    /// "analytic" (default), "engine" or "both".
+    #[serde(default)]
+    pub solvers: Option<Leaf>,
+    /// "grid" (default: every combination) or "latin_hypercube".
+    #[serde(default)]
+    pub design: Option<Leaf>,
+    /// latin_hypercube: the number of runs, 1 to 1e8.
+    #[serde(default)]
+    pub samples: Option<Leaf>,
+    /// latin_hypercube: the generator's seed, a whole number >= 0. Default 0.
+    #[serde(default)]
+    pub seed: Option<Leaf>,
+    /// One table per varied key, 1 to 32.
+    #[serde(default)]
+    pub parameter: Option<Vec<RawParameter>>,
+}
+
+impl RawSweep {
+    /// The top-level keys a sweep file may hold.
+    pub const KEYS: &'static [&'static str] = &[
+        "name",
+        "base",
+        "solvers",
+        "design",
+        "samples",
+        "seed",
+        "parameter",
+    ];
+
+    /// The keys the table at `table` allows (`""`: the top level).
+    pub fn keys_of(table: &str) -> Option<Vec<&'static str>> {
+        match table {
+            "" => Some(Self::KEYS.to_vec()),
+            "parameter" => Some(RawParameter::KEYS.to_vec()),
+            _ => None,
+        }
+    }
+}
+
+leaf_table! {
+    /// One `[[parameter]]`.
+    RawParameter {
+        /// The scenario key by its dotted path, or `panel.<name>.dx_m` / `dy_m`.
+        key,
+        /// Grid only: an explicit list of 1 to 1e6 finite numbers.
+        values,
+        /// The range's first end.
+        from,
+        /// The range's last end.
+        to,
+        /// Grid range: the number of values from `from` to `to` inclusive, 2 to 1e6.
+        steps,
+        /// "linear" (default) or "log".
+        spacing,
+    }
+}
+
+fn value(leaf: &Option<Leaf>) -> Option<&Value> {
+    leaf.as_ref().map(|l| &l.value)
+}
 
 fn show(value: &Value) -> String {
     match value {
@@ -148,25 +209,9 @@ fn show(value: &Value) -> String {
     }
 }
 
-/// The most characters of a value a message quotes.
-const MAX_QUOTED_CHARS: usize = 200;
-
-/// `text`, cut to [`MAX_QUOTED_CHARS`]: a long list must not fill the screen.
+/// `text`, cut: a long list must not fill the screen.
 pub(crate) fn quoted(text: &str) -> String {
-    let total = text.chars().count();
-    if total <= MAX_QUOTED_CHARS {
-        return text.to_owned();
-    }
-    let head: String = text.chars().take(MAX_QUOTED_CHARS).collect();
-    format!("{head}… ({} more characters)", total - MAX_QUOTED_CHARS)
-}
-
-/// 1-based line and column (in characters) of a byte offset.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-    (line, column)
+    crate::scenario::quoted(text)
 }
 
 /// Reads a text file of at most `cap` bytes (so `/dev/zero` cannot grow
@@ -187,18 +232,39 @@ impl SweepFile {
 
     /// Parses and checks sweep text; `path` names it and anchors `base`.
     pub fn parse(text: &str, path: &Path) -> Result<SweepFile, SweepError> {
-        let table: Table = text.parse().map_err(|e: toml::de::Error| {
-            let (line, column) = e
-                .span()
-                .map_or((1, 1), |span| line_column(text, span.start));
-            SweepError::Syntax {
-                file: path.to_owned(),
-                line,
-                column,
-                message: e.message().trim().to_owned(),
+        let raw: RawSweep = parse_raw(text, RawSweep::keys_of, "parameter").map_err(|e| {
+            let file = path.to_owned();
+            match e {
+                ShapeError::Syntax {
+                    line,
+                    column,
+                    message,
+                } => SweepError::Syntax {
+                    file,
+                    line,
+                    column,
+                    message,
+                },
+                ShapeError::UnknownKey { key, allowed } => {
+                    SweepError::UnknownKey { file, key, allowed }
+                }
+                ShapeError::Invalid {
+                    line,
+                    column,
+                    key,
+                    value,
+                    rule,
+                } => SweepError::InvalidAt {
+                    file,
+                    line,
+                    column,
+                    key,
+                    value,
+                    rule,
+                },
             }
         })?;
-        Reader { file: path }.sweep(&table)
+        Reader { file: path }.sweep(&raw)
     }
 }
 
@@ -216,19 +282,8 @@ impl Reader<'_> {
         }
     }
 
-    fn check_keys(&self, table: &Table, prefix: &str, allowed: &[&str]) -> Result<(), SweepError> {
-        match table.keys().find(|k| !allowed.contains(&k.as_str())) {
-            Some(unknown) => Err(SweepError::UnknownKey {
-                file: self.file.to_owned(),
-                key: format!("{prefix}{unknown}"),
-                allowed: allowed.join(", "),
-            }),
-            None => Ok(()),
-        }
-    }
-
-    fn string<'t>(&self, table: &'t Table, key: &str) -> Result<Option<&'t str>, SweepError> {
-        match table.get(key) {
+    fn string<'t>(&self, leaf: &'t Option<Leaf>, key: &str) -> Result<Option<&'t str>, SweepError> {
+        match value(leaf) {
             None => Ok(None),
             Some(Value::String(s)) => Ok(Some(s)),
             Some(v) => Err(self.invalid(key, v, "must be a string")),
@@ -237,11 +292,11 @@ impl Reader<'_> {
 
     fn required_string<'t>(
         &self,
-        table: &'t Table,
+        leaf: &'t Option<Leaf>,
         key: &str,
         rule: &str,
     ) -> Result<&'t str, SweepError> {
-        self.string(table, key)?.ok_or_else(|| SweepError::Missing {
+        self.string(leaf, key)?.ok_or_else(|| SweepError::Missing {
             file: self.file.to_owned(),
             key: key.to_owned(),
             rule: rule.to_owned(),
@@ -250,12 +305,12 @@ impl Reader<'_> {
 
     fn integer(
         &self,
-        table: &Table,
+        leaf: &Option<Leaf>,
         key: &str,
         lo: u64,
         hi: u64,
     ) -> Result<Option<u64>, SweepError> {
-        match table.get(key) {
+        match value(leaf) {
             None => Ok(None),
             Some(Value::Integer(i)) if *i >= 0 && (lo..=hi).contains(&(*i as u64)) => {
                 Ok(Some(*i as u64))
@@ -266,18 +321,17 @@ impl Reader<'_> {
         }
     }
 
-    fn sweep(&self, table: &Table) -> Result<SweepFile, SweepError> {
-        self.check_keys(table, "", &ROOT_KEYS)?;
+    fn sweep(&self, raw: &RawSweep) -> Result<SweepFile, SweepError> {
         let name = self.required_string(
-            table,
+            &raw.name,
             "name",
             "the sweep's name, which names its output folder",
         )?;
         if let Err(rule) = name_rule(name) {
-            return Err(self.invalid("name", &table["name"], rule));
+            return Err(self.invalid("name", &raw.name.as_ref().expect("given").value, rule));
         }
         let base = self.required_string(
-            table,
+            &raw.base,
             "base",
             "the scenario file every run varies, relative to this file",
         )?;
@@ -286,34 +340,34 @@ impl Reader<'_> {
             .parent()
             .unwrap_or_else(|| Path::new(""))
             .join(base);
-        let solvers = match self.string(table, "solvers")? {
+        let solvers = match self.string(&raw.solvers, "solvers")? {
             None | Some("analytic") => Solvers::Analytic,
             Some("engine") => Solvers::Engine,
             Some("both") => Solvers::Both,
             Some(_) => {
                 return Err(self.invalid(
                     "solvers",
-                    &table["solvers"],
+                    value(&raw.solvers).expect("given"),
                     "must be \"analytic\" (the default), \"engine\" or \"both\"",
                 ));
             }
         };
-        let lhs = match self.string(table, "design")? {
+        let lhs = match self.string(&raw.design, "design")? {
             None | Some("grid") => false,
             Some("latin_hypercube") => true,
             Some(_) => {
                 return Err(self.invalid(
                     "design",
-                    &table["design"],
+                    value(&raw.design).expect("given"),
                     "must be \"grid\" (the default: every combination) or \"latin_hypercube\"",
                 ));
             }
         };
-        let samples = self.integer(table, "samples", 1, MAX_RUNS)?;
-        let seed = self.integer(table, "seed", 0, i64::MAX as u64)?;
+        let samples = self.integer(&raw.samples, "samples", 1, MAX_RUNS)?;
+        let seed = self.integer(&raw.seed, "seed", 0, i64::MAX as u64)?;
         if !lhs {
-            for key in ["samples", "seed"] {
-                if let Some(v) = table.get(key) {
+            for (key, leaf) in [("samples", &raw.samples), ("seed", &raw.seed)] {
+                if let Some(v) = value(leaf) {
                     return Err(self.invalid(
                         key,
                         v,
@@ -322,7 +376,7 @@ impl Reader<'_> {
                 }
             }
         }
-        let items = match table.get("parameter") {
+        let items = match &raw.parameter {
             None => {
                 return Err(SweepError::Missing {
                     file: self.file.to_owned(),
@@ -330,31 +384,18 @@ impl Reader<'_> {
                     rule: "at least one [[parameter]] table, each with a `key`".to_owned(),
                 });
             }
-            Some(Value::Array(items)) => items,
-            Some(v) => {
-                return Err(self.invalid(
-                    "parameter",
-                    v,
-                    "must be an array of tables ([[parameter]])",
-                ));
-            }
+            Some(items) => items,
         };
         if items.is_empty() || items.len() > MAX_PARAMETERS {
+            let tables = Value::Array(vec![Value::Table(toml::Table::new()); items.len()]);
             return Err(self.invalid(
                 "parameter",
-                &table["parameter"],
+                &tables,
                 format!("must hold 1 to {MAX_PARAMETERS} [[parameter]] tables"),
             ));
         }
         let mut parameters: Vec<Parameter> = Vec::new();
-        for (index, item) in items.iter().enumerate() {
-            let Value::Table(t) = item else {
-                return Err(self.invalid(
-                    "parameter",
-                    item,
-                    "must be an array of tables ([[parameter]])",
-                ));
-            };
+        for (index, t) in items.iter().enumerate() {
             let parameter = self.parameter(index, t, lhs)?;
             if parameters.iter().any(|p| p.key == parameter.key) {
                 return Err(SweepError::Parameter {
@@ -430,8 +471,13 @@ impl Reader<'_> {
         })
     }
 
-    fn parameter(&self, index: usize, t: &Table, lhs: bool) -> Result<Parameter, SweepError> {
-        let key_name = match t.get("key") {
+    fn parameter(
+        &self,
+        index: usize,
+        t: &RawParameter,
+        lhs: bool,
+    ) -> Result<Parameter, SweepError> {
+        let key_name = match value(&t.key) {
             Some(Value::String(s)) if key_rule(s).is_ok() => s.clone(),
             // a key refused by its rule is shown escaped (no line break)
             Some(Value::String(s)) if !s.trim().is_empty() => quoted(&format!("{s:?}")),
@@ -443,9 +489,7 @@ impl Reader<'_> {
             key: key_name.clone(),
             rule,
         };
-        let prefix = format!("parameter[{index}].");
-        self.check_keys(t, &prefix, &PARAMETER_KEYS)?;
-        match t.get("key") {
+        match value(&t.key) {
             Some(Value::String(s)) if !s.trim().is_empty() => key_rule(s).map_err(&fail)?,
             Some(v) => {
                 return Err(fail(format!(
@@ -459,8 +503,8 @@ impl Reader<'_> {
                 ));
             }
         }
-        let number = |name: &str| -> Result<Option<f64>, SweepError> {
-            match t.get(name) {
+        let number = |name: &str, leaf: &Option<Leaf>| -> Result<Option<f64>, SweepError> {
+            match value(leaf) {
                 None => Ok(None),
                 Some(Value::Float(x)) if x.is_finite() => Ok(Some(*x)),
                 Some(Value::Integer(i)) => Ok(Some(*i as f64)),
@@ -470,8 +514,8 @@ impl Reader<'_> {
                 ))),
             }
         };
-        let (from, to) = (number("from")?, number("to")?);
-        let spacing = match t.get("spacing") {
+        let (from, to) = (number("from", &t.from)?, number("to", &t.to)?);
+        let spacing = match value(&t.spacing) {
             None => None,
             Some(Value::String(s)) if s == "linear" => Some(Spacing::Linear),
             Some(Value::String(s)) if s == "log" => Some(Spacing::Log),
@@ -482,7 +526,7 @@ impl Reader<'_> {
                 )));
             }
         };
-        if let Some(values) = t.get("values") {
+        if let Some(values) = value(&t.values) {
             if lhs {
                 return Err(fail(
                     "`values` applies to a grid only: under design = \"latin_hypercube\" give the range by `from` and `to`".to_owned(),
@@ -490,7 +534,7 @@ impl Reader<'_> {
             }
             if let Some(other) = ["from", "to", "steps", "spacing"]
                 .into_iter()
-                .find(|k| t.contains_key(*k))
+                .find(|k| t.get(k).is_some())
             {
                 return Err(fail(format!(
                     "`values` and `{other}` together: give either explicit `values` or a range (`from`, `to`, `steps`, `spacing`), not both"
@@ -545,7 +589,7 @@ impl Reader<'_> {
             )));
         }
         let steps = if lhs {
-            if let Some(v) = t.get("steps") {
+            if let Some(v) = value(&t.steps) {
                 return Err(fail(format!(
                     "`steps` = {}: applies to a grid only; under design = \"latin_hypercube\" the top-level `samples` sets the number of runs",
                     show(v)
@@ -553,7 +597,7 @@ impl Reader<'_> {
             }
             None
         } else {
-            match t.get("steps") {
+            match value(&t.steps) {
                 Some(Value::Integer(i)) if *i >= 2 && (*i as u64) <= MAX_VALUES => Some(*i as u64),
                 Some(v) => {
                     return Err(fail(format!(
