@@ -11,6 +11,7 @@ mod plan;
 mod pulse;
 pub mod raw;
 mod reader;
+mod resolved;
 
 pub use error::{ScenarioError, number, quoted};
 pub use plan::{AnalyticPlan, EnginePlan, RunPlan};
@@ -19,6 +20,7 @@ pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
 use crate::history::Channel;
 pub use raw::{Leaf, RawScenario};
 use reader::{Rule, Section, field};
+pub use resolved::Resolved;
 use std::path::Path;
 
 /// The paper's case, compiled into the binary from `scenarios/paper.toml`.
