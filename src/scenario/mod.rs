@@ -6,6 +6,7 @@
 //! reads them.
 
 mod error;
+pub mod keys;
 pub mod limits;
 mod plan;
 mod pulse;
@@ -673,7 +674,10 @@ impl Scenario {
                 // Each entry overrides its own channel's bound; the defaults
                 // of the channels it does not name stay.
                 let mut max_abs = default_max_abs();
-                if let Some(rm) = &rt.max_abs {
+                if let Some(leaf) = &rt.max_abs {
+                    let toml::Value::Table(rm) = &leaf.value else {
+                        return Err(t.invalid(field!(rt, max_abs), "must be a table"));
+                    };
                     let m = t.sub("max_abs");
                     if let Some(unknown) = rm.keys().find(|k| !names.contains(&k.as_str())) {
                         return Err(ScenarioError::UnknownKey {
@@ -683,8 +687,13 @@ impl Scenario {
                         });
                     }
                     for channel in Channel::ALL {
+                        // an entry is placed at its table
+                        let entry = rm.get(channel.name()).map(|value| Leaf {
+                            value: value.clone(),
+                            span: leaf.span.clone(),
+                        });
                         if let Some(v) =
-                            m.optional((rm.get(channel.name()), channel.name()), Rule::Positive)?
+                            m.optional((entry.as_ref(), channel.name()), Rule::Positive)?
                         {
                             match max_abs.iter_mut().find(|(c, _)| c == channel.name()) {
                                 Some(entry) => entry.1 = v,

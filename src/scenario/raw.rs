@@ -14,7 +14,6 @@
 use super::ScenarioError;
 use super::reader::line_column;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::Path;
 
@@ -116,10 +115,10 @@ leaf_table! {
         /// engine treats a heavier body as immovable.
         mass_kg,
         /// N/m, the front structure's linear spring. Required without `[pulse]`,
-        /// refused with one. From 1e-6 to 1e12.
+        /// refused with one. > 0 and at most 1e15.
         front_stiffness_n_per_m,
         /// m/s, the speed at t = 0, when car and occupant move together. Required.
-        /// From 0 to 100.
+        /// From -100 to 100.
         speed_m_per_s,
     }
 }
@@ -135,9 +134,9 @@ leaf_table! {
         head_mass_kg,
         /// m, neck to the head's centre of mass. From 0.001 to 100.
         head_length_m,
-        /// N·m/rad, the hip's torsion spring. From 1e-6 to 1e12.
+        /// N·m/rad, the hip's torsion spring. > 0 and at most 1e15.
         hip_stiffness_n_m_per_rad,
-        /// N·m/rad, the neck's torsion spring. From 1e-6 to 1e12.
+        /// N·m/rad, the neck's torsion spring. > 0 and at most 1e15.
         neck_stiffness_n_m_per_rad,
     }
 }
@@ -145,15 +144,15 @@ leaf_table! {
 leaf_table! {
     /// `[initial]`: the state at t = 0 besides body 1's speed.
     RawInitial {
-        /// m, body 1's displacement. Default 0; within ±10.
+        /// m, body 1's displacement. Default 0; from -100 to 100.
         x1_m,
-        /// rad, the torso's angle from upright. Default 0; within ±1000.
+        /// rad, the torso's angle from upright. Default 0; from -1000 to 1000.
         theta2_rad,
-        /// rad, the head's angle from upright. Default 0; within ±1000.
+        /// rad, the head's angle from upright. Default 0; from -1000 to 1000.
         theta3_rad,
-        /// rad/s. Default 0; within ±1000.
+        /// rad/s, the torso's rate. Default 0; from -1000 to 1000.
         omega2_rad_per_s,
-        /// rad/s. Default 0; within ±1000.
+        /// rad/s, the head's rate. Default 0; from -1000 to 1000.
         omega3_rad_per_s,
     }
 }
@@ -161,7 +160,7 @@ leaf_table! {
 leaf_table! {
     /// `[environment]`.
     RawEnvironment {
-        /// m/s². Default 9.81 (the paper's); from 0 to 981.
+        /// m/s². Default 9.81 (the paper's); from 0 to 1000.
         gravity_m_per_s2,
     }
 }
@@ -229,8 +228,9 @@ leaf_table! {
         /// The panel's name, unique in the scenario. Required; 1 to 64 characters, not
         /// all blank, only ASCII letters, digits, space, '-', '_' and '.'.
         name,
-        /// m, the corners `[[x, y], ...]` in body 1's frame. Required; 3 to 64 points, a
-        /// convex polygon, each within 10 m of the hip, clear of the occupant at t = 0.
+        /// m, the corners `[[x, y], ...]` in body 1's frame. Required; 3 to 1000 finite
+        /// points of a convex polygon, none the same, each within 100 m of the hip in x
+        /// and y, clear of the occupant at t = 0. At most 100 panels.
         points_m,
     }
 }
@@ -238,7 +238,7 @@ leaf_table! {
 leaf_table! {
     /// `[contact]`: the compliant head–panel law; needs a `[[panel]]`.
     RawContact {
-        /// N/m^exponent. Required; from 1e-6 to 1e12.
+        /// N/m^exponent. Required; > 0 and at most 1e15.
         stiffness_n_per_m,
         /// The force's power of the penetration. Default 1; from 1 to 10.
         exponent,
@@ -257,12 +257,12 @@ leaf_table! {
         /// "half_sine", "haversine", "trapezoid" or "table". Required.
         shape,
         /// g (9.80665 m/s²). half_sine, haversine, trapezoid: exactly one of this and
-        /// `peak_deceleration_m_per_s2`; > 0 and under 1000.
+        /// `peak_deceleration_m_per_s2`; > 0 and at most 1000.
         peak_deceleration_g,
         /// m/s². half_sine, haversine, trapezoid: exactly one of this and
-        /// `peak_deceleration_g`; > 0 and under 1e4.
+        /// `peak_deceleration_g`; > 0 and at most 1e4.
         peak_deceleration_m_per_s2,
-        /// s. half_sine, haversine: required, > 0 and at most 10.
+        /// s. half_sine, haversine: required; > 0 and at most 10.
         duration_s,
         /// s. trapezoid: required, from 0 to 10.
         rise_s,
@@ -284,94 +284,34 @@ leaf_table! {
     }
 }
 
-/// `[tolerance]`: what `occupant check` accepts between the engine and the
-/// analytic solver.
-#[derive(Clone, Debug, Default, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct RawTolerance {
-    /// A bound per channel (by column name, in its unit), e.g. `{ head_a_g = 0.5 }`;
-    /// each overrides its own channel's default (x1_m 1e-4, v1_m_per_s 5e-3,
-    /// theta2_rad 2e-4, theta3_rad 5e-4); > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_abs: Option<BTreeMap<String, Leaf>>,
-    /// Every other channel's bound on max |difference| / max |reference|. Default
-    /// 5e-4; > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_rel_to_peak: Option<Leaf>,
-    /// s, |first contact time difference|. Default 1e-5; > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub contact_time_s: Option<Leaf>,
-    /// |closing speed difference| / reference. Default 2e-3; > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub closing_speed_rel: Option<Leaf>,
-    /// Least ISO/TS 18571 overall rating of every rated channel. Default 0.94; from
-    /// 0 to 1.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub iso18571_min: Option<Leaf>,
-    /// Under a `[contact]` law: |HIC15 and HIC36 difference| / reference. Default
-    /// 0.02; > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub hic_rel: Option<Leaf>,
-    /// |peak head acceleration difference| / reference. Default 0.02; > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub peak_head_accel_rel: Option<Leaf>,
-    /// s, |contact duration difference|. Default 1e-4; > 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub contact_duration_s: Option<Leaf>,
-    /// true or false: a candidate that does not cover the reference's span is a
-    /// note, not a failure. Default false.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub allow_partial: Option<Leaf>,
-}
-
-impl KeyTable for RawTolerance {
-    const KEYS: &'static [&'static str] = &[
-        "max_abs",
-        "max_rel_to_peak",
-        "contact_time_s",
-        "closing_speed_rel",
-        "iso18571_min",
-        "hic_rel",
-        "peak_head_accel_rel",
-        "contact_duration_s",
-        "allow_partial",
-    ];
-    const DOCS: &'static [&'static str] = &[
-        "A bound per channel (by column name, in its unit), e.g. `{ head_a_g = 0.5 }`; each overrides its own channel's default (x1_m 1e-4, v1_m_per_s 5e-3, theta2_rad 2e-4, theta3_rad 5e-4); > 0.",
-        "Every other channel's bound on max |difference| / max |reference|. Default 5e-4; > 0.",
-        "s, |first contact time difference|. Default 1e-5; > 0.",
-        "|closing speed difference| / reference. Default 2e-3; > 0.",
-        "Least ISO/TS 18571 overall rating of every rated channel. Default 0.94; from 0 to 1.",
-        "Under a `[contact]` law: |HIC15 and HIC36 difference| / reference. Default 0.02; > 0.",
-        "|peak head acceleration difference| / reference. Default 0.02; > 0.",
-        "s, |contact duration difference|. Default 1e-4; > 0.",
-        "true or false: a candidate that does not cover the reference's span is a note, not a failure. Default false.",
-    ];
-    fn leaf_mut(&mut self, key: &str) -> Option<&mut Option<Leaf>> {
-        Some(match key {
-            "max_rel_to_peak" => &mut self.max_rel_to_peak,
-            "contact_time_s" => &mut self.contact_time_s,
-            "closing_speed_rel" => &mut self.closing_speed_rel,
-            "iso18571_min" => &mut self.iso18571_min,
-            "hic_rel" => &mut self.hic_rel,
-            "peak_head_accel_rel" => &mut self.peak_head_accel_rel,
-            "contact_duration_s" => &mut self.contact_duration_s,
-            "allow_partial" => &mut self.allow_partial,
-            _ => return None,
-        })
-    }
-    fn get(&self, key: &str) -> Option<&Leaf> {
-        match key {
-            "max_rel_to_peak" => self.max_rel_to_peak.as_ref(),
-            "contact_time_s" => self.contact_time_s.as_ref(),
-            "closing_speed_rel" => self.closing_speed_rel.as_ref(),
-            "iso18571_min" => self.iso18571_min.as_ref(),
-            "hic_rel" => self.hic_rel.as_ref(),
-            "peak_head_accel_rel" => self.peak_head_accel_rel.as_ref(),
-            "contact_duration_s" => self.contact_duration_s.as_ref(),
-            "allow_partial" => self.allow_partial.as_ref(),
-            _ => None,
-        }
+leaf_table! {
+    /// `[tolerance]`: what `occupant check` accepts between the engine and the
+    /// analytic solver.
+    RawTolerance {
+        /// A table of bounds per channel (by column name, in its unit), e.g.
+        /// `{ head_a_g = 0.5 }`; each overrides its own channel's default (x1_m 1e-4,
+        /// v1_m_per_s 5e-3, theta2_rad 2e-4, theta3_rad 5e-4); > 0.
+        max_abs,
+        /// Every other channel's bound on max |difference| / max |reference|. Default
+        /// 5e-4; > 0.
+        max_rel_to_peak,
+        /// s, |first contact time difference|. Default 1e-5; > 0.
+        contact_time_s,
+        /// |closing speed difference| / reference. Default 2e-3; > 0.
+        closing_speed_rel,
+        /// Least ISO/TS 18571 overall rating of every rated channel. Default 0.94; from
+        /// 0 to 1.
+        iso18571_min,
+        /// Under a `[contact]` law: |HIC15 and HIC36 difference| / reference. Default
+        /// 0.02; > 0.
+        hic_rel,
+        /// |peak head acceleration difference| / reference. Default 0.02; > 0.
+        peak_head_accel_rel,
+        /// s, |contact duration difference|. Default 1e-4; > 0.
+        contact_duration_s,
+        /// true or false: a candidate that does not cover the reference's span is a
+        /// note, not a failure. Default false.
+        allow_partial,
     }
 }
 
@@ -464,7 +404,10 @@ impl RawScenario {
         let mut copy = self.clone();
         Ok(match copy.slot(path)? {
             Slot::Leaf(leaf) => leaf.clone(),
-            Slot::Channel(map, channel) => map.get(&channel).cloned(),
+            Slot::Channel(map, channel) => map.get(&channel).map(|value| Leaf {
+                value: value.clone(),
+                span: None,
+            }),
         })
     }
 
@@ -474,7 +417,7 @@ impl RawScenario {
         match self.slot(path)? {
             Slot::Leaf(leaf) => *leaf = Some(value),
             Slot::Channel(map, channel) => {
-                map.insert(channel, value);
+                map.insert(channel, value.value);
             }
         }
         Ok(())
@@ -516,12 +459,19 @@ impl RawScenario {
                     .iter()
                     .any(|c| c.name() == *channel) =>
             {
-                let map = self
+                let max_abs = &mut self
                     .tolerance
                     .get_or_insert_with(RawTolerance::default)
-                    .max_abs
-                    .get_or_insert_with(BTreeMap::new);
-                Some(Slot::Channel(map, (*channel).to_owned()))
+                    .max_abs;
+                let leaf = max_abs.get_or_insert_with(|| Leaf {
+                    value: toml::Value::Table(toml::Table::new()),
+                    span: None,
+                });
+                // a max_abs that is no table is the validation's to refuse
+                match &mut leaf.value {
+                    toml::Value::Table(map) => Some(Slot::Channel(map, (*channel).to_owned())),
+                    _ => None,
+                }
             }
             ["tolerance", k] => of(&mut self.tolerance, k),
             _ => None,
@@ -533,7 +483,7 @@ impl RawScenario {
 /// Where a dotted path's value lives.
 enum Slot<'a> {
     Leaf(&'a mut Option<Leaf>),
-    Channel(&'a mut BTreeMap<String, Leaf>, String),
+    Channel(&'a mut toml::Table, String),
 }
 
 impl RawScenario {
