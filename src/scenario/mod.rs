@@ -950,6 +950,52 @@ mod tests {
         }
     }
 
+    /// Pins: a refused value was named by its key alone; now by its line
+    /// and column too, read from the raw struct's span.
+    #[test]
+    fn regress_a_refused_value_is_named_at_its_line_and_column() {
+        let text = BUILT_IN_PAPER.replace("mass_kg = 1026.68", "mass_kg =  -1.0");
+        let line = text.lines().position(|l| l.contains("-1.0")).unwrap() + 1;
+        let m = Scenario::parse(&text, Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.starts_with(&format!(
+                "s.toml:{line}:12: `vehicle.mass_kg` = -1.0: must be a finite number from 0.001 to 1e18"
+            )),
+            "{m}"
+        );
+        // a string where a number is wanted: the rule, not serde's words
+        let text = BUILT_IN_PAPER.replace("mass_kg = 1026.68", "mass_kg = \"heavy\"");
+        let m = Scenario::parse(&text, Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.starts_with(&format!(
+                "s.toml:{line}:11: `vehicle.mass_kg` = \"heavy\": must be a number"
+            )),
+            "{m}"
+        );
+        // a table given as a value, at its place
+        let text = "name = \"x\"\nvehicle = 5\n";
+        let m = Scenario::parse(text, Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.starts_with("s.toml:2:11: `vehicle` = 5: must be a table"),
+            "{m}"
+        );
+        // an unknown key names its table's keys
+        let text = BUILT_IN_PAPER.replace("mass_kg = 1026.68", "mass_kgg = 1026.68");
+        let m = Scenario::parse(&text, Path::new("s.toml"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            m.starts_with("s.toml: unknown key `vehicle.mass_kgg` (allowed here: mass_kg, front_stiffness_n_per_m, speed_m_per_s)"),
+            "{m}"
+        );
+    }
+
     #[test]
     fn built_in_scenario_is_the_papers_case() {
         let s = Scenario::built_in();

@@ -245,6 +245,51 @@ mod tests {
         assert!(allowed.contains("neck_stiffness_n_m_per_rad"), "{allowed}");
     }
 
+    /// Pins: each run's scenario was the base's TOML table edited, written
+    /// as text and parsed again; now the value is set on the base's raw
+    /// structs by its dotted path and validated once, with the same result
+    /// as the edited file read as any scenario.
+    #[test]
+    fn regress_sweep_sets_values_by_dotted_path_on_the_typed_model() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("paper.toml");
+        std::fs::write(&path, crate::scenario::BUILT_IN_PAPER).unwrap();
+        let base = Base::load(&path).unwrap();
+        let keys = [
+            "occupant.neck_stiffness_n_m_per_rad",
+            "initial.theta2_rad",
+            "engine.substeps",
+        ];
+        let targets: Vec<Target> = keys
+            .iter()
+            .map(|k| Target::resolve(k, &base.table).unwrap())
+            .collect();
+        let values = [412.5, 0.05, 2.0];
+        let varied = base.vary(&targets, &values).unwrap();
+        assert_eq!(varied.occupant.neck_stiffness_n_m_per_rad, 412.5);
+        assert_eq!(varied.initial.theta2_rad, 0.05);
+        assert_eq!(varied.engine.substeps, 2);
+        // the same scenario as the file with those values written by hand
+        let by_hand = crate::scenario::BUILT_IN_PAPER
+            .replace(
+                "neck_stiffness_n_m_per_rad = 200.0",
+                "neck_stiffness_n_m_per_rad = 412.5",
+            )
+            .replace("substeps = 4 ", "substeps = 2 ")
+            .replace(
+                "[environment]",
+                "[initial]\ntheta2_rad = 0.05\n\n[environment]",
+            );
+        let expected = Scenario::parse(&by_hand, &path).unwrap();
+        assert_eq!(varied, expected);
+        // a refused value names the base file, the key, the value and the rule
+        let e = base.vary(&targets[..1], &[-1.0]).unwrap_err().to_string();
+        assert!(
+            e.contains("paper.toml") && e.contains("`occupant.neck_stiffness_n_m_per_rad` = -1"),
+            "{e}"
+        );
+    }
+
     #[test]
     fn a_panel_shift_moves_every_point() {
         let base = paper();
