@@ -1,9 +1,14 @@
 //! Scenarios: what the user wrote (a TOML file) turned into validated,
 //! SI-unit values. Solvers only ever see a [`Scenario`].
 //!
-//! Every key, unit, default and rule is documented in `scenarios/README.md`;
-//! the tables allowed in a file are listed once below, next to the code that
-//! reads them.
+//! Reading is two steps: the text is deserialized into the raw structs of
+//! [`raw`] (serde, unknown keys denied, every value kept with its place in
+//! the file), then [`Scenario::from_raw`] checks every rule and resolves
+//! every default, naming the file, the value's line and column, the dotted
+//! key, the value and the rule. A sweep sets values on the raw structs by
+//! their dotted path and runs the same validation. Every key, unit, default
+//! and rule is written once, in [`raw`]'s doc comments, which [`keys`] turns
+//! into `docs/reference/scenario-keys.md`.
 
 mod error;
 pub mod keys;
