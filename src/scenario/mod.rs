@@ -499,83 +499,7 @@ impl Scenario {
             stop_at_contact: s.bool_or(field!(rs, stop_at_contact), false)?,
         };
 
-        let default_analytic = AnalyticSettings {
-            dt_s: DEFAULT_ANALYTIC_DT_S.min(t_end_s),
-            method: DEFAULT_ANALYTIC_METHOD,
-            rtol: DEFAULT_ANALYTIC_RTOL,
-            atol: DEFAULT_ANALYTIC_ATOL,
-        };
-        let ra = raw.analytic.clone().unwrap_or_default();
-        let a = root.sub("analytic");
-        let analytic = {
-            {
-                let named = match a.string(field!(ra, method))? {
-                    None => None,
-                    Some("rk4") => Some(AnalyticMethod::Rk4),
-                    Some("dop853") => Some(AnalyticMethod::Dop853),
-                    Some(_) => {
-                        return Err(a.invalid(field!(ra, method),
-                            "must be \"rk4\" (fixed step dt_s) or \"dop853\" (adaptive, tolerances rtol and atol)",
-                        ));
-                    }
-                };
-                let tolerance_key = [field!(ra, rtol), field!(ra, atol)]
-                    .into_iter()
-                    .find(|f| f.0.is_some());
-                // The method is resolved here, once, for every command: the
-                // one named, else the one the keys given belong to (RK4 for
-                // `dt_s`, DOP853 for `rtol` / `atol`), else the default.
-                // A key the method would ignore is refused, not silently dropped.
-                let method = match (named, ra.dt_s.is_some(), tolerance_key) {
-                    (Some(AnalyticMethod::Dop853), true, _) => {
-                        return Err(a.invalid(field!(ra, dt_s),
-                            "is RK4's fixed step, and method = \"dop853\" chooses its own steps: remove it and set rtol / atol instead, or use method = \"rk4\"",
-                        ));
-                    }
-                    (Some(AnalyticMethod::Rk4), _, Some(key)) => {
-                        return Err(a.invalid(
-                            key,
-                            "is a tolerance of method = \"dop853\", and the method here is \"rk4\": set method = \"dop853\" to use it, or remove it",
-                        ));
-                    }
-                    (None, true, Some(key)) => {
-                        return Err(a.invalid(
-                            key,
-                            "is a tolerance of method = \"dop853\", and `dt_s` beside it is RK4's fixed step: name the method (method = \"rk4\" with dt_s, or method = \"dop853\" with rtol / atol) and remove the other's keys",
-                        ));
-                    }
-                    (Some(m), _, _) => m,
-                    (None, true, None) => AnalyticMethod::Rk4,
-                    (None, false, Some(_)) => AnalyticMethod::Dop853,
-                    (None, false, None) => DEFAULT_ANALYTIC_METHOD,
-                };
-                let dt_s = a.number_or(
-                    field!(ra, dt_s),
-                    default_analytic.dt_s,
-                    Rule::Range(limits::STEP_S),
-                )?;
-                if dt_s > t_end_s {
-                    return Err(a.invalid(
-                        field!(ra, dt_s),
-                        format!("must not exceed simulation.t_end_s = {t_end_s}"),
-                    ));
-                }
-                AnalyticSettings {
-                    dt_s,
-                    method,
-                    rtol: a.number_or(
-                        field!(ra, rtol),
-                        DEFAULT_ANALYTIC_RTOL,
-                        Rule::Range(limits::RTOL),
-                    )?,
-                    atol: a.number_or(
-                        field!(ra, atol),
-                        DEFAULT_ANALYTIC_ATOL,
-                        Rule::Range(limits::ATOL),
-                    )?,
-                }
-            }
-        };
+        let analytic = analytic(&root, raw, t_end_s)?;
 
         let head = match &raw.head {
             None => None,
@@ -598,70 +522,7 @@ impl Scenario {
                 })
             }
         };
-        let mut panels: Vec<PanelSpec> = Vec::new();
-        let panel_tables = raw.panel.as_deref().unwrap_or_default();
-        if panel_tables.len() > limits::MAX_PANELS {
-            return Err(root.invalid_shown(
-                "panel",
-                reader::show(&toml::Value::Array(vec![
-                    toml::Value::Table(
-                        toml::Table::new()
-                    );
-                    panel_tables.len()
-                ])),
-                None,
-                format!(
-                    "{} panels: at most {} are allowed",
-                    panel_tables.len(),
-                    limits::MAX_PANELS
-                ),
-            ));
-        }
-        for (index, rp) in panel_tables.iter().enumerate() {
-            let p = root.sub(&format!("panel[{index}]"));
-            let name =
-                p.require_string(field!(rp, name), "the panel's name, unique in the scenario")?;
-            if !is_panel_name(name) {
-                return Err(p.invalid(field!(rp, name), PANEL_NAME_RULE));
-            }
-            if panels.iter().any(|q| q.name == name) {
-                return Err(p.invalid(
-                    field!(rp, name),
-                    "another panel has this name: names must be unique",
-                ));
-            }
-            let points_m = p.points(field!(rp, points_m))?;
-            if points_m.len() > limits::MAX_PANEL_POINTS {
-                return Err(p.invalid(
-                    field!(rp, points_m),
-                    format!(
-                        "panel {name:?} has {} points: at most {} are allowed",
-                        points_m.len(),
-                        limits::MAX_PANEL_POINTS
-                    ),
-                ));
-            }
-            let reach = limits::PANEL_COORDINATE_M;
-            if let Some((i, q)) = points_m
-                .iter()
-                .enumerate()
-                .find(|(_, q)| q[0].abs() > reach || q[1].abs() > reach)
-            {
-                return Err(p.invalid(field!(rp, points_m),
-                    format!(
-                        "panel {name:?}: point {i} [{}, {}] is more than {reach} m from the hip in x or y: panels sit in the car",
-                        q[0], q[1]
-                    ),
-                ));
-            }
-            if let Err(rule) = crate::model::contact::Panel::new(name, &points_m) {
-                return Err(p.invalid(field!(rp, points_m), format!("panel {name:?}: {rule}")));
-            }
-            panels.push(PanelSpec {
-                name: name.to_owned(),
-                points_m,
-            });
-        }
+        let panels = panels(&root, raw)?;
         if !panels.is_empty() && head.is_none() {
             return Err(ScenarioError::Missing {
                 file: file.to_owned(),
@@ -671,80 +532,7 @@ impl Scenario {
             });
         }
 
-        let tolerance = match &raw.tolerance {
-            None => Tolerances::default(),
-            Some(rt) => {
-                let t = root.sub("tolerance");
-                let names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
-                // Each entry overrides its own channel's bound; the defaults
-                // of the channels it does not name stay.
-                let mut max_abs = default_max_abs();
-                if let Some(leaf) = &rt.max_abs {
-                    let toml::Value::Table(rm) = &leaf.value else {
-                        return Err(t.invalid(field!(rt, max_abs), "must be a table"));
-                    };
-                    let m = t.sub("max_abs");
-                    if let Some(unknown) = rm.keys().find(|k| !names.contains(&k.as_str())) {
-                        return Err(ScenarioError::UnknownKey {
-                            file: file.to_owned(),
-                            key: format!("tolerance.max_abs.{unknown}"),
-                            allowed: names.join(", "),
-                        });
-                    }
-                    for channel in Channel::ALL {
-                        // an entry is placed at its table
-                        let entry = rm.get(channel.name()).map(|value| Leaf {
-                            value: value.clone(),
-                            span: leaf.span.clone(),
-                        });
-                        if let Some(v) =
-                            m.optional((entry.as_ref(), channel.name()), Rule::Positive)?
-                        {
-                            match max_abs.iter_mut().find(|(c, _)| c == channel.name()) {
-                                Some(entry) => entry.1 = v,
-                                None => max_abs.push((channel.name().to_owned(), v)),
-                            }
-                        }
-                    }
-                }
-                Tolerances {
-                    max_abs,
-                    max_rel_to_peak: t.number_or(
-                        field!(rt, max_rel_to_peak),
-                        DEFAULT_MAX_REL_TO_PEAK,
-                        Rule::Positive,
-                    )?,
-                    contact_time_s: t.number_or(
-                        field!(rt, contact_time_s),
-                        DEFAULT_CONTACT_TIME_S,
-                        Rule::Positive,
-                    )?,
-                    closing_speed_rel: t.number_or(
-                        field!(rt, closing_speed_rel),
-                        DEFAULT_CLOSING_SPEED_REL,
-                        Rule::Positive,
-                    )?,
-                    iso18571_min: t.number_in(
-                        field!(rt, iso18571_min),
-                        DEFAULT_ISO18571_MIN,
-                        0.0,
-                        1.0,
-                    )?,
-                    hic_rel: t.number_or(field!(rt, hic_rel), DEFAULT_HIC_REL, Rule::Positive)?,
-                    peak_head_accel_rel: t.number_or(
-                        field!(rt, peak_head_accel_rel),
-                        DEFAULT_PEAK_HEAD_ACCEL_REL,
-                        Rule::Positive,
-                    )?,
-                    contact_duration_s: t.number_or(
-                        field!(rt, contact_duration_s),
-                        DEFAULT_CONTACT_DURATION_S,
-                        Rule::Positive,
-                    )?,
-                    allow_partial: t.bool_or(field!(rt, allow_partial), false)?,
-                }
-            }
-        };
+        let tolerance = tolerance(&root, raw, file)?;
 
         let contact = match &raw.contact {
             None => None,
@@ -855,6 +643,244 @@ impl Scenario {
         };
         Ok(scenario)
     }
+}
+
+/// `[analytic]`: the method that runs, resolved once for every command, and
+/// its settings.
+fn analytic(
+    root: &Section<'_>,
+    raw: &RawScenario,
+    t_end_s: f64,
+) -> Result<AnalyticSettings, ScenarioError> {
+    let default_analytic = AnalyticSettings {
+        dt_s: DEFAULT_ANALYTIC_DT_S.min(t_end_s),
+        method: DEFAULT_ANALYTIC_METHOD,
+        rtol: DEFAULT_ANALYTIC_RTOL,
+        atol: DEFAULT_ANALYTIC_ATOL,
+    };
+    let ra = raw.analytic.clone().unwrap_or_default();
+    let a = root.sub("analytic");
+    let analytic = {
+        {
+            let named = match a.string(field!(ra, method))? {
+                None => None,
+                Some("rk4") => Some(AnalyticMethod::Rk4),
+                Some("dop853") => Some(AnalyticMethod::Dop853),
+                Some(_) => {
+                    return Err(a.invalid(field!(ra, method),
+                            "must be \"rk4\" (fixed step dt_s) or \"dop853\" (adaptive, tolerances rtol and atol)",
+                        ));
+                }
+            };
+            let tolerance_key = [field!(ra, rtol), field!(ra, atol)]
+                .into_iter()
+                .find(|f| f.0.is_some());
+            // The method is resolved here, once, for every command: the
+            // one named, else the one the keys given belong to (RK4 for
+            // `dt_s`, DOP853 for `rtol` / `atol`), else the default.
+            // A key the method would ignore is refused, not silently dropped.
+            let method = match (named, ra.dt_s.is_some(), tolerance_key) {
+                (Some(AnalyticMethod::Dop853), true, _) => {
+                    return Err(a.invalid(field!(ra, dt_s),
+                            "is RK4's fixed step, and method = \"dop853\" chooses its own steps: remove it and set rtol / atol instead, or use method = \"rk4\"",
+                        ));
+                }
+                (Some(AnalyticMethod::Rk4), _, Some(key)) => {
+                    return Err(a.invalid(
+                            key,
+                            "is a tolerance of method = \"dop853\", and the method here is \"rk4\": set method = \"dop853\" to use it, or remove it",
+                        ));
+                }
+                (None, true, Some(key)) => {
+                    return Err(a.invalid(
+                            key,
+                            "is a tolerance of method = \"dop853\", and `dt_s` beside it is RK4's fixed step: name the method (method = \"rk4\" with dt_s, or method = \"dop853\" with rtol / atol) and remove the other's keys",
+                        ));
+                }
+                (Some(m), _, _) => m,
+                (None, true, None) => AnalyticMethod::Rk4,
+                (None, false, Some(_)) => AnalyticMethod::Dop853,
+                (None, false, None) => DEFAULT_ANALYTIC_METHOD,
+            };
+            let dt_s = a.number_or(
+                field!(ra, dt_s),
+                default_analytic.dt_s,
+                Rule::Range(limits::STEP_S),
+            )?;
+            if dt_s > t_end_s {
+                return Err(a.invalid(
+                    field!(ra, dt_s),
+                    format!("must not exceed simulation.t_end_s = {t_end_s}"),
+                ));
+            }
+            AnalyticSettings {
+                dt_s,
+                method,
+                rtol: a.number_or(
+                    field!(ra, rtol),
+                    DEFAULT_ANALYTIC_RTOL,
+                    Rule::Range(limits::RTOL),
+                )?,
+                atol: a.number_or(
+                    field!(ra, atol),
+                    DEFAULT_ANALYTIC_ATOL,
+                    Rule::Range(limits::ATOL),
+                )?,
+            }
+        }
+    };
+    Ok(analytic)
+}
+
+/// `[[panel]]`: every panel, named uniquely, a convex polygon in the car.
+fn panels(root: &Section<'_>, raw: &RawScenario) -> Result<Vec<PanelSpec>, ScenarioError> {
+    let mut panels: Vec<PanelSpec> = Vec::new();
+    let panel_tables = raw.panel.as_deref().unwrap_or_default();
+    if panel_tables.len() > limits::MAX_PANELS {
+        return Err(root.invalid_shown(
+            "panel",
+            reader::show(&toml::Value::Array(vec![
+                toml::Value::Table(
+                    toml::Table::new()
+                );
+                panel_tables.len()
+            ])),
+            None,
+            format!(
+                "{} panels: at most {} are allowed",
+                panel_tables.len(),
+                limits::MAX_PANELS
+            ),
+        ));
+    }
+    for (index, rp) in panel_tables.iter().enumerate() {
+        let p = root.sub(&format!("panel[{index}]"));
+        let name =
+            p.require_string(field!(rp, name), "the panel's name, unique in the scenario")?;
+        if !is_panel_name(name) {
+            return Err(p.invalid(field!(rp, name), PANEL_NAME_RULE));
+        }
+        if panels.iter().any(|q| q.name == name) {
+            return Err(p.invalid(
+                field!(rp, name),
+                "another panel has this name: names must be unique",
+            ));
+        }
+        let points_m = p.points(field!(rp, points_m))?;
+        if points_m.len() > limits::MAX_PANEL_POINTS {
+            return Err(p.invalid(
+                field!(rp, points_m),
+                format!(
+                    "panel {name:?} has {} points: at most {} are allowed",
+                    points_m.len(),
+                    limits::MAX_PANEL_POINTS
+                ),
+            ));
+        }
+        let reach = limits::PANEL_COORDINATE_M;
+        if let Some((i, q)) = points_m
+            .iter()
+            .enumerate()
+            .find(|(_, q)| q[0].abs() > reach || q[1].abs() > reach)
+        {
+            return Err(p.invalid(field!(rp, points_m),
+                    format!(
+                        "panel {name:?}: point {i} [{}, {}] is more than {reach} m from the hip in x or y: panels sit in the car",
+                        q[0], q[1]
+                    ),
+                ));
+        }
+        if let Err(rule) = crate::model::contact::Panel::new(name, &points_m) {
+            return Err(p.invalid(field!(rp, points_m), format!("panel {name:?}: {rule}")));
+        }
+        panels.push(PanelSpec {
+            name: name.to_owned(),
+            points_m,
+        });
+    }
+    Ok(panels)
+}
+
+/// `[tolerance]`: what `occupant check` accepts, each bound at its default
+/// unless given.
+fn tolerance(
+    root: &Section<'_>,
+    raw: &RawScenario,
+    file: &Path,
+) -> Result<Tolerances, ScenarioError> {
+    let tolerance = match &raw.tolerance {
+        None => Tolerances::default(),
+        Some(rt) => {
+            let t = root.sub("tolerance");
+            let names: Vec<&str> = Channel::ALL.iter().map(|c| c.name()).collect();
+            // Each entry overrides its own channel's bound; the defaults
+            // of the channels it does not name stay.
+            let mut max_abs = default_max_abs();
+            if let Some(leaf) = &rt.max_abs {
+                let toml::Value::Table(rm) = &leaf.value else {
+                    return Err(t.invalid(field!(rt, max_abs), "must be a table"));
+                };
+                let m = t.sub("max_abs");
+                if let Some(unknown) = rm.keys().find(|k| !names.contains(&k.as_str())) {
+                    return Err(ScenarioError::UnknownKey {
+                        file: file.to_owned(),
+                        key: format!("tolerance.max_abs.{unknown}"),
+                        allowed: names.join(", "),
+                    });
+                }
+                for channel in Channel::ALL {
+                    // an entry is placed at its table
+                    let entry = rm.get(channel.name()).map(|value| Leaf {
+                        value: value.clone(),
+                        span: leaf.span.clone(),
+                    });
+                    if let Some(v) = m.optional((entry.as_ref(), channel.name()), Rule::Positive)? {
+                        match max_abs.iter_mut().find(|(c, _)| c == channel.name()) {
+                            Some(entry) => entry.1 = v,
+                            None => max_abs.push((channel.name().to_owned(), v)),
+                        }
+                    }
+                }
+            }
+            Tolerances {
+                max_abs,
+                max_rel_to_peak: t.number_or(
+                    field!(rt, max_rel_to_peak),
+                    DEFAULT_MAX_REL_TO_PEAK,
+                    Rule::Positive,
+                )?,
+                contact_time_s: t.number_or(
+                    field!(rt, contact_time_s),
+                    DEFAULT_CONTACT_TIME_S,
+                    Rule::Positive,
+                )?,
+                closing_speed_rel: t.number_or(
+                    field!(rt, closing_speed_rel),
+                    DEFAULT_CLOSING_SPEED_REL,
+                    Rule::Positive,
+                )?,
+                iso18571_min: t.number_in(
+                    field!(rt, iso18571_min),
+                    DEFAULT_ISO18571_MIN,
+                    0.0,
+                    1.0,
+                )?,
+                hic_rel: t.number_or(field!(rt, hic_rel), DEFAULT_HIC_REL, Rule::Positive)?,
+                peak_head_accel_rel: t.number_or(
+                    field!(rt, peak_head_accel_rel),
+                    DEFAULT_PEAK_HEAD_ACCEL_REL,
+                    Rule::Positive,
+                )?,
+                contact_duration_s: t.number_or(
+                    field!(rt, contact_duration_s),
+                    DEFAULT_CONTACT_DURATION_S,
+                    Rule::Positive,
+                )?,
+                allow_partial: t.bool_or(field!(rt, allow_partial), false)?,
+            }
+        }
+    };
+    Ok(tolerance)
 }
 
 /// The longest interval the solvers sample at when the head's impact is
