@@ -446,7 +446,7 @@ mod tests {
     use super::*;
 
     /// The one selection enum: each value names the solvers it runs, by the
-    /// names a sweep file's `solvers` and `run --solver` take.
+    /// names a sweep file's `solvers` and `run --solver` take (one enum for both).
     #[test]
     fn one_solver_selection_names_its_kinds() {
         for s in [Solvers::Analytic, Solvers::Engine, Solvers::Both] {
@@ -454,10 +454,6 @@ mod tests {
             let kinds = s.kinds();
             assert_eq!(kinds.contains(&SolverKind::Analytic), s.analytic(), "{s:?}");
             assert_eq!(kinds.contains(&SolverKind::Engine), s.engine(), "{s:?}");
-            // the sweep file's selection spells the same names
-            let file = crate::sweep::Solvers::named(s.name()).expect("a sweep file's name");
-            assert_eq!(file.name(), s.name());
-            assert_eq!((file.analytic(), file.engine()), (s.analytic(), s.engine()));
         }
         for kind in [SolverKind::Analytic, SolverKind::Engine] {
             assert_eq!(Solvers::only(kind).kinds(), &[kind]);

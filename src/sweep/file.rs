@@ -59,38 +59,8 @@ pub fn key_rule(key: &str) -> Result<(), String> {
     Ok(())
 }
 
-/// Which solvers every run uses.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Solvers {
-    Analytic,
-    Engine,
-    Both,
-}
-
-impl Solvers {
-    /// The solvers by their name in files.
-    pub fn named(name: &str) -> Option<Solvers> {
-        [Solvers::Analytic, Solvers::Engine, Solvers::Both]
-            .into_iter()
-            .find(|s| s.name() == name)
-    }
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Solvers::Analytic => "analytic",
-            Solvers::Engine => "engine",
-            Solvers::Both => "both",
-        }
-    }
-
-    pub fn analytic(self) -> bool {
-        self != Solvers::Engine
-    }
-
-    pub fn engine(self) -> bool {
-        self != Solvers::Analytic
-    }
-}
+/// Which solvers every run uses: the one selection enum of `run --solver`.
+pub use crate::solver::Solvers;
 
 /// How a parameter's values were given.
 #[derive(Clone, Debug, PartialEq)]

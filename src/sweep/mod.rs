@@ -305,7 +305,7 @@ pub fn outcome_of(scenario: &Scenario, solvers: Solvers) -> Outcome {
             // the engine judged by the one judge `run` and `check` use
             let judged = simulate::simulate(
                 scenario,
-                crate::solver::Solvers::Both,
+                Solvers::Both,
                 None,
                 Keep::Histories,
             )
