@@ -54,7 +54,7 @@ pub enum Command {
     /// Exit status: 0 success (whatever the verdict), 2 error (bad scenario,
     /// failed run, unwritable output, a folder another process is writing).
     Run {
-        /// Scenario file (TOML; keys in scenarios/README.md). Without it, the
+        /// Scenario file (TOML; keys in docs/reference/scenario-keys.md). Without it, the
         /// built-in paper scenario (scenarios/paper.toml) runs.
         scenario: Option<PathBuf>,
         /// Output directory; the run writes into DIR/<scenario name>/ (a

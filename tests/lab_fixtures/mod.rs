@@ -3,7 +3,7 @@
 //! own export does, for the reader's tests (issue 21).
 //!
 //! Regenerate with
-//! `cargo test --test main iso_mme::regenerate_lab_fixtures -- --ignored`;
+//! `cargo test --release --locked --test main iso_mme::regenerate_lab_fixtures -- --ignored`;
 //! `regress_lab_fixtures_are_what_the_generator_writes` checks the
 //! committed files are its output, byte for byte.
 //!
