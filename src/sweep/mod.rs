@@ -303,28 +303,23 @@ pub fn outcome_of(scenario: &Scenario, solvers: Solvers) -> Outcome {
         }),
         Solvers::Both => {
             // the engine judged by the one judge `run` and `check` use
-            let judged = simulate::simulate(
-                scenario,
-                Solvers::Both,
-                None,
-                Keep::Histories,
-            )
-            .map_err(|e| one_line(&e))
-            .and_then(|s| {
-                let verdict = simulate::judge(
-                    scenario,
-                    &scenario.file,
-                    &s.results,
-                    &s.histories[0],
-                    &s.histories[1],
-                )
-                .map_err(|e| one_line(&e))?;
-                Ok(Outcome::Ok {
-                    analytic: s.results.analytic,
-                    engine: s.results.engine,
-                    pass: Some(verdict.pass),
-                })
-            });
+            let judged = simulate::simulate(scenario, Solvers::Both, None, Keep::Histories)
+                .map_err(|e| one_line(&e))
+                .and_then(|s| {
+                    let verdict = simulate::judge(
+                        scenario,
+                        &scenario.file,
+                        &s.results,
+                        &s.histories[0],
+                        &s.histories[1],
+                    )
+                    .map_err(|e| one_line(&e))?;
+                    Ok(Outcome::Ok {
+                        analytic: s.results.analytic,
+                        engine: s.results.engine,
+                        pass: Some(verdict.pass),
+                    })
+                });
             return judged.unwrap_or_else(Outcome::Error);
         }
     };
