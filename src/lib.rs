@@ -4,7 +4,7 @@
 //! compared.
 //!
 //! The core, lowest layer first: [`history`] (typed channels, samples,
-//! streaming sinks) → [`injury`] (CFC, HIC) → [`io`] and [`output`] (the
+//! streaming sinks) → [`injury`] (CFC, HIC) → [`io`] (the
 //! file gate, whole writes, folders, locks) → [`scenario`] (validated
 //! input) → [`model`] (the one model description both solvers are built
 //! from) → [`solver`] (analytic and engine, with [`model::contact`]

@@ -1,6 +1,6 @@
 //! `occupant hic`: the injury figures of any time history (test data as
 //! much as our own outputs: a CSV read by the one history reader
-//! ([`crate::history::read_csv`]), or an ISO-MME dataset), and what it
+//! ([`crate::io::read_csv`]), or an ISO-MME dataset), and what it
 //! shares with `occupant filter` ([`super::filter`]): the error type, the
 //! sample-rate bounds and the checked J211 filter.
 //!

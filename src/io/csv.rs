@@ -6,7 +6,7 @@
 //! What a history must be:
 //! - at most [`MAX_CSV_BYTES`] bytes, text (no NUL byte);
 //! - a header of unique, non-empty column names without control
-//!   characters, one of them [`TIME_COLUMN`];
+//!   characters, one of them [`TIME_COLUMN`](crate::history::TIME_COLUMN);
 //! - every row as many fields as the header;
 //! - every field a finite number (no `nan`, no `inf`, nothing beyond
 //!   ±1.8e308 such as `1e400`), the times strictly increasing;
@@ -18,7 +18,7 @@
 //! The writers of our own histories are here too: [`CsvHistory`] (a
 //! solver's history, one row per output time) and [`PanelCsv`] (each
 //! panel's contact), both at round-trip float precision and renamed into
-//! place only when complete ([`super::atomic::AtomicFile`]).
+//! place only when complete ([`crate::io::AtomicFile`]).
 
 use super::atomic::AtomicFile;
 use crate::history::{Channel, HistorySink, OutputError, Sample, TIME_COLUMN, Unit, csv_header};

@@ -55,7 +55,7 @@ pub enum ScenarioError {
 /// 30 000-point panel must not echo a megabyte.
 pub const MAX_QUOTED_CHARS: usize = 200;
 
-/// `text`, cut to [`MAX_QUOTED_CHARS`] with the size of what was left out.
+/// `text`, cut to `MAX_QUOTED_CHARS` with the size of what was left out.
 pub fn quoted(text: &str) -> String {
     let total = text.chars().count();
     if total <= MAX_QUOTED_CHARS {

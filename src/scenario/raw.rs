@@ -1,13 +1,13 @@
 //! The scenario file as written: serde structs that deny unknown keys, one
 //! per table, each key a [`Leaf`] (its TOML value and its place in the
-//! file). [`super::validate`] turns a [`RawScenario`] into a [`super::Scenario`];
-//! a sweep sets a [`Leaf`] by its dotted path ([`RawScenario::leaf_mut`])
+//! file). [`super::Scenario::from_raw`] turns a [`RawScenario`] into a [`super::Scenario`];
+//! a sweep sets a [`Leaf`] by its dotted path ([`RawScenario::set`])
 //! and validates again, with no TOML text written or parsed.
 //!
 //! Each key is written once, here: its field (the name in the file), its
 //! doc comment (unit, default and rule), which `keys::reference_markdown`
 //! turns into `docs/reference/scenario-keys.md`, and its place in
-//! [`RawScenario::leaf_mut`]. A value's type is checked by the validation,
+//! [`RawScenario::set`]. A value's type is checked by the validation,
 //! which knows the rule to name (a string where a number is wanted is
 //! "`vehicle.mass_kg` = "heavy": must be a number", not a serde message).
 
