@@ -58,8 +58,8 @@ pub enum Command {
         /// built-in paper scenario (scenarios/paper.toml) runs.
         scenario: Option<PathBuf>,
         /// Output directory; the run writes into DIR/<scenario name>/ (a
-        /// folder `run` wrote before, or new or empty: see "Output folders"
-        /// in README.md).
+        /// folder `run` wrote before, or new or empty: see
+        /// docs/explanation/output-folders.md).
         #[arg(long, value_name = "DIR", default_value = "out")]
         out: PathBuf,
         /// Which solvers to run; `both` also compares them.
@@ -67,7 +67,7 @@ pub enum Command {
         solver: Solvers,
         /// Also write an ISO-MME 1.6 dataset per solver in
         /// DIR/<name>/iso-mme/<solver>/ (<name>.mme, Channel/<name>.chn,
-        /// Channel/<name>.001, …; channel codes in README.md).
+        /// Channel/<name>.001, …; channel codes in docs/reference/channels.md).
         #[arg(long)]
         iso_mme: bool,
     },
@@ -272,7 +272,7 @@ pub enum Command {
     /// when any run failed (its row says why; the rest still run), 2 when the
     /// sweep file is invalid.
     Sweep {
-        /// The sweep file (TOML; keys in README.md, "Parameter studies").
+        /// The sweep file (TOML; keys in docs/reference/sweep-file.md).
         sweep: PathBuf,
         /// Output directory; the sweep writes into DIR/<sweep name>/ (new,
         /// empty, or a sweep folder: one `sweep` or `merge` wrote).

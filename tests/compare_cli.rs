@@ -337,7 +337,7 @@ fn regress_a_fifo_that_never_ends_stops_at_the_bound() {
             let mut f = loop {
                 match std::fs::OpenOptions::new()
                     .write(true)
-                    .custom_flags(libc::O_NONBLOCK)
+                    .custom_flags(rustix::fs::OFlags::NONBLOCK.bits() as i32)
                     .open(&fifo)
                 {
                     Ok(f) => break f,

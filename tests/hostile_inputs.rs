@@ -1,13 +1,12 @@
 //! The hostile-input suite (issue 19; SECURITY.md): every case runs the
 //! built binary with a time bound (killed after `TIME_BOUND` → the test
-//! fails) and a memory bound (`RLIMIT_AS`, set in the child before it
+//! fails) and a memory bound (`RLIMIT_AS`, set by `prlimit` before it
 //! starts), and asserts exit 2, a message naming the file, line or key and
 //! the rule, and that nothing was written or deleted outside what the tool
 //! owns. Each test is named after the item of the issue it pins.
 #![cfg(unix)]
 
 use std::collections::BTreeMap;
-use std::os::unix::process::CommandExt as _;
 use std::path::{Path, PathBuf};
 use std::process::Output;
 use std::time::Duration;
@@ -33,26 +32,19 @@ fn occupant(cwd: &Path, args: &[&std::ffi::OsStr]) -> Output {
 
 /// [`occupant`] with environment variables set.
 fn occupant_with(cwd: &Path, args: &[&std::ffi::OsStr], env: &[(&str, &Path)]) -> Output {
-    let mut std_cmd = std::process::Command::new(assert_cmd::cargo::cargo_bin("occupant"));
+    // the memory bound by util-linux's prlimit, which sets RLIMIT_AS and
+    // execs the binary (its exit status is the binary's): no unsafe pre_exec
+    let mut std_cmd = std::process::Command::new("prlimit");
+    std_cmd
+        .arg(format!("--as={MEMORY_BOUND_BYTES}"))
+        .arg("--")
+        .arg(assert_cmd::cargo::cargo_bin("occupant"));
     std_cmd.envs(env.iter().map(|(k, v)| (*k, v.as_os_str())));
     std_cmd
         .args(args)
         .current_dir(cwd)
         .env_remove("GITHUB_STEP_SUMMARY")
         .env("CI", "1");
-    // SAFETY: only async-signal-safe calls (setrlimit) between fork and exec.
-    unsafe {
-        std_cmd.pre_exec(|| {
-            let limit = libc::rlimit {
-                rlim_cur: MEMORY_BOUND_BYTES as libc::rlim_t,
-                rlim_max: MEMORY_BOUND_BYTES as libc::rlim_t,
-            };
-            if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
-                return Err(std::io::Error::last_os_error());
-            }
-            Ok(())
-        });
-    }
     let mut cmd = assert_cmd::Command::from_std(std_cmd);
     cmd.timeout(TIME_BOUND);
     let output = cmd
@@ -175,9 +167,8 @@ fn copy_dir(from: &Path, to: &Path) {
 }
 
 fn mkfifo(path: &Path) {
-    let c = std::ffi::CString::new(path.as_os_str().as_encoded_bytes()).unwrap();
-    // SAFETY: a NUL-terminated path.
-    assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o600) }, 0, "mkfifo");
+    use rustix::fs::{CWD, FileType, Mode, mknodat};
+    mknodat(CWD, path, FileType::Fifo, Mode::from_raw_mode(0o600), 0).expect("mkfifo");
 }
 
 /// A symbolic link to itself: opening it loops.

@@ -1,7 +1,7 @@
 //! Hostile sweep files, sweep folders and parts, tried on the built binary
 //! (issue 19, the sweep items). Every case runs in a fresh temporary folder
 //! under a time bound (killed after [`TIME_BOUND`]) and a memory bound
-//! (`RLIMIT_AS` of [`MEMORY_BOUND`] set in `pre_exec`), and asserts exit 2,
+//! (`RLIMIT_AS` of [`MEMORY_BOUND`] set by `prlimit`, util-linux), and asserts exit 2,
 //! a message naming the file, row or key and the rule, and that nothing was
 //! written outside the sweep's own folder (and its lock beside it).
 
@@ -26,27 +26,18 @@ fn repo(path: &str) -> String {
 
 /// `exe args` in `dir` under the memory bound, not yet waited for.
 fn spawn(exe: &Path, dir: &Path, args: &[&str]) -> Child {
-    use std::os::unix::process::CommandExt as _;
-    let mut cmd = Command::new(exe);
-    cmd.args(args)
+    // the memory bound by util-linux's prlimit, which sets RLIMIT_AS and
+    // execs the binary (its exit status is the binary's): no unsafe pre_exec
+    let mut cmd = Command::new("prlimit");
+    cmd.arg(format!("--as={MEMORY_BOUND}"))
+        .arg("--")
+        .arg(exe)
+        .args(args)
         .current_dir(dir)
         .env("CI", "1")
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
-    // SAFETY: setrlimit is async-signal-safe; nothing else runs in the child.
-    unsafe {
-        cmd.pre_exec(|| {
-            let limit = libc::rlimit {
-                rlim_cur: MEMORY_BOUND as libc::rlim_t,
-                rlim_max: MEMORY_BOUND as libc::rlim_t,
-            };
-            if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
-                return Err(std::io::Error::last_os_error());
-            }
-            Ok(())
-        });
-    }
     cmd.spawn().expect("the binary starts")
 }
 

@@ -88,3 +88,46 @@ fn every_occupant_command_of_the_readme_runs() {
         );
     }
 }
+
+/// `docs/reference/commands.md` is the CLI's own help (written by
+/// `docs/reference/commands.sh`): every command's `--help`, as the binary
+/// prints it now, stands in it verbatim, so a changed option cannot leave
+/// the reference behind.
+#[test]
+fn regress_command_reference_is_the_binarys_help() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let reference = std::fs::read_to_string(root.join("docs/reference/commands.md")).unwrap();
+    let mut commands = vec![vec!["--help"]];
+    for c in ["run", "check", "compare", "hic", "filter", "sweep", "merge"] {
+        commands.push(vec![c, "--help"]);
+    }
+    for args in commands {
+        let out = Command::cargo_bin("occupant")
+            .unwrap()
+            .args(&args)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(0), "occupant {args:?}");
+        let help = String::from_utf8(out.stdout).unwrap();
+        assert!(
+            reference.contains(&format!("```text\n{help}```")),
+            "docs/reference/commands.md does not hold `occupant {}` as the binary prints it: \
+             run docs/reference/commands.sh target/release/occupant",
+            args.join(" ")
+        );
+    }
+}
+
+/// Every channel of the history CSVs is in the column reference.
+#[test]
+fn regress_channel_reference_names_every_channel() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let reference = std::fs::read_to_string(root.join("docs/reference/channels.md")).unwrap();
+    for c in occupant::history::Channel::ALL {
+        assert!(
+            reference.contains(&format!("`{}`", c.name())),
+            "docs/reference/channels.md does not name the column `{}`",
+            c.name()
+        );
+    }
+}

@@ -48,12 +48,12 @@ impl From<SweepError> for super::Error {
     fn from(e: SweepError) -> Self {
         match e {
             SweepError::Output(o) => super::Error::Output(o),
-            SweepError::Syntax {
+            SweepError::File(crate::scenario::ScenarioError::Syntax {
                 file,
                 line,
                 column,
                 message,
-            } => super::Error::Input {
+            }) => super::Error::Input {
                 path: std::path::PathBuf::from(format!("{}:{line}:{column}", file.display())),
                 message: format!("TOML syntax error: {message}"),
             },

@@ -3,12 +3,17 @@
 
 use std::path::PathBuf;
 
-/// A scenario that could not be read, parsed or validated.
+/// An input file (a scenario, or a sweep file) that could not be read,
+/// parsed or validated: the one set of shape and value errors both readers
+/// give.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    #[error("{file}: cannot read the scenario: {source}")]
+    /// The file cannot be read (`what` names it: "the scenario", "the
+    /// sweep file").
+    #[error("{file}: cannot read {what}: {source}")]
     Read {
         file: PathBuf,
+        what: &'static str,
         #[source]
         source: std::io::Error,
     },
@@ -49,6 +54,20 @@ pub enum ScenarioError {
         value: String,
         rule: String,
     },
+}
+
+impl ScenarioError {
+    /// The file the error is about.
+    pub fn file(&self) -> &std::path::Path {
+        match self {
+            ScenarioError::Read { file, .. }
+            | ScenarioError::Syntax { file, .. }
+            | ScenarioError::UnknownKey { file, .. }
+            | ScenarioError::Missing { file, .. }
+            | ScenarioError::Invalid { file, .. }
+            | ScenarioError::InvalidAt { file, .. } => file,
+        }
+    }
 }
 
 /// The most characters of a value or rule an error message quotes: a

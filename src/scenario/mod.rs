@@ -354,6 +354,7 @@ impl Scenario {
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let read_error = |source| ScenarioError::Read {
             file: path.to_owned(),
+            what: "the scenario",
             source,
         };
         // A regular file only (a FIFO or device is refused, not waited on),

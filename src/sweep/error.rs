@@ -9,50 +9,10 @@ use std::path::{Path, PathBuf};
 /// one of these: it is a row with `status = error`.
 #[derive(Debug, thiserror::Error)]
 pub enum SweepError {
-    #[error("{file}: cannot read the sweep file: {source}")]
-    Read {
-        file: PathBuf,
-        #[source]
-        source: std::io::Error,
-    },
-    #[error("{file}:{line}:{column}: TOML syntax error: {message}")]
-    Syntax {
-        file: PathBuf,
-        line: usize,
-        column: usize,
-        message: String,
-    },
-    #[error("{file}: unknown key `{key}` (allowed here: {allowed})")]
-    UnknownKey {
-        file: PathBuf,
-        key: String,
-        allowed: String,
-    },
-    #[error("{file}: missing required key `{key}` ({rule})")]
-    Missing {
-        file: PathBuf,
-        key: String,
-        rule: String,
-    },
-    /// A key of the sweep file itself with a value its rule refuses.
-    #[error("{file}: `{key}` = {value}: {rule}")]
-    Invalid {
-        file: PathBuf,
-        key: String,
-        value: String,
-        rule: String,
-    },
-    /// [`Invalid`](Self::Invalid) at the value's place in the file (a
-    /// table given as something else).
-    #[error("{file}:{line}:{column}: `{key}` = {value}: {rule}")]
-    InvalidAt {
-        file: PathBuf,
-        line: usize,
-        column: usize,
-        key: String,
-        value: String,
-        rule: String,
-    },
+    /// The sweep file cannot be read, or breaks a rule of its shape or a
+    /// key's value: the same errors, and messages, as a scenario file's.
+    #[error(transparent)]
+    File(ScenarioError),
     /// A `[[parameter]]` that breaks a rule of the sweep file.
     #[error("{file}: parameter[{index}] `{key}`: {rule}")]
     Parameter {
@@ -107,13 +67,8 @@ impl SweepError {
     /// The file or folder the error is about.
     pub fn path(&self) -> &Path {
         match self {
-            SweepError::Read { file, .. }
-            | SweepError::Syntax { file, .. }
-            | SweepError::UnknownKey { file, .. }
-            | SweepError::Missing { file, .. }
-            | SweepError::Invalid { file, .. }
-            | SweepError::InvalidAt { file, .. }
-            | SweepError::Parameter { file, .. }
+            SweepError::File(e) => e.file(),
+            SweepError::Parameter { file, .. }
             | SweepError::Base { file, .. }
             | SweepError::Value { file, .. }
             | SweepError::Combination { file, .. }

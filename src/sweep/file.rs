@@ -5,8 +5,8 @@
 
 use super::SweepError;
 use super::design::{Design, Range, Spacing, range_values};
-use crate::scenario::number;
 use crate::scenario::raw::{KeyTable, Leaf, ShapeError, leaf_table, parse_raw};
+use crate::scenario::{ScenarioError, number};
 use std::path::{Path, PathBuf};
 use toml::Value;
 
@@ -193,9 +193,12 @@ pub(crate) fn read_capped(path: &Path, cap: u64) -> Result<String, std::io::Erro
 impl SweepFile {
     /// Reads and checks a sweep file.
     pub fn load(path: &Path) -> Result<SweepFile, SweepError> {
-        let text = read_capped(path, MAX_SWEEP_BYTES).map_err(|source| SweepError::Read {
-            file: path.to_owned(),
-            source,
+        let text = read_capped(path, MAX_SWEEP_BYTES).map_err(|source| {
+            SweepError::File(ScenarioError::Read {
+                file: path.to_owned(),
+                what: "the sweep file",
+                source,
+            })
         })?;
         SweepFile::parse(&text, path)
     }
@@ -209,14 +212,14 @@ impl SweepFile {
                     line,
                     column,
                     message,
-                } => SweepError::Syntax {
+                } => SweepError::File(ScenarioError::Syntax {
                     file,
                     line,
                     column,
                     message,
-                },
+                }),
                 ShapeError::UnknownKey { key, allowed } => {
-                    SweepError::UnknownKey { file, key, allowed }
+                    SweepError::File(ScenarioError::UnknownKey { file, key, allowed })
                 }
                 ShapeError::Invalid {
                     line,
@@ -224,14 +227,14 @@ impl SweepFile {
                     key,
                     value,
                     rule,
-                } => SweepError::InvalidAt {
+                } => SweepError::File(ScenarioError::InvalidAt {
                     file,
                     line,
                     column,
                     key,
                     value,
                     rule,
-                },
+                }),
             }
         })?;
         Reader { file: path }.sweep(&raw)
@@ -244,12 +247,12 @@ struct Reader<'a> {
 
 impl Reader<'_> {
     fn invalid(&self, key: &str, value: &Value, rule: impl Into<String>) -> SweepError {
-        SweepError::Invalid {
+        SweepError::File(ScenarioError::Invalid {
             file: self.file.to_owned(),
             key: key.to_owned(),
             value: show(value),
             rule: rule.into(),
-        }
+        })
     }
 
     fn string<'t>(&self, leaf: &'t Option<Leaf>, key: &str) -> Result<Option<&'t str>, SweepError> {
@@ -266,10 +269,12 @@ impl Reader<'_> {
         key: &str,
         rule: &str,
     ) -> Result<&'t str, SweepError> {
-        self.string(leaf, key)?.ok_or_else(|| SweepError::Missing {
-            file: self.file.to_owned(),
-            key: key.to_owned(),
-            rule: rule.to_owned(),
+        self.string(leaf, key)?.ok_or_else(|| {
+            SweepError::File(ScenarioError::Missing {
+                file: self.file.to_owned(),
+                key: key.to_owned(),
+                rule: rule.to_owned(),
+            })
         })
     }
 
@@ -348,11 +353,11 @@ impl Reader<'_> {
         }
         let items = match &raw.parameter {
             None => {
-                return Err(SweepError::Missing {
+                return Err(SweepError::File(ScenarioError::Missing {
                     file: self.file.to_owned(),
                     key: "parameter".to_owned(),
                     rule: "at least one [[parameter]] table, each with a `key`".to_owned(),
-                });
+                }));
             }
             Some(items) => items,
         };
@@ -379,12 +384,14 @@ impl Reader<'_> {
             parameters.push(parameter);
         }
         let design = if lhs {
-            let samples = samples.ok_or_else(|| SweepError::Missing {
-                file: self.file.to_owned(),
-                key: "samples".to_owned(),
-                rule: format!(
-                    "design = \"latin_hypercube\" needs the number of runs, 1 to {MAX_RUNS}"
-                ),
+            let samples = samples.ok_or_else(|| {
+                SweepError::File(ScenarioError::Missing {
+                    file: self.file.to_owned(),
+                    key: "samples".to_owned(),
+                    rule: format!(
+                        "design = \"latin_hypercube\" needs the number of runs, 1 to {MAX_RUNS}"
+                    ),
+                })
             })?;
             let ranges = parameters
                 .iter()
@@ -419,14 +426,14 @@ impl Reader<'_> {
                 .filter(|n| *n <= MAX_RUNS);
             if runs.is_none() {
                 let counts: Vec<String> = values.iter().map(|v| v.len().to_string()).collect();
-                return Err(SweepError::Invalid {
+                return Err(SweepError::File(ScenarioError::Invalid {
                     file: self.file.to_owned(),
                     key: "parameter".to_owned(),
                     value: format!("{} values", counts.join(" × ")),
                     rule: format!(
                         "the grid would hold more than {MAX_RUNS} runs, the most a sweep may hold: use fewer steps, or design = \"latin_hypercube\""
                     ),
-                });
+                }));
             }
             Design::Grid { values }
         };

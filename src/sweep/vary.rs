@@ -30,6 +30,7 @@ impl Base {
         let text = super::file::read_capped(path, MAX_SCENARIO_BYTES).map_err(|source| {
             ScenarioError::Read {
                 file: path.to_owned(),
+                what: "the scenario",
                 source,
             }
         })?;
