@@ -5,7 +5,7 @@
 
 use super::SweepError;
 use super::design::{Design, Range, Spacing, range_values};
-use crate::scenario::raw::{KeyTable, Leaf, ShapeError, leaf_table, parse_raw};
+use crate::scenario::raw::{KeyTable, Leaf, leaf_table, parse_raw};
 use crate::scenario::{ScenarioError, number};
 use std::path::{Path, PathBuf};
 use toml::Value;
@@ -205,38 +205,9 @@ impl SweepFile {
 
     /// Parses and checks sweep text; `path` names it and anchors `base`.
     pub fn parse(text: &str, path: &Path) -> Result<SweepFile, SweepError> {
-        let raw: RawSweep = parse_raw(text, RawSweep::keys_of, "parameter").map_err(|e| {
-            let file = path.to_owned();
-            match e {
-                ShapeError::Syntax {
-                    line,
-                    column,
-                    message,
-                } => SweepError::File(ScenarioError::Syntax {
-                    file,
-                    line,
-                    column,
-                    message,
-                }),
-                ShapeError::UnknownKey { key, allowed } => {
-                    SweepError::File(ScenarioError::UnknownKey { file, key, allowed })
-                }
-                ShapeError::Invalid {
-                    line,
-                    column,
-                    key,
-                    value,
-                    rule,
-                } => SweepError::File(ScenarioError::InvalidAt {
-                    file,
-                    line,
-                    column,
-                    key,
-                    value,
-                    rule,
-                }),
-            }
-        })?;
+        // the same shape errors, and messages, as a scenario file's
+        let raw: RawSweep = parse_raw(text, RawSweep::keys_of, "parameter")
+            .map_err(|e| SweepError::File(e.of_scenario(path)))?;
         Reader { file: path }.sweep(&raw)
     }
 }
