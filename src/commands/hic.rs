@@ -324,6 +324,8 @@ pub struct HicJson<'a> {
 }
 
 impl HicReport {
+    /// The report as the JSON the `hic` command writes: the figures, the channels
+    /// read and whether they were computed from the axes or a resultant.
     pub fn json(&self) -> HicJson<'_> {
         HicJson {
             figures: &self.figures,

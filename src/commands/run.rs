@@ -19,7 +19,9 @@ use std::path::{Path, PathBuf};
 
 /// File names inside `<out>/<name>/`.
 pub const SUMMARY_FILE: &str = "summary.json";
+/// The comparison of the two solvers' histories, one row per channel.
 pub const COMPARISON_FILE: &str = "comparison.csv";
+/// The SVG figure of the occupant's poses over the run.
 pub const POSES_FILE: &str = "poses.svg";
 
 /// The folder of the ISO-MME datasets inside `<out>/<name>/`: one per

@@ -70,6 +70,8 @@ impl Grade {
         }
     }
 
+    /// The grade's name as written in the reports: `excellent`, `good`, `fair`
+    /// or `poor`.
     pub fn name(self) -> &'static str {
         match self {
             Grade::Excellent => "excellent",

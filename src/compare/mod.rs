@@ -76,6 +76,8 @@ impl SeriesComparison {
         self.samples += 1;
     }
 
+    /// The comparison of one channel, named `channel` with unit `unit`: the largest
+    /// absolute difference and when, the RMS difference and the peaks.
     pub fn result(&self, channel: &str, unit: &str) -> ChannelComparison {
         let peak = self.ref_peak.0.abs();
         ChannelComparison {
@@ -114,6 +116,7 @@ impl Default for ComparisonAccumulator {
 }
 
 impl ComparisonAccumulator {
+    /// An accumulator with nothing pushed yet, one series per channel.
     pub fn new() -> Self {
         ComparisonAccumulator {
             channels: [SeriesComparison::default(); Channel::ALL.len()],
@@ -214,6 +217,9 @@ pub struct ContactComparison {
 }
 
 impl ContactComparison {
+    /// Compares the candidate's first head–panel contact with the reference's:
+    /// the same panel or not, and the differences in time \[s\] and closing
+    /// speed \[m/s\] (candidate − reference).
     pub fn new(reference: &ContactEvent, candidate: &ContactEvent) -> ContactComparison {
         let dv = candidate.closing_speed_m_per_s - reference.closing_speed_m_per_s;
         ContactComparison {
@@ -246,6 +252,8 @@ fn rel(candidate: f64, reference: f64) -> f64 {
 }
 
 impl InjuryComparison {
+    /// Compares the candidate's head-injury figures with the reference's, as
+    /// relative differences (candidate − reference) / reference.
     pub fn new(reference: &InjuryFigures, candidate: &InjuryFigures) -> InjuryComparison {
         let (r, c) = (&reference.head, &candidate.head);
         InjuryComparison {

@@ -290,6 +290,9 @@ pub struct CaseVerdict {
 }
 
 impl CaseVerdict {
+    /// The verdict of one case (scenario `name` read from `source`): the
+    /// candidate solver against the reference by their channel and contact
+    /// verdicts; it passes when every one of them does.
     pub fn new(
         name: &str,
         source: &str,

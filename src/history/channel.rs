@@ -113,6 +113,7 @@ impl Channel {
         !matches!(self, Channel::Energy)
     }
 
+    /// The channel of that column name (as in the CSV header, e.g. `x1_m`), if any.
     pub fn from_name(name: &str) -> Option<Channel> {
         Channel::ALL.into_iter().find(|c| c.name() == name)
     }

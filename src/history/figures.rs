@@ -125,10 +125,12 @@ pub struct FigureAccumulator {
 const ROOT_TOL_S: f64 = 1e-12;
 
 impl FigureAccumulator {
+    /// An accumulator with no sample pushed yet.
     pub fn new() -> Self {
         Self::default()
     }
 
+    /// Takes the next sample, in time order.
     pub fn push(&mut self, s: &Sample) {
         let (v0, e0) = *self.first.get_or_insert((s.state.v1_m_per_s, s.energy_j));
         let latest = Latest::of(s);

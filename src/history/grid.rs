@@ -21,6 +21,8 @@ pub struct OutputGrid {
 const ON_GRID: f64 = 1e-9;
 
 impl OutputGrid {
+    /// The output times 0, interval, 2·interval, … up to `t_end_s` \[s\]; the last
+    /// interval is shorter when `t_end_s` is not a whole multiple of `interval_s`.
     pub fn new(t_end_s: f64, interval_s: f64) -> OutputGrid {
         let ratio = t_end_s / interval_s;
         let nearest = ratio.round();
@@ -51,6 +53,7 @@ impl OutputGrid {
         OutputGrid::new(self.t_end_s, self.interval_s / parts as f64)
     }
 
+    /// The output interval \[s\] (scenario key `output_interval_s`).
     pub fn interval_s(&self) -> f64 {
         self.interval_s
     }
@@ -60,6 +63,7 @@ impl OutputGrid {
         (self.whole + 1 + u64::from(self.partial_end)) as usize
     }
 
+    /// Always false: the grid holds t = 0 at least.
     pub fn is_empty(&self) -> bool {
         false
     }
@@ -75,10 +79,12 @@ impl OutputGrid {
         }
     }
 
+    /// The output times in order, t = 0 first and `t_end` last \[s\].
     pub fn times(&self) -> impl Iterator<Item = f64> + '_ {
         (0..self.len()).map(|k| self.time(k))
     }
 
+    /// The last output time, the end of the run \[s\].
     pub fn t_end_s(&self) -> f64 {
         self.t_end_s
     }

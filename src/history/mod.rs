@@ -45,6 +45,7 @@ impl OutputError {
 
 /// Something that consumes the samples of a run in time order.
 pub trait HistorySink {
+    /// Takes the next sample (later than the last one recorded).
     fn record(&mut self, sample: &Sample) -> Result<(), OutputError>;
 }
 

@@ -44,6 +44,7 @@ impl Sample {
         self.energy_j + self.damped_j - self.pulse_work_j
     }
 
+    /// The sample's value of a channel, in the channel's SI unit.
     pub fn value(&self, channel: Channel) -> f64 {
         let (s, a) = (&self.state, &self.accelerations);
         match channel {

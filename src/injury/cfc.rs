@@ -25,8 +25,10 @@ pub enum Cfc {
 }
 
 impl Cfc {
+    /// Every channel frequency class, highest first.
     pub const ALL: [Cfc; 4] = [Cfc::Cfc1000, Cfc::Cfc600, Cfc::Cfc180, Cfc::Cfc60];
 
+    /// The class number as SAE J211 names it: 1000, 600, 180 or 60 \[Hz\].
     pub fn class(self) -> f64 {
         match self {
             Cfc::Cfc1000 => 1000.0,
@@ -36,6 +38,7 @@ impl Cfc {
         }
     }
 
+    /// The class of that number as written (`"1000"`, `"600"`, `"180"`, `"60"`), if any.
     pub fn from_class(class: &str) -> Option<Cfc> {
         Cfc::ALL
             .into_iter()

@@ -228,6 +228,9 @@ pub struct HeadFigures {
 }
 
 impl HeadFigures {
+    /// The head figures of the resultant head acceleration `a_g` \[g\] sampled
+    /// every `dt_s` from `t0_s` \[s\]: HIC15, HIC36 with their windows, the 3 ms
+    /// clip and the peak.
     pub fn of(t0_s: f64, dt_s: f64, a_g: &[f64]) -> HeadFigures {
         let [h15, h36] = hics(t0_s, dt_s, a_g, [0.015, 0.036]);
         HeadFigures {

@@ -10,6 +10,7 @@ use serde::Serialize;
 
 /// FMVSS 208 head limits.
 pub const HIC15_LIMIT: f64 = 700.0;
+/// The FMVSS 208 limit on HIC36.
 pub const HIC36_LIMIT: f64 = 1000.0;
 
 /// The head-impact figures of one solver's run.
@@ -74,6 +75,8 @@ pub struct InjuryAccumulator {
 }
 
 impl InjuryAccumulator {
+    /// Takes the next sample, in time order: its time, the head acceleration's
+    /// axes (in g) and the contact force and penetration.
     pub fn push(&mut self, s: &Sample) {
         self.times.push(s.t_s);
         self.ax_g.push(s.head_accel_m_per_s2[0] / G);

@@ -218,6 +218,8 @@ impl Dynamics {
             + c.b3 * s.theta3_rad.cos() * s.omega3_rad_per_s
     }
 
+    /// The accelerations at state `s` with the generalized forces `q_extra` added
+    /// to the right-hand side F (on x1 \[N\], θ2 and θ3 \[N·m\]), e.g. a contact's.
     #[inline]
     pub fn accelerations_with(&self, s: &State, q_extra: [f64; 3]) -> Accelerations {
         let (a, mut f) = self.mass_matrix_and_forces(s);

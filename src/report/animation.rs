@@ -30,12 +30,15 @@ pub struct Frame {
     pub head_top_m: [f64; 2],
 }
 
+/// A panel as drawn: its name and its outline's points in body 1's frame \[m\].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PanelShape {
     pub name: String,
     pub points_m: Vec<[f64; 2]>,
 }
 
+/// A head–panel contact as marked on the animation: the panel, when \[s\] and
+/// where in body 1's frame \[m\].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactMark {
     pub panel: String,
@@ -89,6 +92,8 @@ fn frames(model: &Model, history: &[Sample]) -> Vec<Frame> {
 }
 
 impl Animation {
+    /// The animation of a run: the model's geometry, each solver's poses at its
+    /// samples and the first contacts (analytic, engine).
     pub fn new(
         model: &Model,
         analytic: &[Sample],
@@ -126,10 +131,13 @@ impl Animation {
         }
     }
 
+    /// The animation as one line of JSON, newline-terminated.
     pub fn to_json(&self) -> String {
         serde_json::to_string(self).expect("animation serializes") + "\n"
     }
 
+    /// Reads an animation written by [`Animation::to_json`]; the error is the
+    /// parser's message.
     pub fn from_json(text: &str) -> Result<Animation, String> {
         serde_json::from_str(text).map_err(|e| e.to_string())
     }

@@ -51,6 +51,8 @@ pub struct SolverSummary {
 }
 
 impl SolverSummary {
+    /// The summary of the analytic solver's run under `scenario`: its method,
+    /// step or tolerances, and its result.
     pub fn analytic(scenario: &Scenario, result: SolverResult) -> SolverSummary {
         let a = &scenario.analytic;
         let dop853 = a.method() == AnalyticMethod::Dop853;
@@ -69,6 +71,7 @@ impl SolverSummary {
         }
     }
 
+    /// The summary of the engine's run under `scenario`: its step and its result.
     pub fn engine(scenario: &Scenario, result: SolverResult) -> SolverSummary {
         SolverSummary {
             method: None,
@@ -106,8 +109,11 @@ pub const RUNS_THROUGH: &str = "not modelled: no contact force; the histories ru
 /// ran.
 pub const RESOLVED: &str =
     "resolved by the [contact] law: the head is pushed back by the panel, in both solvers";
+/// What `after_contact` says under a `[contact]` law when only the analytic
+/// solver ran.
 pub const RESOLVED_ANALYTIC: &str =
     "resolved by the [contact] law: the head is pushed back by the panel (analytic solver)";
+/// What `after_contact` says under a `[contact]` law when only the engine ran.
 pub const RESOLVED_ENGINE: &str =
     "resolved by the [contact] law: the head is pushed back by the panel (engine)";
 /// What `after_contact` says when the runs stop at the contact.
@@ -175,6 +181,8 @@ pub fn richardson_warning(stop: &crate::solver::RichardsonStop) -> String {
 }
 
 impl PulseSummary {
+    /// The summary of a `[pulse]`: its shape, peak deceleration \[m/s²\], duration
+    /// \[s\] and Δv \[m/s\].
     pub fn of(pulse: &crate::model::Pulse) -> PulseSummary {
         PulseSummary {
             shape: pulse.shape.name(),
@@ -219,6 +227,8 @@ pub struct RunSummary {
 }
 
 impl RunSummary {
+    /// The summary of one run of `scenario` read from `source`, with the solvers
+    /// that ran and their comparison.
     pub fn new(
         scenario: &Scenario,
         source: &Path,
@@ -276,6 +286,7 @@ impl RunSummary {
         }
     }
 
+    /// The summary as pretty-printed JSON (`summary.json`), newline-terminated.
     pub fn to_json(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).expect("summary serializes");
         s.push('\n');
@@ -300,6 +311,8 @@ impl ScenarioFile {
         Some(ScenarioFile::of(source)).filter(|f| f.sha256.is_some())
     }
 
+    /// The scenario file as the summary names it: its path and the SHA-256 of
+    /// its bytes (the built-in paper scenario has no path).
     pub fn of(source: &Path) -> ScenarioFile {
         if source == Path::new(crate::scenario::BUILT_IN_NAME) {
             return ScenarioFile {

@@ -163,6 +163,7 @@ pub const DEFAULT_ISO18571_MIN: f64 = 0.94;
 /// Default `[tolerance] hic_rel` and `peak_head_accel_rel`: 2 % (measured
 /// 2e-4 and 1e-4 on the impact scenarios at the default steps).
 pub const DEFAULT_HIC_REL: f64 = 0.02;
+/// Default `[tolerance] peak_head_accel_rel`: 2 %.
 pub const DEFAULT_PEAK_HEAD_ACCEL_REL: f64 = 0.02;
 /// Default `[tolerance] contact_duration_s`: 0.1 ms (measured 3e-6 s).
 pub const DEFAULT_CONTACT_DURATION_S: f64 = 1e-4;

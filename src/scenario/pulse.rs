@@ -28,6 +28,7 @@ pub enum PulseShape {
 }
 
 impl PulseShape {
+    /// The shape's name as written in the `[pulse]` table's `shape` key.
     pub fn name(&self) -> &'static str {
         match self {
             PulseShape::HalfSine { .. } => "half_sine",

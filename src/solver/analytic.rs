@@ -350,6 +350,7 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
         self
     }
 
+    /// The state at the integrator's current time.
     pub fn state(&self) -> State {
         state_of(self.integrator.y())
     }

@@ -191,6 +191,7 @@ pub struct Dop853<const N: usize> {
 }
 
 impl<const N: usize> Dop853<N> {
+    /// An integrator starting at (t0, y0) with these settings.
     pub fn new(t0: f64, y0: [f64; N], settings: Dop853Settings) -> Self {
         Dop853 {
             settings,
@@ -207,6 +208,7 @@ impl<const N: usize> Dop853<N> {
         }
     }
 
+    /// The settings it runs with.
     pub fn settings(&self) -> &Dop853Settings {
         &self.settings
     }

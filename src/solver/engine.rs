@@ -1274,6 +1274,8 @@ struct Parted {
 }
 
 impl<'m> EngineSolver<'m> {
+    /// The engine solver of `model` with these settings, sampling on `grid`; with
+    /// `stop_at_contact` it stops at the head's first contact with a panel.
     pub fn new(
         model: &'m Model,
         settings: &EngineSettings,

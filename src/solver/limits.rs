@@ -418,6 +418,7 @@ pub struct ContactSpring {
 }
 
 impl ContactSpring {
+    /// The contact law as a spring on `mass_kg` \[kg\] at penetration `delta_m` \[m\].
     pub fn of(law: &ContactLaw, mass_kg: f64, delta_m: f64) -> ContactSpring {
         let k = if law.exponent == 1.0 {
             law.stiffness_n_per_m

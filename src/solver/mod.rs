@@ -275,6 +275,7 @@ pub enum SolveError {
 
 /// A time-stepping solver of the occupant model.
 pub trait Solver {
+    /// Which solver this is.
     fn kind(&self) -> SolverKind;
 
     /// Advances to `t_s` (not earlier than the last time asked for) and
@@ -327,6 +328,8 @@ pub struct EnergyRecord {
 }
 
 impl EnergyRecord {
+    /// A record of one sample: balance `balance_j` \[J\] and penetration
+    /// `penetration_m` \[m\] at `t_s` \[s\].
     pub fn new(t_s: f64, balance_j: f64, penetration_m: f64) -> EnergyRecord {
         EnergyRecord {
             lowest: (balance_j, t_s),

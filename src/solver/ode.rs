@@ -5,6 +5,7 @@
 
 /// A first-order ODE system y' = f(t, y).
 pub trait OdeSystem<const N: usize> {
+    /// f(t, y): the derivative of the state at time t.
     fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N];
 
     /// The longest step a fixed-step integrator may take from (t, y) and
@@ -135,7 +136,9 @@ pub(crate) fn bracketed_root(
 /// integrator's own trajectory; with [`AtEvent::Stop`] the point becomes
 /// the event and the next step starts there afresh (the system may change).
 pub trait Integrator<const N: usize> {
+    /// The current time.
     fn t(&self) -> f64;
+    /// The current state.
     fn y(&self) -> &[f64; N];
     /// f(t, y) at the current point (computed at most once).
     fn derivative<S: OdeSystem<N>>(&mut self, system: &S) -> [f64; N];
@@ -143,6 +146,8 @@ pub trait Integrator<const N: usize> {
     /// there (a jump of a prescribed input), so the next step evaluates it
     /// afresh on the new side.
     fn forget_derivative(&mut self);
+    /// Advances to `t1`, taking steps no longer than `horizon`; with an `event`
+    /// g(t, y), stops instead where g changes sign on the way.
     fn advance_watching<S: OdeSystem<N>, G: Fn(f64, &[f64; N]) -> f64>(
         &mut self,
         system: &S,
@@ -221,6 +226,8 @@ pub struct Rk4<const N: usize> {
 pub const MAX_SUBSTEPS: u64 = 1 << 16;
 
 impl<const N: usize> Rk4<N> {
+    /// An RK4 integrator starting at (t0, y0), whose steps are no longer than
+    /// `max_step`.
     pub fn new(t0: f64, y0: [f64; N], max_step: f64) -> Self {
         Rk4 {
             t: t0,
@@ -231,10 +238,12 @@ impl<const N: usize> Rk4<N> {
         }
     }
 
+    /// The current time.
     pub fn t(&self) -> f64 {
         self.t
     }
 
+    /// The current state.
     pub fn y(&self) -> &[f64; N] {
         &self.y
     }

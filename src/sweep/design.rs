@@ -31,6 +31,7 @@ pub enum Spacing {
 }
 
 impl Spacing {
+    /// The spacing's name as written in the sweep file: `linear` or `log`.
     pub fn name(self) -> &'static str {
         match self {
             Spacing::Linear => "linear",
@@ -102,10 +103,12 @@ impl Design {
         }
     }
 
+    /// Whether the design holds no run.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
+    /// The number of parameters the design varies.
     pub fn parameters(&self) -> usize {
         match self {
             Design::Grid { values } => values.len(),

@@ -30,6 +30,7 @@ pub struct MergeOutcome {
 }
 
 impl MergeOutcome {
+    /// Whether every merged run ended `ok` (no row has status `error`).
     pub fn all_ok(&self) -> bool {
         self.summary.error == 0
     }

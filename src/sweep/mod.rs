@@ -39,7 +39,9 @@ use vary::{Base, Target};
 
 /// File names inside `<out>/<name>/`.
 pub const RUNS_FILE: &str = "runs.csv";
+/// The sweep's summary (counts of runs by status, and the figures' spread).
 pub const SUMMARY_FILE: &str = "summary.json";
+/// The sweep's HTML report.
 pub const REPORT_FILE: &str = "report.html";
 /// The report's SVG figures, one folder.
 pub const FIGURES_DIR: &str = "figures";
@@ -80,6 +82,7 @@ impl Shard {
         self.index - 1 + position * self.count
     }
 
+    /// Whether this shard is the whole sweep (one shard of one).
     pub fn is_whole(self) -> bool {
         self.count == 1
     }
@@ -200,6 +203,7 @@ impl Sweep {
         self.file.design.len()
     }
 
+    /// Whether the design holds no run.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }

@@ -36,6 +36,7 @@ pub enum Cell<'a> {
 }
 
 impl Figure {
+    /// Every figure, in the column order of `runs.csv`.
     pub const ALL: [Figure; 13] = [
         Figure::MaxX1,
         Figure::TV1Zero,
@@ -52,6 +53,7 @@ impl Figure {
         Figure::PeakHeadG,
     ];
 
+    /// The figure's column name in `runs.csv`, with its unit (e.g. `max_x1_m`).
     pub const fn name(self) -> &'static str {
         match self {
             Figure::MaxX1 => "max_x1_m",
@@ -101,11 +103,18 @@ impl Figure {
 
 /// The prefix of the engine's figures.
 pub const ENGINE_PREFIX: &str = "engine_";
+/// The column of the run's number.
 pub const RUN_COLUMN: &str = "run";
+/// The column of the run's status, `ok` or `error`.
 pub const STATUS_COLUMN: &str = "status";
+/// The column of the error message (empty for `ok`).
 pub const MESSAGE_COLUMN: &str = "message";
+/// The column saying whether the engine passed the `[tolerance]` against the
+/// analytic solver.
 pub const PASS_COLUMN: &str = "pass";
+/// The status of a run that completed.
 pub const OK: &str = "ok";
+/// The status of a run that failed.
 pub const ERROR: &str = "error";
 
 /// The columns of `runs.csv`: `run`, one per parameter (its key), `status`,
@@ -244,6 +253,8 @@ pub struct RowReader {
 }
 
 impl RowReader {
+    /// Opens a `runs.csv` to read back its rows, skipping a last line cut short
+    /// (a sweep that was stopped; its length is kept in `cut`).
     pub fn open(path: &std::path::Path) -> std::io::Result<RowReader> {
         use std::io::{Read as _, Seek as _, SeekFrom};
         let mut file = crate::io::open_regular(path)?;

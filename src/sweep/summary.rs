@@ -157,6 +157,7 @@ impl SweepSummary {
         }
     }
 
+    /// The summary as pretty-printed JSON (`summary.json`), newline-terminated.
     pub fn to_json(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).expect("summary serializes");
         s.push('\n');
