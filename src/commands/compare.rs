@@ -34,12 +34,16 @@ pub const CASE: &str = "compare";
 /// Why two files cannot be compared.
 #[derive(Debug, thiserror::Error)]
 pub enum CompareError {
+    /// A CSV history cannot be read.
     #[error(transparent)]
     Csv(#[from] CsvError),
+    /// A history file (CSV or ISO-MME dataset) cannot be read.
     #[error(transparent)]
     Read(#[from] ReadError),
+    /// The output cannot be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// A paired channel is in a unit of another dimension than the reference's.
     #[error(
         "{}: channel `{candidate_channel}` is in {candidate_unit}, the reference's `{reference_channel}` in {reference_unit}: they do not measure the same thing",
         candidate.display()
@@ -51,6 +55,7 @@ pub enum CompareError {
         reference_unit: String,
         candidate_unit: String,
     },
+    /// A channel's unit is unknown and differs from the other file's.
     #[error(
         "{}: channel `{channel}`: unit {unit:?} is not one the reader knows ({}), and the other file's channel is in {other:?}: the values cannot be brought to one unit",
         file.display(), iso_mme::KNOWN_UNITS
@@ -61,6 +66,7 @@ pub enum CompareError {
         unit: String,
         other: String,
     },
+    /// A `--max-abs` bound's unit does not fit its channel.
     #[error("--max-abs {name}={value}{unit}: {why}")]
     MaxAbsUnit {
         name: String,
@@ -68,28 +74,35 @@ pub enum CompareError {
         unit: &'static str,
         why: String,
     },
+    /// An ISO-MME dataset cannot be read.
     #[error(transparent)]
     Mme(#[from] crate::io::MmeError),
+    /// The candidate's time span cannot be compared with the reference's.
     #[error("{}: {source}", candidate.display())]
     Coverage {
         candidate: PathBuf,
         #[source]
         source: CoverageError,
     },
+    /// The ISO/TS 18571 rating cannot be computed.
     #[error("{}: {source}", candidate.display())]
     Rating {
         candidate: PathBuf,
         #[source]
         source: RatingError,
     },
+    /// A `--channel` is given twice.
     #[error("--channel {0} is given twice: name each channel once")]
     RepeatedChannel(String),
+    /// A `--max-abs` channel is given twice.
     #[error("--max-abs {0}=… is given twice: give each channel one bound")]
     RepeatedMaxAbs(String),
+    /// A `--max-abs` names a channel that is not compared.
     #[error(
         "--max-abs {name}=…: `{name}` is not a compared channel (compared: {compared}): name a compared channel, or add --channel {name}"
     )]
     MaxAbsNotCompared { name: String, compared: String },
+    /// The two files share no channel name.
     #[error(
         "{}: no channel in common with the reference {} (reference: {reference_names}; candidate: {candidate_names})",
         candidate.display(), reference.display()
@@ -100,6 +113,7 @@ pub enum CompareError {
         reference_names: String,
         candidate_names: String,
     },
+    /// A channel's values overflow when resampled or subtracted.
     #[error(
         "{}: column `{channel}`: values up to {largest:e} overflow when resampled or subtracted from the reference's: rescale the channel",
         candidate.display()
@@ -109,6 +123,7 @@ pub enum CompareError {
         channel: String,
         largest: f64,
     },
+    /// The comparison's figure cannot be drawn.
     #[error("{}: cannot draw the figure: {message}", path.display())]
     Figure { path: PathBuf, message: String },
 }

@@ -32,14 +32,19 @@ pub const MAX_RATE_HZ: f64 = 1e6;
 /// Why `hic` or `filter` cannot work on a file.
 #[derive(Debug, thiserror::Error)]
 pub enum ToolError {
+    /// A CSV history cannot be read.
     #[error(transparent)]
     Csv(#[from] CsvError),
+    /// A history file (CSV or ISO-MME dataset) cannot be read.
     #[error(transparent)]
     Read(#[from] ReadError),
+    /// An ISO-MME dataset cannot be read.
     #[error(transparent)]
     Mme(#[from] MmeError),
+    /// The output cannot be written.
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// `--unit` contradicts the unit a dataset's channel states.
     #[error(
         "{}: --unit {given} contradicts channel `{channel}`'s unit {stated:?}: drop --unit (a dataset's channel carries its unit)",
         file.display()
@@ -50,6 +55,7 @@ pub enum ToolError {
         given: &'static str,
         stated: String,
     },
+    /// A channel is not an acceleration.
     #[error(
         "{}: channel `{channel}` is in {unit}, not an acceleration",
         file.display()
@@ -59,6 +65,7 @@ pub enum ToolError {
         channel: String,
         unit: String,
     },
+    /// A channel's unit is unknown, so it cannot be brought to g.
     #[error(
         "{}: channel `{channel}`: unit {unit:?} is not one the reader knows ({}), and the HIC needs the values in g",
         file.display(), iso_mme::KNOWN_UNITS
@@ -68,6 +75,7 @@ pub enum ToolError {
         channel: String,
         unit: String,
     },
+    /// A channel was filtered at another class than CFC 1000.
     #[error(
         "{}: channel `{channel}` is {stated}, not CFC 1000: the regulation's HIC is computed on CFC 1000 data, and a channel filtered at another class cannot be brought to it. Give the unfiltered channel, or force the HIC on this one with --cfc none (a warning says so)",
         file.display()
@@ -77,15 +85,18 @@ pub enum ToolError {
         channel: String,
         stated: String,
     },
+    /// Neither one channel nor two or three axes were given.
     #[error(
         "{given} --channel given: the HIC takes one channel (a resultant) or two or three axes (each filtered, then the resultant)"
     )]
     AxisCount { given: usize },
+    /// A resultant channel is given as one of several axes.
     #[error(
         "{}: channel `{channel}` is a resultant (direction R): with more than one --channel each is an axis",
         file.display()
     )]
     ResultantAsAxis { file: PathBuf, channel: String },
+    /// The sampling rate is outside the range the tools accept.
     #[error(
         "{}: sampled at {rate_hz:.3e} Hz (every {dt_s:.3e} s), outside the {MIN_RATE_HZ:e} Hz to {MAX_RATE_HZ:e} Hz the tools accept: is `t_s` in seconds?",
         file.display()
@@ -95,6 +106,7 @@ pub enum ToolError {
         rate_hz: f64,
         dt_s: f64,
     },
+    /// The sampling rate is too low for the CFC filter asked for.
     #[error(
         "{}: sampled at {rate_hz:.0} Hz, too slow for CFC {class}: the filter needs more than {needed:.0} Hz (J211 asks for at least {advised:.0} Hz)",
         file.display()
@@ -106,6 +118,7 @@ pub enum ToolError {
         needed: f64,
         advised: f64,
     },
+    /// `--unit` contradicts a CSV column's unit suffix.
     #[error(
         "{}: --unit {given} contradicts the unit suffix of column `{channel}` ({suffix}): drop --unit, or name the column for its unit",
         file.display()
@@ -116,6 +129,7 @@ pub enum ToolError {
         given: &'static str,
         suffix: &'static str,
     },
+    /// A channel's values overflow in the filter or the resultant.
     #[error(
         "{}: column `{channel}`: {what} overflows a 64-bit float (values up to {largest:e}): far beyond any acceleration; is the column in the unit said?",
         file.display()
@@ -126,13 +140,16 @@ pub enum ToolError {
         what: &'static str,
         largest: f64,
     },
+    /// A `--channel` is given twice.
     #[error("--channel {channel} is given twice: name each channel once")]
     RepeatedChannel { channel: String },
+    /// A dataset's output is asked for on stdout (`-o -`).
     #[error(
         "{}: -o - writes a CSV to stdout, but a dataset's output is a dataset: give -o a folder",
         file.display()
     )]
     DatasetToStdout { file: PathBuf },
+    /// A channel cannot be written into the filtered dataset.
     #[error(
         "{}: channel `{channel}` cannot be filtered into a dataset: {why}; nothing is written",
         file.display()
@@ -147,7 +164,9 @@ pub enum ToolError {
 /// The unit of an acceleration channel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AccelUnit {
+    /// In standard gravities, g (9.80665 m/s²).
     G,
+    /// In m/s².
     MPerS2,
 }
 

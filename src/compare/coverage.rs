@@ -39,8 +39,10 @@ pub struct Coverage {
 /// Spans that cannot be compared at all.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum CoverageError {
+    /// A history has fewer than two times.
     #[error("a history needs at least 2 times, the {which} has {count}")]
     TooFewTimes { which: &'static str, count: usize },
+    /// The two histories' spans share fewer than two reference times.
     #[error(
         "the candidate's span {}–{} s holds fewer than 2 of the reference's times ({}–{} s): nothing to compare",
         candidate_s[0], candidate_s[1], reference_s[0], reference_s[1]

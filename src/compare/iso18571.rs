@@ -50,9 +50,13 @@ const WEIGHTS: [f64; 4] = [0.4, 0.2, 0.2, 0.2];
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Grade {
+    /// Rating above 0.94.
     Excellent,
+    /// Rating above 0.8, up to 0.94.
     Good,
+    /// Rating above 0.58, up to 0.8.
     Fair,
+    /// Rating 0.58 or below.
     Poor,
 }
 
@@ -356,6 +360,7 @@ pub const MAX_RATED_SAMPLES: usize = 30_001;
 /// A rating that is not attempted.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RatingError {
+    /// The span is too long to rate at 10 kHz within bounded memory.
     #[error(
         "the ISO/TS 18571 rating resamples to 10 kHz: {span_s} s gives {samples} samples, more than the {max} ({max_s} s) it rates within bounded memory; compare a shorter span",
         max = MAX_RATED_SAMPLES,

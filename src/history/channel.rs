@@ -4,21 +4,46 @@
 /// One channel of a time history (paper figs. 4–6, plus energy).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Channel {
+    /// `x1_m`: body 1's (the car's) displacement along x \[m\], 0 at impact,
+    /// positive forward.
     X1,
+    /// `v1_m_per_s`: body 1's velocity ẋ1 \[m/s\], positive forward.
     V1,
+    /// `a1_m_per_s2`: body 1's acceleration ẍ1 \[m/s²\] (negative while the car
+    /// decelerates).
     A1,
+    /// `theta2_rad`: the torso's (body 2's) angle θ2 from the vertical \[rad\],
+    /// positive when its top moves forward.
     Theta2,
+    /// `theta3_rad`: the neck and head's (body 3's) angle θ3 from the vertical
+    /// \[rad\], positive forward.
     Theta3,
+    /// `omega2_rad_per_s`: the torso's angular velocity θ̇2 \[rad/s\].
     Omega2,
+    /// `omega3_rad_per_s`: the neck and head's angular velocity θ̇3 \[rad/s\].
     Omega3,
+    /// `eps2_rad_per_s2`: the torso's angular acceleration θ̈2 \[rad/s²\].
     Eps2,
+    /// `eps3_rad_per_s2`: the neck and head's angular acceleration θ̈3 \[rad/s²\].
     Eps3,
+    /// `v_cg3_rel_m_per_s`: the speed of CG3 relative to body 1's frame \[m/s\]
+    /// (paper eq. 25).
     VCg3Rel,
+    /// `energy_j`: the total energy T + V \[J\], the contact law's elastic energy
+    /// included.
     Energy,
+    /// `head_ax_m_per_s2`: the head centre's absolute acceleration along x \[m/s²\].
     HeadAx,
+    /// `head_ay_m_per_s2`: the head centre's absolute acceleration along y \[m/s²\].
     HeadAy,
+    /// `head_a_g`: the head centre's resultant absolute acceleration \[g\],
+    /// unfiltered.
     HeadAG,
+    /// `penetration_m`: the head's largest penetration into a panel \[m\] (0
+    /// without a `[contact]` law).
     Penetration,
+    /// `contact_force_n`: the magnitude of the total contact force on the head
+    /// \[N\] (0 without a `[contact]` law).
     ContactForce,
 }
 

@@ -5,29 +5,49 @@
 /// SI unit of its dimension ([`Unit::si`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Unit {
+    /// standard gravity (g, 9.80665 m/s²)
     G,
+    /// metre per second squared (m/s², the SI acceleration)
     MPerS2,
+    /// metre (m, SI)
     M,
+    /// millimetre (mm)
     Mm,
     /// micrometre (µm; `um` in ASCII-only files)
     Um,
+    /// centimetre (cm)
     Cm,
+    /// metre per second (m/s, SI)
     MPerS,
+    /// kilometre per hour (km/h)
     KmPerH,
+    /// radian (rad, SI)
     Rad,
+    /// degree (deg)
     Deg,
+    /// radian per second (rad/s, SI)
     RadPerS,
+    /// degree per second (deg/s)
     DegPerS,
+    /// radian per second squared (rad/s², SI)
     RadPerS2,
+    /// newton (N, SI)
     N,
+    /// kilonewton (kN)
     KN,
+    /// newton metre (N·m, SI)
     Nm,
+    /// second (s, SI)
     S,
+    /// millisecond (ms)
     Ms,
     /// microsecond (µs, `us`)
     Us,
+    /// joule (J, SI)
     J,
+    /// kilogram (kg, SI)
     Kg,
+    /// kilonewton metre (kN·m)
     KNm,
 }
 

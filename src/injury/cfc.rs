@@ -18,9 +18,13 @@
 /// The channel frequency classes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Cfc {
+    /// CFC 1000 (head acceleration for the HIC).
     Cfc1000,
+    /// CFC 600.
     Cfc600,
+    /// CFC 180.
     Cfc180,
+    /// CFC 60.
     Cfc60,
 }
 

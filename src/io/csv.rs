@@ -49,30 +49,40 @@ pub struct CsvError {
 /// so row 2 is the first row of data.
 #[derive(Debug, thiserror::Error)]
 pub enum CsvErrorKind {
+    /// The file cannot be read.
     #[error("cannot read: {0}")]
     Io(#[source] std::io::Error),
+    /// The file is larger than a history may be.
     #[error(
         "larger than the {limit} bytes a history may have (the file is {size} bytes): not a time history?"
     )]
     TooLarge { size: u64, limit: u64 },
+    /// The file grew past the size limit while being read.
     #[error(
         "more than the {limit} bytes a history may have were read, and it goes on: not a time history?"
     )]
     TooLargeWhileReading { limit: u64 },
+    /// The file holds a NUL byte (it is binary).
     #[error("byte {offset} is NUL: a CSV history is text")]
     Binary { offset: u64 },
+    /// A row is not valid CSV.
     #[error("row {row}: {message}")]
     Syntax { row: u64, message: String },
+    /// A field is not UTF-8.
     #[error("row {row}, column {column}: not UTF-8 text")]
     NotUtf8 { row: u64, column: usize },
+    /// The header has no time column of that name.
     #[error("no `{name}` column in the header (name the time column with --time)")]
     NoTimeColumn { name: String },
+    /// A header column has an empty name.
     #[error("header, column {column}: the column name is empty: every column needs a name")]
     EmptyName { column: usize },
+    /// A header column's name holds a control character.
     #[error(
         "header, column {column}: the name {name:?} holds a control character: names must be printable"
     )]
     ControlCharacter { column: usize, name: String },
+    /// Two header columns share a name.
     #[error(
         "header, column {second}: the name `{name}` is also column {first}: column names must be unique"
     )]
@@ -81,6 +91,7 @@ pub enum CsvErrorKind {
         first: usize,
         second: usize,
     },
+    /// A row's field count differs from the header's.
     #[error(
         "row {row} has {found} fields, the header has {expected}: every row needs one per column"
     )]
@@ -89,12 +100,14 @@ pub enum CsvErrorKind {
         found: usize,
         expected: usize,
     },
+    /// A field is not a number.
     #[error("row {row}, column `{column}`: {value:?} is not a number")]
     NotANumber {
         row: u64,
         column: String,
         value: String,
     },
+    /// A field is NaN or infinite.
     #[error(
         "row {row}, column `{column}`: {value:?} is not finite: NaN and infinities are refused (a history must hold measured or computed values)"
     )]
@@ -103,12 +116,14 @@ pub enum CsvErrorKind {
         column: String,
         value: String,
     },
+    /// A field overflows a 64-bit float.
     #[error("row {row}, column `{column}`: {value:?} overflows a 64-bit float (beyond ±1.8e308)")]
     Overflow {
         row: u64,
         column: String,
         value: String,
     },
+    /// The time does not strictly increase.
     #[error(
         "row {row}: {column} = {value} does not increase (previous {previous}): times must strictly increase"
     )]
@@ -118,10 +133,13 @@ pub enum CsvErrorKind {
         value: f64,
         previous: f64,
     },
+    /// Fewer than two rows of data.
     #[error("{rows} rows of data, fewer than the 2 a history needs")]
     TooFewRows { rows: usize },
+    /// The header has no channel of that name.
     #[error("no channel `{name}` in the header (it has: {available})")]
     NoChannel { name: String, available: String },
+    /// The time is not uniformly sampled.
     #[error(
         "row {row}: {TIME_COLUMN} = {value} is {step} s after the row before, not {dt} s: the time must be uniformly sampled"
     )]

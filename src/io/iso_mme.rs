@@ -70,26 +70,34 @@ pub struct MmeError {
 /// Which rule a dataset breaks. Lines count from 1.
 #[derive(Debug, thiserror::Error)]
 pub enum MmeErrorKind {
+    /// A file of the dataset cannot be read.
     #[error("cannot read: {0}")]
     Io(#[source] std::io::Error),
+    /// The dataset is larger than a dataset may be.
     #[error(
         "more than the {limit} bytes a dataset may have (all its files together): not a time history?"
     )]
     TooLarge { limit: u64 },
+    /// A file holds a NUL byte (it is binary).
     #[error("byte {offset} is NUL: an ISO-MME file is text")]
     NotText { offset: usize },
+    /// The folder holds no `.mme` file, or more than one.
     #[error("the folder holds {found} `.mme` files: a dataset folder holds exactly one")]
     MmeFiles { found: usize },
+    /// The channel list file is missing.
     #[error("no channel list `{CHANNEL_FOLDER}/<test>.chn` beside the `.mme` file")]
     NoChannelList,
+    /// The channel count declared differs from the list's.
     #[error(
         "`Number of channels` says {declared}, the list names {found}: the list must name every channel"
     )]
     ChannelCount { declared: usize, found: usize },
+    /// A channel number is not three digits.
     #[error(
         "line {line}: channel number {number:?} is not three digits 001…999: the number names the channel's file `<test>.NNN`"
     )]
     BadChannelNumber { line: usize, number: String },
+    /// Two channels share a number.
     #[error(
         "line {second}: channel number {number} is also on line {first}: each channel has its own number"
     )]
@@ -98,6 +106,7 @@ pub enum MmeErrorKind {
         first: usize,
         second: usize,
     },
+    /// Two channels share a code.
     #[error(
         "line {second}: channel code `{code}` is also listed on line {first}: each code names one channel"
     )]
@@ -106,20 +115,25 @@ pub enum MmeErrorKind {
         first: usize,
         second: usize,
     },
+    /// A channel code holds a control character.
     #[error(
         "line {line}: channel code {code:?} holds a control character: a code names the channel in reports, figures and messages, and must be printable"
     )]
     ControlInCode { line: usize, code: String },
+    /// The dataset has no channel of that code.
     #[error("no channel `{code}` in the dataset (it has: {available})")]
     NoChannel { code: String, available: String },
+    /// A sample is `NOVALUE`.
     #[error("channel `{code}`, line {line}: NOVALUE: a missing sample cannot be used")]
     NoValue { code: String, line: usize },
+    /// A sample is not a finite number.
     #[error("channel `{code}`, line {line}: {value:?} is not a finite number")]
     NotANumber {
         code: String,
         line: usize,
         value: String,
     },
+    /// A channel's unit is unknown where it must be known.
     #[error(
         "channel `{code}`: unit {unit:?} is not one the reader knows ({KNOWN_UNITS}), and {why}"
     )]
@@ -128,12 +142,14 @@ pub enum MmeErrorKind {
         unit: String,
         why: &'static str,
     },
+    /// A channel lacks a header field it needs.
     #[error("channel `{code}`: no `{field}` line: {why}")]
     MissingField {
         code: String,
         field: &'static str,
         why: &'static str,
     },
+    /// A channel's header field has an invalid value.
     #[error("channel `{code}`: `{field}` = {value:?} is not {what}")]
     BadField {
         code: String,
@@ -141,6 +157,7 @@ pub enum MmeErrorKind {
         value: String,
         what: &'static str,
     },
+    /// A channel's value count differs from its declared sample count.
     #[error(
         "channel `{code}`: {found} values, but `Number of samples` says {declared}: the count must agree"
     )]
@@ -149,12 +166,14 @@ pub enum MmeErrorKind {
         declared: usize,
         found: usize,
     },
+    /// A channel's explicit time channel cannot be found or read.
     #[error("channel `{code}`: the explicit time channel {reference:?} cannot be resolved: {why}")]
     UnresolvedTimeChannel {
         code: String,
         reference: String,
         why: String,
     },
+    /// A channel's implicit time axis does not strictly increase in 64-bit floats.
     #[error(
         "channel `{code}`: the implicit time axis does not strictly increase: sample {sample} is at {value:e} s, the one before at {previous:e} s (`Time of first sample` {t0:e} s and `Sampling interval` {dt:e} s cannot be told apart in 64-bit floats): times must strictly increase"
     )]
@@ -166,6 +185,7 @@ pub enum MmeErrorKind {
         t0: f64,
         dt: f64,
     },
+    /// Channels read together have different time axes.
     #[error(
         "channels `{first}` and `{other}` have different time axes ({detail}): channels read together must share one"
     )]
@@ -174,6 +194,7 @@ pub enum MmeErrorKind {
         other: String,
         detail: String,
     },
+    /// A channel has fewer than two samples.
     #[error("channel `{code}`: {found} samples, fewer than the 2 a history needs")]
     TooFewSamples { code: String, found: usize },
 }
@@ -231,6 +252,7 @@ fn mme_files(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
 /// The text encoding a file was read in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Encoding {
+    /// Read as UTF-8.
     Utf8,
     /// Read as windows-1252 because it was not valid UTF-8.
     Windows1252,

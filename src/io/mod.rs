@@ -174,8 +174,10 @@ pub struct ReadOptions {
 /// A history file that cannot be read: a CSV's error or a dataset's.
 #[derive(Debug, thiserror::Error)]
 pub enum ReadError {
+    /// The CSV history cannot be read.
     #[error(transparent)]
     Csv(#[from] CsvError),
+    /// The ISO-MME dataset cannot be read.
     #[error(transparent)]
     Mme(#[from] MmeError),
 }

@@ -25,9 +25,13 @@ pub(super) const MAX_MARKER_BYTES: u64 = 256;
 /// The command that writes an output folder, as its marker records it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Command {
+    /// `run`.
     Run,
+    /// `check`.
     Check,
+    /// `compare`.
     Compare,
+    /// `filter`.
     Filter,
     /// `sweep`, and `merge`, which writes the same folder.
     Sweep,
@@ -114,7 +118,9 @@ fn resolved(path: &Path) -> PathBuf {
 /// sweep's folder: a symbolic link to a folder is followed).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Claim {
+    /// Replaced whole: its own entry is swapped.
     Replace,
+    /// Written into where it is.
     InPlace,
 }
 

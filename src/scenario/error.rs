@@ -17,6 +17,7 @@ pub enum ScenarioError {
         #[source]
         source: std::io::Error,
     },
+    /// The file is not valid TOML.
     #[error("{file}:{line}:{column}: TOML syntax error: {message}")]
     Syntax {
         file: PathBuf,
@@ -24,18 +25,21 @@ pub enum ScenarioError {
         column: usize,
         message: String,
     },
+    /// A key is not one the table allows.
     #[error("{file}: unknown key `{key}` (allowed here: {allowed})")]
     UnknownKey {
         file: PathBuf,
         key: String,
         allowed: String,
     },
+    /// A required key is missing.
     #[error("{file}: missing required key `{key}` ({rule})")]
     Missing {
         file: PathBuf,
         key: String,
         rule: String,
     },
+    /// A key's value breaks its rule.
     #[error("{file}: `{key}` = {value}: {rule}")]
     Invalid {
         file: PathBuf,

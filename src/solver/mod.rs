@@ -163,6 +163,7 @@ impl std::fmt::Display for StepAdvice {
 /// A solver failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
+    /// The state became NaN or infinite.
     #[error(
         "{} solver: the state became non-finite at t = {t_s} s; {step}",
         .solver.name()
@@ -172,6 +173,7 @@ pub enum SolveError {
         t_s: f64,
         step: StepAdvice,
     },
+    /// A derived channel became NaN or infinite.
     #[error(
         "{} solver: channel `{channel}` became non-finite at t = {t_s} s; {step}",
         .solver.name()
@@ -410,6 +412,7 @@ pub enum RunError {
     /// The scenario asks for more than the solvers can do (see [`limits`]).
     #[error(transparent)]
     Limits(#[from] crate::scenario::ScenarioError),
+    /// The solver failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
     /// An impact too short for the 10 kHz the HIC is computed at.
@@ -423,6 +426,7 @@ pub enum RunError {
         duration_s: f64,
         samples: f64,
     },
+    /// A sink could not write its output.
     #[error(transparent)]
     Output(#[from] OutputError),
 }

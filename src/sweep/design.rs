@@ -25,6 +25,7 @@
 /// How a range's values are spaced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Spacing {
+    /// Evenly spaced.
     Linear,
     /// Evenly in log space (both ends > 0).
     Log,
@@ -86,6 +87,8 @@ pub struct Range {
 pub enum Design {
     /// Per parameter, its values; every combination runs.
     Grid { values: Vec<Vec<f64>> },
+    /// Latin hypercube sampling: `samples` runs over the ranges, drawn
+    /// reproducibly from `seed`.
     LatinHypercube {
         samples: u64,
         seed: u64,

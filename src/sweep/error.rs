@@ -59,6 +59,7 @@ pub enum SweepError {
     /// while the sweep ran.
     #[error("{file}: {message}")]
     Changed { file: PathBuf, message: String },
+    /// The sweep's output cannot be written.
     #[error(transparent)]
     Output(#[from] OutputError),
 }

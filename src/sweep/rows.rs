@@ -10,18 +10,33 @@ use crate::solver::SolverResult;
 /// `injury.peak_g`, `contact_*` its `contact.panel` and `contact.t_s`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Figure {
+    /// `max_x1_m`: body 1's largest displacement \[m\] (the crush).
     MaxX1,
+    /// `t_v1_zero_s`: when the car first stops (v1 changes sign) \[s\].
     TV1Zero,
+    /// `theta2_end_rad`: θ2 at the run's end \[rad\].
     Theta2End,
+    /// `theta3_end_rad`: θ3 at the run's end \[rad\].
     Theta3End,
+    /// `max_v_cg3_rel_m_per_s`: the largest speed of CG3 relative to body 1 \[m/s\].
     MaxVCg3Rel,
+    /// `contact_panel`: the panel the head first touches.
     ContactPanel,
+    /// `contact_t_s`: when the head first touches a panel \[s\].
     ContactT,
+    /// `closing_speed_m_per_s`: the head's normal approach speed at the first
+    /// contact \[m/s\], positive when approaching.
     ClosingSpeed,
+    /// `head_speed_rel_m_per_s`: the head centre's speed relative to body 1 at
+    /// the first contact \[m/s\].
     HeadSpeedRel,
+    /// `hic15`: HIC15.
     Hic15,
+    /// `hic36`: HIC36.
     Hic36,
+    /// `a3ms_g`: the head's 3 ms clip acceleration \[g\].
     A3ms,
+    /// `peak_head_g`: the head's peak resultant acceleration \[g\].
     PeakHeadG,
 }
 
@@ -31,7 +46,9 @@ pub enum Cell<'a> {
     /// The figure does not apply (no contact, no contact law, never
     /// stops).
     Empty,
+    /// A number.
     Number(f64),
+    /// A text (a panel's name).
     Text(&'a str),
 }
 
@@ -146,6 +163,7 @@ pub fn header(parameters: &[String], solvers: Solvers) -> Vec<String> {
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
+    /// The run completed: each solver's result, if it ran.
     Ok {
         analytic: Option<SolverResult>,
         engine: Option<SolverResult>,

@@ -23,7 +23,9 @@ pub const FRICTION_SLIP_M_PER_S: f64 = 0.01;
 /// Loading while the penetration grows, unloading while it shrinks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Branch {
+    /// The penetration grows.
     Loading,
+    /// The penetration shrinks.
     Unloading,
 }
 
@@ -33,7 +35,9 @@ pub enum Branch {
 /// release (δ = 0: unloading → free).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
+    /// No contact: the head touches no panel.
     Free,
+    /// In contact, on that branch of the law.
     Touching(Branch),
 }
 

@@ -155,7 +155,9 @@ fn dist(a: [f64; 2], b: [f64; 2]) -> f64 {
 /// turning: the solvers treat it as an event, like the law's switches.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Feature {
+    /// Edge i, from point i to point i + 1.
     Edge(usize),
+    /// Vertex (point) i, a corner.
     Vertex(usize),
 }
 
