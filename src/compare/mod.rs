@@ -19,13 +19,17 @@ use serde::Serialize;
 /// The figures of one channel's comparison.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelComparison {
+    /// The channel's column name (e.g. `x1_m`).
     pub channel: String,
+    /// The channel's unit, as printed in tables.
     pub unit: String,
     /// max over the run of |reference − candidate|
     pub max_abs_diff: f64,
     /// when that maximum occurs, and both values there
     pub t_max_abs_diff_s: f64,
+    /// The reference's value where the difference is largest.
     pub reference_at_max_diff: f64,
+    /// The candidate's value where the difference is largest.
     pub candidate_at_max_diff: f64,
     /// `max_abs_diff` / max |reference|; when the reference is zero
     /// throughout, 0 if the candidate is too and infinite (`null` in JSON)
@@ -35,9 +39,11 @@ pub struct ChannelComparison {
     pub rms_diff: f64,
     /// the reference's value of largest magnitude, and its time
     pub reference_peak: f64,
+    /// When the reference's peak occurs \[s\].
     pub reference_peak_t_s: f64,
     /// the candidate's value of largest magnitude, and its time
     pub candidate_peak: f64,
+    /// When the candidate's peak occurs \[s\].
     pub candidate_peak_t_s: f64,
 }
 
@@ -210,7 +216,9 @@ pub fn rate_histories(reference: &[Sample], candidate: &[Sample]) -> Vec<Option<
 pub struct ContactComparison {
     /// Both solvers hit the same panel first.
     pub same_panel: bool,
+    /// The difference in the first contact's time \[s\].
     pub t_s_diff: f64,
+    /// The difference in the first contact's closing speed \[m/s\].
     pub closing_speed_diff_m_per_s: f64,
     /// `closing_speed_diff_m_per_s` / |reference closing speed|.
     pub closing_speed_diff_rel: f64,
@@ -235,11 +243,17 @@ impl ContactComparison {
 /// relative to the reference where it says so).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct InjuryComparison {
+    /// The HIC15 difference relative to the reference's HIC15.
     pub hic15_diff_rel: f64,
+    /// The HIC36 difference relative to the reference's HIC36.
     pub hic36_diff_rel: f64,
+    /// The peak head acceleration difference relative to the reference's peak.
     pub peak_head_g_diff_rel: f64,
+    /// The 3 ms clip difference relative to the reference's.
     pub a3ms_g_diff_rel: f64,
+    /// The peak contact force difference relative to the reference's.
     pub peak_contact_force_diff_rel: f64,
+    /// The difference in the contact's duration \[s\].
     pub contact_duration_diff_s: f64,
 }
 

@@ -11,15 +11,23 @@ use serde::Serialize;
 /// The figures the CLI prints and `summary.json` holds per solver.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct KeyFigures {
+    /// The largest x1, body 1's displacement (the crush) \[m\].
     pub max_x1_m: f64,
+    /// When x1 is largest \[s\].
     pub t_max_x1_s: f64,
     /// First time v1 changes sign (the car stops); `null` when it never does.
     pub t_v1_zero_s: Option<f64>,
+    /// θ2 at the run's last sample \[rad\].
     pub theta2_end_rad: f64,
+    /// θ3 at the run's last sample \[rad\].
     pub theta3_end_rad: f64,
+    /// The largest speed of CG3 relative to body 1 (paper eq. 25) \[m/s\].
     pub max_v_cg3_rel_m_per_s: f64,
+    /// When that speed is largest \[s\].
     pub t_max_v_cg3_rel_s: f64,
+    /// E(0), the total energy T + V at the first sample \[J\].
     pub energy_initial_j: f64,
+    /// E(t_end), the total energy at the last sample \[J\].
     pub energy_end_j: f64,
     /// E(t_end) − E(0).
     pub energy_change_j: f64,
@@ -31,7 +39,9 @@ pub struct KeyFigures {
     /// (not serialized) when they dissipated none (no damper set).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub energy_damped_j: Option<f64>,
+    /// The time of the last sample \[s\].
     pub t_end_s: f64,
+    /// The number of samples (rows of the history).
     pub rows: u64,
 }
 

@@ -5,11 +5,17 @@
 /// The cubic through (t0, y0) and (t1, y1) with slopes d0 and d1.
 #[derive(Clone, Copy, Debug)]
 pub struct Hermite {
+    /// The segment's start time \[s\].
     pub t0: f64,
+    /// The segment's end time \[s\].
     pub t1: f64,
+    /// The value at `t0`.
     pub y0: f64,
+    /// The value at `t1`.
     pub y1: f64,
+    /// The slope (time derivative) at `t0`.
     pub d0: f64,
+    /// The slope (time derivative) at `t1`.
     pub d1: f64,
 }
 

@@ -6,14 +6,24 @@ use super::{Accelerations, Channel, State};
 /// The model's state and the channels derived from it at one output time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sample {
+    /// The output time \[s\].
     pub t_s: f64,
+    /// The model's state (x1, θ2, θ3 and their rates).
     pub state: State,
+    /// The accelerations, from the equations of motion at the state (not by
+    /// differencing).
     pub accelerations: Accelerations,
+    /// The speed of CG3 relative to body 1's frame \[m/s\] (paper eq. 25).
     pub v_cg3_rel_m_per_s: f64,
+    /// The total energy T + V \[J\], the contact law's elastic energy included.
     pub energy_j: f64,
     /// Absolute acceleration of the head centre.
     pub head_accel_m_per_s2: [f64; 2],
+    /// The head's largest penetration into a panel \[m\] (0 without a
+    /// `[contact]` law).
     pub penetration_m: f64,
+    /// The magnitude of the total contact force on the head \[N\], every panel's
+    /// added (0 without a `[contact]` law).
     pub contact_force_n: f64,
     /// Under a pulse: the work the prescribed motion has done on the
     /// occupant since t = 0 \[J\], what its energy balance is judged by (0

@@ -97,18 +97,28 @@ pub struct Scenario {
     pub file: std::path::PathBuf,
     /// Output folder name: letters, digits, '-' and '_' only.
     pub name: String,
+    /// `description`: free text about the case, if given.
     pub description: Option<String>,
+    /// `[vehicle]`: body 1 and how it moves.
     pub vehicle: Vehicle,
+    /// `[occupant]`: bodies 2 and 3 and their joints.
     pub occupant: Occupant,
+    /// `[initial]`: the state at t = 0 besides body 1's speed.
     pub initial: Initial,
+    /// `[environment] gravity_m_per_s2`: g \[m/s²\], acting along −y (9.81 by
+    /// default, as in the paper).
     pub gravity_m_per_s2: f64,
+    /// `[simulation]`: the time span and output sampling.
     pub simulation: Simulation,
+    /// `[analytic]`: the analytic solver's method and step or tolerances.
     pub analytic: AnalyticSettings,
+    /// `[engine]`: the Rapier engine's step and substeps.
     pub engine: EngineSettings,
     /// The head circle; required when there are panels.
     pub head: Option<HeadSpec>,
     /// Convex panels fixed to body 1; none means no contact.
     pub panels: Vec<PanelSpec>,
+    /// `[tolerance]`: what `occupant check` accepts between the solvers.
     pub tolerance: Tolerances,
     /// The compliant contact law; `None`: no contact force.
     pub contact: Option<ContactLaw>,
@@ -126,8 +136,13 @@ pub struct Tolerances {
     /// A scenario may name only the channels of [`Channel::ALL`]; `occupant
     /// compare` any column.
     pub max_abs: Vec<(String, f64)>,
+    /// `max_rel_to_peak`: the bound on max |difference| / max |reference| of
+    /// every channel not in `max_abs`.
     pub max_rel_to_peak: f64,
+    /// `contact_time_s`: the bound on the difference in the first contact's time \[s\].
     pub contact_time_s: f64,
+    /// `closing_speed_rel`: the bound on the first contact's closing speed
+    /// difference / reference.
     pub closing_speed_rel: f64,
     /// Least ISO/TS 18571 overall rating of every rated channel.
     pub iso18571_min: f64,
@@ -194,7 +209,10 @@ impl Default for Tolerances {
 /// `[head]`: the head as a circle on body 3.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HeadSpec {
+    /// `radius_m`: the head circle's radius \[m\].
     pub radius_m: f64,
+    /// `center_from_neck_m`: the head centre's distance from the neck joint
+    /// along body 3 \[m\] (l3/2 puts it at CG3).
     pub center_from_neck_m: f64,
 }
 
@@ -202,7 +220,9 @@ pub struct HeadSpec {
 /// origin at the hip joint).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PanelSpec {
+    /// `name`: the panel's name, as the summaries and figures name it.
     pub name: String,
+    /// `points_m`: the polygon's corners (x, y) in body 1's frame \[m\].
     pub points_m: Vec<[f64; 2]>,
 }
 
@@ -211,6 +231,8 @@ pub struct PanelSpec {
 pub struct Vehicle {
     /// The speed at t = 0, when car and occupant move together.
     pub speed_m_per_s: f64,
+    /// The free front structure (`mass_kg`, `front_stiffness_n_per_m`) or a
+    /// prescribed `[pulse]`.
     pub motion: VehicleMotion,
     /// c01, the front structure's damper \[N·s/m\] (0 by default; none
     /// under a `[pulse]`).
@@ -222,7 +244,9 @@ pub struct Vehicle {
 pub enum VehicleMotion {
     /// The paper's: a free mass on the front structure's linear spring.
     FrontStructure {
+        /// `mass_kg`: m1, body 1's mass \[kg\].
         mass_kg: f64,
+        /// `front_stiffness_n_per_m`: k01, the front structure's spring \[N/m\].
         front_stiffness_n_per_m: f64,
     },
     /// Prescribed by a crash pulse (`[pulse]`).
@@ -245,11 +269,18 @@ impl Vehicle {
 /// Bodies 2 (torso) and 3 (neck and head) and their joints.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Occupant {
+    /// `torso_mass_kg`: m2, body 2's mass \[kg\].
     pub torso_mass_kg: f64,
+    /// `torso_length_m`: l2, body 2's length, hip to neck \[m\].
     pub torso_length_m: f64,
+    /// `head_mass_kg`: m3, body 3's (neck and head's) mass \[kg\].
     pub head_mass_kg: f64,
+    /// `head_length_m`: l3, body 3's length from the neck joint \[m\].
     pub head_length_m: f64,
+    /// `hip_stiffness_n_m_per_rad`: k12, the hip's rotational spring on θ2 \[N·m/rad\].
     pub hip_stiffness_n_m_per_rad: f64,
+    /// `neck_stiffness_n_m_per_rad`: k23, the neck's rotational spring on θ3 − θ2
+    /// \[N·m/rad\].
     pub neck_stiffness_n_m_per_rad: f64,
     /// c12, the hip's damper on θ2 \[N·m·s/rad\] (0 by default).
     pub hip_damping_n_m_s_per_rad: f64,
@@ -260,17 +291,24 @@ pub struct Occupant {
 /// Initial state besides body 1's speed; every value defaults to 0.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Initial {
+    /// `x1_m`: body 1's displacement at t = 0 \[m\].
     pub x1_m: f64,
+    /// `theta2_rad`: θ2 at t = 0 \[rad\], from the vertical, forward positive.
     pub theta2_rad: f64,
+    /// `theta3_rad`: θ3 at t = 0 \[rad\], from the vertical, forward positive.
     pub theta3_rad: f64,
+    /// `omega2_rad_per_s`: θ̇2 at t = 0 \[rad/s\].
     pub omega2_rad_per_s: f64,
+    /// `omega3_rad_per_s`: θ̇3 at t = 0 \[rad/s\].
     pub omega3_rad_per_s: f64,
 }
 
 /// Time span and output sampling.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Simulation {
+    /// `t_end_s`: the run's end \[s\] (it starts at t = 0).
     pub t_end_s: f64,
+    /// `output_interval_s`: the interval between output samples \[s\].
     pub output_interval_s: f64,
     /// End both runs at the head's first contact with a panel (default: run
     /// on through the panel, as the paper's curves do, with no contact force).
