@@ -16,8 +16,11 @@ pub use crate::history::G;
 /// A HIC value and its window.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Hic {
+    /// The HIC.
     pub value: f64,
+    /// The window's start \[s\].
     pub t1_s: f64,
+    /// The window's end \[s\].
     pub t2_s: f64,
 }
 
@@ -216,14 +219,21 @@ pub fn peak(a_g: &[f64]) -> f64 {
 /// Every figure `occupant hic` reports.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct HeadFigures {
+    /// HIC15: the largest HIC over windows up to 15 ms.
     pub hic15: f64,
+    /// HIC15's window start \[s\].
     pub hic15_t1_s: f64,
+    /// HIC15's window end \[s\].
     pub hic15_t2_s: f64,
+    /// HIC36: the largest HIC over windows up to 36 ms.
     pub hic36: f64,
+    /// HIC36's window start \[s\].
     pub hic36_t1_s: f64,
+    /// HIC36's window end \[s\].
     pub hic36_t2_s: f64,
     /// Cumulative definition.
     pub a3ms_g: f64,
+    /// The peak resultant head acceleration \[g\].
     pub peak_g: f64,
 }
 

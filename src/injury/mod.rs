@@ -22,12 +22,17 @@ pub struct InjuryFigures {
     /// first.
     #[serde(flatten)]
     pub head: HeadFigures,
+    /// How `a3ms_g` is defined (the cumulative 3 ms clip), in words.
     pub a3ms_definition: &'static str,
+    /// The FMVSS 208 limit HIC15 is judged against.
     pub hic15_limit: f64,
+    /// The FMVSS 208 limit HIC36 is judged against.
     pub hic36_limit: f64,
     /// Both HICs within the FMVSS 208 limits.
     pub within_fmvss208: bool,
+    /// The largest magnitude of the total contact force on the head \[N\].
     pub peak_contact_force_n: f64,
+    /// The head's largest penetration into a panel \[m\].
     pub max_penetration_m: f64,
     /// Total time in contact under the law \[s\].
     pub contact_duration_s: f64,
@@ -51,9 +56,11 @@ pub type Contacts = Vec<(f64, Option<f64>)>;
 /// One panel's contact figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PanelFigures {
+    /// The panel's name (`[[panel]] name`).
     pub name: String,
     /// The largest magnitude of this panel's force on the head \[N\].
     pub peak_contact_force_n: f64,
+    /// The head's largest penetration into this panel \[m\].
     pub max_penetration_m: f64,
     /// Total time in contact with this panel \[s\].
     pub contact_duration_s: f64,

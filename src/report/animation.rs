@@ -22,18 +22,26 @@ pub const MAX_FRAMES: usize = 200;
 /// origin, x forward, y up), metres.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Frame {
+    /// The frame's time \[s\].
     pub t_s: f64,
+    /// θ2 \[rad\], forward positive.
     pub theta2_rad: f64,
+    /// θ3 \[rad\], forward positive.
     pub theta3_rad: f64,
+    /// The neck joint (the top of body 2) \[m\].
     pub neck_m: [f64; 2],
+    /// The head circle's centre \[m\].
     pub head_center_m: [f64; 2],
+    /// The top of body 3 \[m\].
     pub head_top_m: [f64; 2],
 }
 
 /// A panel as drawn: its name and its outline's points in body 1's frame \[m\].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PanelShape {
+    /// The panel's name.
     pub name: String,
+    /// The panel's corners (x, y) \[m\].
     pub points_m: Vec<[f64; 2]>,
 }
 
@@ -41,23 +49,35 @@ pub struct PanelShape {
 /// where in body 1's frame \[m\].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ContactMark {
+    /// The name of the panel touched.
     pub panel: String,
+    /// The time of the contact \[s\].
     pub t_s: f64,
+    /// The contact point, on the panel's surface \[m\].
     pub point_m: [f64; 2],
 }
 
 /// Everything the page needs to draw a case's occupant moving.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Animation {
+    /// l2, body 2's length \[m\].
     pub torso_length_m: f64,
+    /// l3, body 3's length \[m\].
     pub head_length_m: f64,
     /// `None` without a head circle (no panels).
     pub head_radius_m: Option<f64>,
+    /// The head centre's distance from the neck along body 3 \[m\]; `None`
+    /// without a head circle.
     pub head_center_from_neck_m: Option<f64>,
+    /// The panels to draw.
     pub panels: Vec<PanelShape>,
+    /// The analytic solver's frames, in time order.
     pub analytic: Vec<Frame>,
+    /// The engine's frames, in time order.
     pub engine: Vec<Frame>,
+    /// The analytic solver's first contact, if any.
     pub analytic_contact: Option<ContactMark>,
+    /// The engine's first contact, if any.
     pub engine_contact: Option<ContactMark>,
 }
 

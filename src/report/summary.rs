@@ -23,10 +23,15 @@ pub struct SolverSummary {
     /// DOP853's tolerances; absent for fixed-step methods.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub rtol: Option<f64>,
+    /// DOP853's absolute tolerance; absent for fixed-step methods.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub atol: Option<f64>,
+    /// The engine's substeps per step (`engine.substeps`); absent for the
+    /// analytic solver.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub substeps: Option<u32>,
+    /// Whether the engine combined runs at dt and dt/2 (`engine.richardson`);
+    /// absent for the analytic solver.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub richardson: Option<bool>,
     /// With `richardson`: the time from which the engine no longer
@@ -39,6 +44,7 @@ pub struct SolverSummary {
     /// run's `warnings`, not here).
     #[serde(skip)]
     pub richardson_warning: Option<String>,
+    /// The solver's key figures.
     #[serde(flatten)]
     pub figures: KeyFigures,
     /// The head's first contact with a panel; `null` when it never reaches
@@ -95,9 +101,13 @@ impl SolverSummary {
 /// The run's time span and what happens at a contact.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SimulationSummary {
+    /// The run's end \[s\] (`simulation.t_end_s`).
     pub t_end_s: f64,
+    /// The interval of the histories' samples \[s\] (`simulation.output_interval_s`).
     pub output_interval_s: f64,
+    /// The panels' names, in scenario order.
     pub panels: Vec<String>,
+    /// Whether the runs end at the first contact (`simulation.stop_at_contact`).
     pub stop_at_contact: bool,
     /// In words, for readers of the summary.
     pub after_contact: &'static str,
@@ -123,8 +133,11 @@ pub const STOPS_AT_CONTACT: &str =
 /// Analytic (reference) against engine (candidate), channel by channel.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ComparisonSummary {
+    /// The reference solver's name (`analytic`).
     pub reference: &'static str,
+    /// The candidate solver's name (`engine`).
     pub candidate: &'static str,
+    /// Each channel's comparison, in channel order.
     pub channels: Vec<ChannelComparison>,
     /// The difference of the contacts, when both solvers saw one.
     pub contact: Option<ContactComparison>,
@@ -136,6 +149,7 @@ pub struct ComparisonSummary {
 /// A crash pulse driving body 1 (`[pulse]`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PulseSummary {
+    /// The shape's name (`[pulse] shape`).
     pub shape: &'static str,
     /// The largest deceleration over t ≥ 0.
     pub peak_deceleration_m_per_s2: f64,
@@ -196,12 +210,16 @@ impl PulseSummary {
 /// Everything `summary.json` holds.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RunSummary {
+    /// The scenario's `name`.
     pub scenario: String,
+    /// The scenario's `description`, if given.
     pub description: Option<String>,
+    /// The scenario file as given on the command line.
     pub source: String,
     /// The scenario file: its absolute path and the SHA-256 of its bytes
     /// (for the built-in scenario, `null` path and the built-in text's hash).
     pub scenario_file: ScenarioFile,
+    /// The tool and its version, e.g. `occupant 0.1.0`.
     pub tool: String,
     /// The tool's version (Cargo's), as in `occupant --version`.
     pub version: &'static str,
@@ -211,6 +229,7 @@ pub struct RunSummary {
     /// How the scenario was solved: the same plan for `run`, `check`,
     /// `sweep` and `compare`.
     pub plan: crate::scenario::RunPlan,
+    /// The time span, the panels and what happens at a contact.
     pub simulation: SimulationSummary,
     /// Under a `[pulse]`.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -218,10 +237,13 @@ pub struct RunSummary {
     /// What the run could compute but a user should look at (a pulse whose
     /// ΔV is not the car's initial speed); also printed to stderr.
     pub warnings: Vec<String>,
+    /// The analytic solver's run, when it ran.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analytic: Option<SolverSummary>,
+    /// The engine's run, when it ran.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub engine: Option<SolverSummary>,
+    /// The engine against the analytic solver, when both ran.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub comparison: Option<ComparisonSummary>,
 }

@@ -14,22 +14,30 @@ pub struct AnalyticPlan {
     pub dt_s: Option<f64>,
     /// DOP853's tolerances; `null` under RK4.
     pub rtol: Option<f64>,
+    /// DOP853's absolute tolerance; `null` under RK4.
     pub atol: Option<f64>,
 }
 
 /// The engine's step, substeps and extrapolation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EnginePlan {
+    /// The engine's step \[s\] (`engine.dt_s`).
     pub dt_s: f64,
+    /// Solver substeps per engine step (`engine.substeps`).
     pub substeps: u32,
+    /// Whether runs at dt and dt/2 are combined by Richardson extrapolation
+    /// (`engine.richardson`).
     pub richardson: bool,
 }
 
 /// Everything that decides how a scenario is solved and sampled.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunPlan {
+    /// How the analytic solver integrates.
     pub analytic: AnalyticPlan,
+    /// How the engine steps.
     pub engine: EnginePlan,
+    /// The run's end \[s\] (`simulation.t_end_s`).
     pub t_end_s: f64,
     /// The interval the histories are written at.
     pub output_interval_s: f64,

@@ -17,9 +17,13 @@ pub enum PulseShape {
     /// a linear rise to −A, a plateau, a linear fall to 0 (a zero rise or
     /// fall is a step).
     Trapezoid {
+        /// A, the plateau's deceleration \[m/s²\], positive.
         peak_m_per_s2: f64,
+        /// The rise's duration \[s\].
         rise_s: f64,
+        /// The plateau's duration \[s\].
         plateau_s: f64,
+        /// The fall's duration \[s\].
         fall_s: f64,
     },
     /// Samples (t, a1) with t strictly increasing and t₀ ≤ 0, linear

@@ -411,9 +411,13 @@ pub fn explicit_stability_omega_dt(zeta: f64) -> f64 {
 /// force is accepted at (half the damped stability bound).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactSpring {
+    /// The local stiffness e·k·δ^(e−1) \[N/m\].
     pub stiffness_n_per_m: f64,
+    /// The frequency ω = √(stiffness / mass) \[rad/s\].
     pub omega_rad_per_s: f64,
+    /// The damping ratio ζ.
     pub zeta: f64,
+    /// The largest ω·h the engine's explicit force is accepted at.
     pub explicit_max_omega_dt: f64,
 }
 

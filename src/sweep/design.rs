@@ -77,8 +77,11 @@ pub fn range_values(from: f64, to: f64, steps: u64, spacing: Spacing) -> Vec<f64
 /// One parameter's range under a Latin hypercube.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
+    /// The range's first value.
     pub from: f64,
+    /// The range's last value.
     pub to: f64,
+    /// How the values between are spaced.
     pub spacing: Spacing,
 }
 
@@ -90,8 +93,11 @@ pub enum Design {
     /// Latin hypercube sampling: `samples` runs over the ranges, drawn
     /// reproducibly from `seed`.
     LatinHypercube {
+        /// The number of runs.
         samples: u64,
+        /// The random generator's seed.
         seed: u64,
+        /// Per parameter, the range it is sampled in.
         ranges: Vec<Range>,
     },
 }

@@ -28,6 +28,7 @@ use serde::Serialize;
 /// The head as a circle on body 3.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Head {
+    /// The head circle's radius \[m\].
     pub radius_m: f64,
     /// Along body 3 from the neck joint.
     pub center_from_neck_m: f64,
@@ -36,6 +37,7 @@ pub struct Head {
 /// A convex panel fixed to body 1.
 #[derive(Clone, Debug)]
 pub struct Panel {
+    /// The panel's name (`[[panel]] name`).
     pub name: String,
     /// Counter-clockwise.
     points: Vec<[f64; 2]>,
@@ -164,7 +166,9 @@ pub enum Feature {
 /// The head and the panels it may hit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ContactGeometry {
+    /// The head circle.
     pub head: Head,
+    /// The panels, in scenario order.
     pub panels: Vec<Panel>,
 }
 
@@ -285,12 +289,15 @@ impl ContactGeometry {
 /// The head's first contact with a panel, as both solvers report it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ContactEvent {
+    /// The name of the panel touched.
     pub panel: String,
+    /// The time of the contact \[s\].
     pub t_s: f64,
     /// Head centre relative to the hip, in body 1's frame.
     pub head_center_rel_m: [f64; 2],
     /// Head centre's velocity relative to body 1.
     pub head_velocity_rel_m_per_s: [f64; 2],
+    /// The magnitude of `head_velocity_rel_m_per_s` \[m/s\].
     pub head_speed_rel_m_per_s: f64,
     /// −n · v: the normal approach speed, positive when approaching.
     pub closing_speed_m_per_s: f64,
@@ -298,7 +305,9 @@ pub struct ContactEvent {
     pub contact_point_m: [f64; 2],
     /// Unit normal from the panel toward the head.
     pub normal: [f64; 2],
+    /// θ2 at the contact \[rad\], forward positive.
     pub theta2_rad: f64,
+    /// θ3 at the contact \[rad\], forward positive.
     pub theta3_rad: f64,
 }
 
