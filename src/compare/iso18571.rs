@@ -89,11 +89,17 @@ impl Grade {
 /// One channel's rating.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Rating {
+    /// The corridor rating Z, in \[0, 1\].
     pub corridor: f64,
+    /// The phase rating E_P, in \[0, 1\].
     pub phase: f64,
+    /// The magnitude rating E_M, in \[0, 1\].
     pub magnitude: f64,
+    /// The slope rating E_S, in \[0, 1\].
     pub slope: f64,
+    /// The overall rating R = 0.4·Z + 0.2·E_P + 0.2·E_M + 0.2·E_S, in \[0, 1\].
     pub overall: f64,
+    /// The overall rating's grade.
     pub grade: Grade,
     /// The phase shift kept, in samples (C later than T when positive).
     pub shift_samples: i64,

@@ -22,9 +22,13 @@ pub enum LimitKind {
 /// One channel, judged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelVerdict {
+    /// The channel's comparison figures.
     #[serde(flatten)]
     pub comparison: ChannelComparison,
+    /// How the channel is judged: by max |difference| (`[tolerance] max_abs`) or
+    /// relative to the reference's peak (`max_rel_to_peak`).
     pub tolerance_kind: LimitKind,
+    /// The bound, in the channel's unit or relative, as `tolerance_kind` says.
     pub tolerance: f64,
     /// The difference measured the tolerance's way.
     pub error: f64,
@@ -32,7 +36,9 @@ pub struct ChannelVerdict {
     pub error_to_tolerance: f64,
     /// `null` for channels the rating does not apply to.
     pub iso18571: Option<Rating>,
+    /// The least ISO/TS 18571 rating accepted (`[tolerance] iso18571_min`).
     pub iso18571_min: f64,
+    /// Whether the channel is within its tolerance and rating.
     pub pass: bool,
     /// Why it failed, with the figures; empty when it passed.
     pub failures: Vec<String>,
@@ -243,36 +249,60 @@ impl Tolerances {
 /// The impact figures, judged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct InjuryVerdict {
+    /// The reference's impact figures.
     pub reference: InjuryFigures,
+    /// The candidate's impact figures.
     pub candidate: InjuryFigures,
+    /// The candidate's figures less the reference's.
     pub difference: InjuryComparison,
+    /// The bound on the HIC15 and HIC36 differences, relative (`[tolerance] hic_rel`).
     pub hic_tolerance_rel: f64,
+    /// The bound on the peak head acceleration difference, relative
+    /// (`[tolerance] peak_head_accel_rel`).
     pub peak_head_accel_tolerance_rel: f64,
+    /// The bound on the contact duration difference \[s\]
+    /// (`[tolerance] contact_duration_s`).
     pub contact_duration_tolerance_s: f64,
+    /// Whether every impact figure is within its bound.
     pub pass: bool,
+    /// Why it failed, with the figures; empty when it passed.
     pub failures: Vec<String>,
 }
 
 /// The contacts, judged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ContactVerdict {
+    /// The reference's first contact, if any.
     pub reference: Option<ContactEvent>,
+    /// The candidate's first contact, if any.
     pub candidate: Option<ContactEvent>,
+    /// How the contacts differ, when both solvers saw one.
     pub difference: Option<ContactComparison>,
+    /// The bound on the contact time difference \[s\] (`[tolerance] contact_time_s`).
     pub contact_time_tolerance_s: f64,
+    /// The bound on the closing speed difference, relative
+    /// (`[tolerance] closing_speed_rel`).
     pub closing_speed_tolerance_rel: f64,
+    /// Whether the contacts agree within their bounds.
     pub pass: bool,
+    /// Why they disagree, with the figures; empty when they agree.
     pub failures: Vec<String>,
 }
 
 /// One case (a scenario, or a pair of files), judged.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CaseVerdict {
+    /// The case's name (the scenario's `name`, or `compare`).
     pub name: String,
+    /// Where the case came from (the scenario file, or the files compared).
     pub source: String,
+    /// The reference's name (a solver, or a file).
     pub reference: String,
+    /// The candidate's name (a solver, or a file).
     pub candidate: String,
+    /// Each channel, judged.
     pub channels: Vec<ChannelVerdict>,
+    /// The first contacts, judged, when the case has panels.
     pub contact: Option<ContactVerdict>,
     /// Under a `[contact]` law.
     pub injury: Option<InjuryVerdict>,
@@ -286,6 +316,8 @@ pub struct CaseVerdict {
     /// The note saying so.
     #[serde(skip)]
     pub iso18571_note: Option<String>,
+    /// Whether the case passes: every channel, the contacts and the impact
+    /// figures.
     pub pass: bool,
 }
 

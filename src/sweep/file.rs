@@ -81,6 +81,7 @@ pub enum Values {
 pub struct Parameter {
     /// The scenario key by its dotted path, or `panel.<name>.dx_m` / `dy_m`.
     pub key: String,
+    /// The values it takes.
     pub values: Values,
 }
 
@@ -89,13 +90,17 @@ pub struct Parameter {
 pub struct SweepFile {
     /// The file, as the user named it.
     pub path: PathBuf,
+    /// The sweep's `name`: its output folder under `<out>`.
     pub name: String,
     /// `base` as written.
     pub base: String,
     /// `base` relative to the sweep file's folder.
     pub base_path: PathBuf,
+    /// `solvers`: which solvers each run runs.
     pub solvers: Solvers,
+    /// The `[[parameter]]` tables, in file order.
     pub parameters: Vec<Parameter>,
+    /// Which values the runs take.
     pub design: Design,
 }
 

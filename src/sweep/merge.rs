@@ -25,7 +25,9 @@ use std::time::Instant;
 /// What a merge wrote.
 #[derive(Clone, Debug)]
 pub struct MergeOutcome {
+    /// The folder written.
     pub folder: PathBuf,
+    /// Its `summary.json`.
     pub summary: SweepSummary,
 }
 

@@ -178,8 +178,11 @@ pub enum Outcome {
 /// One finished row: the CSV line, and what the summary counts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
+    /// The run's number (the `run` column).
     pub index: u64,
+    /// Whether the run completed (`status = ok`).
     pub ok: bool,
+    /// The error message when it failed.
     pub message: Option<String>,
     /// The CSV line, newline included.
     pub line: Vec<u8>,

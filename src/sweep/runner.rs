@@ -28,25 +28,33 @@ pub const QUOTED_ERRORS: usize = 5;
 /// What `occupant sweep` was asked.
 #[derive(Clone, Debug)]
 pub struct Options {
+    /// The sweep file.
     pub sweep: PathBuf,
+    /// The output directory; the sweep writes `<out>/<name>/`.
     pub out: PathBuf,
     /// Worker threads; `None`: every core.
     pub jobs: Option<usize>,
+    /// Which shard of the design to run.
     pub shard: Shard,
+    /// Keep the rows a folder already holds and run the rest (`--resume`).
     pub resume: bool,
 }
 
 /// Rows written so far, of the folder's runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Progress {
+    /// Rows written.
     pub done: u64,
+    /// Rows the folder holds when complete.
     pub total: u64,
 }
 
 /// What a sweep wrote.
 #[derive(Clone, Debug)]
 pub struct SweepOutcome {
+    /// The folder written.
     pub folder: PathBuf,
+    /// Its `summary.json`.
     pub summary: SweepSummary,
     /// Rows kept from before (`--resume`).
     pub resumed: u64,

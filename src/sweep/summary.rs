@@ -10,14 +10,18 @@ use serde::{Deserialize, Serialize};
 /// One parameter as the summary shows it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ParameterSummary {
+    /// The parameter's scenario key (`[[parameter]] key`).
     pub key: String,
     /// A grid's values, in run order.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub values: Option<Vec<f64>>,
+    /// A range's first value.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub from: Option<f64>,
+    /// A range's last value.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub to: Option<f64>,
+    /// A range's spacing, `linear` or `log`.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub spacing: Option<String>,
 }
@@ -25,7 +29,9 @@ pub struct ParameterSummary {
 /// Shard K of N.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ShardSummary {
+    /// K, this shard's number.
     pub index: u64,
+    /// N, the number of shards.
     pub count: u64,
 }
 
@@ -51,7 +57,9 @@ pub struct Timing {
 /// Everything `summary.json` holds.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SweepSummary {
+    /// The sweep's `name`.
     pub sweep: String,
+    /// The tool and its version, e.g. `occupant 0.1.0`.
     pub tool: String,
     /// SHA-256 of the build, the bytes of every file the sweep reads
     /// (`inputs`) and the sweep's settings: parts with the same fingerprint
@@ -65,12 +73,17 @@ pub struct SweepSummary {
     pub inputs: Vec<Input>,
     /// The base scenario as the sweep file names it.
     pub base: String,
+    /// The sweep file's `solvers`.
     pub solvers: String,
+    /// The sweep file's `design`.
     pub design: String,
+    /// A Latin hypercube's `samples`.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub samples: Option<u64>,
+    /// A Latin hypercube's `seed`.
     #[serde(skip_serializing_if = "Option::is_none", default)]
     pub seed: Option<u64>,
+    /// Each parameter, in file order.
     pub parameters: Vec<ParameterSummary>,
     /// The base scenario's run plan (analytic method, steps, tolerances,
     /// output grid): every run uses it, as `occupant run` would, except
@@ -88,6 +101,7 @@ pub struct SweepSummary {
     /// Rows with `status = ok` and `status = error`.
     pub ok: u64,
     pub error: u64,
+    /// How long the sweep took.
     pub timing: Timing,
 }
 
