@@ -52,6 +52,7 @@ pub enum Keep {
 
 /// What [`simulate`] produced.
 pub struct Simulated {
+    /// Each solver's result, and their comparison when both ran.
     pub results: Results,
     /// The history files, still under their temporary names.
     pub csvs: Vec<CsvHistory>,

@@ -167,8 +167,12 @@ struct Pair {
 /// it, or in `unit` when one follows the number (`=2g`, `=19.6m/s**2`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct MaxAbs {
+    /// The compared channel's name (the reference's).
     pub name: String,
+    /// The bound.
     pub value: f64,
+    /// The bound's unit, when one follows the number; `None`: the reference
+    /// channel's own unit.
     pub unit: Option<Unit>,
 }
 

@@ -302,6 +302,7 @@ pub enum HicFilter {
 /// What was done to one channel before the HIC, for the output.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ChannelFiltering {
+    /// The channel's name.
     pub channel: String,
     /// The class the file states: `"unfiltered"`, `"CFC 1000"`, or why no
     /// class can be taken from it.
@@ -317,28 +318,36 @@ pub struct ChannelFiltering {
 /// read in, what was done to each channel, and warnings for stderr.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HicReport {
+    /// The head figures computed.
     pub figures: HeadFigures,
+    /// The unit the acceleration channels were read in.
     pub unit: AccelUnit,
     /// The channels the HIC was computed from: one (a resultant), or the
     /// axes whose filtered resultant it is.
     pub channels: Vec<String>,
+    /// What was done to each channel before the HIC.
     pub filtering: Vec<ChannelFiltering>,
     /// Why the channels differ from those asked for, when they do (our own
     /// CSV's `head_a_g`, computed from its axes as `run` does).
     pub note: Option<String>,
+    /// The warnings to print (e.g. a channel not at CFC 1000 used with `--cfc none`).
     pub warnings: Vec<String>,
 }
 
 /// `hic --json`: the figures, and how they were obtained.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct HicJson<'a> {
+    /// The head figures computed.
     #[serde(flatten)]
     pub figures: &'a HeadFigures,
+    /// The channels the HIC was computed from.
     pub channels: &'a [String],
     /// `"resultant"`: one channel taken as the resultant; `"axes"`: each
     /// axis filtered, then the resultant (FMVSS 208).
     pub computed_from: &'static str,
+    /// What was done to each channel before the HIC.
     pub filtering: &'a [ChannelFiltering],
+    /// Why the channels differ from those asked for, when they do.
     pub note: Option<&'a str>,
 }
 

@@ -53,10 +53,15 @@ impl Cfc {
 /// The recursion Y\[n\] = a0·X\[n\] + a1·X\[n−1\] + a2·X\[n−2\] + b1·Y\[n−1\] + b2·Y\[n−2\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
+    /// Coefficient of X\[n\].
     pub a0: f64,
+    /// Coefficient of X\[n−1\].
     pub a1: f64,
+    /// Coefficient of X\[n−2\].
     pub a2: f64,
+    /// Coefficient of Y\[n−1\].
     pub b1: f64,
+    /// Coefficient of Y\[n−2\].
     pub b2: f64,
 }
 
@@ -124,7 +129,9 @@ impl Coefficients {
 /// 40 %; at 3 kHz it is unstable).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TooSlow {
+    /// The sampling rate \[Hz\].
     pub rate_hz: f64,
+    /// The class asked for (its number).
     pub class: f64,
     /// The least rate the filter can work at: twice the design frequency.
     pub needed_hz: f64,

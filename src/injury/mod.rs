@@ -195,8 +195,11 @@ impl InjuryAccumulator {
 /// 1000-filtered, in g (model axes: x forward, y up).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FilteredHead {
+    /// The 10 kHz grid's times \[s\].
     pub times: Vec<f64>,
+    /// The filtered acceleration along x \[g\].
     pub ax_g: Vec<f64>,
+    /// The filtered acceleration along y \[g\].
     pub ay_g: Vec<f64>,
 }
 

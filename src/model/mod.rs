@@ -73,7 +73,9 @@ impl BaseMotion {
 /// A uniform rod hinged at its lower end.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {
+    /// The rod's mass \[kg\].
     pub mass_kg: f64,
+    /// The rod's length, joint to joint \[m\].
     pub length_m: f64,
 }
 
@@ -95,6 +97,7 @@ impl Segment {
 pub struct Model {
     /// Mass of body 1: car, legs and pelvis.
     pub body1_mass_kg: f64,
+    /// How body 1 moves: on the front structure's spring, or prescribed by a pulse.
     pub base: BaseMotion,
     /// Body 2: abdomen, thorax and arms.
     pub torso: Segment,

@@ -33,6 +33,7 @@ enum Form {
 /// Body 1's prescribed motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pulse {
+    /// The pulse's shape, as the model evaluates it.
     pub shape: Shape,
     v0: f64,
     form: Form,

@@ -83,9 +83,13 @@ pub fn check_export_size(scenario: &Scenario) -> Result<(), ScenarioError> {
 
 /// What a dataset's test header says of the run.
 pub struct RunInfo<'a> {
+    /// The scenario's `name`.
     pub scenario: &'a str,
+    /// The scenario file as given.
     pub source: &'a str,
+    /// The solver's name (`analytic` or `engine`).
     pub solver: &'a str,
+    /// The sampling interval of the histories \[s\].
     pub output_interval_s: f64,
 }
 

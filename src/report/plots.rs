@@ -7,8 +7,11 @@ use plotters::prelude::*;
 
 /// A figure of the paper and the channels it shows.
 pub struct Figure {
+    /// The SVG file's name.
     pub file: &'static str,
+    /// The figure's title.
     pub title: &'static str,
+    /// The channels it plots.
     pub channels: &'static [Channel],
 }
 

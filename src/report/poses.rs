@@ -18,7 +18,9 @@ pub const INTERVALS: usize = 6;
 /// One drawn pose.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pose {
+    /// The pose's time \[s\].
     pub t_s: f64,
+    /// The model's state then.
     pub state: State,
 }
 

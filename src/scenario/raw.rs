@@ -337,28 +337,40 @@ pub struct RawScenario {
     /// Free text for reports. Optional.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub description: Option<Leaf>,
+    /// `[vehicle]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vehicle: Option<RawVehicle>,
+    /// `[occupant]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub occupant: Option<RawOccupant>,
+    /// `[initial]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub initial: Option<RawInitial>,
+    /// `[environment]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub environment: Option<RawEnvironment>,
+    /// `[simulation]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub simulation: Option<RawSimulation>,
+    /// `[analytic]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub analytic: Option<RawAnalytic>,
+    /// `[engine]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub engine: Option<RawEngine>,
+    /// `[head]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub head: Option<RawHead>,
+    /// The `[[panel]]` tables.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub panel: Option<Vec<RawPanel>>,
+    /// `[tolerance]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<RawTolerance>,
+    /// `[contact]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub contact: Option<RawContact>,
+    /// `[pulse]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pulse: Option<RawPulse>,
 }

@@ -70,7 +70,9 @@ pub fn steps_between(t0: f64, t1: f64, max_step: f64) -> u64 {
 /// Where an event function g(t, y) crossed from positive to zero or below.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Event<const N: usize> {
+    /// The event's time.
     pub t: f64,
+    /// The state there.
     pub y: [f64; N],
 }
 

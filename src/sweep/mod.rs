@@ -115,7 +115,9 @@ impl std::str::FromStr for Shard {
 /// values checked one by one against the scenario's rules.
 #[derive(Clone, Debug)]
 pub struct Sweep {
+    /// The sweep file.
     pub file: SweepFile,
+    /// Its base scenario.
     pub base: Base,
     /// Per parameter, where its value goes.
     pub targets: Vec<Target>,

@@ -93,9 +93,11 @@ impl ContactLaw {
 /// The contact at one state: what both solvers need of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Response {
+    /// The signed gap to the panel.
     pub gap: Gap,
     /// Penetration δ ≥ 0 \[m\] and its rate δ̇ \[m/s\].
     pub delta_m: f64,
+    /// δ̇, the penetration's rate \[m/s\].
     pub delta_rate_m_per_s: f64,
     /// The force on the head \[N\], in body 1's axes (the world's).
     pub force_n: [f64; 2],
