@@ -27,7 +27,10 @@ use equations::Trig;
 pub enum BaseMotion {
     /// Body 1 is a free mass on a linear spring to the barrier:
     /// force −k01·x1, potential k01·x1²/2.
-    Spring { stiffness_n_per_m: f64 },
+    Spring {
+        /// k01, the front structure's stiffness \[N/m\].
+        stiffness_n_per_m: f64,
+    },
     /// Body 1's motion is prescribed: x1, v1 and a1 are the pulse's, and
     /// the model is the two angle equations driven by a1(t). Body 1's mass
     /// plays no part (the model's `body1_mass_kg` is 0), so T + V is the

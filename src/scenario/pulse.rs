@@ -11,9 +11,19 @@ use super::reader::{Rule, Section, field};
 #[derive(Clone, Debug, PartialEq)]
 pub enum PulseShape {
     /// a1 = −A·sin(πt/T) on [0, T].
-    HalfSine { peak_m_per_s2: f64, duration_s: f64 },
+    HalfSine {
+        /// A, the peak deceleration \[m/s²\], positive.
+        peak_m_per_s2: f64,
+        /// T, the pulse's duration \[s\].
+        duration_s: f64,
+    },
     /// a1 = −A·(1 − cos 2πt/T)/2 on [0, T].
-    Haversine { peak_m_per_s2: f64, duration_s: f64 },
+    Haversine {
+        /// A, the peak deceleration \[m/s²\], positive.
+        peak_m_per_s2: f64,
+        /// T, the pulse's duration \[s\].
+        duration_s: f64,
+    },
     /// a linear rise to −A, a plateau, a linear fall to 0 (a zero rise or
     /// fall is a step).
     Trapezoid {
@@ -28,7 +38,10 @@ pub enum PulseShape {
     },
     /// Samples (t, a1) with t strictly increasing and t₀ ≤ 0, linear
     /// between them; only t ≥ 0 is used.
-    Table { samples: Vec<(f64, f64)> },
+    Table {
+        /// The samples (t \[s\], a1 \[m/s²\]), in time order.
+        samples: Vec<(f64, f64)>,
+    },
 }
 
 impl PulseShape {

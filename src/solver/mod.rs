@@ -120,14 +120,29 @@ pub struct SolverResult {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepAdvice {
     /// The step `dt_s`, set by the scenario key `key`.
-    Fixed { key: &'static str, dt_s: f64 },
+    Fixed {
+        /// The scenario key that sets the step (e.g. `analytic.dt_s`).
+        key: &'static str,
+        /// The step \[s\].
+        dt_s: f64,
+    },
     /// DOP853's `analytic.rtol` and `analytic.atol`.
-    Tolerances { rtol: f64, atol: f64 },
+    Tolerances {
+        /// `analytic.rtol`, the relative tolerance.
+        rtol: f64,
+        /// `analytic.atol`, the absolute tolerance.
+        atol: f64,
+    },
     /// The engine after its Richardson extrapolation stopped at `since_s`
     /// (its pair had parted, see [`RichardsonStop`]): from there on its
     /// results are the run at `dt_s`/2 alone, judged by one run's bound at
     /// that step. `dt_s` is the scenario's `engine.dt_s`.
-    FineRunAlone { dt_s: f64, since_s: f64 },
+    FineRunAlone {
+        /// `engine.dt_s` \[s\].
+        dt_s: f64,
+        /// When the extrapolation stopped \[s\].
+        since_s: f64,
+    },
 }
 
 impl StepAdvice {

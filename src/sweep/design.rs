@@ -89,7 +89,10 @@ pub struct Range {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Design {
     /// Per parameter, its values; every combination runs.
-    Grid { values: Vec<Vec<f64>> },
+    Grid {
+        /// Per parameter, its values in run order.
+        values: Vec<Vec<f64>>,
+    },
     /// Latin hypercube sampling: `samples` runs over the ranges, drawn
     /// reproducibly from `seed`.
     LatinHypercube {

@@ -69,9 +69,13 @@ pub enum Values {
     List(Vec<f64>),
     /// `from`, `to`, and under a grid `steps`; `spacing`.
     Range {
+        /// `from`: the range's first value.
         from: f64,
+        /// `to`: the range's last value.
         to: f64,
+        /// `steps`: the number of values, under a grid.
         steps: Option<u64>,
+        /// `spacing`: how the values between are spaced.
         spacing: Spacing,
     },
 }

@@ -165,7 +165,9 @@ pub fn header(parameters: &[String], solvers: Solvers) -> Vec<String> {
 pub enum Outcome {
     /// The run completed: each solver's result, if it ran.
     Ok {
+        /// The analytic solver's result, when it ran.
         analytic: Option<SolverResult>,
+        /// The engine's result, when it ran.
         engine: Option<SolverResult>,
         /// With both solvers: the engine within the `[tolerance]`.
         pass: Option<bool>,

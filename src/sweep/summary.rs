@@ -100,6 +100,7 @@ pub struct SweepSummary {
     pub complete: bool,
     /// Rows with `status = ok` and `status = error`.
     pub ok: u64,
+    /// Rows with `status = error`.
     pub error: u64,
     /// How long the sweep took.
     pub timing: Timing,

@@ -87,7 +87,12 @@ pub enum Target {
     Key(Vec<String>),
     /// `panel.<name>.dx_m` / `dy_m`: every point of the `index`-th
     /// `[[panel]]` moves by the value along `axis` (0: x, 1: y).
-    PanelShift { index: usize, axis: usize },
+    PanelShift {
+        /// The panel's position among the `[[panel]]` tables, from 0.
+        index: usize,
+        /// The axis it moves along: 0 for x, 1 for y.
+        axis: usize,
+    },
 }
 
 fn kind(value: &Value) -> &'static str {
