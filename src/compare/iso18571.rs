@@ -50,9 +50,13 @@ const WEIGHTS: [f64; 4] = [0.4, 0.2, 0.2, 0.2];
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Grade {
+    /// Rating above 0.94.
     Excellent,
+    /// Rating above 0.8, up to 0.94.
     Good,
+    /// Rating above 0.58, up to 0.8.
     Fair,
+    /// Rating 0.58 or below.
     Poor,
 }
 
@@ -70,6 +74,8 @@ impl Grade {
         }
     }
 
+    /// The grade's name as written in the reports: `excellent`, `good`, `fair`
+    /// or `poor`.
     pub fn name(self) -> &'static str {
         match self {
             Grade::Excellent => "excellent",
@@ -83,11 +89,17 @@ impl Grade {
 /// One channel's rating.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Rating {
+    /// The corridor rating Z, in \[0, 1\].
     pub corridor: f64,
+    /// The phase rating E_P, in \[0, 1\].
     pub phase: f64,
+    /// The magnitude rating E_M, in \[0, 1\].
     pub magnitude: f64,
+    /// The slope rating E_S, in \[0, 1\].
     pub slope: f64,
+    /// The overall rating R = 0.4·Z + 0.2·E_P + 0.2·E_M + 0.2·E_S, in \[0, 1\].
     pub overall: f64,
+    /// The overall rating's grade.
     pub grade: Grade,
     /// The phase shift kept, in samples (C later than T when positive).
     pub shift_samples: i64,
@@ -354,6 +366,7 @@ pub const MAX_RATED_SAMPLES: usize = 30_001;
 /// A rating that is not attempted.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum RatingError {
+    /// The span is too long to rate at 10 kHz within bounded memory.
     #[error(
         "the ISO/TS 18571 rating resamples to 10 kHz: {span_s} s gives {samples} samples, more than the {max} ({max_s} s) it rates within bounded memory; compare a shorter span",
         max = MAX_RATED_SAMPLES,

@@ -19,13 +19,17 @@ use serde::Serialize;
 /// The figures of one channel's comparison.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ChannelComparison {
+    /// The channel's column name (e.g. `x1_m`).
     pub channel: String,
+    /// The channel's unit, as printed in tables.
     pub unit: String,
     /// max over the run of |reference − candidate|
     pub max_abs_diff: f64,
     /// when that maximum occurs, and both values there
     pub t_max_abs_diff_s: f64,
+    /// The reference's value where the difference is largest.
     pub reference_at_max_diff: f64,
+    /// The candidate's value where the difference is largest.
     pub candidate_at_max_diff: f64,
     /// `max_abs_diff` / max |reference|; when the reference is zero
     /// throughout, 0 if the candidate is too and infinite (`null` in JSON)
@@ -35,9 +39,11 @@ pub struct ChannelComparison {
     pub rms_diff: f64,
     /// the reference's value of largest magnitude, and its time
     pub reference_peak: f64,
+    /// When the reference's peak occurs \[s\].
     pub reference_peak_t_s: f64,
     /// the candidate's value of largest magnitude, and its time
     pub candidate_peak: f64,
+    /// When the candidate's peak occurs \[s\].
     pub candidate_peak_t_s: f64,
 }
 
@@ -76,6 +82,8 @@ impl SeriesComparison {
         self.samples += 1;
     }
 
+    /// The comparison of one channel, named `channel` with unit `unit`: the largest
+    /// absolute difference and when, the RMS difference and the peaks.
     pub fn result(&self, channel: &str, unit: &str) -> ChannelComparison {
         let peak = self.ref_peak.0.abs();
         ChannelComparison {
@@ -114,6 +122,7 @@ impl Default for ComparisonAccumulator {
 }
 
 impl ComparisonAccumulator {
+    /// An accumulator with nothing pushed yet, one series per channel.
     pub fn new() -> Self {
         ComparisonAccumulator {
             channels: [SeriesComparison::default(); Channel::ALL.len()],
@@ -207,13 +216,18 @@ pub fn rate_histories(reference: &[Sample], candidate: &[Sample]) -> Vec<Option<
 pub struct ContactComparison {
     /// Both solvers hit the same panel first.
     pub same_panel: bool,
+    /// The difference in the first contact's time \[s\].
     pub t_s_diff: f64,
+    /// The difference in the first contact's closing speed \[m/s\].
     pub closing_speed_diff_m_per_s: f64,
     /// `closing_speed_diff_m_per_s` / |reference closing speed|.
     pub closing_speed_diff_rel: f64,
 }
 
 impl ContactComparison {
+    /// Compares the candidate's first head–panel contact with the reference's:
+    /// the same panel or not, and the differences in time \[s\] and closing
+    /// speed \[m/s\] (candidate − reference).
     pub fn new(reference: &ContactEvent, candidate: &ContactEvent) -> ContactComparison {
         let dv = candidate.closing_speed_m_per_s - reference.closing_speed_m_per_s;
         ContactComparison {
@@ -229,11 +243,17 @@ impl ContactComparison {
 /// relative to the reference where it says so).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct InjuryComparison {
+    /// The HIC15 difference relative to the reference's HIC15.
     pub hic15_diff_rel: f64,
+    /// The HIC36 difference relative to the reference's HIC36.
     pub hic36_diff_rel: f64,
+    /// The peak head acceleration difference relative to the reference's peak.
     pub peak_head_g_diff_rel: f64,
+    /// The 3 ms clip difference relative to the reference's.
     pub a3ms_g_diff_rel: f64,
+    /// The peak contact force difference relative to the reference's.
     pub peak_contact_force_diff_rel: f64,
+    /// The difference in the contact's duration \[s\].
     pub contact_duration_diff_s: f64,
 }
 
@@ -246,6 +266,8 @@ fn rel(candidate: f64, reference: f64) -> f64 {
 }
 
 impl InjuryComparison {
+    /// Compares the candidate's head-injury figures with the reference's, as
+    /// relative differences (candidate − reference) / reference.
     pub fn new(reference: &InjuryFigures, candidate: &InjuryFigures) -> InjuryComparison {
         let (r, c) = (&reference.head, &candidate.head);
         InjuryComparison {

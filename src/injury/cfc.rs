@@ -18,15 +18,21 @@
 /// The channel frequency classes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Cfc {
+    /// CFC 1000 (head acceleration for the HIC).
     Cfc1000,
+    /// CFC 600.
     Cfc600,
+    /// CFC 180.
     Cfc180,
+    /// CFC 60.
     Cfc60,
 }
 
 impl Cfc {
+    /// Every channel frequency class, highest first.
     pub const ALL: [Cfc; 4] = [Cfc::Cfc1000, Cfc::Cfc600, Cfc::Cfc180, Cfc::Cfc60];
 
+    /// The class number as SAE J211 names it: 1000, 600, 180 or 60 \[Hz\].
     pub fn class(self) -> f64 {
         match self {
             Cfc::Cfc1000 => 1000.0,
@@ -36,6 +42,7 @@ impl Cfc {
         }
     }
 
+    /// The class of that number as written (`"1000"`, `"600"`, `"180"`, `"60"`), if any.
     pub fn from_class(class: &str) -> Option<Cfc> {
         Cfc::ALL
             .into_iter()
@@ -46,10 +53,15 @@ impl Cfc {
 /// The recursion Y\[n\] = a0·X\[n\] + a1·X\[n−1\] + a2·X\[n−2\] + b1·Y\[n−1\] + b2·Y\[n−2\].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Coefficients {
+    /// Coefficient of X\[n\].
     pub a0: f64,
+    /// Coefficient of X\[n−1\].
     pub a1: f64,
+    /// Coefficient of X\[n−2\].
     pub a2: f64,
+    /// Coefficient of Y\[n−1\].
     pub b1: f64,
+    /// Coefficient of Y\[n−2\].
     pub b2: f64,
 }
 
@@ -117,7 +129,9 @@ impl Coefficients {
 /// 40 %; at 3 kHz it is unstable).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TooSlow {
+    /// The sampling rate \[Hz\].
     pub rate_hz: f64,
+    /// The class asked for (its number).
     pub class: f64,
     /// The least rate the filter can work at: twice the design frequency.
     pub needed_hz: f64,

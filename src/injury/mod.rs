@@ -10,6 +10,7 @@ use serde::Serialize;
 
 /// FMVSS 208 head limits.
 pub const HIC15_LIMIT: f64 = 700.0;
+/// The FMVSS 208 limit on HIC36.
 pub const HIC36_LIMIT: f64 = 1000.0;
 
 /// The head-impact figures of one solver's run.
@@ -21,12 +22,17 @@ pub struct InjuryFigures {
     /// first.
     #[serde(flatten)]
     pub head: HeadFigures,
+    /// How `a3ms_g` is defined (the cumulative 3 ms clip), in words.
     pub a3ms_definition: &'static str,
+    /// The FMVSS 208 limit HIC15 is judged against.
     pub hic15_limit: f64,
+    /// The FMVSS 208 limit HIC36 is judged against.
     pub hic36_limit: f64,
     /// Both HICs within the FMVSS 208 limits.
     pub within_fmvss208: bool,
+    /// The largest magnitude of the total contact force on the head \[N\].
     pub peak_contact_force_n: f64,
+    /// The head's largest penetration into a panel \[m\].
     pub max_penetration_m: f64,
     /// Total time in contact under the law \[s\].
     pub contact_duration_s: f64,
@@ -50,9 +56,11 @@ pub type Contacts = Vec<(f64, Option<f64>)>;
 /// One panel's contact figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PanelFigures {
+    /// The panel's name (`[[panel]] name`).
     pub name: String,
     /// The largest magnitude of this panel's force on the head \[N\].
     pub peak_contact_force_n: f64,
+    /// The head's largest penetration into this panel \[m\].
     pub max_penetration_m: f64,
     /// Total time in contact with this panel \[s\].
     pub contact_duration_s: f64,
@@ -74,6 +82,8 @@ pub struct InjuryAccumulator {
 }
 
 impl InjuryAccumulator {
+    /// Takes the next sample, in time order: its time, the head acceleration's
+    /// axes (in g) and the contact force and penetration.
     pub fn push(&mut self, s: &Sample) {
         self.times.push(s.t_s);
         self.ax_g.push(s.head_accel_m_per_s2[0] / G);
@@ -185,8 +195,11 @@ impl InjuryAccumulator {
 /// 1000-filtered, in g (model axes: x forward, y up).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FilteredHead {
+    /// The 10 kHz grid's times \[s\].
     pub times: Vec<f64>,
+    /// The filtered acceleration along x \[g\].
     pub ax_g: Vec<f64>,
+    /// The filtered acceleration along y \[g\].
     pub ay_g: Vec<f64>,
 }
 

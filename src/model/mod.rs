@@ -27,7 +27,10 @@ use equations::Trig;
 pub enum BaseMotion {
     /// Body 1 is a free mass on a linear spring to the barrier:
     /// force −k01·x1, potential k01·x1²/2.
-    Spring { stiffness_n_per_m: f64 },
+    Spring {
+        /// k01, the front structure's stiffness \[N/m\].
+        stiffness_n_per_m: f64,
+    },
     /// Body 1's motion is prescribed: x1, v1 and a1 are the pulse's, and
     /// the model is the two angle equations driven by a1(t). Body 1's mass
     /// plays no part (the model's `body1_mass_kg` is 0), so T + V is the
@@ -73,7 +76,9 @@ impl BaseMotion {
 /// A uniform rod hinged at its lower end.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {
+    /// The rod's mass \[kg\].
     pub mass_kg: f64,
+    /// The rod's length, joint to joint \[m\].
     pub length_m: f64,
 }
 
@@ -95,6 +100,7 @@ impl Segment {
 pub struct Model {
     /// Mass of body 1: car, legs and pelvis.
     pub body1_mass_kg: f64,
+    /// How body 1 moves: on the front structure's spring, or prescribed by a pulse.
     pub base: BaseMotion,
     /// Body 2: abdomen, thorax and arms.
     pub torso: Segment,

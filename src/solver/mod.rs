@@ -120,14 +120,29 @@ pub struct SolverResult {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepAdvice {
     /// The step `dt_s`, set by the scenario key `key`.
-    Fixed { key: &'static str, dt_s: f64 },
+    Fixed {
+        /// The scenario key that sets the step (e.g. `analytic.dt_s`).
+        key: &'static str,
+        /// The step \[s\].
+        dt_s: f64,
+    },
     /// DOP853's `analytic.rtol` and `analytic.atol`.
-    Tolerances { rtol: f64, atol: f64 },
+    Tolerances {
+        /// `analytic.rtol`, the relative tolerance.
+        rtol: f64,
+        /// `analytic.atol`, the absolute tolerance.
+        atol: f64,
+    },
     /// The engine after its Richardson extrapolation stopped at `since_s`
     /// (its pair had parted, see [`RichardsonStop`]): from there on its
     /// results are the run at `dt_s`/2 alone, judged by one run's bound at
     /// that step. `dt_s` is the scenario's `engine.dt_s`.
-    FineRunAlone { dt_s: f64, since_s: f64 },
+    FineRunAlone {
+        /// `engine.dt_s` \[s\].
+        dt_s: f64,
+        /// When the extrapolation stopped \[s\].
+        since_s: f64,
+    },
 }
 
 impl StepAdvice {
@@ -163,6 +178,7 @@ impl std::fmt::Display for StepAdvice {
 /// A solver failure.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SolveError {
+    /// The state became NaN or infinite.
     #[error(
         "{} solver: the state became non-finite at t = {t_s} s; {step}",
         .solver.name()
@@ -172,6 +188,7 @@ pub enum SolveError {
         t_s: f64,
         step: StepAdvice,
     },
+    /// A derived channel became NaN or infinite.
     #[error(
         "{} solver: channel `{channel}` became non-finite at t = {t_s} s; {step}",
         .solver.name()
@@ -275,6 +292,7 @@ pub enum SolveError {
 
 /// A time-stepping solver of the occupant model.
 pub trait Solver {
+    /// Which solver this is.
     fn kind(&self) -> SolverKind;
 
     /// Advances to `t_s` (not earlier than the last time asked for) and
@@ -327,6 +345,8 @@ pub struct EnergyRecord {
 }
 
 impl EnergyRecord {
+    /// A record of one sample: balance `balance_j` \[J\] and penetration
+    /// `penetration_m` \[m\] at `t_s` \[s\].
     pub fn new(t_s: f64, balance_j: f64, penetration_m: f64) -> EnergyRecord {
         EnergyRecord {
             lowest: (balance_j, t_s),
@@ -407,6 +427,7 @@ pub enum RunError {
     /// The scenario asks for more than the solvers can do (see [`limits`]).
     #[error(transparent)]
     Limits(#[from] crate::scenario::ScenarioError),
+    /// The solver failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
     /// An impact too short for the 10 kHz the HIC is computed at.
@@ -420,6 +441,7 @@ pub enum RunError {
         duration_s: f64,
         samples: f64,
     },
+    /// A sink could not write its output.
     #[error(transparent)]
     Output(#[from] OutputError),
 }

@@ -25,12 +25,14 @@
 /// How a range's values are spaced.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Spacing {
+    /// Evenly spaced.
     Linear,
     /// Evenly in log space (both ends > 0).
     Log,
 }
 
 impl Spacing {
+    /// The spacing's name as written in the sweep file: `linear` or `log`.
     pub fn name(self) -> &'static str {
         match self {
             Spacing::Linear => "linear",
@@ -75,8 +77,11 @@ pub fn range_values(from: f64, to: f64, steps: u64, spacing: Spacing) -> Vec<f64
 /// One parameter's range under a Latin hypercube.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
+    /// The range's first value.
     pub from: f64,
+    /// The range's last value.
     pub to: f64,
+    /// How the values between are spaced.
     pub spacing: Spacing,
 }
 
@@ -84,10 +89,18 @@ pub struct Range {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Design {
     /// Per parameter, its values; every combination runs.
-    Grid { values: Vec<Vec<f64>> },
+    Grid {
+        /// Per parameter, its values in run order.
+        values: Vec<Vec<f64>>,
+    },
+    /// Latin hypercube sampling: `samples` runs over the ranges, drawn
+    /// reproducibly from `seed`.
     LatinHypercube {
+        /// The number of runs.
         samples: u64,
+        /// The random generator's seed.
         seed: u64,
+        /// Per parameter, the range it is sampled in.
         ranges: Vec<Range>,
     },
 }
@@ -102,10 +115,12 @@ impl Design {
         }
     }
 
+    /// Whether the design holds no run.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
+    /// The number of parameters the design varies.
     pub fn parameters(&self) -> usize {
         match self {
             Design::Grid { values } => values.len(),

@@ -25,11 +25,14 @@ use std::time::Instant;
 /// What a merge wrote.
 #[derive(Clone, Debug)]
 pub struct MergeOutcome {
+    /// The folder written.
     pub folder: PathBuf,
+    /// Its `summary.json`.
     pub summary: SweepSummary,
 }
 
 impl MergeOutcome {
+    /// Whether every merged run ended `ok` (no row has status `error`).
     pub fn all_ok(&self) -> bool {
         self.summary.error == 0
     }

@@ -10,18 +10,33 @@ use crate::solver::SolverResult;
 /// `injury.peak_g`, `contact_*` its `contact.panel` and `contact.t_s`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Figure {
+    /// `max_x1_m`: body 1's largest displacement \[m\] (the crush).
     MaxX1,
+    /// `t_v1_zero_s`: when the car first stops (v1 changes sign) \[s\].
     TV1Zero,
+    /// `theta2_end_rad`: θ2 at the run's end \[rad\].
     Theta2End,
+    /// `theta3_end_rad`: θ3 at the run's end \[rad\].
     Theta3End,
+    /// `max_v_cg3_rel_m_per_s`: the largest speed of CG3 relative to body 1 \[m/s\].
     MaxVCg3Rel,
+    /// `contact_panel`: the panel the head first touches.
     ContactPanel,
+    /// `contact_t_s`: when the head first touches a panel \[s\].
     ContactT,
+    /// `closing_speed_m_per_s`: the head's normal approach speed at the first
+    /// contact \[m/s\], positive when approaching.
     ClosingSpeed,
+    /// `head_speed_rel_m_per_s`: the head centre's speed relative to body 1 at
+    /// the first contact \[m/s\].
     HeadSpeedRel,
+    /// `hic15`: HIC15.
     Hic15,
+    /// `hic36`: HIC36.
     Hic36,
+    /// `a3ms_g`: the head's 3 ms clip acceleration \[g\].
     A3ms,
+    /// `peak_head_g`: the head's peak resultant acceleration \[g\].
     PeakHeadG,
 }
 
@@ -31,11 +46,14 @@ pub enum Cell<'a> {
     /// The figure does not apply (no contact, no contact law, never
     /// stops).
     Empty,
+    /// A number.
     Number(f64),
+    /// A text (a panel's name).
     Text(&'a str),
 }
 
 impl Figure {
+    /// Every figure, in the column order of `runs.csv`.
     pub const ALL: [Figure; 13] = [
         Figure::MaxX1,
         Figure::TV1Zero,
@@ -52,6 +70,7 @@ impl Figure {
         Figure::PeakHeadG,
     ];
 
+    /// The figure's column name in `runs.csv`, with its unit (e.g. `max_x1_m`).
     pub const fn name(self) -> &'static str {
         match self {
             Figure::MaxX1 => "max_x1_m",
@@ -101,11 +120,18 @@ impl Figure {
 
 /// The prefix of the engine's figures.
 pub const ENGINE_PREFIX: &str = "engine_";
+/// The column of the run's number.
 pub const RUN_COLUMN: &str = "run";
+/// The column of the run's status, `ok` or `error`.
 pub const STATUS_COLUMN: &str = "status";
+/// The column of the error message (empty for `ok`).
 pub const MESSAGE_COLUMN: &str = "message";
+/// The column saying whether the engine passed the `[tolerance]` against the
+/// analytic solver.
 pub const PASS_COLUMN: &str = "pass";
+/// The status of a run that completed.
 pub const OK: &str = "ok";
+/// The status of a run that failed.
 pub const ERROR: &str = "error";
 
 /// The columns of `runs.csv`: `run`, one per parameter (its key), `status`,
@@ -137,8 +163,11 @@ pub fn header(parameters: &[String], solvers: Solvers) -> Vec<String> {
 #[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outcome {
+    /// The run completed: each solver's result, if it ran.
     Ok {
+        /// The analytic solver's result, when it ran.
         analytic: Option<SolverResult>,
+        /// The engine's result, when it ran.
         engine: Option<SolverResult>,
         /// With both solvers: the engine within the `[tolerance]`.
         pass: Option<bool>,
@@ -151,8 +180,11 @@ pub enum Outcome {
 /// One finished row: the CSV line, and what the summary counts.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Row {
+    /// The run's number (the `run` column).
     pub index: u64,
+    /// Whether the run completed (`status = ok`).
     pub ok: bool,
+    /// The error message when it failed.
     pub message: Option<String>,
     /// The CSV line, newline included.
     pub line: Vec<u8>,
@@ -244,6 +276,8 @@ pub struct RowReader {
 }
 
 impl RowReader {
+    /// Opens a `runs.csv` to read back its rows, skipping a last line cut short
+    /// (a sweep that was stopped; its length is kept in `cut`).
     pub fn open(path: &std::path::Path) -> std::io::Result<RowReader> {
         use std::io::{Read as _, Seek as _, SeekFrom};
         let mut file = crate::io::open_regular(path)?;

@@ -23,7 +23,9 @@ pub const FRICTION_SLIP_M_PER_S: f64 = 0.01;
 /// Loading while the penetration grows, unloading while it shrinks.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Branch {
+    /// The penetration grows.
     Loading,
+    /// The penetration shrinks.
     Unloading,
 }
 
@@ -33,7 +35,9 @@ pub enum Branch {
 /// release (δ = 0: unloading → free).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Mode {
+    /// No contact: the head touches no panel.
     Free,
+    /// In contact, on that branch of the law.
     Touching(Branch),
 }
 
@@ -89,9 +93,11 @@ impl ContactLaw {
 /// The contact at one state: what both solvers need of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Response {
+    /// The signed gap to the panel.
     pub gap: Gap,
     /// Penetration δ ≥ 0 \[m\] and its rate δ̇ \[m/s\].
     pub delta_m: f64,
+    /// δ̇, the penetration's rate \[m/s\].
     pub delta_rate_m_per_s: f64,
     /// The force on the head \[N\], in body 1's axes (the world's).
     pub force_n: [f64; 2],
