@@ -835,3 +835,64 @@ fn regress_a_full_disk_at_the_summary_keeps_the_old_folder_whole() {
         );
     }
 }
+
+/// `hic15_during_contact` / `hic36_during_contact` say whether each HIC's
+/// window shares time with a contact, checked here from the summary's own
+/// windows and contact intervals; and `run` says, beside the figures, when
+/// a window is the head's whip rather than the panel (issue 23).
+#[test]
+fn regress_hic_windows_say_whether_they_are_during_contact() {
+    let paper_impact = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml"),
+    )
+    .unwrap();
+    let far = paper_impact.replace(
+        "points_m = [[0.55, 0.20], [0.80, 0.20], [0.80, 0.60], [0.55, 0.60]]",
+        "points_m = [[0.75, 0.20], [1.00, 0.20], [1.00, 0.60], [0.75, 0.60]]",
+    );
+    assert_ne!(
+        far, paper_impact,
+        "the panel line of paper_impact.toml moved"
+    );
+    for (text, expect_during) in [(paper_impact, true), (far, false)] {
+        let (dir, path) = scenario_file(&text);
+        let out = dir.path().join("out");
+        let result = occupant()
+            .args(["run", path.to_str().unwrap(), "--solver", "analytic"])
+            .args(["--out", out.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(result.status.code(), Some(0), "{result:?}");
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("paper_impact/summary.json")).unwrap())
+                .unwrap();
+        let injury = &summary["analytic"]["injury"];
+        let contacts: Vec<(f64, f64)> = injury["contacts_s"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                (
+                    c[0].as_f64().unwrap(),
+                    c[1].as_f64().unwrap_or(f64::INFINITY),
+                )
+            })
+            .collect();
+        for n in ["15", "36"] {
+            let (t1, t2) = (
+                injury[format!("hic{n}_t1_s")].as_f64().unwrap(),
+                injury[format!("hic{n}_t2_s")].as_f64().unwrap(),
+            );
+            let overlaps = contacts.iter().any(|&(on, off)| on < t2 && off > t1);
+            let during = injury[format!("hic{n}_during_contact")].as_bool().unwrap();
+            assert_eq!(during, overlaps, "HIC{n} [{t1}, {t2}] against {contacts:?}");
+            assert_eq!(during, expect_during, "HIC{n}");
+        }
+        let stdout = String::from_utf8_lossy(&result.stdout);
+        assert_eq!(
+            stdout.contains("the head's whip"),
+            !expect_during,
+            "run's output:\n{stdout}"
+        );
+    }
+}

@@ -30,6 +30,12 @@ pub struct InjuryFigures {
     pub hic36_limit: f64,
     /// Both HICs within the FMVSS 208 limits.
     pub within_fmvss208: bool,
+    /// HIC15's window overlaps a contact interval: the figure is the
+    /// panel's. `false` where the window lies outside every contact (before
+    /// it: the head's whip on its neck spring, not the panel).
+    pub hic15_during_contact: bool,
+    /// HIC36's window overlaps a contact interval (as for HIC15).
+    pub hic36_during_contact: bool,
     /// The largest magnitude of the total contact force on the head \[N\].
     pub peak_contact_force_n: f64,
     /// The head's largest penetration into a panel \[m\].
@@ -52,6 +58,21 @@ pub struct InjuryFigures {
 
 /// (onset, release) of every contact; release `None` while touching.
 pub type Contacts = Vec<(f64, Option<f64>)>;
+
+/// Whether the window \[`w1`, `w2`\] (a HIC's) shares time with a contact
+/// interval; a contact still on at the end lasts to `t_end`. An empty
+/// window (a HIC of 0) overlaps nothing.
+pub fn window_overlaps_contact(
+    w1: f64,
+    w2: f64,
+    contacts: &[(f64, Option<f64>)],
+    t_end: f64,
+) -> bool {
+    w2 > w1
+        && contacts
+            .iter()
+            .any(|&(on, off)| on < w2 && off.unwrap_or(t_end) > w1)
+}
 
 /// One panel's contact figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -141,12 +162,13 @@ impl InjuryAccumulator {
         let t0 = filtered.first()?.0;
         let resultant: Vec<f64> = filtered.iter().map(|p| p.1).collect();
         let head = HeadFigures::of(t0, 1e-4, &resultant);
-        let contact_duration_s = contacts
-            .iter()
-            .map(|(on, off)| off.unwrap_or(t1) - on)
-            .sum();
+        // folded from +0 (an empty f64 sum is −0, printed "-0.000")
+        let contact_duration_s = duration(&contacts);
+        let during = |w1: f64, w2: f64| window_overlaps_contact(w1, w2, &contacts, t1);
         Some(InjuryFigures {
             within_fmvss208: head.hic15 <= HIC15_LIMIT && head.hic36 <= HIC36_LIMIT,
+            hic15_during_contact: during(head.hic15_t1_s, head.hic15_t2_s),
+            hic36_during_contact: during(head.hic36_t1_s, head.hic36_t2_s),
             head,
             a3ms_definition: "cumulative: the highest level exceeded for a total of 3 ms (FMVSS 208, Euro NCAP)",
             hic15_limit: HIC15_LIMIT,
@@ -211,5 +233,30 @@ impl FilteredHead {
             .zip(&self.ay_g)
             .map(|(x, y)| x.hypot(*y))
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::window_overlaps_contact;
+
+    /// The overlap of a HIC window with the contact intervals, against
+    /// cases worked by hand.
+    #[test]
+    fn regress_a_hic_window_is_during_contact_only_where_it_shares_time_with_one() {
+        let c = [(0.060, Some(0.070)), (0.090, None)];
+        // inside, straddling the onset, straddling the release
+        assert!(window_overlaps_contact(0.062, 0.068, &c, 0.1));
+        assert!(window_overlaps_contact(0.050, 0.061, &c, 0.1));
+        assert!(window_overlaps_contact(0.069, 0.080, &c, 0.1));
+        // before, between, touching an end only
+        assert!(!window_overlaps_contact(0.040, 0.055, &c, 0.1));
+        assert!(!window_overlaps_contact(0.071, 0.089, &c, 0.1));
+        assert!(!window_overlaps_contact(0.050, 0.060, &c, 0.1));
+        // a contact still on at the end lasts to the end
+        assert!(window_overlaps_contact(0.095, 0.099, &c, 0.1));
+        // no contact, and an empty window (a HIC of 0)
+        assert!(!window_overlaps_contact(0.062, 0.068, &[], 0.1));
+        assert!(!window_overlaps_contact(0.065, 0.065, &c, 0.1));
     }
 }

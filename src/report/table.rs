@@ -131,15 +131,54 @@ pub fn key_figures(summary: &RunSummary) -> String {
             }
             out.push('\n');
         }
+        for (name, s) in &columns {
+            let Some(i) = &s.injury else { continue };
+            for (hic, during, w1, w2) in [
+                (
+                    "HIC15",
+                    i.hic15_during_contact,
+                    i.head.hic15_t1_s,
+                    i.head.hic15_t2_s,
+                ),
+                (
+                    "HIC36",
+                    i.hic36_during_contact,
+                    i.head.hic36_t1_s,
+                    i.head.hic36_t2_s,
+                ),
+            ] {
+                // an empty window (a HIC of 0) has no place to name
+                if during || w2 <= w1 {
+                    continue;
+                }
+                let first_onset = i
+                    .contacts_s
+                    .iter()
+                    .map(|c| c.0)
+                    .fold(f64::INFINITY, f64::min);
+                let place = if i.contacts_s.is_empty() {
+                    "no contact in the run: the head's whip, not a panel"
+                } else if w1 < first_onset {
+                    "window before the contact: the head's whip, not the panel"
+                } else {
+                    "window outside every contact: not the panel's"
+                };
+                let _ = writeln!(out, "{name} {hic}: {place}");
+            }
+        }
     }
     out
 }
 
 type InjuryFigure = (&'static str, fn(&crate::injury::InjuryFigures) -> String);
 
+fn yes_no(b: bool) -> String {
+    if b { "yes" } else { "no" }.to_owned()
+}
+
 /// The head's injury figures `run` prints under a `[contact]` law (CFC 1000
 /// resultant; windows in ms).
-const INJURY_FIGURES: [InjuryFigure; 7] = [
+const INJURY_FIGURES: [InjuryFigure; 9] = [
     ("HIC15", |i| format!("{:.1}", i.head.hic15)),
     ("  window [ms]", |i| {
         format!(
@@ -148,6 +187,7 @@ const INJURY_FIGURES: [InjuryFigure; 7] = [
             i.head.hic15_t2_s * 1e3
         )
     }),
+    ("  during contact", |i| yes_no(i.hic15_during_contact)),
     ("HIC36", |i| format!("{:.1}", i.head.hic36)),
     ("  window [ms]", |i| {
         format!(
@@ -156,6 +196,7 @@ const INJURY_FIGURES: [InjuryFigure; 7] = [
             i.head.hic36_t2_s * 1e3
         )
     }),
+    ("  during contact", |i| yes_no(i.hic36_during_contact)),
     ("a3ms (cumulative) [g]", |i| format!("{:.2}", i.head.a3ms_g)),
     ("peak head [g]", |i| format!("{:.2}", i.head.peak_g)),
     ("contact duration [ms]", |i| {
