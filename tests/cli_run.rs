@@ -896,3 +896,36 @@ fn regress_hic_windows_say_whether_they_are_during_contact() {
         );
     }
 }
+
+/// An unknown key is text from the file: a quoted key with a newline, an
+/// escape sequence and 5 000 characters is shown escaped and cut, on one
+/// line, so it can neither write on the terminal nor split a report's line.
+#[test]
+fn regress_unknown_key_with_control_characters_is_escaped_and_cut() {
+    for table in ["", "[tolerance.max_abs]\n"] {
+        let key = format!("\\u001b[2J\\n{}", "a".repeat(5000));
+        let text = format!("{}\n{table}\"{key}\" = 1\n", paper_text());
+        let (dir, path) = scenario_file(&text);
+        let out = dir.path().join("out");
+        let result = occupant()
+            .args([
+                "run",
+                path.to_str().unwrap(),
+                "--out",
+                out.to_str().unwrap(),
+            ])
+            .output()
+            .unwrap();
+        assert_eq!(result.status.code(), Some(2), "{result:?}");
+        let stderr = String::from_utf8_lossy(&result.stderr);
+        assert!(stderr.contains("unknown key"), "{stderr}");
+        assert!(
+            !stderr.contains('\u{1b}'),
+            "a raw escape reached stderr: {stderr:?}"
+        );
+        assert!(stderr.contains("\\u{1b}[2J\\n"), "{stderr:?}");
+        assert_eq!(stderr.trim_end().lines().count(), 1, "{stderr:?}");
+        assert!(stderr.len() < 1000, "{} bytes echoed", stderr.len());
+        assert!(!out.exists());
+    }
+}

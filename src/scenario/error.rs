@@ -26,7 +26,7 @@ pub enum ScenarioError {
         message: String,
     },
     /// A key is not one the table allows.
-    #[error("{file}: unknown key `{key}` (allowed here: {allowed})")]
+    #[error("{file}: unknown key `{}` (allowed here: {allowed})", shown(.key))]
     UnknownKey {
         file: PathBuf,
         key: String,
@@ -77,6 +77,21 @@ impl ScenarioError {
 /// The most characters of a value or rule an error message quotes: a
 /// 30 000-point panel must not echo a megabyte.
 pub const MAX_QUOTED_CHARS: usize = 200;
+
+/// Text from a file as an error shows it: control characters escaped (a
+/// newline as `\n`, an escape as `\u{1b}`, so a key cannot write on the
+/// terminal or split a report's line), then cut as [`quoted`] cuts.
+pub fn shown(text: &str) -> String {
+    let mut escaped = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_control() {
+            escaped.extend(c.escape_default());
+        } else {
+            escaped.push(c);
+        }
+    }
+    quoted(&escaped)
+}
 
 /// `text`, cut to `MAX_QUOTED_CHARS` with the size of what was left out.
 pub fn quoted(text: &str) -> String {

@@ -662,7 +662,7 @@ fn shape_error(
     let value = e
         .span()
         .and_then(|s| text.get(s))
-        .map_or_else(String::new, |v| super::error::quoted(v.trim()));
+        .map_or_else(String::new, |v| super::error::shown(v.trim()));
     let key = if top == array { array.to_owned() } else { key };
     ShapeError::Invalid {
         line,
