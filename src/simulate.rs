@@ -236,11 +236,8 @@ pub fn simulate_reporting(
     let mut comparison = (kinds.len() == 2).then(ComparisonAccumulator::new);
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
-    let mut heads: Vec<InjuryAccumulator> = vec![InjuryAccumulator::default(); kinds.len()];
-    let mut injuries: Vec<Option<InjuryAccumulator>> = kinds
-        .iter()
-        .map(|_| model.contact_law.is_some().then(InjuryAccumulator::default))
-        .collect();
+    // the injury figures of every run, with a contact law or without
+    let mut injuries: Vec<InjuryAccumulator> = vec![InjuryAccumulator::default(); kinds.len()];
     for (k, t) in grid.times().enumerate() {
         if k % PROGRESS_EVERY == 0 {
             progress(k as f64 / grid.len() as f64);
@@ -261,15 +258,11 @@ pub fn simulate_reporting(
                         .map(|c| (c.delta_m, c.force_n[0].hypot(c.force_n[1])))
                         .collect()
                 });
-                if let Some(injury) = &mut injuries[i] {
-                    if k % stride == 0 || k == last {
-                        injury.push(sample);
-                        if let Some(panels) = &panels {
-                            injury.push_panels(panels);
-                        }
+                if k % stride == 0 || k == last {
+                    injuries[i].push(sample);
+                    if let Some(panels) = &panels {
+                        injuries[i].push_panels(panels);
                     }
-                } else if keep == Keep::Histories {
-                    heads[i].push(sample);
                 }
                 if !written {
                     continue;
@@ -305,33 +298,29 @@ pub fn simulate_reporting(
         Some(SolverResult {
             figures: figures[i].figures()?,
             contact: solvers[i].contact().cloned(),
-            injury: injuries[i].as_ref().and_then(|acc| {
+            injury: {
                 let names = model.contact.iter().flat_map(|g| &g.panels);
                 let panels = names
                     .map(|p| p.name.clone())
                     .zip(solvers[i].panel_contact_intervals())
                     .collect();
-                acc.figures(
+                injuries[i].figures(
                     solvers[i].contact_intervals(),
                     panels,
                     solvers[i].contact_substeps(),
                 )
-            }),
+            },
             richardson_stop: solvers[i].richardson_stop().copied(),
         })
     };
-    if keep == Keep::Histories {
-        for (head, injury) in heads.iter_mut().zip(&injuries) {
-            if let Some(injury) = injury {
-                *head = injury.clone();
-            }
-        }
-    } else {
-        heads.clear();
-    }
     let analytic = result_of(SolverKind::Analytic);
     let engine = result_of(SolverKind::Engine);
     let comparison = comparison.map(|c| comparison_of(&c, &analytic, &engine));
+    let heads = if keep == Keep::Histories {
+        injuries
+    } else {
+        Vec::new()
+    };
     let results = Results {
         analytic,
         engine,

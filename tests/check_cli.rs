@@ -94,8 +94,8 @@ fn clean_check_exits_0_and_writes_every_report() {
     let junit = text(out.join("junit.xml"));
     assert_eq!(
         junit.matches("<testcase ").count(),
-        occupant::history::Channel::ALL.len() + 1,
-        "every channel and the contact"
+        occupant::history::Channel::ALL.len() + 2,
+        "every channel, the contact and the injury figures"
     );
     assert!(junit.contains("failures=\"0\""));
     let md = text(out.join("report.md"));
@@ -332,8 +332,8 @@ fn regress_a_run_time_error_is_an_errored_case_beside_the_others() {
 }
 
 /// Regression: a report embedded every `*.svg` of a case folder: an old
-/// `head_acceleration.svg` of an earlier run with a contact law, the plots
-/// of an earlier `compare`, a stray `zz_my_notes.svg`.
+/// `panel_forces.svg` of an earlier version, the plots of an earlier
+/// `compare`, a stray `zz_my_notes.svg`.
 #[test]
 fn regress_reports_show_only_the_figures_this_check_wrote() {
     let dir = scenarios(&[("paper.toml", paper_text())]);
@@ -343,7 +343,7 @@ fn regress_reports_show_only_the_figures_this_check_wrote() {
     for marked in [dir.path().join("out"), folder.clone()] {
         std::fs::write(marked.join(".occupant-output"), "check\n").unwrap();
     }
-    for stray in ["head_acceleration.svg", "theta2_rad.svg", "zz_my_notes.svg"] {
+    for stray in ["panel_forces.svg", "theta2_rad.svg", "zz_my_notes.svg"] {
         std::fs::write(folder.join(stray), "<svg><circle r=\"1\"/></svg>").unwrap();
     }
     let result = check(dir.path(), &[dir.path().join("in").to_str().unwrap()]);
@@ -351,7 +351,7 @@ fn regress_reports_show_only_the_figures_this_check_wrote() {
     let out = dir.path().join("out");
     let md = text(out.join("report.md"));
     let html = text(out.join("report.html"));
-    for stray in ["head_acceleration.svg", "theta2_rad.svg", "zz_my_notes.svg"] {
+    for stray in ["panel_forces.svg", "theta2_rad.svg", "zz_my_notes.svg"] {
         assert!(
             !md.contains(&format!("(paper/{stray})")),
             "report.md shows {stray}"
@@ -362,7 +362,9 @@ fn regress_reports_show_only_the_figures_this_check_wrote() {
         );
         assert!(!folder.join(stray).exists(), "{stray} left in the folder");
     }
-    let expected = 7 + 1 + occupant::history::Channel::ALL.len();
+    // figs. 4–6 and the poses, the head acceleration the HIC is computed
+    // on (every run has injury figures), one difference plot per channel
+    let expected = 7 + 1 + 1 + occupant::history::Channel::ALL.len();
     assert_eq!(md.matches("![").count(), expected, "{md}");
     assert_eq!(html.matches("<figure ").count(), expected);
     let summary = json(out.join("summary.json"));

@@ -118,8 +118,11 @@ fn default_run_writes_the_paper_histories_and_summary() {
         csv_header(&csv),
         "t_s,x1_m,v1_m_per_s,a1_m_per_s2,theta2_rad,theta3_rad,omega2_rad_per_s,\
          omega3_rad_per_s,eps2_rad_per_s2,eps3_rad_per_s2,v_cg3_rel_m_per_s,energy_j,\
-         head_ax_m_per_s2,head_ay_m_per_s2,head_a_g,penetration_m,contact_force_n",
-        "the paper's channels first, in the issue's order, then the impact's"
+         head_ax_m_per_s2,head_ay_m_per_s2,head_a_g,penetration_m,contact_force_n,\
+         chest_ax_m_per_s2,chest_ay_m_per_s2,chest_a_g,neck_moment_n_m,neck_fx_n,neck_fy_n,\
+         neck_axial_n,neck_shear_n,head_excursion_x_m",
+        "the paper's channels first, in the issue's order, then the impact's, then the \
+         chest's, the neck's and the head's excursion"
     );
     let rows = std::fs::read_to_string(&csv).unwrap().lines().count() - 1;
     assert_eq!(rows, 1001, "0 to 0.1 s every 1e-4 s");
@@ -208,7 +211,8 @@ fn t0_rows_of_both_csvs_agree_channel_by_channel() {
         header.into_iter().zip(values).collect()
     };
     for ((name, a), (_, e)) in row("analytic.csv").into_iter().zip(row("engine.csv")) {
-        if name.starts_with("a1") || name.starts_with("eps") || name.starts_with("head_a") {
+        let channel = occupant::history::Channel::from_name(&name);
+        if channel.is_some_and(|c| c.from_accelerations()) {
             // differences over the engine's first steps: first-order accurate
             assert!(
                 (a - e).abs() < 0.05,

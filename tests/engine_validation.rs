@@ -145,8 +145,16 @@ fn val_equilibrium_at_rest_through_the_engine() {
     let mut s = paper();
     s.vehicle.speed_m_per_s = 0.0;
     s.simulation.t_end_s = 0.02;
+    // at rest the neck carries the head's weight: compression m3·g along
+    // body 3, the torso pushing the head up
+    let weight = s.occupant.head_mass_kg * s.gravity_m_per_s2;
     for sample in engine_samples(&s) {
         for (channel, v) in Channel::ALL.iter().zip(sample.values()) {
+            let v = match channel {
+                Channel::NeckFy => v - weight,
+                Channel::NeckAxial => v + weight,
+                _ => v,
+            };
             if *channel != Channel::Energy {
                 assert!(
                     v.abs() <= REST_TOL,
@@ -174,15 +182,7 @@ fn both_solvers_start_from_the_same_state() {
     assert_eq!((a0.t_s, e0.t_s), (0.0, 0.0));
     for channel in Channel::ALL {
         let (x, y) = (a0.value(channel), e0.value(channel));
-        let accelerations = [
-            Channel::A1,
-            Channel::Eps2,
-            Channel::Eps3,
-            Channel::HeadAx,
-            Channel::HeadAy,
-            Channel::HeadAG,
-        ];
-        if accelerations.contains(&channel) {
+        if channel.from_accelerations() {
             // The engine's accelerations are differences over its own first
             // steps (first-order accurate, ≈0.014 m/s² on a1 at dt = 1e-5),
             // not a function of the state: judged as every rate channel is,

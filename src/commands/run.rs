@@ -160,7 +160,7 @@ pub fn write_run(
                 solver: kind.name(),
                 output_interval_s: scenario.simulation.output_interval_s,
             };
-            let test = crate::report::iso_mme::run_dataset(&info, history, &head.filtered_axes());
+            let test = crate::report::iso_mme::run_dataset(&info, history, head);
             crate::io::iso_mme::write_dataset(
                 &folder.join(ISO_MME_FOLDER).join(kind.name()),
                 &test,

@@ -33,7 +33,11 @@ pub struct ChannelComparison {
     pub candidate_at_max_diff: f64,
     /// `max_abs_diff` / max |reference|; when the reference is zero
     /// throughout, 0 if the candidate is too and infinite (`null` in JSON)
-    /// otherwise: no relative bound can pass a difference from nothing.
+    /// otherwise: no relative bound can pass a difference from nothing. For
+    /// the components of the neck's force (`neck_fx_n`, `neck_fy_n`,
+    /// `neck_axial_n`, `neck_shear_n`) max |reference| is the largest of
+    /// the four's: a component is judged against the force it belongs to
+    /// (the shear is about 1 % of the axial force without contact).
     pub max_abs_diff_rel_to_peak: f64,
     /// root mean square of the difference over the samples
     pub rms_diff: f64,
@@ -140,11 +144,31 @@ impl ComparisonAccumulator {
 
     /// The comparison of every channel, in [`Channel::ALL`] order.
     pub fn result(&self) -> Vec<ChannelComparison> {
-        Channel::ALL
+        let mut out: Vec<ChannelComparison> = Channel::ALL
             .iter()
             .zip(&self.channels)
             .map(|(channel, series)| series.result(channel.name(), channel.unit()))
-            .collect()
+            .collect();
+        let neck = |c: Channel| {
+            matches!(
+                c,
+                Channel::NeckFx | Channel::NeckFy | Channel::NeckAxial | Channel::NeckShear
+            )
+        };
+        let force_peak = Channel::ALL
+            .iter()
+            .zip(&out)
+            .filter(|(c, _)| neck(**c))
+            .map(|(_, r)| r.reference_peak.abs())
+            .fold(0.0, f64::max);
+        if force_peak > 0.0 {
+            for (c, r) in Channel::ALL.iter().zip(&mut out) {
+                if neck(*c) {
+                    r.max_abs_diff_rel_to_peak = r.max_abs_diff / force_peak;
+                }
+            }
+        }
+        out
     }
 }
 
@@ -302,6 +326,10 @@ mod tests {
             head_accel_m_per_s2: [0.0; 2],
             penetration_m: 0.0,
             contact_force_n: 0.0,
+            chest_accel_m_per_s2: [0.0; 2],
+            neck_force_n: [0.0; 2],
+            neck_moment_n_m: 0.0,
+            head_excursion_x_m: 0.0,
             pulse_work_j: 0.0,
             damped_j: 0.0,
         }

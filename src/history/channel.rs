@@ -45,11 +45,37 @@ pub enum Channel {
     /// `contact_force_n`: the magnitude of the total contact force on the head
     /// \[N\] (0 without a `[contact]` law).
     ContactForce,
+    /// `chest_ax_m_per_s2`: the torso's CG (the chest's, in this model)
+    /// absolute acceleration along x \[m/s²\], x forward.
+    ChestAx,
+    /// `chest_ay_m_per_s2`: the torso's CG absolute acceleration along y
+    /// \[m/s²\], y up.
+    ChestAy,
+    /// `chest_a_g`: the resultant of the chest's two axes \[g\], unfiltered.
+    ChestAG,
+    /// `neck_moment_n_m`: the moment of the neck's spring and damper,
+    /// k23·(θ3 − θ2) + c23·(ω3 − ω2) \[N·m\], flexion (head forward of the
+    /// torso) positive.
+    NeckMoment,
+    /// `neck_fx_n`: the force of the torso on the head at the neck hinge
+    /// along x \[N\] (ground frame): m3·a_G3 − m3·g − F_contact.
+    NeckFx,
+    /// `neck_fy_n`: the same force along y \[N\].
+    NeckFy,
+    /// `neck_axial_n`: that force along body 3 \[N\], tension (the torso
+    /// pulling the head towards the hinge) positive.
+    NeckAxial,
+    /// `neck_shear_n`: that force across body 3 \[N\], positive along
+    /// (cos θ3, −sin θ3): forward for an upright head.
+    NeckShear,
+    /// `head_excursion_x_m`: the head CG's forward displacement relative to
+    /// the car since t = 0 \[m\].
+    HeadExcursionX,
 }
 
 impl Channel {
     /// Every channel, in CSV column order (after `t_s`).
-    pub const ALL: [Channel; 16] = [
+    pub const ALL: [Channel; 25] = [
         Channel::X1,
         Channel::V1,
         Channel::A1,
@@ -66,6 +92,15 @@ impl Channel {
         Channel::HeadAG,
         Channel::Penetration,
         Channel::ContactForce,
+        Channel::ChestAx,
+        Channel::ChestAy,
+        Channel::ChestAG,
+        Channel::NeckMoment,
+        Channel::NeckFx,
+        Channel::NeckFy,
+        Channel::NeckAxial,
+        Channel::NeckShear,
+        Channel::HeadExcursionX,
     ];
 
     /// Column name, with its unit as a suffix.
@@ -87,17 +122,35 @@ impl Channel {
             Channel::HeadAG => "head_a_g",
             Channel::Penetration => "penetration_m",
             Channel::ContactForce => "contact_force_n",
+            Channel::ChestAx => "chest_ax_m_per_s2",
+            Channel::ChestAy => "chest_ay_m_per_s2",
+            Channel::ChestAG => "chest_a_g",
+            Channel::NeckMoment => "neck_moment_n_m",
+            Channel::NeckFx => "neck_fx_n",
+            Channel::NeckFy => "neck_fy_n",
+            Channel::NeckAxial => "neck_axial_n",
+            Channel::NeckShear => "neck_shear_n",
+            Channel::HeadExcursionX => "head_excursion_x_m",
         }
     }
 
     /// Unit, as printed in tables.
     pub const fn unit(self) -> &'static str {
         match self {
-            Channel::X1 | Channel::Penetration => "m",
+            Channel::X1 | Channel::Penetration | Channel::HeadExcursionX => "m",
             Channel::V1 | Channel::VCg3Rel => "m/s",
-            Channel::A1 | Channel::HeadAx | Channel::HeadAy => "m/s²",
-            Channel::HeadAG => "g",
-            Channel::ContactForce => "N",
+            Channel::A1
+            | Channel::HeadAx
+            | Channel::HeadAy
+            | Channel::ChestAx
+            | Channel::ChestAy => "m/s²",
+            Channel::HeadAG | Channel::ChestAG => "g",
+            Channel::ContactForce
+            | Channel::NeckFx
+            | Channel::NeckFy
+            | Channel::NeckAxial
+            | Channel::NeckShear => "N",
+            Channel::NeckMoment => "N·m",
             Channel::Theta2 | Channel::Theta3 => "rad",
             Channel::Omega2 | Channel::Omega3 => "rad/s",
             Channel::Eps2 | Channel::Eps3 => "rad/s²",
@@ -128,6 +181,25 @@ impl Channel {
             Channel::ContactForce => {
                 "magnitude of the total contact force on the head, every panel's added (0 without a [contact] law)"
             }
+            Channel::ChestAx => "absolute acceleration of the torso's CG (the chest) along x",
+            Channel::ChestAy => "absolute acceleration of the torso's CG (the chest) along y",
+            Channel::ChestAG => {
+                "resultant chest (torso CG) acceleration in g (9.80665 m/s²), unfiltered"
+            }
+            Channel::NeckMoment => {
+                "moment of the neck's spring and damper, k23·(θ3 − θ2) + c23·(ω3 − ω2), flexion positive"
+            }
+            Channel::NeckFx => {
+                "force of the torso on the head at the neck hinge along x: m3·a_G3 − m3·g − F_contact"
+            }
+            Channel::NeckFy => "force of the torso on the head at the neck hinge along y",
+            Channel::NeckAxial => "that neck force along body 3, tension positive",
+            Channel::NeckShear => {
+                "that neck force across body 3, positive along (cos θ3, −sin θ3): forward for an upright head"
+            }
+            Channel::HeadExcursionX => {
+                "head CG's forward displacement relative to the car since t = 0"
+            }
         }
     }
 
@@ -136,6 +208,29 @@ impl Channel {
     /// measure the candidate's drift, which the tolerance judges already).
     pub const fn iso18571_rated(self) -> bool {
         !matches!(self, Channel::Energy)
+    }
+
+    /// Whether the channel is computed from the accelerations (ẍ1, θ̈2,
+    /// θ̈3), not from the state alone: the engine's accelerations are
+    /// differences over its own steps, so these agree with the analytic
+    /// solver's to the engine's first-order accuracy, not to round-off.
+    pub const fn from_accelerations(self) -> bool {
+        matches!(
+            self,
+            Channel::A1
+                | Channel::Eps2
+                | Channel::Eps3
+                | Channel::HeadAx
+                | Channel::HeadAy
+                | Channel::HeadAG
+                | Channel::ChestAx
+                | Channel::ChestAy
+                | Channel::ChestAG
+                | Channel::NeckFx
+                | Channel::NeckFy
+                | Channel::NeckAxial
+                | Channel::NeckShear
+        )
     }
 
     /// The channel of that column name (as in the CSV header, e.g. `x1_m`), if any.

@@ -25,6 +25,17 @@ pub struct Sample {
     /// The magnitude of the total contact force on the head \[N\], every panel's
     /// added (0 without a `[contact]` law).
     pub contact_force_n: f64,
+    /// The torso CG's (the chest's) absolute acceleration (x, y) \[m/s²\].
+    pub chest_accel_m_per_s2: [f64; 2],
+    /// The force of the torso on the head at the neck hinge (x, y), ground
+    /// frame \[N\]: m3·a_G3 − m3·g − F_contact.
+    pub neck_force_n: [f64; 2],
+    /// The neck's spring and damper moment, k23·(θ3 − θ2) + c23·(ω3 − ω2)
+    /// \[N·m\], flexion positive.
+    pub neck_moment_n_m: f64,
+    /// The head CG's forward displacement relative to the car since t = 0
+    /// \[m\].
+    pub head_excursion_x_m: f64,
     /// Under a pulse: the work the prescribed motion has done on the
     /// occupant since t = 0 \[J\], what its energy balance is judged by (0
     /// otherwise). Not a channel of the histories.
@@ -76,16 +87,38 @@ impl Sample {
             }
             Channel::Penetration => self.penetration_m,
             Channel::ContactForce => self.contact_force_n,
+            Channel::ChestAx => self.chest_accel_m_per_s2[0],
+            Channel::ChestAy => self.chest_accel_m_per_s2[1],
+            Channel::ChestAG => {
+                self.chest_accel_m_per_s2[0].hypot(self.chest_accel_m_per_s2[1]) / super::G
+            }
+            Channel::NeckMoment => self.neck_moment_n_m,
+            Channel::NeckFx => self.neck_force_n[0],
+            Channel::NeckFy => self.neck_force_n[1],
+            Channel::NeckAxial => self.neck_axial_shear_n()[0],
+            Channel::NeckShear => self.neck_axial_shear_n()[1],
+            Channel::HeadExcursionX => self.head_excursion_x_m,
         }
+    }
+
+    /// The neck force along body 3 (tension positive) and across it
+    /// (positive along (cos θ3, −sin θ3)) \[N\]: −F·e3 and F·n3, with e3 =
+    /// (sin θ3, cos θ3) the hinge-to-head direction.
+    pub fn neck_axial_shear_n(&self) -> [f64; 2] {
+        let (sin3, cos3) = self.state.theta3_rad.sin_cos();
+        let [fx, fy] = self.neck_force_n;
+        [-(fx * sin3 + fy * cos3), fx * cos3 - fy * sin3]
     }
 
     /// The first channel in [`Channel::ALL`] order whose value is not
     /// finite, if any. Checked on the stored numbers first: when every one
-    /// is finite and the head's resultant cannot overflow (each axis below
-    /// 1e300 m/s²), every channel is finite and no channel is computed.
+    /// is finite and no resultant or projection can overflow (each axis
+    /// below 1e300), every channel is finite and no channel is computed.
     pub fn first_non_finite(&self) -> Option<Channel> {
         let (s, a) = (&self.state, &self.accelerations);
         let [ax, ay] = self.head_accel_m_per_s2;
+        let [cx, cy] = self.chest_accel_m_per_s2;
+        let [fx, fy] = self.neck_force_n;
         let stored = [
             s.x1_m,
             s.v1_m_per_s,
@@ -100,8 +133,13 @@ impl Sample {
             self.energy_j,
             self.penetration_m,
             self.contact_force_n,
+            self.neck_moment_n_m,
+            self.head_excursion_x_m,
         ];
-        if stored.iter().all(|v| v.is_finite()) && ax.abs() < 1e300 && ay.abs() < 1e300 {
+        // each axis below 1e300: the resultants cannot overflow, nor the
+        // neck force's projections (|sin|, |cos| ≤ 1)
+        let small = [ax, ay, cx, cy, fx, fy].iter().all(|v| v.abs() < 1e300);
+        if stored.iter().all(|v| v.is_finite()) && small {
             return None;
         }
         Channel::ALL
@@ -132,6 +170,10 @@ mod tests {
             head_accel_m_per_s2: [0.0; 2],
             penetration_m: 0.0,
             contact_force_n: 0.0,
+            chest_accel_m_per_s2: [0.0; 2],
+            neck_force_n: [0.0; 2],
+            neck_moment_n_m: 0.0,
+            head_excursion_x_m: 0.0,
             pulse_work_j: 0.0,
             damped_j: 0.0,
         };
@@ -141,7 +183,16 @@ mod tests {
         let find = |s: &Sample| Channel::ALL.into_iter().find(|c| !s.value(*c).is_finite());
         assert_eq!(find(&overflowing), Some(Channel::HeadAG));
         assert_eq!(overflowing.first_non_finite(), Some(Channel::HeadAG));
-        for field in 0..16 {
+        let mut overflowing = clean;
+        overflowing.chest_accel_m_per_s2 = [1.5e308, 1.5e308];
+        assert_eq!(overflowing.first_non_finite(), Some(Channel::ChestAG));
+        // a neck force whose projection along body 3 overflows
+        let mut overflowing = clean;
+        overflowing.state.theta3_rad = std::f64::consts::FRAC_PI_4;
+        overflowing.neck_force_n = [-1.5e308, -1.5e308];
+        assert_eq!(find(&overflowing), Some(Channel::NeckAxial));
+        assert_eq!(overflowing.first_non_finite(), Some(Channel::NeckAxial));
+        for field in 0..22 {
             let mut s = clean;
             let nan = f64::NAN;
             match field {
@@ -160,10 +211,16 @@ mod tests {
                 12 => s.head_accel_m_per_s2[1] = f64::NEG_INFINITY,
                 13 => s.penetration_m = nan,
                 14 => s.contact_force_n = nan,
+                15 => s.chest_accel_m_per_s2[0] = nan,
+                16 => s.chest_accel_m_per_s2[1] = f64::INFINITY,
+                17 => s.neck_force_n[0] = nan,
+                18 => s.neck_force_n[1] = nan,
+                19 => s.neck_moment_n_m = nan,
+                20 => s.head_excursion_x_m = nan,
                 _ => s.pulse_work_j = nan, // not a channel
             }
             assert_eq!(s.first_non_finite(), find(&s), "field {field}");
-            assert_eq!(s.first_non_finite().is_none(), field == 15, "field {field}");
+            assert_eq!(s.first_non_finite().is_none(), field == 21, "field {field}");
         }
     }
 }

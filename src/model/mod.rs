@@ -126,6 +126,10 @@ pub struct Model {
     /// The compliant law acting while the head penetrates a panel; `None`:
     /// contact is detected but exerts no force.
     pub contact_law: Option<ContactLaw>,
+    /// The head CG's x relative to the hip at t = 0 \[m\], l2·sin θ2(0) +
+    /// (l3/2)·sin θ3(0): where the head excursion is measured from (derived
+    /// from `initial` by [`Model::from_scenario`]).
+    pub head_cg_x0_rel_m: f64,
 }
 
 /// The construction of a history's sample lives with the model, which
@@ -134,16 +138,44 @@ impl Sample {
     /// A sample from a state and its accelerations (which each solver obtains
     /// its own way); the derived channels use the one model's formulas.
     pub fn new(model: &Model, t_s: f64, state: State, accelerations: Accelerations) -> Sample {
-        let (derived, head_accel) = model.derived_and_head_acceleration(&state, &accelerations);
+        let trig = Trig::of(&state);
+        let derived = model.derived_with(&state, &trig);
+        let (l2, l3) = (model.torso.length_m, model.head.length_m);
+        let head_cg = model.point_acceleration_with(&state, &accelerations, &trig, l2, 0.5 * l3);
+        let m3 = model.head.mass_kg;
+        let f = derived.contact_force_vec_n;
+        let rel = state.theta3_rad - state.theta2_rad;
+        let rel_rate = state.omega3_rad_per_s - state.omega2_rad_per_s;
         Sample {
             t_s,
             state,
             accelerations,
             v_cg3_rel_m_per_s: derived.v_cg3_rel_m_per_s,
             energy_j: derived.energy_j,
-            head_accel_m_per_s2: head_accel,
+            head_accel_m_per_s2: model.point_acceleration_with(
+                &state,
+                &accelerations,
+                &trig,
+                l2,
+                model.head_center_from_neck_m(),
+            ),
             penetration_m: derived.penetration_m,
             contact_force_n: derived.contact_force_n,
+            chest_accel_m_per_s2: model.point_acceleration_with(
+                &state,
+                &accelerations,
+                &trig,
+                0.5 * l2,
+                0.0,
+            ),
+            // Newton on body 3: m3·a_G3 = F_neck + m3·(0, −g) + F_contact
+            neck_force_n: [
+                m3 * head_cg[0] - f[0],
+                m3 * head_cg[1] + m3 * model.gravity_m_per_s2 - f[1],
+            ],
+            neck_moment_n_m: model.neck_stiffness_n_m_per_rad * rel
+                + model.neck_damping_n_m_s_per_rad * rel_rate,
+            head_excursion_x_m: l2 * trig.sin2 + 0.5 * l3 * trig.sin3 - model.head_cg_x0_rel_m,
             pulse_work_j: 0.0,
             damped_j: 0.0,
         }
@@ -211,6 +243,8 @@ impl Model {
                         .collect(),
                 }),
             contact_law: s.contact,
+            head_cg_x0_rel_m: s.occupant.torso_length_m * s.initial.theta2_rad.sin()
+                + 0.5 * s.occupant.head_length_m * s.initial.theta3_rad.sin(),
         }
     }
 
@@ -312,20 +346,6 @@ impl Model {
         self.derived_with(s, &Trig::of(s))
     }
 
-    /// [`derived`](Self::derived) and the head centre's acceleration, from
-    /// one set of sines and cosines.
-    pub fn derived_and_head_acceleration(
-        &self,
-        s: &State,
-        a: &Accelerations,
-    ) -> (Derived, [f64; 2]) {
-        let trig = Trig::of(s);
-        (
-            self.derived_with(s, &trig),
-            self.head_center_acceleration_with(s, a, &trig),
-        )
-    }
-
     fn derived_with(&self, s: &State, trig: &Trig) -> Derived {
         let c = self.constants();
         let (l2, l3) = (self.torso.length_m, self.head.length_m);
@@ -341,18 +361,18 @@ impl Model {
         // penetration rate gives) and the elastic energy. Without one the head
         // passes through the panels unresisted, and a penetration would
         // describe nothing physical: all three are 0.
-        let (penetration_m, contact_force_n, contact_energy_j) =
+        let (penetration_m, contact_force, contact_energy_j) =
             match (&self.contact, &self.contact_law) {
                 (Some(geometry), Some(_))
                     if geometry.gap_lower_bound_m(self.head_center_rel_with(trig)) > 0.0 =>
                 {
-                    (0.0, 0.0, 0.0)
+                    (0.0, [0.0; 2], 0.0)
                 }
                 (Some(geometry), Some(law)) if geometry.panels.len() == 1 => {
                     let p = contact::law::penetration(self, geometry, s);
                     let delta = p.1;
-                    let force = response_by_rate(self, geometry, law, s, p)
-                        .map_or(0.0, |r| r.force_n[0].hypot(r.force_n[1]));
+                    let force =
+                        response_by_rate(self, geometry, law, s, p).map_or([0.0; 2], |r| r.force_n);
                     (delta, force, law.potential_j(delta))
                 }
                 // Every panel pushes: the largest penetration, the total
@@ -364,27 +384,40 @@ impl Model {
                         force = [force[0] + c.force_n[0], force[1] + c.force_n[1]];
                         energy += law.potential_j(c.delta_m);
                     }
-                    (delta, force[0].hypot(force[1]), energy)
+                    (delta, force, energy)
                 }
-                _ => (0.0, 0.0, 0.0),
+                _ => (0.0, [0.0; 2], 0.0),
             };
         Derived {
             v_cg3_rel_m_per_s: v_sq.max(0.0).sqrt(),
             energy_j: kinetic + potential + contact_energy_j,
             penetration_m,
-            contact_force_n,
+            contact_force_n: contact_force[0].hypot(contact_force[1]),
+            contact_force_vec_n: contact_force,
         }
     }
 
     /// The absolute acceleration of the head centre: body 1's plus the
     /// centre's acceleration relative to body 1.
     pub fn head_center_acceleration_m_per_s2(&self, s: &State, a: &Accelerations) -> [f64; 2] {
-        self.head_center_acceleration_with(s, a, &Trig::of(s))
+        let trig = Trig::of(s);
+        let l2 = self.torso.length_m;
+        self.point_acceleration_with(s, a, &trig, l2, self.head_center_from_neck_m())
     }
 
-    fn head_center_acceleration_with(&self, s: &State, a: &Accelerations, trig: &Trig) -> [f64; 2] {
+    /// The absolute acceleration of a point `along2` up body 2 from the hip,
+    /// plus `along3` up body 3 from the neck hinge (the chest: half of l2
+    /// and 0; the head centre: l2 and its distance from the hinge).
+    fn point_acceleration_with(
+        &self,
+        s: &State,
+        a: &Accelerations,
+        trig: &Trig,
+        along2: f64,
+        along3: f64,
+    ) -> [f64; 2] {
         let (sin2, cos2, sin3, cos3) = (trig.sin2, trig.cos2, trig.sin3, trig.cos3);
-        let (l2, d) = (self.torso.length_m, self.head_center_from_neck_m());
+        let (l2, d) = (along2, along3);
         let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
         let (e2, e3) = (a.eps2_rad_per_s2, a.eps3_rad_per_s2);
         [
@@ -416,4 +449,6 @@ pub struct Derived {
     /// The magnitude of the contact law's total force on the head, every
     /// panel's added (0 without a law).
     pub contact_force_n: f64,
+    /// That total force on the head (x, y) \[N\], ground frame.
+    pub contact_force_vec_n: [f64; 2],
 }

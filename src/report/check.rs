@@ -217,7 +217,7 @@ pub fn injury_table(case: &CaseVerdict) -> Option<Table> {
     };
     let hic_tol = format!("{:.1e} rel.", i.hic_tolerance_rel);
     row(
-        "HIC15 (limit 700)",
+        "HIC15",
         format!(
             "{:.1} ({:.4}–{:.4} s)",
             r.head.hic15, r.head.hic15_t1_s, r.head.hic15_t2_s
@@ -230,7 +230,7 @@ pub fn injury_table(case: &CaseVerdict) -> Option<Table> {
         hic_tol.clone(),
     );
     row(
-        "HIC36 (limit 1000)",
+        "HIC36",
         format!(
             "{:.1} ({:.4}–{:.4} s)",
             r.head.hic36, r.head.hic36_t1_s, r.head.hic36_t2_s
@@ -277,12 +277,47 @@ pub fn injury_table(case: &CaseVerdict) -> Option<Table> {
         format!("{:+.2e} s", d.contact_duration_diff_s),
         format!("{:.1e} s", i.contact_duration_tolerance_s),
     );
-    row(
-        "within FMVSS 208",
-        r.within_fmvss208.to_string(),
-        c.within_fmvss208.to_string(),
-        "–".into(),
-        "–".into(),
+    let plain = |what: &str, a: f64, b: f64, digits: usize, rows: &mut Vec<Vec<Cell>>| {
+        rows.push(vec![
+            Cell::new(what),
+            Cell::new(format!("{a:.digits$}")),
+            Cell::new(format!("{b:.digits$}")),
+            Cell::new(if a != 0.0 {
+                format!("{:+.2e} rel.", (b - a) / a)
+            } else {
+                "–".into()
+            }),
+            Cell::new("–"),
+        ]);
+    };
+    plain(
+        "chest a3ms [g]",
+        r.chest_a3ms_g,
+        c.chest_a3ms_g,
+        2,
+        &mut rows,
+    );
+    plain(
+        "neck tension [N]",
+        r.neck_tension_max_n,
+        c.neck_tension_max_n,
+        0,
+        &mut rows,
+    );
+    plain(
+        "neck compression [N]",
+        r.neck_compression_max_n,
+        c.neck_compression_max_n,
+        0,
+        &mut rows,
+    );
+    plain("Nij", r.nij, c.nij, 3, &mut rows);
+    plain(
+        "head excursion [mm]",
+        r.head_excursion_max_m * 1e3,
+        c.head_excursion_max_m * 1e3,
+        1,
+        &mut rows,
     );
     Some(Table {
         header: header(&[
@@ -292,6 +327,39 @@ pub fn injury_table(case: &CaseVerdict) -> Option<Table> {
             "difference",
             "tolerance",
         ]),
+        rows,
+    })
+}
+
+/// The sentence above the FMVSS 208 table: whose figures they are, and
+/// that the agreement verdict does not judge them.
+pub const CRITERIA_NOTE: &str = "FMVSS 208 criteria: the model occupant's figures against the standard's limits (the neck is the model's hinge at the torso's top, the chest the torso's CG). Not judged by the verdict above, which is the solvers' agreement only.";
+
+/// One case's FMVSS 208 table: each criterion against its limit, for the
+/// reference and the candidate, "within" or "exceeds" (never "pass").
+pub fn criteria_table(case: &CaseVerdict) -> Option<Table> {
+    let i = case.injury.as_ref()?;
+    let rows = i
+        .reference
+        .fmvss208
+        .iter()
+        .zip(&i.candidate.fmvss208)
+        .map(|(r, c)| {
+            let unit = if r.unit.is_empty() {
+                String::new()
+            } else {
+                format!(" {}", r.unit)
+            };
+            vec![
+                Cell::new(r.criterion),
+                Cell::new(format!("{}{unit}", r.limit)),
+                Cell::new(format!("{:.2} {}", r.value, r.word())),
+                Cell::new(format!("{:.2} {}", c.value, c.word())),
+            ]
+        })
+        .collect();
+    Some(Table {
+        header: header(&["FMVSS 208", "limit", "reference", "candidate"]),
         rows,
     })
 }
@@ -372,10 +440,16 @@ fn judged_section(judged: &JudgedCase, out_dir: &Path) -> Result<Section, Output
         blocks.push(Block::Table(injury));
     }
     let failures = case.failures();
+    let criteria = criteria_table(case);
     if !failures.is_empty() {
         blocks.push(Block::Failures(
             failures.into_iter().map(str::to_owned).collect(),
         ));
+    }
+    // apart from the verdict and its failures: the occupant's criteria
+    if let Some(table) = criteria {
+        blocks.push(Block::Note(Text::plain(CRITERIA_NOTE)));
+        blocks.push(Block::Table(table));
     }
     let folder = out_dir.join(&case.name);
     for figure in figures {

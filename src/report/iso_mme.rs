@@ -22,20 +22,30 @@
 //! | `11HEAD000000AAY0` | neck/head angular acceleration: −ε3 | rad/s**2 |
 //! | `10DASB000000FOR0` | head-to-panel contact force, magnitude (on the panel: `DASB`, dashboard, of the vehicle) | N |
 //! | `10DASB000000DSR0` | the head's penetration into the panel (the dashboard's local deformation) | m |
+//! | `11CHST000000ACX0`, `…ACZ0`, `…ACR0` | the torso CG's (the chest's) acceleration X, Z (−y) and resultant, unfiltered | g |
+//! | `11CHST000000ACXC`, `…ACZC`, `…ACRC` | the same axes resampled to 10 kHz and CFC 180-filtered, and their resultant: what chest a3ms is computed on | g |
+//! | `11NECKLO0000FOX0` | the neck hinge's shear force (`neck_shear_n`) | N |
+//! | `11NECKLO0000FOZ0` | its axial force, tension positive (`neck_axial_n`) | N |
+//! | `11NECKLO0000MOY0` | its moment, flexion positive (`neck_moment_n_m`) | N*m |
+//! | `11NECKLO0000FOXB`, `…FOZB`, `…MOYB` | the same, resampled to 10 kHz and CFC 600-filtered: what the neck figures and Nij are computed on | N, N*m |
+//! | `11HEAD000000DSX0` | the head CG's excursion X relative to the car (`head_excursion_x_m`) | m |
 //!
-//! Every channel but the filtered three is sampled at the output interval
-//! from the first sample; the filtered three on the 10 kHz grid the HIC in
-//! `summary.json` uses.
+//! Every channel but the filtered ones is sampled at the output interval
+//! from the first sample; the filtered ones on the 10 kHz grid the figures
+//! in `summary.json` use. The neck's channels are of the model's hinge at
+//! the torso's top (`NECKLO`, the lower neck), not of an upper-neck load
+//! cell; their signs are the figures' (tension, flexion positive), as
+//! pyisomme's Nij reads them.
 
 use crate::history::{Channel, Sample, Unit};
-use crate::injury::FilteredHead;
+use crate::injury::InjuryAccumulator;
 use crate::injury::hic::G;
 use crate::io::iso_mme::{Header, MmeChannel, MmeTest};
 use crate::scenario::{Scenario, ScenarioError};
 
 /// The most samples a channel of the export may hold, judged before the
 /// run: 50 s at the 10 kHz of the filtered head channels (a crash lasts
-/// about 0.1 s). About 12 MB of text per channel, 17 channels.
+/// about 0.1 s). About 12 MB of text per channel, 30 channels.
 pub const MAX_EXPORT_SAMPLES: u64 = 500_000;
 
 /// Refuses, before anything runs, a scenario whose export would exceed
@@ -127,7 +137,9 @@ fn uniform(history: &[Sample], dt: f64) -> Vec<&Sample> {
 }
 
 /// The dataset of one solver's run.
-pub fn run_dataset(info: &RunInfo<'_>, history: &[Sample], head: &FilteredHead) -> MmeTest {
+pub fn run_dataset(info: &RunInfo<'_>, history: &[Sample], injury: &InjuryAccumulator) -> MmeTest {
+    let head = &injury.filtered_axes();
+    let body = &injury.filtered_body();
     let dt = info.output_interval_s;
     let samples = uniform(history, dt);
     let t0 = samples.first().map_or(0.0, |s| s.t_s);
@@ -140,15 +152,17 @@ pub fn run_dataset(info: &RunInfo<'_>, history: &[Sample], head: &FilteredHead) 
         dt_s: dt,
         values: samples.iter().map(|s| f(s)).collect(),
     };
-    let filtered = |code: &str, name: &str, values: Vec<f64>| MmeChannel {
+    let filtered_as = |code: &str, name: &str, unit: Unit, cfc: &'static str, values| MmeChannel {
         code: code.to_owned(),
         name: name.to_owned(),
-        unit: Unit::G,
-        cfc: "1000",
+        unit,
+        cfc,
         t0_s: head.times.first().copied().unwrap_or(0.0),
         dt_s: 1e-4,
         values,
     };
+    let filtered =
+        |code: &str, name: &str, values: Vec<f64>| filtered_as(code, name, Unit::G, "1000", values);
     let ch = |c: Channel| move |s: &Sample| s.value(c);
     let neg = |c: Channel| move |s: &Sample| -s.value(c);
     let mut channels = vec![
@@ -251,7 +265,82 @@ pub fn run_dataset(info: &RunInfo<'_>, history: &[Sample], head: &FilteredHead) 
             Unit::M,
             &ch(Channel::Penetration),
         ),
+        raw("11CHST000000ACX0", "Chest acceleration X", Unit::G, &|s| {
+            s.chest_accel_m_per_s2[0] / G
+        }),
+        raw("11CHST000000ACZ0", "Chest acceleration Z", Unit::G, &|s| {
+            -s.chest_accel_m_per_s2[1] / G
+        }),
+        raw(
+            "11CHST000000ACR0",
+            "Chest acceleration resultant",
+            Unit::G,
+            &ch(Channel::ChestAG),
+        ),
+        raw(
+            "11NECKLO0000FOX0",
+            "Neck shear force X (neck hinge)",
+            Unit::N,
+            &ch(Channel::NeckShear),
+        ),
+        raw(
+            "11NECKLO0000FOZ0",
+            "Neck axial force Z, tension positive (neck hinge)",
+            Unit::N,
+            &ch(Channel::NeckAxial),
+        ),
+        raw(
+            "11NECKLO0000MOY0",
+            "Neck moment Y, flexion positive (neck hinge)",
+            Unit::Nm,
+            &ch(Channel::NeckMoment),
+        ),
+        raw(
+            "11HEAD000000DSX0",
+            "Head excursion X relative to the vehicle",
+            Unit::M,
+            &ch(Channel::HeadExcursionX),
+        ),
     ]);
+    if !body.times.is_empty() {
+        let chest = |code, name, values| filtered_as(code, name, Unit::G, "180", values);
+        let neck = |code, name, unit, values| filtered_as(code, name, unit, "600", values);
+        channels.extend([
+            chest(
+                "11CHST000000ACXC",
+                "Chest acceleration X CFC 180",
+                body.chest_ax_g.clone(),
+            ),
+            chest(
+                "11CHST000000ACZC",
+                "Chest acceleration Z CFC 180",
+                body.chest_ay_g.iter().map(|a| -a).collect(),
+            ),
+            chest(
+                "11CHST000000ACRC",
+                "Chest acceleration resultant CFC 180",
+                body.chest_resultant_g(),
+            ),
+            neck(
+                "11NECKLO0000FOXB",
+                "Neck shear force X CFC 600",
+                Unit::N,
+                body.neck_shear_n.clone(),
+            ),
+            neck(
+                "11NECKLO0000FOZB",
+                "Neck axial force Z CFC 600, tension positive",
+                Unit::N,
+                body.neck_axial_n.clone(),
+            ),
+            neck(
+                "11NECKLO0000MOYB",
+                "Neck moment Y CFC 600, flexion positive",
+                Unit::Nm,
+                body.neck_moment_n_m.clone(),
+            ),
+        ]);
+    }
     let tool = format!("occupant {}", env!("CARGO_PKG_VERSION"));
     let mut header = Header::default();
     for (name, value) in [

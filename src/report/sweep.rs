@@ -83,7 +83,49 @@ struct Gathered {
     error: u64,
     pass: (u64, u64),
     errors: Vec<(u64, String)>,
+    /// Per FMVSS 208 criterion found in runs.csv (the primary solver's):
+    /// its name, limit, unit, and over the ok runs how many are within,
+    /// how many exceed, and the largest value.
+    fmvss208: Vec<CriterionCount>,
+    /// Whose figures the criteria are (`analytic` or `engine`).
+    fmvss208_solver: &'static str,
 }
+
+/// One FMVSS 208 criterion over a sweep's ok runs.
+struct CriterionCount {
+    criterion: &'static str,
+    limit: f64,
+    unit: &'static str,
+    column: usize,
+    within: u64,
+    exceeds: u64,
+    largest: f64,
+}
+
+/// The runs.csv column of each FMVSS 208 criterion, in the table's order.
+const CRITERION_COLUMNS: [(&str, f64, &str, &str); 6] = [
+    ("HIC15", crate::injury::body::HIC15_LIMIT, "", "hic15"),
+    ("HIC36", crate::injury::body::HIC36_LIMIT, "", "hic36"),
+    (
+        "chest a3ms",
+        crate::injury::body::CHEST_A3MS_LIMIT_G,
+        "g",
+        "chest_a3ms_g",
+    ),
+    (
+        "neck tension",
+        crate::injury::body::NECK_TENSION_LIMIT_N,
+        "N",
+        "neck_tension_max_n",
+    ),
+    (
+        "neck compression",
+        crate::injury::body::NECK_COMPRESSION_LIMIT_N,
+        "N",
+        "neck_compression_max_n",
+    ),
+    ("Nij", crate::injury::body::NIJ_LIMIT, "", "nij"),
+];
 
 fn read_error(path: &Path, e: impl std::fmt::Display) -> SweepError {
     SweepError::Output(OutputError::new(
@@ -191,6 +233,23 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
             }
         }
     }
+    // the criteria of the primary solver, as its figures are plotted
+    let analytic_ran = find(Figure::Hic15.name()).is_some();
+    let prefix = if analytic_ran { "" } else { ENGINE_PREFIX };
+    let fmvss208 = CRITERION_COLUMNS
+        .iter()
+        .filter_map(|&(criterion, limit, unit, name)| {
+            find(&format!("{prefix}{name}")).map(|column| CriterionCount {
+                criterion,
+                limit,
+                unit,
+                column,
+                within: 0,
+                exceeds: 0,
+                largest: f64::NEG_INFINITY,
+            })
+        })
+        .collect();
     let mut g = Gathered {
         sample: Vec::new(),
         heats,
@@ -198,6 +257,8 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
         error: 0,
         pass: (0, 0),
         errors: Vec::new(),
+        fmvss208,
+        fmvss208_solver: if analytic_ran { "analytic" } else { "engine" },
     };
     let total = summary.runs;
     let mut record = csv::StringRecord::new();
@@ -222,6 +283,16 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
                 "true" => g.pass = (g.pass.0 + 1, g.pass.1 + 1),
                 "false" => g.pass.1 += 1,
                 _ => {}
+            }
+        }
+        for c in &mut g.fmvss208 {
+            if let Ok(v) = record[c.column].parse::<f64>() {
+                if v <= c.limit {
+                    c.within += 1;
+                } else {
+                    c.exceeds += 1;
+                }
+                c.largest = c.largest.max(v);
             }
         }
         let figures: Vec<Option<f64>> = columns
@@ -550,6 +621,46 @@ fn document(
             rows: parameters,
         })],
     ));
+
+    if !g.fmvss208.is_empty() {
+        let rows = g
+            .fmvss208
+            .iter()
+            .map(|c| {
+                let unit = if c.unit.is_empty() {
+                    String::new()
+                } else {
+                    format!(" {}", c.unit)
+                };
+                vec![
+                    Cell::new(c.criterion).left(),
+                    Cell::new(format!("{}{unit}", show(c.limit))),
+                    Cell::new(c.within.to_string()),
+                    Cell::new(c.exceeds.to_string()),
+                    Cell::new(if c.within + c.exceeds > 0 {
+                        show(c.largest)
+                    } else {
+                        "–".to_owned()
+                    }),
+                ]
+            })
+            .collect();
+        sections.push(section(
+            "FMVSS 208 criteria",
+            vec![
+                Block::Paragraph(model::Text::plain(format!(
+                    "The model occupant's figures ({} solver) against the FMVSS 208 limits, over the ok runs: what the occupant would be judged by, not the solvers' agreement (that is the [tolerance] count above).",
+                    g.fmvss208_solver
+                ))),
+                Block::Table(Table {
+                    header: ["criterion", "limit", "runs within", "runs exceeding", "largest"]
+                        .map(str::to_owned)
+                        .to_vec(),
+                    rows,
+                }),
+            ],
+        ));
+    }
 
     let mut header = vec!["figure".to_owned()];
     header.extend(keys.iter().cloned());

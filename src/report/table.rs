@@ -166,6 +166,11 @@ pub fn key_figures(summary: &RunSummary) -> String {
                 let _ = writeln!(out, "{name} {hic}: {place}");
             }
         }
+        let injuries: Vec<(&str, &crate::injury::InjuryFigures)> = columns
+            .iter()
+            .filter_map(|(name, s)| s.injury.as_ref().map(|i| (*name, i)))
+            .collect();
+        out.push_str(&fmvss208(&injuries));
     }
     out
 }
@@ -178,7 +183,7 @@ fn yes_no(b: bool) -> String {
 
 /// The head's injury figures `run` prints under a `[contact]` law (CFC 1000
 /// resultant; windows in ms).
-const INJURY_FIGURES: [InjuryFigure; 9] = [
+const INJURY_FIGURES: [InjuryFigure; 17] = [
     ("HIC15", |i| format!("{:.1}", i.head.hic15)),
     ("  window [ms]", |i| {
         format!(
@@ -202,7 +207,66 @@ const INJURY_FIGURES: [InjuryFigure; 9] = [
     ("contact duration [ms]", |i| {
         format!("{:.3}", i.contact_duration_s * 1e3)
     }),
+    ("chest a3ms [g]", |i| format!("{:.2}", i.chest_a3ms_g)),
+    ("peak chest [g]", |i| format!("{:.2}", i.chest_peak_g)),
+    ("neck tension [N]", |i| {
+        format!("{:.0}", i.neck_tension_max_n)
+    }),
+    ("neck compression [N]", |i| {
+        format!("{:.0}", i.neck_compression_max_n)
+    }),
+    ("neck flexion [N·m]", |i| {
+        format!("{:.1}", i.neck_moment_flexion_max_n_m)
+    }),
+    ("neck extension [N·m]", |i| {
+        format!("{:.1}", i.neck_moment_extension_max_n_m)
+    }),
+    ("Nij", |i| format!("{:.3} {}", i.nij, i.nij_mode)),
+    ("head excursion [mm]", |i| {
+        format!("{:.1}", i.head_excursion_max_m * 1e3)
+    }),
 ];
+
+/// Each criterion against its FMVSS 208 limit, solvers side by side: the
+/// model occupant's figures judged by the standard's limits, apart from
+/// (and never beside) the solvers' agreement verdict.
+pub fn fmvss208(columns: &[(&str, &crate::injury::InjuryFigures)]) -> String {
+    let mut out = String::new();
+    let Some((_, first)) = columns.first() else {
+        return out;
+    };
+    let _ = writeln!(
+        out,
+        "FMVSS 208 criteria (the model occupant against the limits, not the solvers' agreement):"
+    );
+    let _ = write!(out, "{:<18} {:>10}", "criterion", "limit");
+    for (name, _) in columns {
+        let _ = write!(out, " {:>22}", name);
+    }
+    out.push('\n');
+    for (k, row) in first.fmvss208.iter().enumerate() {
+        let unit = if row.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", row.unit)
+        };
+        let _ = write!(
+            out,
+            "{:<18} {:>10}",
+            row.criterion,
+            format!("{}{unit}", row.limit)
+        );
+        for (_, i) in columns {
+            let text = i.fmvss208.get(k).map_or_else(
+                || "-".to_owned(),
+                |c| format!("{:.2} {}", c.value, c.word()),
+            );
+            let _ = write!(out, " {text:>22}");
+        }
+        out.push('\n');
+    }
+    out
+}
 
 /// The comparison, one channel per line: the differences, the time of the
 /// largest, and each solver's peak |value| (over the run, not at that

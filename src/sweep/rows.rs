@@ -38,6 +38,27 @@ pub enum Figure {
     A3ms,
     /// `peak_head_g`: the head's peak resultant acceleration \[g\].
     PeakHeadG,
+    /// `chest_a3ms_g`: the chest's cumulative 3 ms acceleration \[g\] (CFC 180).
+    ChestA3ms,
+    /// `chest_peak_g`: the chest's peak resultant acceleration \[g\] (CFC 180).
+    ChestPeakG,
+    /// `neck_tension_max_n`: the neck's largest tension \[N\] (CFC 600).
+    NeckTension,
+    /// `neck_compression_max_n`: the neck's largest compression \[N\].
+    NeckCompression,
+    /// `neck_moment_flexion_max_n_m`: the neck's largest flexion moment \[N·m\].
+    NeckFlexion,
+    /// `neck_moment_extension_max_n_m`: the neck's largest extension moment \[N·m\].
+    NeckExtension,
+    /// `nij`: Nij, with the mid-size male's intercepts.
+    Nij,
+    /// `head_excursion_max_m`: the head CG's largest forward excursion
+    /// relative to the car \[m\].
+    HeadExcursion,
+    /// `fmvss208_exceeded`: the FMVSS 208 criteria the run exceeds,
+    /// separated by `;` (`HIC15;neck tension`), or `none`: the occupant against the
+    /// standard's limits, not the solvers' agreement (that is `pass`).
+    Fmvss208Exceeded,
 }
 
 /// One cell of a row.
@@ -54,7 +75,7 @@ pub enum Cell<'a> {
 
 impl Figure {
     /// Every figure, in the column order of `runs.csv`.
-    pub const ALL: [Figure; 13] = [
+    pub const ALL: [Figure; 22] = [
         Figure::MaxX1,
         Figure::TV1Zero,
         Figure::Theta2End,
@@ -68,6 +89,15 @@ impl Figure {
         Figure::Hic36,
         Figure::A3ms,
         Figure::PeakHeadG,
+        Figure::ChestA3ms,
+        Figure::ChestPeakG,
+        Figure::NeckTension,
+        Figure::NeckCompression,
+        Figure::NeckFlexion,
+        Figure::NeckExtension,
+        Figure::Nij,
+        Figure::HeadExcursion,
+        Figure::Fmvss208Exceeded,
     ];
 
     /// The figure's column name in `runs.csv`, with its unit (e.g. `max_x1_m`).
@@ -86,12 +116,21 @@ impl Figure {
             Figure::Hic36 => "hic36",
             Figure::A3ms => "a3ms_g",
             Figure::PeakHeadG => "peak_head_g",
+            Figure::ChestA3ms => "chest_a3ms_g",
+            Figure::ChestPeakG => "chest_peak_g",
+            Figure::NeckTension => "neck_tension_max_n",
+            Figure::NeckCompression => "neck_compression_max_n",
+            Figure::NeckFlexion => "neck_moment_flexion_max_n_m",
+            Figure::NeckExtension => "neck_moment_extension_max_n_m",
+            Figure::Nij => "nij",
+            Figure::HeadExcursion => "head_excursion_max_m",
+            Figure::Fmvss208Exceeded => "fmvss208_exceeded",
         }
     }
 
     /// Whether the figure is a number (all but the panel's name).
     pub const fn numeric(self) -> bool {
-        !matches!(self, Figure::ContactPanel)
+        !matches!(self, Figure::ContactPanel | Figure::Fmvss208Exceeded)
     }
 
     /// The figure's value in a solver's result.
@@ -99,7 +138,9 @@ impl Figure {
         let f = &r.figures;
         let num = |x: Option<f64>| x.map_or(Cell::Empty, Cell::Number);
         let contact = r.contact.as_ref();
-        let head = r.injury.as_ref().map(|i| &i.head);
+        let injury = r.injury.as_ref();
+        let head = injury.map(|i| &i.head);
+        let of_injury = |f: fn(&crate::injury::InjuryFigures) -> f64| num(injury.map(f));
         match self {
             Figure::MaxX1 => Cell::Number(f.max_x1_m),
             Figure::TV1Zero => num(f.t_v1_zero_s),
@@ -114,6 +155,17 @@ impl Figure {
             Figure::Hic36 => num(head.map(|h| h.hic36)),
             Figure::A3ms => num(head.map(|h| h.a3ms_g)),
             Figure::PeakHeadG => num(head.map(|h| h.peak_g)),
+            Figure::ChestA3ms => of_injury(|i| i.chest_a3ms_g),
+            Figure::ChestPeakG => of_injury(|i| i.chest_peak_g),
+            Figure::NeckTension => of_injury(|i| i.neck_tension_max_n),
+            Figure::NeckCompression => of_injury(|i| i.neck_compression_max_n),
+            Figure::NeckFlexion => of_injury(|i| i.neck_moment_flexion_max_n_m),
+            Figure::NeckExtension => of_injury(|i| i.neck_moment_extension_max_n_m),
+            Figure::Nij => of_injury(|i| i.nij),
+            Figure::HeadExcursion => of_injury(|i| i.head_excursion_max_m),
+            Figure::Fmvss208Exceeded => {
+                injury.map_or(Cell::Empty, |i| Cell::Text(&i.fmvss208_exceeded))
+            }
         }
     }
 }
