@@ -20,6 +20,7 @@ mod first_hour;
 mod hostile_inputs;
 mod hostile_sweeps;
 mod impact_validation;
+mod injury_channels;
 mod injury_tools;
 mod iso_mme;
 mod pulse_validation;
