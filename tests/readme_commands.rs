@@ -118,10 +118,21 @@ fn regress_command_reference_is_the_binarys_help() {
     }
 }
 
-/// Every channel of the history CSVs is in the column reference.
+/// Every channel of the history CSVs is in the column reference and in the
+/// README's channel table.
 #[test]
 fn regress_channel_reference_names_every_channel() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let table = &readme[readme.find("## The channels").expect("a channel table")..];
+    let table = &table[..table[3..].find("\n## ").map_or(table.len(), |i| i + 3)];
+    for c in occupant::history::Channel::ALL {
+        assert!(
+            table.contains(&format!("`{}`", c.name())),
+            "the README's channel table does not name `{}`",
+            c.name()
+        );
+    }
     let reference = std::fs::read_to_string(root.join("docs/reference/channels.md")).unwrap();
     for c in occupant::history::Channel::ALL {
         assert!(
