@@ -102,30 +102,19 @@ struct CriterionCount {
     largest: f64,
 }
 
-/// The runs.csv column of each FMVSS 208 criterion, in the table's order.
-const CRITERION_COLUMNS: [(&str, f64, &str, &str); 6] = [
-    ("HIC15", crate::injury::body::HIC15_LIMIT, "", "hic15"),
-    ("HIC36", crate::injury::body::HIC36_LIMIT, "", "hic36"),
-    (
-        "chest a3ms",
-        crate::injury::body::CHEST_A3MS_LIMIT_G,
-        "g",
-        "chest_a3ms_g",
-    ),
-    (
-        "neck tension",
-        crate::injury::body::NECK_TENSION_LIMIT_N,
-        "N",
-        "neck_tension_max_n",
-    ),
-    (
-        "neck compression",
-        crate::injury::body::NECK_COMPRESSION_LIMIT_N,
-        "N",
-        "neck_compression_max_n",
-    ),
-    ("Nij", crate::injury::body::NIJ_LIMIT, "", "nij"),
-];
+/// The runs.csv column of each FMVSS 208 criterion (named as in
+/// [`CRITERIA`](crate::injury::body::CRITERIA)), its limit and unit.
+const CRITERION_COLUMNS: [(f64, &str, &str); 6] = {
+    use crate::injury::body::*;
+    [
+        (HIC15_LIMIT, "", "hic15"),
+        (HIC36_LIMIT, "", "hic36"),
+        (CHEST_A3MS_LIMIT_G, "g", "chest_a3ms_g"),
+        (NECK_TENSION_LIMIT_N, "N", "neck_tension_max_n"),
+        (NECK_COMPRESSION_LIMIT_N, "N", "neck_compression_max_n"),
+        (NIJ_LIMIT, "", "nij"),
+    ]
+};
 
 fn read_error(path: &Path, e: impl std::fmt::Display) -> SweepError {
     SweepError::Output(OutputError::new(
@@ -236,9 +225,10 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
     // the criteria of the primary solver, as its figures are plotted
     let analytic_ran = find(Figure::Hic15.name()).is_some();
     let prefix = if analytic_ran { "" } else { ENGINE_PREFIX };
-    let fmvss208 = CRITERION_COLUMNS
+    let fmvss208 = crate::injury::body::CRITERIA
         .iter()
-        .filter_map(|&(criterion, limit, unit, name)| {
+        .zip(CRITERION_COLUMNS)
+        .filter_map(|(&criterion, (limit, unit, name))| {
             find(&format!("{prefix}{name}")).map(|column| CriterionCount {
                 criterion,
                 limit,
