@@ -531,10 +531,16 @@ impl CsvSeries {
 pub struct CsvHistory(AtomicCsv);
 
 /// A CSV file being written under its temporary name: its header on
-/// creation, rows of numbers, renamed into place by `finish`.
+/// creation (through the csv crate, which quotes a name that needs it),
+/// rows of numbers, renamed into place by `finish`. A row is numbers only,
+/// each the shortest text that reads back to the same f64 (`ryu`: digits,
+/// `.`, `e`, `-`, never a character a CSV quotes), so it is written
+/// straight into the buffer: the csv crate's scan of every byte for
+/// quoting was a third of a paper run's instructions.
 struct AtomicCsv {
-    writer: csv::Writer<AtomicFile>,
+    writer: std::io::BufWriter<AtomicFile>,
     path: std::path::PathBuf,
+    line: Vec<u8>,
 }
 
 impl AtomicCsv {
@@ -544,18 +550,31 @@ impl AtomicCsv {
         T: AsRef<[u8]>,
     {
         let file = AtomicFile::create(path)?;
-        let mut writer = csv::Writer::from_writer(file);
-        writer
-            .write_record(header)
-            .map_err(|e| OutputError::new(path, e.into()))?;
+        let mut head = csv::Writer::from_writer(Vec::new());
+        let error = |e: csv::Error| OutputError::new(path, e.into());
+        head.write_record(header).map_err(error)?;
+        let head = head.into_inner().map_err(|e| error(e.into_error().into()))?;
+        let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
+        std::io::Write::write_all(&mut writer, &head).map_err(|e| OutputError::new(path, e))?;
         Ok(AtomicCsv {
             writer,
             path: path.to_owned(),
+            line: Vec::with_capacity(1024),
         })
     }
 
     fn row(&mut self, values: impl IntoIterator<Item = f64>) -> Result<(), OutputError> {
-        write_row(&mut self.writer, values).map_err(|e| OutputError::new(&self.path, e.into()))
+        let mut buffer = ryu::Buffer::new();
+        self.line.clear();
+        for (i, v) in values.into_iter().enumerate() {
+            if i > 0 {
+                self.line.push(b',');
+            }
+            self.line.extend_from_slice(buffer.format(v).as_bytes());
+        }
+        self.line.push(b'\n');
+        std::io::Write::write_all(&mut self.writer, &self.line)
+            .map_err(|e| OutputError::new(&self.path, e))
     }
 
     /// Flushes and renames the file into place.
