@@ -10,7 +10,7 @@ use crate::compare::verdict::CaseVerdict;
 use crate::compare::{
     Comparison, ComparisonAccumulator, ContactComparison, InjuryComparison, Results,
 };
-use crate::history::{FigureAccumulator, OutputGrid, Sample};
+use crate::history::{FigureAccumulator, OutputGrid, Sample, State};
 use crate::injury::InjuryAccumulator;
 use crate::io::{CsvHistory, PanelCsv};
 use crate::model::Model;
@@ -64,6 +64,89 @@ pub struct Simulated {
     /// output grid refined to 10 kHz under a contact law), from which the
     /// CFC 1000 channels are computed as the HIC is; empty unless kept.
     pub heads: Vec<InjuryAccumulator>,
+    /// Per selected solver, in [`Solvers::kinds`] order: the states of its
+    /// written samples, thinned to a bounded number ([`StateTrace`]), from
+    /// which `poses.svg` is drawn without a second run.
+    pub traces: Vec<StateTrace>,
+}
+
+/// How many states a [`StateTrace`] keeps at most (besides the last): a
+/// history of up to this many written samples is kept whole.
+pub const TRACE_CAPACITY: usize = 4096;
+
+/// The states of a run's written samples, in memory at bounded size: every
+/// `stride`-th sample (the stride a power of two, doubled, and every other
+/// state dropped, each time the states kept would exceed
+/// [`TRACE_CAPACITY`]), and the last one. Any time of the run is then
+/// within `stride` samples of a kept state, each the run's own state,
+/// bit for bit.
+#[derive(Clone, Debug)]
+pub struct StateTrace {
+    kept: Vec<(f64, State)>,
+    stride: u64,
+    pushed: u64,
+    last: Option<(f64, State)>,
+}
+
+impl Default for StateTrace {
+    fn default() -> Self {
+        StateTrace {
+            kept: Vec::new(),
+            stride: 1,
+            pushed: 0,
+            last: None,
+        }
+    }
+}
+
+impl StateTrace {
+    /// Records the state of the next written sample.
+    pub fn push(&mut self, t_s: f64, state: State) {
+        if self.pushed.is_multiple_of(self.stride) {
+            if self.kept.len() == TRACE_CAPACITY {
+                // keep samples 0, 2·stride, 4·stride, …
+                let mut i = 0;
+                self.kept.retain(|_| {
+                    i += 1;
+                    i % 2 == 1
+                });
+                self.stride *= 2;
+            }
+            if self.pushed.is_multiple_of(self.stride) {
+                self.kept.push((t_s, state));
+            }
+        }
+        self.pushed += 1;
+        self.last = Some((t_s, state));
+    }
+
+    /// The samples recorded so far.
+    pub fn len(&self) -> u64 {
+        self.pushed
+    }
+
+    /// Whether nothing was recorded.
+    pub fn is_empty(&self) -> bool {
+        self.pushed == 0
+    }
+
+    /// The states kept, in time order: every `stride`-th sample and the
+    /// last (once).
+    pub fn states(&self) -> impl Iterator<Item = &(f64, State)> {
+        let last = self
+            .last
+            .as_ref()
+            .filter(|l| self.kept.last().is_none_or(|k| k.0 != l.0));
+        self.kept.iter().chain(last)
+    }
+
+    /// The kept state nearest in time to `t_s` among those at or before
+    /// `up_to_s` (the earlier of two as near); `None` when none is.
+    pub fn nearest(&self, t_s: f64, up_to_s: f64) -> Option<&(f64, State)> {
+        self.states()
+            .take_while(|(t, _)| *t <= up_to_s)
+            .min_by(|a, b| (a.0 - t_s).abs().total_cmp(&(b.0 - t_s).abs()))
+    }
 }
 
 /// The engine judged against the analytic solver by the scenario's
@@ -237,6 +320,7 @@ pub fn simulate_reporting(
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
     let mut heads: Vec<InjuryAccumulator> = vec![InjuryAccumulator::default(); kinds.len()];
+    let mut traces: Vec<StateTrace> = vec![StateTrace::default(); kinds.len()];
     let mut injuries: Vec<Option<InjuryAccumulator>> = kinds
         .iter()
         .map(|_| model.contact_law.is_some().then(InjuryAccumulator::default))
@@ -274,6 +358,7 @@ pub fn simulate_reporting(
                 if !written {
                     continue;
                 }
+                traces[i].push(sample.t_s, sample.state);
                 if keep == Keep::Histories {
                     histories[i].push(*sample);
                 }
@@ -343,6 +428,7 @@ pub fn simulate_reporting(
         panel_csvs,
         histories,
         heads,
+        traces,
     })
 }
 
@@ -402,4 +488,84 @@ pub fn solve(scenario: &Scenario, kind: SolverKind) -> Result<SolverResult, RunE
         SolverKind::Engine => results.engine,
     }
     .expect("the selected solver ran"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A state told apart by its index.
+    fn state(k: u64) -> State {
+        State {
+            x1_m: k as f64,
+            theta2_rad: 0.5 * k as f64,
+            ..State::default()
+        }
+    }
+
+    /// A trace of `n` samples at t = k·1e-4 s.
+    fn trace(n: u64) -> StateTrace {
+        let mut trace = StateTrace::default();
+        for k in 0..n {
+            trace.push(k as f64 * 1e-4, state(k));
+        }
+        trace
+    }
+
+    #[test]
+    fn a_short_trace_keeps_every_state_and_finds_the_nearest() {
+        let n = TRACE_CAPACITY as u64;
+        let trace = trace(n);
+        let kept: Vec<_> = trace.states().collect();
+        assert_eq!(kept.len() as u64, n, "every state of a full trace");
+        for (k, (t, s)) in kept.iter().enumerate() {
+            assert_eq!((*t, *s), (k as f64 * 1e-4, state(k as u64)));
+        }
+        // the nearest by brute force over every pushed time
+        for t in [0.0, 0.01234, 0.05, 0.1, 0.40951, 1.0] {
+            let up_to = 0.3;
+            let expected = (0..n)
+                .map(|k| k as f64 * 1e-4)
+                .filter(|tk| *tk <= up_to)
+                .min_by(|a, b| (a - t).abs().total_cmp(&(b - t).abs()))
+                .unwrap();
+            assert_eq!(trace.nearest(t, up_to).unwrap().0, expected, "t = {t}");
+        }
+        assert!(trace.nearest(0.0, -1.0).is_none(), "nothing at or before");
+    }
+
+    #[test]
+    fn a_long_trace_keeps_every_strideth_state_and_the_last() {
+        for n in [
+            TRACE_CAPACITY as u64 + 1,
+            3 * TRACE_CAPACITY as u64 + 7,
+            9 * TRACE_CAPACITY as u64,
+        ] {
+            let trace = trace(n);
+            assert_eq!(trace.len(), n);
+            // the smallest power of two whose multiples below n fit
+            let stride = (0..)
+                .map(|p| 1u64 << p)
+                .find(|s| n.div_ceil(*s) <= TRACE_CAPACITY as u64)
+                .unwrap();
+            let kept: Vec<_> = trace.states().collect();
+            let mut expected: Vec<u64> = (0..n).step_by(stride as usize).collect();
+            if *expected.last().unwrap() != n - 1 {
+                expected.push(n - 1);
+            }
+            assert_eq!(kept.len(), expected.len(), "n = {n}");
+            for ((t, s), k) in kept.iter().zip(&expected) {
+                assert_eq!((*t, *s), (*k as f64 * 1e-4, state(*k)), "n = {n}");
+            }
+            // any time is within half a stride of a kept one
+            for k in (0..n).step_by(97) {
+                let t = k as f64 * 1e-4;
+                let (found, _) = trace.nearest(t, f64::INFINITY).unwrap();
+                assert!(
+                    (found - t).abs() <= 0.5 * stride as f64 * 1e-4 + 1e-12,
+                    "n = {n}, t = {t}: {found}"
+                );
+            }
+        }
+    }
 }

@@ -608,6 +608,84 @@ fn bad_stop_at_contact_with_a_contact_law_is_refused() {
     );
 }
 
+/// The last time `poses.svg` draws: the first contact (the analytic
+/// solver's when it has one), else the end of the run.
+fn pose_t_last(results: &occupant::compare::Results) -> f64 {
+    let runs = || [&results.analytic, &results.engine].into_iter().flatten();
+    runs()
+        .find_map(|r| r.contact.as_ref().map(|c| c.t_s))
+        .unwrap_or_else(|| runs().map(|r| r.figures.t_end_s).fold(0.0, f64::max))
+}
+
+/// `poses.svg` is drawn from the run's own states, never a second run: each
+/// pose is, bit for bit, the state of the history's sample nearest
+/// i·t_last/6 at or before t_last (found here by brute force over the
+/// whole kept history), for either solver drawing, alone or beside the
+/// other, with and without a contact law.
+#[test]
+fn val_the_poses_are_the_runs_own_states_at_the_nearest_samples() {
+    for (name, selection) in [
+        ("paper", Solvers::Both),
+        ("paper", Solvers::Engine),
+        ("paper_impact", Solvers::Analytic),
+        ("paper_impact", Solvers::Engine),
+    ] {
+        let s = scenario(&repo_scenario(name));
+        let run = simulate(&s, selection, None, Keep::Histories).expect("the run succeeds");
+        let t_last = pose_t_last(&run.results);
+        // the analytic solver draws when it ran: the first in kinds order
+        let (history, trace) = (&run.histories[0], &run.traces[0]);
+        assert_eq!(
+            trace.len(),
+            history.len() as u64,
+            "{name}: every sample traced"
+        );
+        let poses = occupant::report::poses::poses(trace, t_last);
+        assert_eq!(poses.len(), 7, "{name} {selection:?}: seven distinct poses");
+        for (i, pose) in poses.iter().enumerate() {
+            let target = t_last * i as f64 / 6.0;
+            let nearest = history
+                .iter()
+                .filter(|h| h.t_s <= t_last)
+                .min_by(|a, b| (a.t_s - target).abs().total_cmp(&(b.t_s - target).abs()))
+                .unwrap();
+            assert_eq!(
+                pose.t_s, nearest.t_s,
+                "{name} {selection:?}: pose {i}'s time"
+            );
+            assert_eq!(pose.state, nearest.state, "{name} {selection:?}: pose {i}");
+        }
+    }
+}
+
+/// `run --solver engine` draws the poses of its own run: the legend of its
+/// `poses.svg` names the times of the poses taken from an in-process run
+/// of the same scenario.
+#[test]
+fn val_an_engine_runs_poses_svg_shows_its_own_samples() {
+    let text = repo_scenario("paper");
+    let (dir, path) = write_case(&text);
+    let out = dir.path().join("out");
+    let result = occupant()
+        .args(["run", path.to_str().unwrap(), "--solver", "engine", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(result.status.code(), Some(0));
+    let svg = std::fs::read_to_string(out.join("paper/poses.svg")).unwrap();
+    let run = simulate(&scenario(&text), Solvers::Engine, None, Keep::Figures).unwrap();
+    let poses = occupant::report::poses::poses(&run.traces[0], pose_t_last(&run.results));
+    let labels: Vec<&str> = svg
+        .match_indices("t = ")
+        .map(|(i, _)| &svg[i..i + svg[i..].find(" ms").unwrap() + 3])
+        .collect();
+    let expected: Vec<String> = poses
+        .iter()
+        .map(|p| format!("t = {:.2} ms", p.t_s * 1e3))
+        .collect();
+    assert_eq!(labels, expected, "the legend's pose times");
+}
+
 /// Pins: `run --solver engine` failed on an analytic-solver error while
 /// drawing `poses.svg` (the poses were always the analytic solver's). Now a
 /// run of one solver never depends on the other: the engine draws its own

@@ -13,8 +13,8 @@ use crate::model::Model;
 use crate::report::summary::{RunSummary, SolverSummary};
 use crate::report::table;
 use crate::scenario::Scenario;
-use crate::simulate::{Keep, Simulated, judge, simulate_reporting};
-use crate::solver::{EngineSolver, RunError, Solver, SolverKind, Solvers};
+use crate::simulate::{Keep, Simulated, StateTrace, judge, simulate_reporting};
+use crate::solver::{SolverKind, Solvers};
 use std::path::{Path, PathBuf};
 
 /// File names inside `<out>/<name>/`.
@@ -118,6 +118,7 @@ pub fn write_run(
         panel_csvs,
         histories,
         heads,
+        traces,
     } = simulate_reporting(scenario, solvers, Some(folder), keep, progress)?;
     let summary = RunSummary::new(
         scenario,
@@ -134,7 +135,7 @@ pub fn write_run(
     );
     // Everything is computed before anything is renamed into place.
     let json = summary.to_json();
-    let poses_svg = poses_figure(scenario, &results)?;
+    let poses_svg = poses_figure(scenario, solvers, &results, &traces)?;
     let comparison_csv = results
         .comparison
         .as_ref()
@@ -171,8 +172,14 @@ pub fn write_run(
 }
 
 /// Fig. 3: the analytic poses up to the analytic contact (or the engine's,
-/// when only the engine ran), else to the end of the run.
-fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error> {
+/// when only the engine ran), else to the end of the run: the run's own
+/// states (`traces`, per solver in `solvers`' order), never a second run.
+fn poses_figure(
+    scenario: &Scenario,
+    solvers: Solvers,
+    results: &Results,
+    traces: &[StateTrace],
+) -> Result<String, Error> {
     let model = Model::from_scenario(scenario);
     let contact = [&results.analytic, &results.engine]
         .into_iter()
@@ -213,16 +220,13 @@ fn poses_figure(scenario: &Scenario, results: &Results) -> Result<String, Error>
             kind.name()
         ),
     };
-    let mut solver: Box<dyn Solver + '_> = match kind {
-        SolverKind::Analytic => crate::solver::analytic::solver(&model, &scenario.analytic, false),
-        SolverKind::Engine => Box::new(EngineSolver::new(
-            &model,
-            &scenario.engine,
-            crate::report::poses::grid(t_last),
-            false,
-        )),
-    };
-    let poses = crate::report::poses::poses(solver.as_mut(), t_last).map_err(RunError::from)?;
+    let trace = solvers
+        .kinds()
+        .iter()
+        .position(|k| *k == kind)
+        .and_then(|i| traces.get(i))
+        .expect("the drawing solver ran and was traced");
+    let poses = crate::report::poses::poses(trace, t_last);
     crate::report::poses::svg(&model, &poses, &title).map_err(|e| {
         Error::Output(OutputError::new(
             &std::path::PathBuf::from(POSES_FILE),

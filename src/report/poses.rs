@@ -2,14 +2,13 @@
 //! at six equal intervals up to the contact (or the end of the run), with the
 //! panels, in body 1's frame (origin at the hip joint, x forward, y up).
 //!
-//! The poses come from a solver re-run to each pose time (the analytic
-//! solver when it ran: a fraction of a millisecond; else the engine), so no
-//! history is held in memory.
+//! The poses are the run's own states (the analytic solver's when it ran,
+//! else the engine's), at its written samples nearest those times, kept
+//! while the run streams by ([`StateTrace`]): never a second run.
 
-use crate::history::OutputGrid;
 use crate::model::{Model, State};
 use crate::report::plots::{LegendEntry, draw_legend};
-use crate::solver::{SolveError, Solver};
+use crate::simulate::StateTrace;
 use plotters::prelude::*;
 
 /// Number of equal intervals drawn: 7 poses, from t = 0 to the last time.
@@ -24,27 +23,25 @@ pub struct Pose {
     pub state: State,
 }
 
-/// The pose times: i·t_last/6, i = 0…6, as an output grid (a solver that
-/// lands its steps on a grid, the engine, is built on it).
-pub fn grid(t_last_s: f64) -> OutputGrid {
-    OutputGrid::new(t_last_s, t_last_s / INTERVALS as f64)
-}
-
-/// The poses at the times of [`grid`], from `solver` (new, not stopping at
-/// contact).
-pub fn poses(solver: &mut dyn Solver, t_last_s: f64) -> Result<Vec<Pose>, SolveError> {
-    grid(t_last_s)
-        .times()
-        .map(|t| {
-            let sample = solver
-                .advance_to(t)?
-                .expect("a solver that does not stop at contact always samples");
-            Ok(Pose {
-                t_s: t,
-                state: sample.state,
-            })
-        })
-        .collect()
+/// The poses up to `t_last_s`, from a run's own states: for each time
+/// i·t_last/6, i = 0…6, the state of the run's written sample nearest it at
+/// or before `t_last_s` (a sample drawn once when two times share it). A
+/// history of up to [`TRACE_CAPACITY`](crate::simulate::TRACE_CAPACITY)
+/// samples offers every sample; a longer one every `stride`-th.
+pub fn poses(trace: &StateTrace, t_last_s: f64) -> Vec<Pose> {
+    let mut poses: Vec<Pose> = Vec::new();
+    for i in 0..=INTERVALS {
+        let t = t_last_s * i as f64 / INTERVALS as f64;
+        if let Some((t_s, state)) = trace.nearest(t, t_last_s)
+            && poses.last().is_none_or(|p| p.t_s != *t_s)
+        {
+            poses.push(Pose {
+                t_s: *t_s,
+                state: *state,
+            });
+        }
+    }
+    poses
 }
 
 /// Points of a circle, as a closed polyline.
