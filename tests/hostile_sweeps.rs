@@ -26,6 +26,11 @@ fn repo(path: &str) -> String {
 
 /// `exe args` in `dir` under the memory bound, not yet waited for.
 fn spawn(exe: &Path, dir: &Path, args: &[&str]) -> Child {
+    spawn_env(exe, dir, args, &[])
+}
+
+/// [`spawn`] with variables added to the environment.
+fn spawn_env(exe: &Path, dir: &Path, args: &[&str], env: &[(&str, &Path)]) -> Child {
     // the memory bound by util-linux's prlimit, which sets RLIMIT_AS and
     // execs the binary (its exit status is the binary's): no unsafe pre_exec
     let mut cmd = Command::new("prlimit");
@@ -35,6 +40,7 @@ fn spawn(exe: &Path, dir: &Path, args: &[&str]) -> Child {
         .args(args)
         .current_dir(dir)
         .env("CI", "1")
+        .envs(env.iter().copied())
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
@@ -457,6 +463,70 @@ fn regress_merge_and_resume_refuse_parts_of_another_build() {
     assert_exit(&o, 2);
     assert_names(&o, &["cannot resume", "the build differs"]);
     assert_eq!(tree(dir.path()), before, "nothing written");
+}
+
+/// The same build on a node whose math library differs (glibc's libm with
+/// another build ID, loaded through LD_LIBRARY_PATH: it loads and computes
+/// as before, but it names another build of the library): the platform differs, so its
+/// shard is never merged with this node's, nor resumed here, and the
+/// message names the platform, not the build.
+#[cfg(all(target_os = "linux", target_env = "gnu"))]
+#[test]
+fn regress_merge_and_resume_refuse_parts_of_another_platform() {
+    let dir = setup(&short_paper(), GRID);
+    let lib = tempfile::tempdir().unwrap();
+    let maps = std::fs::read_to_string("/proc/self/maps").unwrap();
+    let libm = maps
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(5))
+        .find(|p| p.contains("/libm.so"))
+        .expect("glibc's libm is mapped");
+    let name = Path::new(libm).file_name().unwrap();
+    let mut bytes = std::fs::read(libm).unwrap();
+    // its build ID's last byte changed (the note: namesz 4, type 3, "GNU\0")
+    let at = bytes
+        .windows(16)
+        .position(|w| w[..4] == [4, 0, 0, 0] && w[8..] == *b"\x03\0\0\0GNU\0")
+        .expect("glibc's libm has a build ID");
+    let len = u32::from_le_bytes(bytes[at + 4..at + 8].try_into().unwrap()) as usize;
+    bytes[at + 16 + len - 1] ^= 0xff;
+    std::fs::write(lib.path().join(name), bytes).unwrap();
+    let other = [("LD_LIBRARY_PATH", lib.path())];
+    let run = |env: &[(&str, &Path)], args: &[&str]| {
+        finish(spawn_env(&binary(), dir.path(), args, env), &args.join(" "))
+    };
+    fn shard<'a>(out: &'a str, k: &'a str) -> [&'a str; 6] {
+        ["sweep", "sweep.toml", "--out", out, "--shard", k]
+    }
+    assert_exit(&run(&[], &shard("a", "1/2")), 0);
+    assert_exit(&run(&other, &shard("b", "2/2")), 0);
+    let summary = |part: &str| -> serde_json::Value {
+        let path = dir.path().join(part).join("grid/summary.json");
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    };
+    let (a, b) = (summary("a"), summary("b"));
+    assert_eq!(a["build"], b["build"], "one executable");
+    assert_ne!(a["platform"], b["platform"], "two math libraries");
+    let before = tree(dir.path());
+    let o = run(&[], &["merge", "a/grid", "b/grid", "--out", "merged"]);
+    assert_exit(&o, 2);
+    assert_names(
+        &o,
+        &["cannot merge", "the platform differs", "b/grid", "libm"],
+    );
+    assert_nothing_written_outside(&before, &tree(dir.path()), &[]);
+    // the other platform resuming this one's part
+    let mut resume = shard("a", "1/2").to_vec();
+    resume.push("--resume");
+    let o = run(&other, &resume);
+    assert_exit(&o, 2);
+    assert_names(&o, &["cannot resume", "the platform differs"]);
+    assert_eq!(tree(dir.path()), before, "nothing written");
+    // the same platform merges
+    let o = run(&other, &shard("c", "1/2"));
+    assert_exit(&o, 0);
+    let o = run(&[], &["merge", "c/grid", "b/grid", "--out", "merged"]);
+    assert_exit(&o, 0);
 }
 
 /// Two shards of [`GRID`] in `a/grid` and `b/grid`.

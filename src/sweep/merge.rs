@@ -239,14 +239,18 @@ fn arrange(mut parts: Vec<Part>) -> Result<Vec<Part>, SweepError> {
     for p in &parts[1..] {
         if p.summary.fingerprint != first.summary.fingerprint {
             let what = super::fingerprint::difference(
-                (&p.summary.build, &p.summary.inputs),
-                (&first.summary.build, &first.summary.inputs),
+                (&p.summary.platform, &p.summary.build, &p.summary.inputs),
+                (
+                    &first.summary.platform,
+                    &first.summary.build,
+                    &first.summary.inputs,
+                ),
             )
             .unwrap_or_else(|| "the sweep file's settings differ".to_owned());
             return Err(refuse(
                 &p.folder,
                 format!(
-                    "it belongs to another sweep than {} (sweep {:?}, fingerprint {}, against {:?}, {}): {what} (this part's first); every part must come from the same sweep file, inputs and build of the tool",
+                    "it belongs to another sweep than {} (sweep {:?}, fingerprint {}, against {:?}, {}): {what} (this part's first); every part must come from the same sweep file, inputs, platform and build of the tool",
                     first.folder.display(),
                     p.summary.sweep,
                     p.summary.fingerprint,
@@ -256,6 +260,7 @@ fn arrange(mut parts: Vec<Part>) -> Result<Vec<Part>, SweepError> {
             ));
         }
         if p.summary.inputs != first.summary.inputs
+            || p.summary.platform != first.summary.platform
             || p.summary.build != first.summary.build
             || p.design != first.design
         {
@@ -263,7 +268,7 @@ fn arrange(mut parts: Vec<Part>) -> Result<Vec<Part>, SweepError> {
             return Err(refuse(
                 &p.folder,
                 format!(
-                    "its summary's inputs, build or design differ from {}'s under the same fingerprint: the summary was edited",
+                    "its summary's inputs, platform, build or design differ from {}'s under the same fingerprint: the summary was edited",
                     first.folder.display()
                 ),
             ));

@@ -332,7 +332,7 @@ pub fn outcome_of(scenario: &Scenario, solvers: Solvers) -> Outcome {
     result.unwrap_or_else(|e| Outcome::Error(one_line(&e)))
 }
 
-/// The fingerprint of a sweep: the build, the bytes of every file in
+/// The fingerprint of a sweep: the platform, the build, the bytes of every file in
 /// `opened` (read while loading, in that order), every setting of the
 /// sweep file that changes a row (values to the bit), and the base
 /// scenario's TOML; SHA-256 over all of it.
@@ -345,6 +345,7 @@ fn fingerprint_of(
         file: std::path::PathBuf::from("the executable"),
         message,
     })?;
+    let platform = fingerprint::platform();
     let root = file.path.parent().unwrap_or_else(|| Path::new(""));
     let mut paths: Vec<std::path::PathBuf> = Vec::new();
     for p in opened {
@@ -367,6 +368,7 @@ fn fingerprint_of(
         .collect::<Result<Vec<_>, SweepError>>()?;
     let mut s = String::new();
     let _ = writeln!(s, "occupant {}", env!("CARGO_PKG_VERSION"));
+    let _ = writeln!(s, "platform {platform}");
     let _ = writeln!(s, "build {build}");
     for input in &inputs {
         let _ = writeln!(s, "input {} {}", input.sha256, input.file);
@@ -409,6 +411,7 @@ fn fingerprint_of(
     s.push_str(&base.canonical);
     Ok(Fingerprint {
         value: fingerprint::sha256_hex(s.as_bytes()),
+        platform,
         build,
         inputs,
         paths,

@@ -278,8 +278,8 @@ fn kept_rows(
     if previous.fingerprint != sweep.fingerprint.value {
         let fp = &sweep.fingerprint;
         let what = super::fingerprint::difference(
-            (&previous.build, &previous.inputs),
-            (&fp.build, &fp.inputs),
+            (&previous.platform, &previous.build, &previous.inputs),
+            (&fp.platform, &fp.build, &fp.inputs),
         )
         .unwrap_or_else(|| "the sweep file's settings differ".to_owned());
         return Err(resume_error(

@@ -65,6 +65,11 @@ pub struct SweepSummary {
     /// (`inputs`) and the sweep's settings: parts with the same fingerprint
     /// belong to the same sweep.
     pub fingerprint: String,
+    /// The platform that ran the sweep: target triple and math library
+    /// ([`platform`](super::fingerprint::platform)); empty in a summary
+    /// written before it was recorded.
+    #[serde(default)]
+    pub platform: String,
     /// SHA-256 of the executable that ran the sweep.
     #[serde(default)]
     pub build: String,
@@ -146,6 +151,7 @@ impl SweepSummary {
             sweep: file.name.clone(),
             tool: format!("occupant {}", env!("CARGO_PKG_VERSION")),
             fingerprint: fingerprint.value.clone(),
+            platform: fingerprint.platform.clone(),
             build: fingerprint.build.clone(),
             inputs: fingerprint.inputs.clone(),
             base: file.base.clone(),
