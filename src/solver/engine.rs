@@ -65,11 +65,23 @@ use super::{EnergyRecord, RichardsonStop, SolveError, Solver, SolverKind, StepAd
 use crate::history::interp::Hermite;
 use crate::history::{OutputGrid, Sample};
 use crate::model::contact::law::{Branch, Mode, penetration_from, response_touching};
-use crate::model::contact::{ContactEvent, Feature, Gap, head_gap};
+use crate::model::contact::{ContactEvent, Feature, Gap, parry_head_gap};
 use crate::model::{Accelerations, Dynamics, Model, State};
 use crate::scenario::EngineSettings;
 use rapier2d_f64::prelude::*;
 use std::collections::VecDeque;
+
+/// The first contact as the engine sees it: the nearest panel's gap by
+/// parry's query, independent of the analytic solver's exact distance.
+fn parry_contact_event(
+    model: &Model,
+    geometry: &crate::model::contact::ContactGeometry,
+    t_s: f64,
+    state: &State,
+) -> ContactEvent {
+    let g = parry_head_gap(model, geometry, state);
+    ContactEvent::with_gap(model, geometry, t_s, state, g)
+}
 
 /// Index of the translation along x in a joint's coordinates.
 const AXIS_X: usize = JointAxis::LinX as usize;
@@ -667,9 +679,9 @@ impl<'m> EngineRun<'m> {
             .contact
             .as_ref()
             .filter(|_| !law)
-            .map(|g| head_gap(model, g, &state));
+            .map(|g| parry_head_gap(model, g, &state));
         let gaps = match (&model.contact, law) {
-            (Some(geometry), true) => geometry.gaps(center),
+            (Some(geometry), true) => geometry.parry_gaps(center),
             _ => Vec::new(),
         };
         // a run that starts touching starts loading (the analytic solver's
@@ -750,7 +762,7 @@ impl<'m> EngineRun<'m> {
             let t_j = t0 + h * (j as f64 / n as f64);
             if j > 0 {
                 let geometry = self.model.contact.as_ref().expect("a law has panels");
-                let gaps = geometry.gaps(self.model.head_center_rel_m(&state));
+                let gaps = geometry.parry_gaps(self.model.head_center_rel_m(&state));
                 forces = self
                     .contact_forces(&state, &gaps)
                     .expect("touching while substepping");
@@ -925,7 +937,7 @@ impl<'m> EngineRun<'m> {
         let piece = self.piece;
         let geometry = self.model.contact.as_ref().expect("a law has panels");
         let g0s = std::mem::take(&mut self.gaps);
-        let g1s = geometry.gaps(self.model.head_center_rel_m(&after.1));
+        let g1s = geometry.parry_gaps(self.model.head_center_rel_m(&after.1));
         let Some((t_c, next)) = self.switches_in(before, &g0s, after, &g1s) else {
             self.gaps = g1s;
             return Ok((after, piece));
@@ -938,7 +950,7 @@ impl<'m> EngineRun<'m> {
             self.switch(before.0, &next, &before.1, &g0s);
             let forces = self.contact_forces(&before.1, &g0s);
             let after = self.take_step(before, h, after.0, forces)?;
-            self.gaps = geometry.gaps(self.model.head_center_rel_m(&after.1));
+            self.gaps = geometry.parry_gaps(self.model.head_center_rel_m(&after.1));
             return Ok((after, self.piece));
         }
         if after.0 - t_c <= min_step {
@@ -950,7 +962,7 @@ impl<'m> EngineRun<'m> {
         let forces = self.contact_forces(&before.1, &g0s);
         let landed = self.take_step(before, t_c - before.0, t_c, forces)?;
         self.schedule.restart(k, t_c);
-        let gaps = geometry.gaps(self.model.head_center_rel_m(&landed.1));
+        let gaps = geometry.parry_gaps(self.model.head_center_rel_m(&landed.1));
         self.switch(t_c, &next, &landed.1, &gaps);
         self.gaps = gaps;
         Ok((landed, piece))
@@ -1054,7 +1066,7 @@ impl<'m> EngineRun<'m> {
             (false, true) => {
                 self.intervals.push((t, None));
                 if self.contact.is_none() {
-                    self.contact = Some(ContactEvent::at(self.model, geometry, t, s));
+                    self.contact = Some(parry_contact_event(self.model, geometry, t, s));
                 }
             }
             (true, false) => {
@@ -1107,7 +1119,7 @@ impl<'m> EngineRun<'m> {
         let (Some(geometry), Some(g0)) = (&self.model.contact, self.gap) else {
             return;
         };
-        let g1 = head_gap(self.model, geometry, &after.1);
+        let g1 = parry_head_gap(self.model, geometry, &after.1);
         self.gap = Some(g1);
         if !(g0.distance_m > 0.0 && g1.distance_m <= 0.0) {
             return;
@@ -1120,7 +1132,7 @@ impl<'m> EngineRun<'m> {
             return;
         }
         let state = interpolate_state(before, after, t_c);
-        self.contact = Some(ContactEvent::at(self.model, geometry, t_c, &state));
+        self.contact = Some(parry_contact_event(self.model, geometry, t_c, &state));
         self.gap = None; // the first contact only
     }
 
