@@ -229,16 +229,119 @@ impl Dynamics {
         // one division) measured 1.8× faster here than its Cholesky, whose
         // generic loop is not inlined and sits on the RK4 stages' critical
         // path (219 vs 385 µs per paper run); both are backward stable enough
-        // at this conditioning (≈1e-12 relative). Only a non-finite state
+        // at this conditioning (≈1e-12 relative). The inverse is symmetric,
+        // so `solve_symmetric` computes six of its cofactors, not nine, by
+        // nalgebra's own operations: the same bits. Only a non-finite state
         // makes A singular, and the solver then reports it as non-finite.
-        let q_dd = a
-            .try_inverse()
-            .map(|inv| inv * f)
-            .unwrap_or_else(|| Vector3::repeat(f64::NAN));
+        let q_dd = solve_symmetric(&a, &f);
         Accelerations {
             a1_m_per_s2: q_dd[0],
             eps2_rad_per_s2: q_dd[1],
             eps3_rad_per_s2: q_dd[2],
         }
+    }
+}
+
+/// A⁻¹·f for a symmetric 3×3 A, the same bits as nalgebra's
+/// `a.try_inverse().map(|inv| inv * f)` (NaN where that finds A singular):
+/// its cofactor formulas, each product and difference in its order, but
+/// the three below the diagonal taken from above it (for a symmetric A
+/// they are the same numbers: x − y = −(y − x) exactly), then the product
+/// summed column by column as nalgebra's gemv does. Only the upper
+/// triangle of `a` is read.
+#[inline]
+pub(crate) fn solve_symmetric(a: &Matrix3<f64>, f: &Vector3<f64>) -> Vector3<f64> {
+    let (m11, m12, m13) = (a[(0, 0)], a[(0, 1)], a[(0, 2)]);
+    let (m22, m23, m33) = (a[(1, 1)], a[(1, 2)], a[(2, 2)]);
+    let minor_m12_m23 = m22 * m33 - m23 * m23;
+    let minor_m11_m23 = m12 * m33 - m13 * m23;
+    let minor_m11_m22 = m12 * m23 - m13 * m22;
+    let det = m11 * minor_m12_m23 - m12 * minor_m11_m23 + m13 * minor_m11_m22;
+    if det == 0.0 {
+        return Vector3::repeat(f64::NAN);
+    }
+    let i11 = minor_m12_m23 / det;
+    let i12 = -minor_m11_m23 / det;
+    let i13 = minor_m11_m22 / det;
+    let i22 = (m11 * m33 - m13 * m13) / det;
+    let i23 = (m13 * m12 - m23 * m11) / det;
+    let i33 = (m11 * m22 - m12 * m12) / det;
+    Vector3::new(
+        i11 * f[0] + i12 * f[1] + i13 * f[2],
+        i12 * f[0] + i22 * f[1] + i23 * f[2],
+        i13 * f[0] + i23 * f[1] + i33 * f[2],
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The symmetric solve gives nalgebra's inverse-and-multiply to the
+    /// bit, on the model's own mass matrices (random states of random
+    /// occupants) and on random symmetric matrices from well conditioned
+    /// to near singular.
+    #[test]
+    fn the_symmetric_solve_is_nalgebras_to_the_bit() {
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let reference = |a: &Matrix3<f64>, f: &Vector3<f64>| {
+            a.try_inverse()
+                .map(|inv| inv * f)
+                .unwrap_or_else(|| Vector3::repeat(f64::NAN))
+        };
+        let same = |a: &Matrix3<f64>, f: &Vector3<f64>| {
+            let (ours, theirs) = (solve_symmetric(a, f), reference(a, f));
+            for i in 0..3 {
+                if ours[i].is_nan() && theirs[i].is_nan() {
+                    continue;
+                }
+                assert_eq!(
+                    ours[i].to_bits(),
+                    theirs[i].to_bits(),
+                    "{a} {f}: {ours} vs {theirs}"
+                );
+            }
+        };
+        let mut model = crate::Model::from_scenario(&crate::scenario::Scenario::built_in());
+        for _ in 0..2000 {
+            model.torso.mass_kg = 1.0 + 100.0 * next();
+            model.head.mass_kg = 0.5 + 10.0 * next();
+            model.torso.length_m = 0.1 + next();
+            model.head.length_m = 0.05 + 0.5 * next();
+            let s = State {
+                x1_m: next() - 0.5,
+                theta2_rad: 20.0 * (next() - 0.5),
+                theta3_rad: 20.0 * (next() - 0.5),
+                v1_m_per_s: 30.0 * (next() - 0.5),
+                omega2_rad_per_s: 100.0 * (next() - 0.5),
+                omega3_rad_per_s: 100.0 * (next() - 0.5),
+            };
+            let (a, f) = model.dynamics().mass_matrix_and_forces(&s);
+            same(&a, &f);
+        }
+        for k in 0..2000 {
+            // A = Qᵀ·diag(λ)·Q-like: eigenvalues spread over up to 16
+            // decades, so the condition runs from 1 to 1e16
+            let spread = 10f64.powf(16.0 * (k as f64 / 2000.0));
+            let v: Vec<f64> = (0..6).map(|_| next() - 0.5).collect();
+            let b = Matrix3::new(v[0], v[1], v[2], v[3], v[4], v[5], v[1], v[5], v[0]);
+            let d = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0 / spread.sqrt(), 1.0 / spread));
+            let a = b.transpose() * d * b;
+            let a = (a + a.transpose()) * 0.5; // exactly symmetric
+            let f = Vector3::new(next() - 0.5, next() - 0.5, next() - 0.5);
+            same(&a, &f);
+        }
+        // singular and non-finite
+        same(&Matrix3::from_element(1.0), &Vector3::new(1.0, 2.0, 3.0));
+        same(
+            &Matrix3::from_element(f64::NAN),
+            &Vector3::new(1.0, 2.0, 3.0),
+        );
     }
 }
