@@ -236,7 +236,31 @@ pub struct AnalyticSolver<'m, I: Integrator<N> = Rk4<N>> {
     pieces: Vec<Piece>,
     /// Counts the changes of `pieces`.
     generation: u64,
+    /// While every panel is free: where the clearance was last computed,
+    /// (θ2, θ3, clearance), so the event function can often answer by a
+    /// bound instead (see [`AnalyticSolver::free_event_value`]).
+    clearance_ref: ClearanceRef,
+    /// Whether the event function may answer by that bound (always, but
+    /// for the tests that compare with it off).
+    gap_skip: bool,
 }
+
+/// (θ2, θ3, clearance) where the clearance was last computed.
+type ClearanceRef = std::cell::Cell<Option<(f64, f64, f64)>>;
+
+/// The event function answers by its bound only where the bound exceeds
+/// this many times the head centre's travel over one spacing of the event
+/// function's evaluations at its current speed (plus [`SKIP_FLOOR_M`]).
+/// No onset can be missed whatever the margin (the bound is a rigorous
+/// lower bound of the gap, positive wherever it answers); the margin keeps
+/// the event function's value at the start of the step in which a contact
+/// begins the clearance itself (the head would have to travel four times
+/// its speed's worth in one step otherwise), so the refinement starts from
+/// the same bracket and finds the contact time to the same bit as without
+/// the bound (in every repository scenario and in the tests).
+const SKIP_SPEED_MARGIN: f64 = 4.0;
+/// See [`SKIP_SPEED_MARGIN`] \[m\].
+const SKIP_FLOOR_M: f64 = 1e-3;
 
 /// The initial state, work and dissipation integrals 0.
 fn initial(model: &Model) -> [f64; N] {
@@ -341,6 +365,8 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             event_memo: std::cell::Cell::new(None),
             pieces: vec![Piece::FREE; panels],
             generation: 0,
+            clearance_ref: std::cell::Cell::new(None),
+            gap_skip: true,
         }
     }
 
@@ -348,6 +374,49 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
     pub fn stop_at_contact(mut self, stop: bool) -> Self {
         self.stop_at_contact = stop;
         self
+    }
+
+    /// Without the event function's bound (for the tests comparing with it).
+    #[cfg(test)]
+    fn without_gap_skip(mut self) -> Self {
+        self.gap_skip = false;
+        self
+    }
+
+    /// The event function while every panel is free (or without a law):
+    /// the clearance, or, while it cannot be near zero, a lower bound of it
+    /// that costs no sine. The head centre, l2·(sin θ2, cos θ2) + d·(sin θ3,
+    /// cos θ3), moves at most l2·|Δθ2| + |d|·|Δθ3| (a chord is no longer
+    /// than its arc), and the gap moves no more than the centre (a signed
+    /// distance is 1-Lipschitz); so the clearance computed at a reference
+    /// configuration, less that travel, is a lower bound of the gap. Where
+    /// it is above the margin ([`SKIP_SPEED_MARGIN`]) it is the answer: its
+    /// sign is the gap's, which is all the event needs; elsewhere the
+    /// clearance is computed and becomes the reference. `spacing_s`: the
+    /// longest time between two evaluations; `reference`: `None` where the
+    /// bound may not answer (a panel touching, or the skip off).
+    fn free_event_value(
+        model: &Model,
+        reference: Option<&ClearanceRef>,
+        y: &[f64; N],
+        spacing_s: f64,
+        exact: impl FnOnce() -> f64,
+    ) -> f64 {
+        let Some(reference) = reference else {
+            return exact();
+        };
+        let l2 = model.torso.length_m;
+        let d = model.head_center_from_neck_m().abs();
+        if let Some((th2, th3, g)) = reference.get() {
+            let lower = g - (l2 * (y[1] - th2).abs() + d * (y[2] - th3).abs());
+            let speed = l2 * y[4].abs() + d * y[5].abs();
+            if lower > SKIP_SPEED_MARGIN * speed * spacing_s + SKIP_FLOOR_M {
+                return lower;
+            }
+        }
+        let g = exact();
+        reference.set(Some((y[1], y[2], g)));
+        g
     }
 
     /// The state at the integrator's current time.
@@ -551,11 +620,17 @@ impl<'m, I: Integrator<N>> AnalyticSolver<'m, I> {
             let (t_start, memo, generation) =
                 (self.integrator.t(), &self.event_memo, self.generation);
             let pieces = &self.pieces;
+            let free = pieces.iter().all(|p| *p == Piece::FREE);
+            // RK4 evaluates at its step ends, DOP853 at least every
+            // EVENT_SCAN_S along its dense output
+            let spacing_s = self.dt_s.max(EVENT_SCAN_S);
+            let reference = (free && self.gap_skip).then_some(&self.clearance_ref);
             let event = |t: f64, y: &[f64; N]| match memo.get() {
                 // the same point as where the last advance ended, same pieces
                 Some((tm, gen_m, g)) if t == t_start && tm == t && gen_m == generation => g,
                 _ => {
-                    let g = Self::event_value(model, geometry, pieces, y);
+                    let exact = || Self::event_value(model, geometry, pieces, y);
+                    let g = Self::free_event_value(model, reference, y, spacing_s, exact);
                     if t == t_s {
                         memo.set(Some((t, generation, g)));
                     }
@@ -677,5 +752,101 @@ impl<I: Integrator<N>> Solver for AnalyticSolver<'_, I> {
                 .with_pulse_work(self.integrator.y()[6])
                 .with_damped(self.integrator.y()[7]),
         ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::contact::Panel;
+
+    /// The paper's occupant at `speed` with its panel moved by `dx` along
+    /// x, without a law (the head passes through: the trajectory does not
+    /// depend on the panel).
+    fn model_with_panel_at(speed: f64, dx: f64) -> Model {
+        let mut model = Model::from_scenario(&crate::scenario::Scenario::built_in());
+        model.initial.v1_m_per_s = speed;
+        let geometry = model.contact.as_mut().expect("the paper has a panel");
+        let points: Vec<[f64; 2]> = geometry.panels[0]
+            .points()
+            .iter()
+            .map(|p| [p[0] + dx, p[1]])
+            .collect();
+        geometry.panels[0] = Panel::new("moved", &points).unwrap();
+        model
+    }
+
+    /// Runs to 0.1 s at the paper's 1e-4 s outputs: the contact found and
+    /// the states at the outputs.
+    fn run<I: Integrator<N>>(
+        mut solver: AnalyticSolver<'_, I>,
+    ) -> (Option<ContactEvent>, Vec<State>) {
+        let mut states = Vec::new();
+        for k in 1..=1000 {
+            let sample = solver.advance_to(k as f64 * 1e-4).unwrap().unwrap();
+            states.push(sample.state);
+        }
+        (solver.contact().cloned(), states)
+    }
+
+    /// A fast head (30 m/s, twice the paper's) that barely grazes the
+    /// panel: the panel placed so the least gap over RK4's step ends (where
+    /// RK4 watches) is ±1e-9 m. The event function's bound must find the
+    /// same onset to the bit as the clearance evaluated at every step (and
+    /// DOP853 the same as without it), and RK4 must find the graze exactly
+    /// where the least gap at a step end is ≤ 0.
+    #[test]
+    fn val_the_gap_bound_misses_no_grazing_onset() {
+        let speed = 30.0;
+        // the trajectory, with the panel out of reach
+        let far = model_with_panel_at(speed, 10.0);
+        let (none, states) = run(AnalyticSolver::new(&far, 1e-4));
+        assert!(none.is_none());
+        let least = |model: &Model| {
+            let geometry = model.contact.as_ref().unwrap();
+            states
+                .iter()
+                .map(|s| geometry.nearest(model.head_center_rel_m(s)).distance_m)
+                .fold(f64::INFINITY, f64::min)
+        };
+        assert!(
+            least(&model_with_panel_at(speed, 0.0)) < 0.0,
+            "the head hits the paper's panel"
+        );
+        let mut grazed = 0;
+        for offset in [-1e-6, -1e-9, 1e-9, 1e-6] {
+            // the panel moved along x until the least gap is the offset
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if least(&model_with_panel_at(speed, mid)) < offset {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let model = model_with_panel_at(speed, hi);
+            let g = least(&model);
+            assert!(
+                (g - offset).abs() < 1e-3 * offset.abs(),
+                "least gap {g} for offset {offset}"
+            );
+            let (with, _) = run(AnalyticSolver::new(&model, 1e-4));
+            let (without, _) = run(AnalyticSolver::new(&model, 1e-4).without_gap_skip());
+            assert_eq!(with, without, "RK4, offset {offset}");
+            assert_eq!(with.is_some(), g <= 0.0, "RK4 sees the graze: {g}");
+            grazed += with.is_some() as usize;
+            let dop = |skip: bool| {
+                let solver = AnalyticSolver::dop853(&model, 1e-10, 1e-12);
+                run(if skip {
+                    solver
+                } else {
+                    solver.without_gap_skip()
+                })
+                .0
+            };
+            assert_eq!(dop(true), dop(false), "DOP853, offset {offset}");
+        }
+        assert_eq!(grazed, 2);
     }
 }
