@@ -114,8 +114,14 @@ impl Dynamics {
     /// The mass matrix A(q) and the generalized forces F(q, q̇).
     #[inline]
     pub fn mass_matrix_and_forces(&self, s: &State) -> (Matrix3<f64>, Vector3<f64>) {
+        self.mass_matrix_and_forces_with(s, &Trig::of(s))
+    }
+
+    /// [`mass_matrix_and_forces`](Self::mass_matrix_and_forces) from the
+    /// state's sines and cosines, already computed.
+    #[inline]
+    fn mass_matrix_and_forces_with(&self, s: &State, trig: &Trig) -> (Matrix3<f64>, Vector3<f64>) {
         let c = &self.c;
-        let trig = Trig::of(s);
         let (sin2, cos2, sin3, cos3) = (trig.sin2, trig.cos2, trig.sin3, trig.cos3);
         let (cos23, sin32) = (trig.cos23(), trig.sin32());
         let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
@@ -160,7 +166,7 @@ impl Dynamics {
     #[inline]
     pub fn accelerations_at(&self, t: f64, s: &State, q_extra: [f64; 3]) -> Accelerations {
         let a1 = self.base.pulse().map(|p| p.a1_m_per_s2(t));
-        self.accelerations_given(a1, s, q_extra)
+        self.accelerations_given(a1, s, q_extra, &Trig::of(s))
     }
 
     /// [`accelerations_at`](Self::accelerations_at) on the stretch between
@@ -174,16 +180,36 @@ impl Dynamics {
         s: &State,
         q_extra: [f64; 3],
     ) -> Accelerations {
+        self.accelerations_in_segment_with(t, segment_start, s, q_extra, &Trig::of(s))
+    }
+
+    /// [`accelerations_in_segment`](Self::accelerations_in_segment) from
+    /// the state's sines and cosines, already computed.
+    #[inline]
+    pub(crate) fn accelerations_in_segment_with(
+        &self,
+        t: f64,
+        segment_start: f64,
+        s: &State,
+        q_extra: [f64; 3],
+        trig: &Trig,
+    ) -> Accelerations {
         let a1 = self.base.pulse().map(|p| p.a1_in_segment(t, segment_start));
-        self.accelerations_given(a1, s, q_extra)
+        self.accelerations_given(a1, s, q_extra, trig)
     }
 
     #[inline]
-    fn accelerations_given(&self, a1: Option<f64>, s: &State, q_extra: [f64; 3]) -> Accelerations {
+    fn accelerations_given(
+        &self,
+        a1: Option<f64>,
+        s: &State,
+        q_extra: [f64; 3],
+        trig: &Trig,
+    ) -> Accelerations {
         let Some(a1) = a1 else {
-            return self.accelerations_with(s, q_extra);
+            return self.solve(self.mass_matrix_and_forces_with(s, trig), q_extra);
         };
-        let (a, f) = self.mass_matrix_and_forces(s);
+        let (a, f) = self.mass_matrix_and_forces_with(s, trig);
         let r2 = f[1] + q_extra[1] - a[(1, 0)] * a1;
         let r3 = f[2] + q_extra[2] - a[(2, 0)] * a1;
         // the lower 2×2 block of an SPD matrix is SPD: its determinant is > 0
@@ -200,9 +226,15 @@ impl Dynamics {
     /// x, λ = M·a1 + d²/dt²(B2·sin θ2 + B3·sin θ3). Its power λ·v1 is what
     /// the pulse feeds into the occupant's energy.
     pub fn prescribed_force_n(&self, s: &State, a: &Accelerations) -> f64 {
+        self.prescribed_force_with(s, a, &Trig::of(s))
+    }
+
+    /// [`prescribed_force_n`](Self::prescribed_force_n) from the state's
+    /// sines and cosines, already computed.
+    #[inline]
+    pub(crate) fn prescribed_force_with(&self, s: &State, a: &Accelerations, trig: &Trig) -> f64 {
         let c = &self.c;
-        let (sin2, cos2) = s.theta2_rad.sin_cos();
-        let (sin3, cos3) = s.theta3_rad.sin_cos();
+        let (sin2, cos2, sin3, cos3) = (trig.sin2, trig.cos2, trig.sin3, trig.cos3);
         let (w2, w3) = (s.omega2_rad_per_s, s.omega3_rad_per_s);
         c.total_mass * a.a1_m_per_s2
             + c.b2 * (cos2 * a.eps2_rad_per_s2 - sin2 * w2 * w2)
@@ -222,7 +254,12 @@ impl Dynamics {
     /// to the right-hand side F (on x1 \[N\], θ2 and θ3 \[N·m\]), e.g. a contact's.
     #[inline]
     pub fn accelerations_with(&self, s: &State, q_extra: [f64; 3]) -> Accelerations {
-        let (a, mut f) = self.mass_matrix_and_forces(s);
+        self.solve(self.mass_matrix_and_forces(s), q_extra)
+    }
+
+    /// A(q)·q̈ = F + Q solved for q̈.
+    #[inline]
+    fn solve(&self, (a, mut f): (Matrix3<f64>, Vector3<f64>), q_extra: [f64; 3]) -> Accelerations {
         f += Vector3::from(q_extra);
         // A is SPD for every finite q, with a condition number near 1e4 for
         // human proportions. nalgebra's closed-form 3×3 inverse (cofactors,

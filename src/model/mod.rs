@@ -19,7 +19,7 @@ use crate::history::Sample;
 use crate::scenario::{Scenario, VehicleMotion};
 use contact::law::{ContactLaw, response_by_rate};
 use contact::{ContactGeometry, Head, Panel};
-use equations::Trig;
+pub(crate) use equations::Trig;
 
 /// How body 1 (car + legs + pelvis) moves: the paper's elastic front
 /// structure, or a prescribed crash pulse.
@@ -135,6 +135,34 @@ impl Sample {
     /// its own way); the derived channels use the one model's formulas.
     pub fn new(model: &Model, t_s: f64, state: State, accelerations: Accelerations) -> Sample {
         let (derived, head_accel) = model.derived_and_head_acceleration(&state, &accelerations);
+        Sample {
+            t_s,
+            state,
+            accelerations,
+            v_cg3_rel_m_per_s: derived.v_cg3_rel_m_per_s,
+            energy_j: derived.energy_j,
+            head_accel_m_per_s2: head_accel,
+            penetration_m: derived.penetration_m,
+            contact_force_n: derived.contact_force_n,
+            pulse_work_j: 0.0,
+            damped_j: 0.0,
+        }
+    }
+}
+
+impl Sample {
+    /// [`Sample::new`] from the state's sines and cosines, which the solver
+    /// has already computed for the accelerations (the same numbers, two
+    /// `sin_cos` fewer). Keep its fields in step with `Sample::new`'s.
+    pub(crate) fn new_with_trig(
+        model: &Model,
+        t_s: f64,
+        state: State,
+        accelerations: Accelerations,
+        trig: &Trig,
+    ) -> Sample {
+        let derived = model.derived_with(&state, trig);
+        let head_accel = model.head_center_acceleration_with(&state, &accelerations, trig);
         Sample {
             t_s,
             state,
@@ -344,7 +372,7 @@ impl Model {
         let (penetration_m, contact_force_n, contact_energy_j) =
             match (&self.contact, &self.contact_law) {
                 (Some(geometry), Some(_))
-                    if geometry.gap_lower_bound_m(self.head_center_rel_with(trig)) > 0.0 =>
+                    if geometry.clear_of_every_bound(self.head_center_rel_with(trig)) =>
                 {
                     (0.0, 0.0, 0.0)
                 }

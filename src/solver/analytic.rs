@@ -33,7 +33,7 @@ use crate::model::contact::law::{
     Branch, ContactLaw, FRICTION_SLIP_M_PER_S, panel_penetration, response_touching,
 };
 use crate::model::contact::{ContactEvent, ContactGeometry, Feature};
-use crate::model::{Accelerations, Dynamics, Model, State};
+use crate::model::{Accelerations, Dynamics, Model, State, Trig};
 
 /// DOP853 watches the contact's event function along its dense output at
 /// least this often \[s\]: RK4's default step, so the adaptive steps miss no
@@ -100,7 +100,7 @@ struct Equations<'m> {
 }
 
 impl Equations<'_> {
-    fn accelerations(&self, t: f64, s: &State) -> Accelerations {
+    fn accelerations(&self, t: f64, s: &State, trig: &Trig) -> Accelerations {
         let mut q: Option<[f64; 3]> = None;
         if let (true, Some((geometry, law))) = (self.touching, self.contact) {
             for (i, mode) in self.modes.iter().enumerate() {
@@ -116,8 +116,45 @@ impl Equations<'_> {
                 });
             }
         }
-        self.dynamics
-            .accelerations_in_segment(t, self.segment_start, s, q.unwrap_or([0.0; 3]))
+        self.dynamics.accelerations_in_segment_with(
+            t,
+            self.segment_start,
+            s,
+            q.unwrap_or([0.0; 3]),
+            trig,
+        )
+    }
+
+    /// y' at (t, y), and the sines and cosines of its angles it was
+    /// computed from (which a sample there takes over).
+    #[inline]
+    fn derivative_and_trig(&self, t: f64, y: &[f64; N]) -> ([f64; N], Trig) {
+        let s = state_of(y);
+        let trig = Trig::of(&s);
+        let a = self.accelerations(t, &s, &trig);
+        let work_rate = if self.pulse {
+            self.dynamics.prescribed_force_with(&s, &a, &trig) * s.v1_m_per_s
+        } else {
+            0.0
+        };
+        let damping_power = if self.damped {
+            self.model.damping_power_w(&s)
+        } else {
+            0.0
+        };
+        (
+            [
+                y[3],
+                y[4],
+                y[5],
+                a.a1_m_per_s2,
+                a.eps2_rad_per_s2,
+                a.eps3_rad_per_s2,
+                work_rate,
+                damping_power,
+            ],
+            trig,
+        )
     }
 
     /// RK4's longest stable step on the contact at a state: the touching
@@ -183,28 +220,33 @@ impl OdeSystem<N> for Equations<'_> {
 
     #[inline]
     fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N] {
-        let s = state_of(y);
-        let a = self.accelerations(t, &s);
-        let work_rate = if self.pulse {
-            self.dynamics.prescribed_force_n(&s, &a) * s.v1_m_per_s
-        } else {
-            0.0
-        };
-        let damping_power = if self.damped {
-            self.model.damping_power_w(&s)
-        } else {
-            0.0
-        };
-        [
-            y[3],
-            y[4],
-            y[5],
-            a.a1_m_per_s2,
-            a.eps2_rad_per_s2,
-            a.eps3_rad_per_s2,
-            work_rate,
-            damping_power,
-        ]
+        self.derivative_and_trig(t, y).0
+    }
+}
+
+/// The equations, keeping the sines and cosines of the last evaluation:
+/// what a sample asks the integrator's derivative through, so that where
+/// the integrator evaluates it afresh the sample takes them over, and
+/// where the integrator already has it (RK4's next first stage, DOP853's
+/// last stage at a step's end) nothing is evaluated at all.
+struct Keeping<'e, 'm> {
+    equations: &'e Equations<'m>,
+    trig: std::cell::Cell<Option<Trig>>,
+}
+
+impl OdeSystem<N> for Keeping<'_, '_> {
+    fn error_controlled(&self) -> usize {
+        self.equations.error_controlled()
+    }
+
+    fn step_limit(&self, t: f64, y: &[f64; N]) -> f64 {
+        self.equations.step_limit(t, y)
+    }
+
+    fn derivative(&self, t: f64, y: &[f64; N]) -> [f64; N] {
+        let (d, trig) = self.equations.derivative_and_trig(t, y);
+        self.trig.set(Some(trig));
+        d
     }
 }
 
@@ -733,7 +775,11 @@ impl<I: Integrator<N>> Solver for AnalyticSolver<'_, I> {
         }
         // y' = (q̇, q̈): the sample's accelerations are the equations' own,
         // and the next step reuses them as its first stage.
-        let dydt = self.integrator.derivative(&self.equations);
+        let keeping = Keeping {
+            equations: &self.equations,
+            trig: std::cell::Cell::new(None),
+        };
+        let dydt = self.integrator.derivative(&keeping);
         let accelerations = Accelerations {
             a1_m_per_s2: dydt[3],
             eps2_rad_per_s2: dydt[4],
@@ -747,8 +793,9 @@ impl<I: Integrator<N>> Solver for AnalyticSolver<'_, I> {
             state.x1_m = pulse.x1_m(t);
             state.v1_m_per_s = pulse.v1_m_per_s(t);
         }
+        let trig = keeping.trig.get().unwrap_or_else(|| Trig::of(&state));
         Ok(Some(
-            Sample::new(self.model, t, state, accelerations)
+            Sample::new_with_trig(self.model, t, state, accelerations, &trig)
                 .with_pulse_work(self.integrator.y()[6])
                 .with_damped(self.integrator.y()[7]),
         ))

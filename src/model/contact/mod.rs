@@ -367,6 +367,19 @@ impl ContactGeometry {
             - self.head.radius_m
     }
 
+    /// Whether [`gap_lower_bound_m`](Self::gap_lower_bound_m) shows the
+    /// head clear of every panel, by squared distances (no square root):
+    /// |c − centroid|² > (R + r)²·(1 + 1e-12), the factor keeping the test
+    /// on the safe side of the squares' round-off.
+    pub fn clear_of_every_bound(&self, center: [f64; 2]) -> bool {
+        let r = self.head.radius_m;
+        self.panels.iter().all(|p| {
+            let (dx, dy) = (center[0] - p.bound.0[0], center[1] - p.bound.0[1]);
+            let reach = p.bound.1 + r;
+            dx * dx + dy * dy > reach * reach * (1.0 + 1e-12)
+        })
+    }
+
     /// The smallest gap where it may be small; where the bound shows the
     /// head far from every panel, that positive bound instead. Its sign is
     /// always the gap's, which is all an event function needs.
@@ -682,6 +695,10 @@ mod tests {
                 bound <= exact + 1e-15,
                 "{center:?}: bound {bound} > gap {exact}"
             );
+            if geometry.clear_of_every_bound(center) {
+                assert!(bound > 0.0 && exact > 0.0, "{center:?}");
+            }
+            assert_eq!(geometry.clear_of_every_bound(center), bound > 1e-9);
             assert_eq!(geometry.clearance_m(center).signum(), exact.signum());
         }
     }
