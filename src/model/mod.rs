@@ -422,6 +422,40 @@ impl Model {
     }
 }
 
+/// The head centre's position and velocity relative to body 1, the neck's
+/// position and θ2's sine and cosine, from one [`Trig`]: what the contact
+/// law asks of a state, by the same operations as
+/// [`Model::head_center_rel_m`], [`Model::head_center_velocity_rel_m_per_s`]
+/// and [`Model::neck_rel_m`] (so the same numbers).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct HeadKinematics {
+    pub center: [f64; 2],
+    pub velocity: [f64; 2],
+    pub neck: [f64; 2],
+    pub sin2: f64,
+    pub cos2: f64,
+}
+
+impl Model {
+    /// The head's kinematics at `s`, whose sines and cosines are `trig`.
+    pub(crate) fn head_kinematics(&self, s: &State, trig: &Trig) -> HeadKinematics {
+        let (l2, d) = (self.torso.length_m, self.head_center_from_neck_m());
+        let neck = [l2 * trig.sin2, l2 * trig.cos2];
+        let w2 = s.omega2_rad_per_s * l2;
+        let w3 = s.omega3_rad_per_s * d;
+        HeadKinematics {
+            center: [neck[0] + d * trig.sin3, neck[1] + d * trig.cos3],
+            velocity: [
+                w2 * trig.cos2 + w3 * trig.cos3,
+                -(w2 * trig.sin2 + w3 * trig.sin3),
+            ],
+            neck,
+            sin2: trig.sin2,
+            cos2: trig.cos2,
+        }
+    }
+}
+
 /// T = ½ q̇ᵀ A(q) q̇.
 fn kinetic_j(c: &equations::Constants, trig: &Trig, s: &State) -> f64 {
     let (v1, w2, w3) = (s.v1_m_per_s, s.omega2_rad_per_s, s.omega3_rad_per_s);

@@ -30,7 +30,8 @@ use super::ode::{AtEvent, Integrator, OdeFailure, OdeSystem, Rk4};
 use super::{SolveError, Solver, SolverKind, StepAdvice};
 use crate::history::Sample;
 use crate::model::contact::law::{
-    Branch, ContactLaw, FRICTION_SLIP_M_PER_S, panel_penetration, response_touching,
+    Branch, ContactLaw, FRICTION_SLIP_M_PER_S, panel_penetration, panel_penetration_with,
+    response_touching_with,
 };
 use crate::model::contact::{ContactEvent, ContactGeometry, Feature};
 use crate::model::{Accelerations, Dynamics, Model, State, Trig};
@@ -103,13 +104,15 @@ impl Equations<'_> {
     fn accelerations(&self, t: f64, s: &State, trig: &Trig) -> Accelerations {
         let mut q: Option<[f64; 3]> = None;
         if let (true, Some((geometry, law))) = (self.touching, self.contact) {
+            let k = self.model.head_kinematics(s, trig);
             for (i, mode) in self.modes.iter().enumerate() {
                 let Mode::Touching(branch) = *mode else {
                     continue;
                 };
                 // by the mode, whatever the sign of δ just after the onset
-                let p = panel_penetration(self.model, geometry, i, s);
-                let g = response_touching(self.model, geometry, law, s, branch, p).generalized;
+                let p = panel_penetration_with(geometry, i, &k);
+                let g =
+                    response_touching_with(self.model, geometry, law, s, branch, p, &k).generalized;
                 q = Some(match q {
                     None => g,
                     Some(q) => [q[0] + g[0], q[1] + g[1], q[2] + g[2]],

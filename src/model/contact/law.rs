@@ -14,7 +14,7 @@
 pub use crate::scenario::ContactLaw;
 
 use super::{ContactGeometry, Gap};
-use crate::model::{Model, State};
+use crate::model::{HeadKinematics, Model, State, Trig};
 
 /// Slip speed over which friction reaches 76 % (tanh 1) of μ·F_n \[m/s\]: a
 /// regularization far below the head's sliding speeds (metres per second).
@@ -129,6 +129,17 @@ pub fn panel_penetration(
     penetration_from(model, geometry.gap_to(i, model.head_center_rel_m(s)), s)
 }
 
+/// [`panel_penetration`] from the head's kinematics at the state.
+pub(crate) fn panel_penetration_with(
+    geometry: &ContactGeometry,
+    i: usize,
+    k: &HeadKinematics,
+) -> (Gap, f64, f64) {
+    let gap = geometry.gap_to(i, k.center);
+    let rate = -gap.rate_m_per_s(k.velocity);
+    (gap, (-gap.distance_m).max(0.0), rate)
+}
+
 /// One panel's contact at a state, on the branch its penetration rate
 /// gives: what a sample reports of it.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -226,19 +237,33 @@ pub fn response_touching(
     law: &ContactLaw,
     s: &State,
     branch: Branch,
+    p: (Gap, f64, f64),
+) -> Response {
+    let k = model.head_kinematics(s, &Trig::of(s));
+    response_touching_with(model, geometry, law, s, branch, p, &k)
+}
+
+/// [`response_touching`] from the head's kinematics at the state.
+pub(crate) fn response_touching_with(
+    model: &Model,
+    geometry: &ContactGeometry,
+    law: &ContactLaw,
+    s: &State,
+    branch: Branch,
     (gap, delta, rate): (Gap, f64, f64),
+    k: &HeadKinematics,
 ) -> Response {
     let fn_ = law.touching_force_n(delta, rate, branch);
     let n = gap.normal;
     let t = [-n[1], n[0]];
-    let center = model.head_center_rel_m(s);
+    let center = k.center;
     let r = geometry.head.radius_m;
     let point = [center[0] - r * n[0], center[1] - r * n[1]];
     // velocity of body 3's material point there: the centre's plus ω3 × offset
     // (θ clockwise positive: ∂p/∂θ3 = (r_y, −r_x) for r = p − neck)
-    let neck = model.neck_rel_m(s);
+    let neck = k.neck;
     let arm = [point[0] - neck[0], point[1] - neck[1]];
-    let vc = model.head_center_velocity_rel_m_per_s(s);
+    let vc = k.velocity;
     let offset = [point[0] - center[0], point[1] - center[1]];
     let w3 = s.omega3_rad_per_s;
     let v_point = [vc[0] + w3 * offset[1], vc[1] - w3 * offset[0]];
@@ -246,7 +271,7 @@ pub fn response_touching(
     let ft = -law.friction * fn_ * (slip / FRICTION_SLIP_M_PER_S).tanh();
     let force = [fn_ * n[0] + ft * t[0], fn_ * n[1] + ft * t[1]];
     // Jacobian of the contact point relative to body 1: columns for θ2, θ3
-    let (s2, c2) = s.theta2_rad.sin_cos();
+    let (s2, c2) = (k.sin2, k.cos2);
     let l2 = model.torso.length_m;
     let j2 = [l2 * c2, -l2 * s2];
     let j3 = [arm[1], -arm[0]];
