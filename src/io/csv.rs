@@ -553,7 +553,9 @@ impl AtomicCsv {
         let mut head = csv::Writer::from_writer(Vec::new());
         let error = |e: csv::Error| OutputError::new(path, e.into());
         head.write_record(header).map_err(error)?;
-        let head = head.into_inner().map_err(|e| error(e.into_error().into()))?;
+        let head = head
+            .into_inner()
+            .map_err(|e| error(e.into_error().into()))?;
         let mut writer = std::io::BufWriter::with_capacity(1 << 16, file);
         std::io::Write::write_all(&mut writer, &head).map_err(|e| OutputError::new(path, e))?;
         Ok(AtomicCsv {

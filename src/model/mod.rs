@@ -19,7 +19,7 @@ use crate::history::Sample;
 use crate::scenario::{Scenario, VehicleMotion};
 use contact::law::{ContactLaw, response_by_rate};
 use contact::{ContactGeometry, Head, Panel};
-use equations::Trig;
+pub(crate) use equations::Trig;
 
 /// How body 1 (car + legs + pelvis) moves: the paper's elastic front
 /// structure, or a prescribed crash pulse.
@@ -138,10 +138,22 @@ impl Sample {
     /// A sample from a state and its accelerations (which each solver obtains
     /// its own way); the derived channels use the one model's formulas.
     pub fn new(model: &Model, t_s: f64, state: State, accelerations: Accelerations) -> Sample {
-        let trig = Trig::of(&state);
-        let derived = model.derived_with(&state, &trig);
+        Sample::new_with_trig(model, t_s, state, accelerations, &Trig::of(&state))
+    }
+
+    /// [`Sample::new`] from the state's sines and cosines, which the solver
+    /// has already computed for the accelerations (the same numbers, two
+    /// `sin_cos` fewer).
+    pub(crate) fn new_with_trig(
+        model: &Model,
+        t_s: f64,
+        state: State,
+        accelerations: Accelerations,
+        trig: &Trig,
+    ) -> Sample {
+        let derived = model.derived_with(&state, trig);
         let (l2, l3) = (model.torso.length_m, model.head.length_m);
-        let head_cg = model.point_acceleration_with(&state, &accelerations, &trig, l2, 0.5 * l3);
+        let head_cg = model.point_acceleration_with(&state, &accelerations, trig, l2, 0.5 * l3);
         let m3 = model.head.mass_kg;
         let f = derived.contact_force_vec_n;
         let rel = state.theta3_rad - state.theta2_rad;
@@ -155,7 +167,7 @@ impl Sample {
             head_accel_m_per_s2: model.point_acceleration_with(
                 &state,
                 &accelerations,
-                &trig,
+                trig,
                 l2,
                 model.head_center_from_neck_m(),
             ),
@@ -164,7 +176,7 @@ impl Sample {
             chest_accel_m_per_s2: model.point_acceleration_with(
                 &state,
                 &accelerations,
-                &trig,
+                trig,
                 0.5 * l2,
                 0.0,
             ),
@@ -364,7 +376,7 @@ impl Model {
         let (penetration_m, contact_force, contact_energy_j) =
             match (&self.contact, &self.contact_law) {
                 (Some(geometry), Some(_))
-                    if geometry.gap_lower_bound_m(self.head_center_rel_with(trig)) > 0.0 =>
+                    if geometry.clear_of_every_bound(self.head_center_rel_with(trig)) =>
                 {
                     (0.0, [0.0; 2], 0.0)
                 }
@@ -424,6 +436,40 @@ impl Model {
             a.a1_m_per_s2 + l2 * (e2 * cos2 - w2 * w2 * sin2) + d * (e3 * cos3 - w3 * w3 * sin3),
             -l2 * (e2 * sin2 + w2 * w2 * cos2) - d * (e3 * sin3 + w3 * w3 * cos3),
         ]
+    }
+}
+
+/// The head centre's position and velocity relative to body 1, the neck's
+/// position and θ2's sine and cosine, from one [`Trig`]: what the contact
+/// law asks of a state, by the same operations as
+/// [`Model::head_center_rel_m`], [`Model::head_center_velocity_rel_m_per_s`]
+/// and [`Model::neck_rel_m`] (so the same numbers).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct HeadKinematics {
+    pub center: [f64; 2],
+    pub velocity: [f64; 2],
+    pub neck: [f64; 2],
+    pub sin2: f64,
+    pub cos2: f64,
+}
+
+impl Model {
+    /// The head's kinematics at `s`, whose sines and cosines are `trig`.
+    pub(crate) fn head_kinematics(&self, s: &State, trig: &Trig) -> HeadKinematics {
+        let (l2, d) = (self.torso.length_m, self.head_center_from_neck_m());
+        let neck = [l2 * trig.sin2, l2 * trig.cos2];
+        let w2 = s.omega2_rad_per_s * l2;
+        let w3 = s.omega3_rad_per_s * d;
+        HeadKinematics {
+            center: [neck[0] + d * trig.sin3, neck[1] + d * trig.cos3],
+            velocity: [
+                w2 * trig.cos2 + w3 * trig.cos3,
+                -(w2 * trig.sin2 + w3 * trig.sin3),
+            ],
+            neck,
+            sin2: trig.sin2,
+            cos2: trig.cos2,
+        }
     }
 }
 
