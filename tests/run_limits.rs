@@ -655,6 +655,22 @@ fn val_the_poses_are_the_runs_own_states_at_the_nearest_samples() {
             );
             assert_eq!(pose.state, nearest.state, "{name} {selection:?}: pose {i}");
         }
+        // drawn up to a contact, the last pose is the contact's own
+        let contact = [&run.results.analytic, &run.results.engine]
+            .into_iter()
+            .flatten()
+            .find_map(|r| r.contact.as_ref());
+        if let Some(c) = contact {
+            let drawn = occupant::report::poses::poses_to_contact(trace, t_last, Some(c));
+            let last = drawn.last().unwrap();
+            assert_eq!(last.t_s, c.t_s, "{name} {selection:?}: the contact's time");
+            assert_eq!(
+                (last.state.theta2_rad, last.state.theta3_rad),
+                (c.theta2_rad, c.theta3_rad),
+                "{name} {selection:?}: the contact's angles"
+            );
+            assert_eq!(drawn[..6], poses[..6], "{name}: the others unchanged");
+        }
     }
 }
 
@@ -674,7 +690,12 @@ fn val_an_engine_runs_poses_svg_shows_its_own_samples() {
     assert_eq!(result.status.code(), Some(0));
     let svg = std::fs::read_to_string(out.join("paper/poses.svg")).unwrap();
     let run = simulate(&scenario(&text), Solvers::Engine, None, Keep::Figures).unwrap();
-    let poses = occupant::report::poses::poses(&run.traces[0], pose_t_last(&run.results));
+    let contact = run.results.engine.as_ref().and_then(|r| r.contact.as_ref());
+    let poses = occupant::report::poses::poses_to_contact(
+        &run.traces[0],
+        pose_t_last(&run.results),
+        contact,
+    );
     let labels: Vec<&str> = svg
         .match_indices("t = ")
         .map(|(i, _)| &svg[i..i + svg[i..].find(" ms").unwrap() + 3])

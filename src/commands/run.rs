@@ -226,7 +226,7 @@ fn poses_figure(
         .position(|k| *k == kind)
         .and_then(|i| traces.get(i))
         .expect("the drawing solver ran and was traced");
-    let poses = crate::report::poses::poses(trace, t_last);
+    let poses = crate::report::poses::poses_to_contact(trace, t_last, contact);
     crate::report::poses::svg(&model, &poses, &title).map_err(|e| {
         Error::Output(OutputError::new(
             &std::path::PathBuf::from(POSES_FILE),

@@ -44,6 +44,31 @@ pub fn poses(trace: &StateTrace, t_last_s: f64) -> Vec<Pose> {
     poses
 }
 
+/// [`poses`] up to a contact, the last one at the contact itself: its time
+/// and the angles the solver found there (fig. 3 ends "at the contact
+/// moment with the IP"), not the written sample just before it. Without a
+/// contact, [`poses`] up to `t_last_s`.
+pub fn poses_to_contact(
+    trace: &StateTrace,
+    t_last_s: f64,
+    contact: Option<&crate::model::contact::ContactEvent>,
+) -> Vec<Pose> {
+    let mut poses = poses(trace, t_last_s);
+    if let (Some(c), Some(last)) = (contact, poses.last_mut())
+        && last.t_s < c.t_s
+    {
+        *last = Pose {
+            t_s: c.t_s,
+            state: State {
+                theta2_rad: c.theta2_rad,
+                theta3_rad: c.theta3_rad,
+                ..last.state
+            },
+        };
+    }
+    poses
+}
+
 /// Points of a circle, as a closed polyline.
 fn circle(center: [f64; 2], r: f64) -> Vec<(f64, f64)> {
     (0..=72)
