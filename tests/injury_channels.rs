@@ -15,7 +15,7 @@
 use crate::common;
 
 use common::{analytic_samples, engine_samples, paper_with, peak};
-use occupant::history::{Accelerations, Channel, Sample, State};
+use occupant::history::{Channel, Sample, State};
 use occupant::injury::InjuryAccumulator;
 use occupant::scenario::Scenario;
 use std::path::Path;
@@ -171,20 +171,12 @@ fn val_at_rest_the_neck_carries_the_heads_weight() {
 fn sample(t: f64, chest_ax_g: f64, axial_n: f64, moment_n_m: f64, excursion_m: f64) -> Sample {
     Sample {
         t_s: t,
-        state: State::default(),
-        accelerations: Accelerations::default(),
-        v_cg3_rel_m_per_s: 0.0,
-        energy_j: 0.0,
-        head_accel_m_per_s2: [0.0; 2],
-        penetration_m: 0.0,
-        contact_force_n: 0.0,
         chest_accel_m_per_s2: [chest_ax_g * G, 0.0],
         // upright head: axial = −F_y (tension pulls the head down)
         neck_force_n: [0.0, -axial_n],
         neck_moment_n_m: moment_n_m,
         head_excursion_x_m: excursion_m,
-        pulse_work_j: 0.0,
-        damped_j: 0.0,
+        ..Sample::default()
     }
 }
 

@@ -4,7 +4,7 @@
 use super::{Accelerations, Channel, State};
 
 /// The model's state and the channels derived from it at one output time.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Sample {
     /// The output time \[s\].
     pub t_s: f64,
