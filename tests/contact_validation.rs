@@ -583,3 +583,56 @@ fn regress_two_panels_both_push_channels_per_panel() {
         }
     }
 }
+
+/// A sample this close before the head's contact onset (less than half an
+/// engine step) is the case: the Richardson pair's runs place the onset a
+/// first-order error apart, one of them before the sample.
+const ONSET_SAMPLE_MAX_LEAD_S: f64 = 0.5 * 1.25e-5;
+/// The sample before the onset agrees with the analytic solver as the
+/// samples before it do, on the same smooth piece of the motion: within
+/// twice the worse of the two before it (measured: 0.94 to 1.01 of it;
+/// main before the fix: eps3 1786 against 469.3 rad/s², 8e6 times it).
+const ONSET_SAMPLE_ERROR_RATIO_MAX: f64 = 2.0;
+
+#[test]
+fn regress_engine_sample_just_before_a_contact_onset() {
+    let s = repository_scenario("sled_damped.toml");
+    assert_eq!(s.engine.dt_s, 1.25e-5);
+    assert!(s.engine.richardson);
+    let onset = contact_of(&s, SolverKind::Analytic)
+        .expect("the head reaches the panel")
+        .t_s;
+    let (a, e) = (analytic_samples(&s), engine_samples(&s));
+    assert_eq!(a.len(), e.len());
+    let i = a
+        .iter()
+        .rposition(|x| x.t_s < onset)
+        .expect("samples before the onset");
+    assert!(
+        onset - a[i].t_s < ONSET_SAMPLE_MAX_LEAD_S && i >= 2,
+        "the sample at {} s is {:.2e} s before the onset at {onset} s",
+        a[i].t_s,
+        onset - a[i].t_s
+    );
+    type Read = fn(&occupant::history::Sample) -> f64;
+    let channels: [(&str, Read); 4] = [
+        ("omega2", |x| x.state.omega2_rad_per_s),
+        ("omega3", |x| x.state.omega3_rad_per_s),
+        ("eps2", |x| x.accelerations.eps2_rad_per_s2),
+        ("eps3", |x| x.accelerations.eps3_rad_per_s2),
+    ];
+    for (name, value) in channels {
+        let error = |j: usize| (value(&e[j]) - value(&a[j])).abs();
+        let before = error(i - 1).max(error(i - 2));
+        assert!(
+            error(i) <= ONSET_SAMPLE_ERROR_RATIO_MAX * before,
+            "{name} at t = {} s ({:.2e} s before the onset): engine {} vs analytic {}, \
+             |difference| {:.3e}, the two samples before within {before:.3e}",
+            a[i].t_s,
+            onset - a[i].t_s,
+            value(&e[i]),
+            value(&a[i]),
+            error(i)
+        );
+    }
+}

@@ -442,6 +442,24 @@ fn lagrange_slope(points: &[(f64, f64)], t: f64) -> f64 {
     slope
 }
 
+/// The value at `t` of the polynomial through (time, value) points
+/// (distinct times): Σ y_j·ℓ_j(t) over the Lagrange basis ℓ_j.
+fn lagrange_value(points: &[(f64, f64)], t: f64) -> f64 {
+    points
+        .iter()
+        .enumerate()
+        .map(|(j, &(tj, yj))| {
+            let basis: f64 = points
+                .iter()
+                .enumerate()
+                .filter(|&(m, _)| m != j)
+                .map(|(_, &(tm, _))| (t - tm) / (tj - tm))
+                .product();
+            yj * basis
+        })
+        .sum()
+}
+
 /// The state at `t` between two step states: cubic Hermite for the
 /// coordinates (their derivatives are the velocities), linear for the
 /// velocities (the engine is first-order accurate anyway).
@@ -601,6 +619,10 @@ struct Forces {
     limit_s: f64,
 }
 
+/// A run's sample: state, accelerations, and the prescribed motion's work
+/// and the dampers' dissipation.
+type SampleParts = (State, Accelerations, [f64; 2]);
+
 /// One engine run at one step length.
 struct EngineRun<'m> {
     model: &'m Model,
@@ -617,6 +639,9 @@ struct EngineRun<'m> {
     pieces: VecDeque<u32>,
     /// The current piece.
     piece: u32,
+    /// The time each piece after the first begins at: piece p + 1 begins
+    /// at `boundaries[p]`.
+    boundaries: Vec<f64>,
     dynamics: Dynamics,
     dt_s: f64,
     /// The scenario's step (the coarse run's): the contact's substeps are
@@ -699,6 +724,7 @@ impl<'m> EngineRun<'m> {
             damped: VecDeque::from([0.0]),
             pieces: VecDeque::from([0]),
             piece: 0,
+            boundaries: Vec::new(),
             dynamics: model.dynamics(),
             modes,
             features,
@@ -1002,6 +1028,7 @@ impl<'m> EngineRun<'m> {
     /// the differences at t_end).
     fn switch(&mut self, t: f64, next: &[(usize, Switch)], s: &State, gaps: &[Gap]) {
         self.piece += 1;
+        self.boundaries.push(t);
         let touching_before = self.modes.iter().any(|m| *m != Mode::Free);
         let center = self.model.head_center_rel_m(s);
         let geometry = self.model.contact.as_ref().expect("a law has panels");
@@ -1172,13 +1199,106 @@ impl<'m> EngineRun<'m> {
         Some(stencil)
     }
 
+    /// The smooth piece the window's state at `t` is in (a state at a
+    /// switch is in the piece that ends there).
+    fn piece_at(&self, t: f64) -> Option<u32> {
+        let i = self.window.iter().position(|w| w.0 == t)?;
+        Some(self.pieces[i])
+    }
+
+    /// The sample at output time `t` (a window state, after
+    /// [`sample_at`](Self::sample_at)) taken on the run's smooth piece
+    /// `piece`, the one next to the piece the state at `t` is in: the
+    /// polynomial through that piece's states nearest `t` (at most five,
+    /// spaced as in [`stencil`](Self::stencil)), continued to `t` past the
+    /// piece's end or before its start. For a sample between the runs'
+    /// times of a switch, where the extrapolated motion is on one side of it
+    /// and a run on the other. `None` when `t` is more than two steps from
+    /// the piece's states (not the same switch as the other run's) or the
+    /// piece has fewer than three.
+    fn sample_on(&mut self, t: f64, piece: u32) -> Result<Option<SampleParts>, SolveError> {
+        let Some(own) = self.piece_at(t) else {
+            return Ok(None);
+        };
+        if own.abs_diff(piece) != 1 {
+            return Ok(None);
+        }
+        let later = piece > own;
+        // the states inside the piece: the steps to and from them are in
+        // it (not the states at its switches, reached by the short steps
+        // that land there, whose local error a slope continued past them
+        // would magnify)
+        let members = |run: &Self| -> Vec<usize> {
+            (0..run.window.len())
+                .filter(|&j| {
+                    run.pieces[j] == piece && run.pieces.get(j + 1).is_none_or(|&p| p == piece)
+                })
+                .collect()
+        };
+        let least = 0.5 * self.schedule.h;
+        let chosen = |run: &Self, members: &[usize]| -> Vec<usize> {
+            let mut order: Vec<usize> = members.to_vec();
+            if !later {
+                order.reverse();
+            }
+            let mut chosen: Vec<usize> = Vec::new();
+            for j in order {
+                if chosen
+                    .last()
+                    .is_none_or(|&c| (run.window[j].0 - run.window[c].0).abs() >= least)
+                {
+                    chosen.push(j);
+                }
+            }
+            chosen.truncate(5);
+            chosen
+        };
+        // a later piece: step on until it has five spaced states or ended,
+        // while the window keeps its first state
+        let stencil = loop {
+            let members = members(self);
+            let stencil = chosen(self, &members);
+            let ended = self.pieces.back().is_some_and(|&p| p > piece);
+            if !later || stencil.len() >= 5 || ended || members.first() == Some(&0) {
+                break stencil;
+            }
+            self.step()?;
+        };
+        let Some(&nearest) = stencil.first() else {
+            return Ok(None);
+        };
+        if stencil.len() < 3 || (self.window[nearest].0 - t).abs() > 2.0 * self.dt_s {
+            return Ok(None);
+        }
+        let points = |v: &dyn Fn(usize) -> f64| -> Vec<(f64, f64)> {
+            stencil.iter().map(|&j| (self.window[j].0, v(j))).collect()
+        };
+        let y: [f64; 6] = std::array::from_fn(|k| {
+            lagrange_value(&points(&|j| self.window[j].1.to_array()[k]), t)
+        });
+        let slope = |v: fn(&State) -> f64| lagrange_slope(&points(&|j| v(&self.window[j].1)), t);
+        let accelerations = Accelerations {
+            a1_m_per_s2: match &self.occupant.pulse {
+                Some(p) => p.a1_m_per_s2(t),
+                None => slope(|s| s.v1_m_per_s),
+            },
+            eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
+            eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
+        };
+        Ok(Some((
+            State::from_array(&y),
+            accelerations,
+            [
+                lagrange_value(&points(&|j| self.works[j]), t),
+                lagrange_value(&points(&|j| self.damped[j]), t),
+            ],
+        )))
+    }
+
     /// State, accelerations, (under a pulse) the prescribed motion's work
     /// and the dampers' dissipation at output time `t`; `None` when the run
     /// stopped at a contact before it.
-    fn sample_at(
-        &mut self,
-        t: f64,
-    ) -> Result<Option<(State, Accelerations, [f64; 2])>, SolveError> {
+    fn sample_at(&mut self, t: f64) -> Result<Option<SampleParts>, SolveError> {
         // Step until `t` is in the window with the neighbours its difference
         // needs: two steps after it, or the end of its smooth piece.
         let (i, stencil) = loop {
@@ -1349,6 +1469,19 @@ fn continue_intervals(
         .collect()
 }
 
+/// The smooth piece the extrapolated motion is in at `t`: how many of the
+/// switches both runs have seen (their times `coarse` and `fine`, in
+/// order) extrapolate to before `t` (a sample at a switch is in the piece
+/// that ends there, as in each run).
+fn extrapolated_piece(coarse: &[f64], fine: &[f64], t: f64) -> u32 {
+    let n = coarse
+        .iter()
+        .zip(fine)
+        .filter(|&(&c, &f)| extrapolate(c, f) < t)
+        .count();
+    u32::try_from(n).unwrap_or(u32::MAX)
+}
+
 fn extrapolate(coarse: f64, fine: f64) -> f64 {
     2.0 * fine - coarse
 }
@@ -1482,6 +1615,22 @@ impl Solver for EngineSolver<'_> {
         self.contact = match (&self.run.contact, &half.contact) {
             (Some(c), Some(f)) if c.panel == f.panel => Some(extrapolate_contact(c, f)),
             (c, f) => f.clone().or_else(|| c.clone()),
+        };
+        // Near a switch of the law the runs' samples must be on the smooth
+        // piece the extrapolated motion is in at t_s, which need not be
+        // theirs: the runs switch a first-order error apart, and a sample
+        // between a run's switch and the extrapolated one would combine the
+        // accelerations of two pieces (across the jump the switch makes).
+        let piece = extrapolated_piece(&self.run.boundaries, &half.boundaries, t_s);
+        let coarse = match coarse {
+            Some(c) if self.run.piece_at(t_s) != Some(piece) => {
+                self.run.sample_on(t_s, piece)?.or(Some(c))
+            }
+            c => c,
+        };
+        let fine = match fine {
+            Some(f) if half.piece_at(t_s) != Some(piece) => half.sample_on(t_s, piece)?.or(Some(f)),
+            f => f,
         };
         let (Some((s1, a1, [w1, d1])), Some((s2, a2, [w2, d2]))) = (coarse, fine) else {
             return Ok(None);
@@ -1645,6 +1794,17 @@ mod tests {
         let p = [0.0, 0.1, 0.25, 0.3, 0.5].map(|t| (t, f(t)));
         for t in [0.1, 0.25, 0.4] {
             assert!((lagrange_slope(&p, t) - d(t)).abs() < 1e-12, "{t}");
+        }
+    }
+
+    #[test]
+    fn lagrange_value_is_exact_for_polynomials_of_its_degree() {
+        // a quartic on five uneven points: at a node, between nodes, and
+        // continued past the last (as a piece is, to a sample past its end)
+        let f = |t: f64| t.powi(4) - 2.0 * t.powi(3) + t;
+        let p = [0.0, 0.1, 0.25, 0.3, 0.5].map(|t| (t, f(t)));
+        for t in [0.1, 0.4, 0.53] {
+            assert!((lagrange_value(&p, t) - f(t)).abs() < 1e-12, "{t}");
         }
     }
 
