@@ -488,3 +488,55 @@ fn val_the_iso_mme_export_holds_the_chest_and_neck_channels() {
         );
     }
 }
+
+/// `scenarios/sled_damped.toml` is `sled_half_sine.toml` with dampers of
+/// the damping ratio its comment states (0.3 on each joint's own mode),
+/// and shows what the docs say: a later, slower hit on the panel, a lower
+/// HIC15 whose window is within the contact in both.
+#[test]
+fn val_the_damped_sled_scenario_is_what_its_comment_says() {
+    let load = |name: &str| {
+        let path = repo(&format!("scenarios/{name}.toml"));
+        Scenario::parse(&std::fs::read_to_string(&path).unwrap(), &path).unwrap()
+    };
+    let (plain, damped) = (load("sled_half_sine"), load("sled_damped"));
+    let o = &damped.occupant;
+    let zeta = |c: f64, k: f64, inertia: f64| c / (2.0 * (k * inertia).sqrt());
+    let neck = zeta(
+        o.neck_damping_n_m_s_per_rad,
+        o.neck_stiffness_n_m_per_rad,
+        o.head_mass_kg * o.head_length_m * o.head_length_m / 3.0,
+    );
+    let hip = zeta(
+        o.hip_damping_n_m_s_per_rad,
+        o.hip_stiffness_n_m_per_rad,
+        o.torso_mass_kg * o.torso_length_m * o.torso_length_m / 3.0,
+    );
+    assert!(
+        (neck - 0.3).abs() < 0.005 && (hip - 0.3).abs() < 0.005,
+        "{neck} {hip}"
+    );
+    let run = |s: &Scenario| {
+        occupant::simulate::solve(s, occupant::solver::SolverKind::Analytic).unwrap()
+    };
+    let (a, b) = (run(&plain), run(&damped));
+    let (ca, cb) = (a.contact.unwrap(), b.contact.unwrap());
+    let (ia, ib) = (a.injury.unwrap(), b.injury.unwrap());
+    eprintln!(
+        "contact {} → {} s, closing {} → {} m/s, HIC15 {} → {}, tension {} → {} N, Nij {} → {}",
+        ca.t_s,
+        cb.t_s,
+        ca.closing_speed_m_per_s,
+        cb.closing_speed_m_per_s,
+        ia.head.hic15,
+        ib.head.hic15,
+        ia.neck_tension_max_n,
+        ib.neck_tension_max_n,
+        ia.nij,
+        ib.nij
+    );
+    assert!(cb.t_s > ca.t_s && cb.closing_speed_m_per_s < ca.closing_speed_m_per_s);
+    assert!(ib.head.hic15 < 0.6 * ia.head.hic15);
+    assert!(ia.hic15_during_contact && ib.hic15_during_contact);
+    assert!(ib.neck_tension_max_n < ia.neck_tension_max_n);
+}
