@@ -540,3 +540,60 @@ fn val_the_damped_sled_scenario_is_what_its_comment_says() {
     assert!(ia.hic15_during_contact && ib.hic15_during_contact);
     assert!(ib.neck_tension_max_n < ia.neck_tension_max_n);
 }
+
+/// `compare` judges the neck force's components as `check` does: against
+/// the largest reference peak of the four, so the two commands give one
+/// error for `neck_shear_n` on the same histories (it failed `compare` at
+/// its own peak where `check` passed).
+#[test]
+fn regress_compare_judges_the_neck_shear_as_check_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let scenarios = dir.path().join("in");
+    std::fs::create_dir_all(&scenarios).unwrap();
+    std::fs::copy(
+        repo("scenarios/soft_panel.toml"),
+        scenarios.join("soft_panel.toml"),
+    )
+    .unwrap();
+    let checked = dir.path().join("c");
+    let check = occupant()
+        .args(["check", scenarios.to_str().unwrap()])
+        .args(["--out", checked.to_str().unwrap()])
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .output()
+        .unwrap();
+    assert_eq!(check.status.code(), Some(0), "{check:?}");
+    let error_of = |summary: &serde_json::Value| {
+        summary["cases"][0]["channels"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["channel"] == "neck_shear_n")
+            .map(|c| c["error"].as_f64().unwrap())
+            .unwrap()
+    };
+    let in_check = error_of(&json(&checked.join("summary.json")));
+    let case = checked.join("soft_panel");
+    let compared = dir.path().join("m");
+    let cmp = occupant()
+        .arg("compare")
+        .args([
+            case.join("analytic.csv").to_str().unwrap(),
+            case.join("engine.csv").to_str().unwrap(),
+        ])
+        .args([
+            "--channel",
+            "neck_shear_n",
+            "--out",
+            compared.to_str().unwrap(),
+        ])
+        .env_remove("GITHUB_STEP_SUMMARY")
+        .output()
+        .unwrap();
+    assert_eq!(cmp.status.code(), Some(0), "{cmp:?}");
+    let in_compare = error_of(&json(&compared.join("summary.json")));
+    assert!(
+        (in_compare / in_check - 1.0).abs() < 1e-9,
+        "compare {in_compare} vs check {in_check}"
+    );
+}

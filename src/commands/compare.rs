@@ -456,6 +456,14 @@ pub fn compare_files(
     }
     let stems = escape::file_stems(&names);
     let folder = out_dir.join(CASE);
+    // the neck force's components against the largest peak of the four, as
+    // `check` judges them, when the reference is one of our histories
+    let neck_force_peak = crate::compare::NECK_FORCE
+        .iter()
+        .filter(|_| !r_dataset)
+        .filter_map(|c| r.column(c.name()).ok())
+        .flat_map(|v| v[coverage.rows.clone()].iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
     let mut computed = Vec::with_capacity(names.len());
     for ((pair, stem), factor) in pairs.iter().zip(&stems).zip(&factors) {
         let (channel, cand_name) = (&pair.reference, &pair.candidate);
@@ -499,7 +507,13 @@ pub fn compare_files(
         } else {
             None
         };
-        let verdict = criteria.judge(series.result(channel, unit), rating);
+        let mut result = series.result(channel, unit);
+        if !r_dataset
+            && Channel::from_name(channel).is_some_and(|c| crate::compare::NECK_FORCE.contains(&c))
+        {
+            result.judge_against_peak(neck_force_peak);
+        }
+        let verdict = criteria.judge(result, rating);
         let label = if unit.is_empty() {
             channel.clone()
         } else {

@@ -113,6 +113,28 @@ impl SeriesComparison {
     }
 }
 
+/// The components of the neck's force: each judged relative to the largest
+/// reference peak of the four (see
+/// [`ChannelComparison::max_abs_diff_rel_to_peak`]), by `run`, `check` and
+/// `compare` alike.
+pub const NECK_FORCE: [Channel; 4] = [
+    Channel::NeckFx,
+    Channel::NeckFy,
+    Channel::NeckAxial,
+    Channel::NeckShear,
+];
+
+impl ChannelComparison {
+    /// The difference relative to `peak` instead of the channel's own
+    /// (a component judged against the force it belongs to); no change for
+    /// a zero peak.
+    pub fn judge_against_peak(&mut self, peak: f64) {
+        if peak > 0.0 {
+            self.max_abs_diff_rel_to_peak = self.max_abs_diff / peak;
+        }
+    }
+}
+
 /// Accumulates a [`ChannelComparison`] for every channel of two histories.
 #[derive(Clone, Debug)]
 pub struct ComparisonAccumulator {
@@ -149,23 +171,15 @@ impl ComparisonAccumulator {
             .zip(&self.channels)
             .map(|(channel, series)| series.result(channel.name(), channel.unit()))
             .collect();
-        let neck = |c: Channel| {
-            matches!(
-                c,
-                Channel::NeckFx | Channel::NeckFy | Channel::NeckAxial | Channel::NeckShear
-            )
-        };
         let force_peak = Channel::ALL
             .iter()
             .zip(&out)
-            .filter(|(c, _)| neck(**c))
+            .filter(|(c, _)| NECK_FORCE.contains(c))
             .map(|(_, r)| r.reference_peak.abs())
             .fold(0.0, f64::max);
-        if force_peak > 0.0 {
-            for (c, r) in Channel::ALL.iter().zip(&mut out) {
-                if neck(*c) {
-                    r.max_abs_diff_rel_to_peak = r.max_abs_diff / force_peak;
-                }
+        for (c, r) in Channel::ALL.iter().zip(&mut out) {
+            if NECK_FORCE.contains(c) {
+                r.judge_against_peak(force_peak);
             }
         }
         out
