@@ -76,8 +76,8 @@ fn every_figure_of_the_html_report_renders() {
     let figures_in_file = html.matches("<figure ").count();
     assert_eq!(
         figures_in_file,
-        7 + 1 + occupant::history::Channel::ALL.len(),
-        "the paper's 7 figures, the poses, a difference per channel"
+        7 + 1 + 1 + occupant::history::Channel::ALL.len(),
+        "the paper's 7 figures, the poses, the head acceleration the HIC is computed on, a difference per channel"
     );
     let dom = dump_dom(&page, &dir.path().join("profile"));
     let figures = attribute(&dom, "data-figures").expect("the page's load script ran");
