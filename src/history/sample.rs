@@ -148,9 +148,15 @@ impl Sample {
             .find(|c| !self.value(*c).is_finite())
     }
 
-    /// The channel values in [`Channel::ALL`] order.
+    /// The channel values in [`Channel::ALL`] order (the neck's axial and
+    /// shear force from one `sin_cos` of θ3, not one each).
     pub fn values(&self) -> [f64; Channel::ALL.len()] {
-        Channel::ALL.map(|c| self.value(c))
+        let [axial, shear] = self.neck_axial_shear_n();
+        Channel::ALL.map(|c| match c {
+            Channel::NeckAxial => axial,
+            Channel::NeckShear => shear,
+            _ => self.value(c),
+        })
     }
 }
 
