@@ -1288,15 +1288,7 @@ impl<'m> EngineRun<'m> {
         let y: [f64; 6] = std::array::from_fn(|k| {
             lagrange_value(&points(&|j| self.window[j].1.to_array()[k]), t)
         });
-        let slope = |v: fn(&State) -> f64| lagrange_slope(&points(&|j| v(&self.window[j].1)), t);
-        let accelerations = Accelerations {
-            a1_m_per_s2: match &self.occupant.pulse {
-                Some(p) => p.a1_m_per_s2(t),
-                None => slope(|s| s.v1_m_per_s),
-            },
-            eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
-            eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
-        };
+        let accelerations = self.accelerations_at(&stencil, t);
         Ok(Some((
             State::from_array(&y),
             accelerations,
@@ -1305,6 +1297,27 @@ impl<'m> EngineRun<'m> {
                 lagrange_value(&points(&|j| self.damped[j]), t),
             ],
         )))
+    }
+
+    /// The accelerations at `t`: the slopes of the generalized velocities
+    /// through the window states `stencil` (one smooth piece); a prescribed
+    /// a1 is the pulse's, known exactly.
+    fn accelerations_at(&self, stencil: &[usize], t: f64) -> Accelerations {
+        let slope = |v: fn(&State) -> f64| {
+            let points: Vec<(f64, f64)> = stencil
+                .iter()
+                .map(|&j| (self.window[j].0, v(&self.window[j].1)))
+                .collect();
+            lagrange_slope(&points, t)
+        };
+        Accelerations {
+            a1_m_per_s2: match &self.occupant.pulse {
+                Some(p) => p.a1_m_per_s2(t),
+                None => slope(|s| s.v1_m_per_s),
+            },
+            eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
+            eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
+        }
     }
 
     /// State, accelerations, (under a pulse) the prescribed motion's work
@@ -1325,22 +1338,7 @@ impl<'m> EngineRun<'m> {
             }
             self.step()?;
         };
-        let slope = |v: fn(&State) -> f64| {
-            let points: Vec<(f64, f64)> = stencil
-                .iter()
-                .map(|&j| (self.window[j].0, v(&self.window[j].1)))
-                .collect();
-            lagrange_slope(&points, t)
-        };
-        let accelerations = Accelerations {
-            // a prescribed a1 is known exactly
-            a1_m_per_s2: match &self.occupant.pulse {
-                Some(p) => p.a1_m_per_s2(t),
-                None => slope(|s| s.v1_m_per_s),
-            },
-            eps2_rad_per_s2: slope(|s| s.omega2_rad_per_s),
-            eps3_rad_per_s2: slope(|s| s.omega3_rad_per_s),
-        };
+        let accelerations = self.accelerations_at(&stencil, t);
         Ok(Some((
             self.window[i].1,
             accelerations,
