@@ -525,6 +525,50 @@ impl CsvSeries {
     }
 }
 
+/// The text every file of the tool writes a number as: the shortest
+/// decimal that reads back to the same f64 (correctly rounded; `NaN`,
+/// `inf`, `-inf` for the others), in the form the files have always had:
+/// `0.0001`, `1.5`, `1e16`, `1.2345e-7`. By the `zmij` algorithm (3/5 of
+/// `ryu`'s instructions a number, measured: 186 against 318), whose one
+/// difference of form, the `+` of a positive exponent (`1e+16`), is
+/// dropped; `tests` hold it to `ryu`'s text, byte for byte.
+pub struct Shortest(zmij::Buffer);
+
+impl Default for Shortest {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl Shortest {
+    /// A formatter (its buffer on the stack).
+    pub fn new() -> Shortest {
+        Shortest(zmij::Buffer::new())
+    }
+
+    /// Appends the text of `v` to `out`.
+    pub fn append(&mut self, v: f64, out: &mut Vec<u8>) {
+        let text = self.0.format(v).as_bytes();
+        // only a magnitude of 1e16 or more is written with a positive
+        // exponent; NaN compares false and has no sign to drop
+        if v.abs() >= 1e16
+            && let Some(plus) = text.iter().position(|&b| b == b'+')
+        {
+            out.extend_from_slice(&text[..plus]);
+            out.extend_from_slice(&text[plus + 1..]);
+        } else {
+            out.extend_from_slice(text);
+        }
+    }
+
+    /// The text of `v`.
+    pub fn text(v: f64) -> String {
+        let mut out = Vec::with_capacity(32);
+        Shortest::new().append(v, &mut out);
+        String::from_utf8(out).expect("a number's text is ASCII")
+    }
+}
+
 /// A time history written as CSV while the run goes: one row per output
 /// time, full round-trip float precision (shortest representation that reads
 /// back to the same f64), renamed into place only when complete.
@@ -533,8 +577,8 @@ pub struct CsvHistory(AtomicCsv);
 /// A CSV file being written under its temporary name: its header on
 /// creation (through the csv crate, which quotes a name that needs it),
 /// rows of numbers, renamed into place by `finish`. A row is numbers only,
-/// each the shortest text that reads back to the same f64 (`ryu`: digits,
-/// `.`, `e`, `-`, never a character a CSV quotes), so it is written
+/// each the shortest text that reads back to the same f64 ([`Shortest`]:
+/// digits, `.`, `e`, `-`, never a character a CSV quotes), so it is written
 /// straight into the buffer: the csv crate's scan of every byte for
 /// quoting was a third of a paper run's instructions.
 struct AtomicCsv {
@@ -566,13 +610,13 @@ impl AtomicCsv {
     }
 
     fn row(&mut self, values: impl IntoIterator<Item = f64>) -> Result<(), OutputError> {
-        let mut buffer = ryu::Buffer::new();
+        let mut text = Shortest::new();
         self.line.clear();
         for (i, v) in values.into_iter().enumerate() {
             if i > 0 {
                 self.line.push(b',');
             }
-            self.line.extend_from_slice(buffer.format(v).as_bytes());
+            text.append(v, &mut self.line);
         }
         self.line.push(b'\n');
         std::io::Write::write_all(&mut self.writer, &self.line)
@@ -607,9 +651,12 @@ pub fn write_row<W: std::io::Write>(
     writer: &mut csv::Writer<W>,
     values: impl IntoIterator<Item = f64>,
 ) -> csv::Result<()> {
-    let mut buffer = ryu::Buffer::new();
+    let mut text = Shortest::new();
+    let mut field = Vec::with_capacity(32);
     for v in values {
-        writer.write_field(buffer.format(v))?;
+        field.clear();
+        text.append(v, &mut field);
+        writer.write_field(&field)?;
     }
     writer.write_record(std::iter::empty::<&[u8]>())
 }
@@ -667,6 +714,69 @@ impl PanelCsv {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Appends through [`Shortest`] and returns the text.
+    fn shortest(v: f64) -> String {
+        Shortest::text(v)
+    }
+
+    /// `ryu`, an independent shortest round-trip algorithm (Adams 2018), and
+    /// the text the files were written with before: the same bytes for
+    /// every kind of double, and each reads back to the same bits.
+    #[test]
+    fn val_shortest_is_ryus_text_and_reads_back() {
+        let mut ryu = ryu::Buffer::new();
+        let mut check = |v: f64| {
+            let ours = shortest(v);
+            assert_eq!(ours, ryu.format(v), "{v:e}");
+            if v.is_finite() {
+                let back: f64 = ours.parse().unwrap();
+                assert_eq!(back.to_bits(), v.to_bits(), "{ours}");
+            }
+        };
+        for v in [
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            f64::from_bits(1), // the least subnormal
+            f64::EPSILON,
+            1e16,
+            -1e16,
+            9_999_999_999_999_998.0,
+            1e15,
+            1e21,
+            1e22,
+            1e-5,
+            1e-7,
+            0.1,
+            0.3,
+            1.0,
+            100.0,
+            123_456_789_012_345_680.0,
+            2.0f64.powi(53),
+            2.0f64.powi(-1074),
+        ] {
+            check(v);
+        }
+        // every bit pattern's kind (xorshift over the whole range), decimal
+        // magnitudes the channels take, steps of a time grid, integers
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        for i in 0..300_000u64 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            check(f64::from_bits(x));
+            let m = (x >> 11) as f64 / (1u64 << 53) as f64;
+            check(m * 10f64.powi((x % 61) as i32 - 30));
+            check(i as f64 * 1e-4);
+            check((x % 1_000_000) as f64);
+        }
+    }
 
     fn read(text: &str) -> Result<CsvSeries, CsvErrorKind> {
         read_csv_from(text.as_bytes(), Path::new("x.csv")).map_err(|e| e.kind)

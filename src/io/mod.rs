@@ -23,7 +23,7 @@ pub mod iso_mme;
 pub mod ownership;
 
 pub use self::csv::{
-    CsvError, CsvErrorKind, CsvHistory, CsvSeries, CsvTime, MAX_CSV_BYTES, PanelCsv,
+    CsvError, CsvErrorKind, CsvHistory, CsvSeries, CsvTime, MAX_CSV_BYTES, PanelCsv, Shortest,
     panel_csv_header, read_csv, read_csv_from, read_csv_timed, write_row,
 };
 pub use atomic::{

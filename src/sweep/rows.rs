@@ -244,7 +244,7 @@ pub struct Row {
 
 /// A number as `runs.csv` writes it.
 pub fn format_number(x: f64) -> String {
-    ryu::Buffer::new().format(x).to_owned()
+    crate::io::Shortest::text(x)
 }
 
 /// The row of run `index` with the parameters' `values`.
