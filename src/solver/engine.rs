@@ -428,30 +428,93 @@ impl Schedule {
     }
 }
 
-/// The derivative at `t` of the polynomial through (time, value) points
-/// (distinct times): Σ y_j·ℓ_j'(t) over the Lagrange basis ℓ_j.
-fn lagrange_slope(points: &[(f64, f64)], t: f64) -> f64 {
-    let n = points.len();
-    let mut slope = 0.0;
-    for j in 0..n {
-        let tj = points[j].0;
-        let denominator: f64 = (0..n)
-            .filter(|&m| m != j)
-            .map(|m| tj - points[m].0)
-            .product();
-        // ℓ_j'(t) = Σ_m Π_{l ≠ j, m} (t − t_l) / Π_{l ≠ j} (t_j − t_l)
-        let numerator: f64 = (0..n)
-            .filter(|&m| m != j)
-            .map(|m| {
-                (0..n)
-                    .filter(|&l| l != j && l != m)
-                    .map(|l| t - points[l].0)
-                    .product::<f64>()
-            })
-            .sum();
-        slope += points[j].1 * numerator / denominator;
+/// At most [`WINDOW`] indices into a run's window (a stencil, the states
+/// chosen for one), on the stack: a sample's stencils were a third of the
+/// engine's allocations outside Rapier.
+#[derive(Clone, Copy, Debug)]
+struct Indices {
+    at: [usize; WINDOW],
+    len: usize,
+}
+
+impl Indices {
+    const EMPTY: Indices = Indices {
+        at: [0; WINDOW],
+        len: 0,
+    };
+
+    fn push(&mut self, j: usize) {
+        self.at[self.len] = j;
+        self.len += 1;
     }
-    slope
+}
+
+impl std::ops::Deref for Indices {
+    type Target = [usize];
+    fn deref(&self) -> &[usize] {
+        &self.at[..self.len]
+    }
+}
+
+impl FromIterator<usize> for Indices {
+    fn from_iter<I: IntoIterator<Item = usize>>(iter: I) -> Indices {
+        let mut out = Indices::EMPTY;
+        iter.into_iter().for_each(|j| out.push(j));
+        out
+    }
+}
+
+/// The derivatives at `t` of the Lagrange basis over distinct `times` (at
+/// most [`WINDOW`]), kept as ℓ_j'(t) = numerator_j / denominator_j: the
+/// slopes of several channels through the same times share them.
+struct SlopeBasis {
+    numerator: [f64; WINDOW],
+    denominator: [f64; WINDOW],
+    n: usize,
+}
+
+impl SlopeBasis {
+    fn new(times: &[f64], t: f64) -> SlopeBasis {
+        let n = times.len();
+        let mut basis = SlopeBasis {
+            numerator: [0.0; WINDOW],
+            denominator: [0.0; WINDOW],
+            n,
+        };
+        for j in 0..n {
+            let tj = times[j];
+            basis.denominator[j] = (0..n).filter(|&m| m != j).map(|m| tj - times[m]).product();
+            // ℓ_j'(t) = Σ_m Π_{l ≠ j, m} (t − t_l) / Π_{l ≠ j} (t_j − t_l)
+            basis.numerator[j] = (0..n)
+                .filter(|&m| m != j)
+                .map(|m| {
+                    (0..n)
+                        .filter(|&l| l != j && l != m)
+                        .map(|l| t - times[l])
+                        .product::<f64>()
+                })
+                .sum();
+        }
+        basis
+    }
+
+    /// Σ y_j·ℓ_j'(t) of the values `y(j)` at the times.
+    fn slope(&self, y: impl Fn(usize) -> f64) -> f64 {
+        let mut slope = 0.0;
+        for j in 0..self.n {
+            slope += y(j) * self.numerator[j] / self.denominator[j];
+        }
+        slope
+    }
+}
+
+/// The derivative at `t` of the polynomial through (time, value) points
+/// (distinct times, at most [`WINDOW`]): Σ y_j·ℓ_j'(t) over the Lagrange
+/// basis ℓ_j.
+#[cfg(test)]
+fn lagrange_slope(points: &[(f64, f64)], t: f64) -> f64 {
+    let times: Vec<f64> = points.iter().map(|p| p.0).collect();
+    SlopeBasis::new(&times, t).slope(|j| points[j].1)
 }
 
 /// The value at `t` of the polynomial through (time, value) points
@@ -682,9 +745,29 @@ struct EngineRun<'m> {
     contact_mass_kg: Option<f64>,
     /// Substeps taken in steps split for the contact.
     substeps: u64,
+    /// The latest window state's momentum along x (under a pulse) and the
+    /// dampers' power (when damped), each 0 when not needed: the next
+    /// step's start, computed once.
+    back_rates: [f64; 2],
 }
 
 impl<'m> EngineRun<'m> {
+    /// [`back_rates`](Self::back_rates) of state `s`.
+    fn rates(&self, s: &State) -> [f64; 2] {
+        [
+            if self.occupant.pulse.is_some() {
+                self.dynamics.momentum_x(s)
+            } else {
+                0.0
+            },
+            if self.model.is_damped() {
+                self.model.damping_power_w(s)
+            } else {
+                0.0
+            },
+        ]
+    }
+
     /// A run whose steps split each of `settings.dt_s` into `refine`.
     fn new(
         model: &'m Model,
@@ -730,7 +813,7 @@ impl<'m> EngineRun<'m> {
             })
             .collect();
         let panels = gaps.len();
-        EngineRun {
+        let mut run = EngineRun {
             model,
             works: VecDeque::from([0.0]),
             damped: VecDeque::from([0.0]),
@@ -758,7 +841,10 @@ impl<'m> EngineRun<'m> {
             stop_at_contact,
             contact_mass_kg: super::limits::least_contact_mass_kg(model),
             substeps: 0,
-        }
+            back_rates: [0.0; 2],
+        };
+        run.back_rates = run.rates(&state);
+        run
     }
 
     /// Steps the occupant from `before` by `h` to time `t`, under `forces`
@@ -873,10 +959,10 @@ impl<'m> EngineRun<'m> {
         // Under a pulse, the work the prescribed motion did over the step:
         // the mean speed times the occupant's change of momentum along x.
         let state = after.1;
+        let ([momentum_0, power_0], rates) = (self.back_rates, self.rates(&state));
         let work = *self.works.back().expect("one per window state")
             + if self.occupant.pulse.is_some() {
-                0.5 * (before.1.v1_m_per_s + state.v1_m_per_s)
-                    * (self.dynamics.momentum_x(&state) - self.dynamics.momentum_x(&before.1))
+                0.5 * (before.1.v1_m_per_s + state.v1_m_per_s) * (rates[0] - momentum_0)
             } else {
                 0.0
             };
@@ -884,11 +970,11 @@ impl<'m> EngineRun<'m> {
         // joints' rates at its ends (none undamped).
         let damped = *self.damped.back().expect("one per window state")
             + if self.model.is_damped() {
-                0.5 * (after.0 - before.0)
-                    * (self.model.damping_power_w(&before.1) + self.model.damping_power_w(&state))
+                0.5 * (after.0 - before.0) * (power_0 + rates[1])
             } else {
                 0.0
             };
+        self.back_rates = rates;
         if self.window.len() == WINDOW {
             self.window.pop_front();
             self.works.pop_front();
@@ -1173,7 +1259,7 @@ impl<'m> EngineRun<'m> {
     /// side when the other is short), never across a switch of the contact
     /// law (where the accelerations jump); `None` while the steps after it
     /// are still to come.
-    fn stencil(&self, i: usize) -> Option<Vec<usize>> {
+    fn stencil(&self, i: usize) -> Option<Indices> {
         let piece = self.pieces[i];
         // States closer than half a step to the one chosen before are
         // passed over: the short steps that land on switches and output
@@ -1182,7 +1268,7 @@ impl<'m> EngineRun<'m> {
         let least = 0.5 * self.schedule.h;
         let spaced = |js: &mut dyn Iterator<Item = usize>| {
             let mut last = self.window[i].0;
-            let mut chosen = Vec::new();
+            let mut chosen = Indices::EMPTY;
             for j in js {
                 if (self.window[j].0 - last).abs() >= least {
                     last = self.window[j].0;
@@ -1205,9 +1291,9 @@ impl<'m> EngineRun<'m> {
         // state j starts a step of this piece when the state after it does
         let before = spaced(&mut (0..i).rev().take_while(|&j| self.pieces[j + 1] == piece));
         let left = before.len().min(4 - right);
-        let mut stencil: Vec<usize> = before[..left].iter().rev().copied().collect();
+        let mut stencil: Indices = before[..left].iter().rev().copied().collect();
         stencil.push(i);
-        stencil.extend(&after[..right]);
+        after[..right].iter().for_each(|&j| stencil.push(j));
         Some(stencil)
     }
 
@@ -1303,13 +1389,12 @@ impl<'m> EngineRun<'m> {
     /// through the window states `stencil` (one smooth piece); a prescribed
     /// a1 is the pulse's, known exactly.
     fn accelerations_at(&self, stencil: &[usize], t: f64) -> Accelerations {
-        let slope = |v: fn(&State) -> f64| {
-            let points: Vec<(f64, f64)> = stencil
-                .iter()
-                .map(|&j| (self.window[j].0, v(&self.window[j].1)))
-                .collect();
-            lagrange_slope(&points, t)
-        };
+        let mut times = [0.0; WINDOW];
+        for (k, &j) in stencil.iter().enumerate() {
+            times[k] = self.window[j].0;
+        }
+        let basis = SlopeBasis::new(&times[..stencil.len()], t);
+        let slope = |v: fn(&State) -> f64| basis.slope(|k| v(&self.window[stencil[k]].1));
         Accelerations {
             a1_m_per_s2: match &self.occupant.pulse {
                 Some(p) => p.a1_m_per_s2(t),
