@@ -66,7 +66,8 @@ pub struct Simulated {
     pub heads: Vec<InjuryAccumulator>,
     /// Per selected solver, in [`Solvers::kinds`] order: the states of its
     /// written samples, thinned to a bounded number ([`StateTrace`]), from
-    /// which `poses.svg` is drawn without a second run.
+    /// which `poses.svg` is drawn without a second run; empty traces when
+    /// nothing is written nor kept.
     pub traces: Vec<StateTrace>,
 }
 
@@ -320,7 +321,15 @@ pub fn simulate_reporting(
     let mut samples: Vec<Option<Sample>> = vec![None; kinds.len()];
     let mut histories: Vec<Vec<Sample>> = vec![Vec::new(); kinds.len()];
     // the injury figures of every run, with a contact law or without
-    let mut injuries: Vec<InjuryAccumulator> = vec![InjuryAccumulator::default(); kinds.len()];
+    let injury_samples = (grid.len() - 1) / stride + 2;
+    // (each its own: a clone would not keep the capacity)
+    let mut injuries: Vec<InjuryAccumulator> = kinds
+        .iter()
+        .map(|_| InjuryAccumulator::with_capacity(injury_samples))
+        .collect();
+    // the states poses.svg is drawn from: only for a run whose outputs are
+    // written or kept (a sweep's runs and benchmarks draw nothing)
+    let tracing = folder.is_some() || keep == Keep::Histories;
     let mut traces: Vec<StateTrace> = vec![StateTrace::default(); kinds.len()];
     for (k, t) in grid.times().enumerate() {
         if k % PROGRESS_EVERY == 0 {
@@ -351,7 +360,9 @@ pub fn simulate_reporting(
                 if !written {
                     continue;
                 }
-                traces[i].push(sample.t_s, sample.state);
+                if tracing {
+                    traces[i].push(sample.t_s, sample.state);
+                }
                 if keep == Keep::Histories {
                     histories[i].push(*sample);
                 }

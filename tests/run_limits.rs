@@ -689,7 +689,8 @@ fn val_an_engine_runs_poses_svg_shows_its_own_samples() {
         .unwrap();
     assert_eq!(result.status.code(), Some(0));
     let svg = std::fs::read_to_string(out.join("paper/poses.svg")).unwrap();
-    let run = simulate(&scenario(&text), Solvers::Engine, None, Keep::Figures).unwrap();
+    // (the states are traced for a run that writes or keeps its outputs)
+    let run = simulate(&scenario(&text), Solvers::Engine, None, Keep::Histories).unwrap();
     let contact = run.results.engine.as_ref().and_then(|r| r.contact.as_ref());
     let poses = occupant::report::poses::poses_to_contact(
         &run.traces[0],

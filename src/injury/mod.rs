@@ -127,6 +127,11 @@ pub struct PanelFigures {
     pub contacts_s: Vec<(f64, Option<f64>)>,
 }
 
+/// The most samples [`InjuryAccumulator::with_capacity`] allocates for
+/// before the first push (a second of samples at 10 kHz, 8 columns of
+/// 80 KB).
+pub const PRESIZED_SAMPLES: usize = 10_001;
+
 /// Collects what the injury figures need while the samples stream by: the
 /// head's and the chest's acceleration axes, the neck's axial force and
 /// moment (a few numbers a sample), the excursion's peak and the contact
@@ -149,6 +154,25 @@ pub struct InjuryAccumulator {
 }
 
 impl InjuryAccumulator {
+    /// An accumulator for about `samples` samples, its columns allocated
+    /// once (at most [`PRESIZED_SAMPLES`]; beyond, they grow as pushed), not
+    /// by doubling as they fill: a sweep run's growth chains were most of
+    /// its allocations.
+    pub fn with_capacity(samples: usize) -> InjuryAccumulator {
+        let column = || Vec::with_capacity(samples.min(PRESIZED_SAMPLES));
+        InjuryAccumulator {
+            times: column(),
+            ax_g: column(),
+            ay_g: column(),
+            chest_ax_g: column(),
+            chest_ay_g: column(),
+            neck_axial_n: column(),
+            neck_shear_n: column(),
+            neck_moment_n_m: column(),
+            ..InjuryAccumulator::default()
+        }
+    }
+
     /// Takes the next sample, in time order: its time, the head's and the
     /// chest's acceleration axes (in g), the neck's loads, the excursion,
     /// and the contact force and penetration.
