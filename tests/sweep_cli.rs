@@ -135,6 +135,49 @@ fn impact_base() -> String {
     repo("scenarios/paper_impact.toml").replace("t_end_s = 0.1", "t_end_s = 0.08")
 }
 
+/// The report's figures are drawn in parallel on the sweep's threads: on a
+/// grid (scatter plots and heat maps) the report and every figure are the
+/// same bytes, in the same order, drawn on one thread or two.
+#[test]
+fn val_a_grids_report_and_figures_are_the_same_bytes_on_one_and_two_jobs() {
+    let grid = r#"
+name = "grid"
+base = "base.toml"
+design = "grid"
+
+[[parameter]]
+key = "occupant.neck_stiffness_n_m_per_rad"
+from = 150.0
+to = 300.0
+steps = 3
+
+[[parameter]]
+key = "occupant.head_mass_kg"
+from = 4.5
+to = 6.0
+steps = 3
+"#;
+    let dir = setup(&impact_base(), grid);
+    let one = sweep(dir.path(), "one", &["--jobs", "1"]);
+    assert_exit(&one, 0);
+    let two = sweep(dir.path(), "two", &["--jobs", "2"]);
+    assert_exit(&two, 0);
+    let (a, b) = (dir.path().join("one/grid"), dir.path().join("two/grid"));
+    let (fa, fb) = (outputs_but_summary(&a), outputs_but_summary(&b));
+    let heats = fa.keys().filter(|k| k.contains("figures/heat_")).count();
+    let scatters = fa.keys().filter(|k| k.contains("_vs_")).count();
+    assert!(
+        heats > 10 && scatters > 20,
+        "{heats} heat maps, {scatters} scatter plots"
+    );
+    assert_eq!(fa, fb, "report and figures");
+    // the report links every figure drawn
+    let html = String::from_utf8(fa["report.html"].clone()).unwrap();
+    for k in fa.keys().filter(|k| k.starts_with("figures/")) {
+        assert!(html.contains(k.as_str()), "{k} not linked");
+    }
+}
+
 #[test]
 fn regress_runs_csv_is_the_same_bytes_for_one_and_two_jobs() {
     let dir = setup(&impact_base(), LHS_SWEEP);

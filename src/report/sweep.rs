@@ -319,45 +319,61 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
 
     let dir = folder.join(FIGURES_DIR);
     clear_figures(&dir)?;
-    let mut svgs: Vec<(String, String)> = Vec::new();
     let one_parameter_grid = grid.is_some() && keys.len() == 1;
-    for (f, column) in columns.iter().enumerate().take(plotted) {
-        if !g.sample.iter().any(|s| s.figures[f].is_some()) {
-            continue;
+    // the figures to draw, in the report's order: each figure against each
+    // parameter, then the heat maps
+    let mut drawn: Vec<Drawn> = Vec::new();
+    for f in 0..plotted {
+        if g.sample.iter().any(|s| s.figures[f].is_some()) {
+            drawn.extend((0..keys.len()).map(|p| Drawn::Against(f, p)));
         }
-        for (p, key) in keys.iter().enumerate() {
-            let mut points: Vec<(f64, f64)> = g
-                .sample
-                .iter()
-                .filter(|s| one_parameter_grid || chosen(s.run, total, MAX_SCATTER))
-                .filter_map(|s| s.figures[f].map(|y| (s.params[p], y)))
-                .collect();
-            if one_parameter_grid {
-                points.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    if grid.is_some() {
+        drawn.extend(
+            (0..g.heats.len())
+                .filter(|&h| g.heats[h].count.iter().any(|c| *c != 0))
+                .map(Drawn::Heat),
+        );
+    }
+    // drawn in parallel on the sweep's threads (`--jobs`): at 2 000 runs
+    // the 21 scatter plots were most of the time after the last run
+    let draw = |d: &Drawn| -> Result<(String, String), SweepError> {
+        match *d {
+            Drawn::Against(f, p) => {
+                let (column, key) = (&columns[f], &keys[p]);
+                let mut points: Vec<(f64, f64)> = g
+                    .sample
+                    .iter()
+                    .filter(|s| one_parameter_grid || chosen(s.run, total, MAX_SCATTER))
+                    .filter_map(|s| s.figures[f].map(|y| (s.params[p], y)))
+                    .collect();
+                if one_parameter_grid {
+                    points.sort_by(|a, b| a.0.total_cmp(&b.0));
+                }
+                let title = format!("{} against {key}", column.name);
+                let svg = xy_figure(&title, key, &column.name, &points, one_parameter_grid)
+                    .map_err(|e| figure_error(&dir, &title, e))?;
+                Ok((format!("{}_vs_{key}", column.name), svg))
             }
-            let title = format!("{} against {key}", column.name);
-            let svg = xy_figure(&title, key, &column.name, &points, one_parameter_grid)
+            Drawn::Heat(h) => {
+                let (h, values) = (&g.heats[h], grid.as_ref().expect("heat maps of a grid"));
+                let name = &columns[h.figure].name;
+                let title = format!("{name}: mean over the other parameters");
+                let svg = heat_figure(
+                    &title,
+                    (&keys[h.a], &values[h.a]),
+                    (&keys[h.b], &values[h.b]),
+                    h,
+                )
                 .map_err(|e| figure_error(&dir, &title, e))?;
-            svgs.push((format!("{}_vs_{key}", column.name), svg));
-        }
-    }
-    if let Some(values) = &grid {
-        for h in &g.heats {
-            if h.count.iter().all(|c| *c == 0) {
-                continue;
+                Ok((format!("heat_{name}_{}_x_{}", keys[h.a], keys[h.b]), svg))
             }
-            let name = &columns[h.figure].name;
-            let title = format!("{name}: mean over the other parameters");
-            let svg = heat_figure(
-                &title,
-                (&keys[h.a], &values[h.a]),
-                (&keys[h.b], &values[h.b]),
-                h,
-            )
-            .map_err(|e| figure_error(&dir, &title, e))?;
-            svgs.push((format!("heat_{name}_{}_x_{}", keys[h.a], keys[h.b]), svg));
         }
-    }
+    };
+    let mut svgs: Vec<(String, String)> = {
+        use rayon::prelude::*;
+        drawn.par_iter().map(draw).collect::<Result<_, _>>()?
+    };
     // one file per figure, whatever the keys: `panel.a b.dx_m` and
     // `panel.a_b.dx_m` must not share one (stems as the channels' are)
     let stems = crate::report::escape::file_stems_within(
@@ -378,6 +394,13 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
     }
     write_atomic(&folder.join(REPORT_FILE), html.as_bytes())?;
     Ok(())
+}
+
+/// One figure of the report: figure column `.0` against parameter `.1`,
+/// or the heat map `.0` of the gathered ones.
+enum Drawn {
+    Against(usize, usize),
+    Heat(usize),
 }
 
 fn figure_error(dir: &Path, title: &str, e: String) -> SweepError {

@@ -103,7 +103,8 @@ fn resume_error(path: &Path, message: impl Into<String>) -> SweepError {
 /// Writes a sweep's report into its folder, from the complete `runs.csv`
 /// and the summary, before the summary's timing is written: the command
 /// gives the renderer (`report::sweep::write`); the core renders nothing.
-pub type WriteReport<'a> = &'a dyn Fn(&Path, &SweepSummary) -> Result<(), SweepError>;
+/// It runs on the sweep's threads (`--jobs`), and may use them.
+pub type WriteReport<'a> = &'a (dyn Fn(&Path, &SweepSummary) -> Result<(), SweepError> + Sync);
 
 /// Runs the sweep (or its shard) and writes `runs.csv` and `summary.json`
 /// into `<out>/<name>/`; no report (see [`sweep_with_report`]).
@@ -208,7 +209,7 @@ pub fn sweep_with_report(
     summary.complete = tally.rows == total;
     summary.ok = tally.ok;
     summary.error = tally.error;
-    report(&folder, &summary)?;
+    pool.install(|| report(&folder, &summary))?;
     summary.timing = Timing {
         elapsed_s: started.elapsed().as_secs_f64(),
         running_s,
