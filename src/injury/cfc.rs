@@ -84,27 +84,49 @@ impl Coefficients {
         }
     }
 
-    fn pass(&self, x: &[f64]) -> Vec<f64> {
-        let Some(&first) = x.first() else {
-            return Vec::new();
-        };
-        let (mut x1, mut x2, mut y1, mut y2) = (first, first, first, first);
-        x.iter()
-            .map(|&x0| {
-                let y0 = self.a0 * x0 + self.a1 * x1 + self.a2 * x2 + self.b1 * y1 + self.b2 * y2;
-                (x2, x1, y2, y1) = (x1, x0, y1, y0);
-                y0
-            })
-            .collect()
-    }
-
     /// The zero-phase filter: forward, then backward.
     pub fn filter(&self, x: &[f64]) -> Vec<f64> {
-        let mut y = self.pass(x);
-        y.reverse();
-        let mut z = self.pass(&y);
-        z.reverse();
-        z
+        let [y] = self.filter_many([x]);
+        y
+    }
+
+    /// [`filter`](Self::filter) of `N` channels of one length at once, each
+    /// by the same operations in the same order (the same bits): a pass's
+    /// recursion is a chain of dependent multiply-adds, and channels side
+    /// by side run in each other's latency.
+    ///
+    /// # Panics
+    /// When the channels' lengths differ.
+    pub fn filter_many<const N: usize>(&self, xs: [&[f64]; N]) -> [Vec<f64>; N] {
+        let n = xs.first().map_or(0, |x| x.len());
+        assert!(xs.iter().all(|x| x.len() == n), "channels of one length");
+        if n == 0 {
+            return std::array::from_fn(|_| Vec::new());
+        }
+        // one pass's step: y0 from x0 and the state (x1, x2, y1, y2)
+        let step = |state: &mut [f64; 4], x0: f64| {
+            let [x1, x2, y1, y2] = *state;
+            let y0 = self.a0 * x0 + self.a1 * x1 + self.a2 * x2 + self.b1 * y1 + self.b2 * y2;
+            *state = [x0, x1, y0, y1];
+            y0
+        };
+        // forward, each pass started at rest at its first value
+        let mut out: [Vec<f64>; N] = std::array::from_fn(|_| Vec::with_capacity(n));
+        let mut states: [[f64; 4]; N] = std::array::from_fn(|c| [xs[c][0]; 4]);
+        for i in 0..n {
+            for c in 0..N {
+                let y0 = step(&mut states[c], xs[c][i]);
+                out[c].push(y0);
+            }
+        }
+        // backward over the forward pass's output, in place
+        let mut states: [[f64; 4]; N] = std::array::from_fn(|c| [out[c][n - 1]; 4]);
+        for i in (0..n).rev() {
+            for c in 0..N {
+                out[c][i] = step(&mut states[c], out[c][i]);
+            }
+        }
+        out
     }
 
     /// The magnitude of one pass's frequency response at `f_hz`.
@@ -177,6 +199,66 @@ mod tests {
     use super::*;
 
     const COEFF_TOL: f64 = 1e-6;
+
+    /// The filter as first written, one channel at a time (a pass, the
+    /// output reversed, a pass, reversed back): the oracle of
+    /// [`Coefficients::filter_many`].
+    fn filter_one_by_one(c: &Coefficients, x: &[f64]) -> Vec<f64> {
+        let pass = |x: &[f64]| -> Vec<f64> {
+            let Some(&first) = x.first() else {
+                return Vec::new();
+            };
+            let (mut x1, mut x2, mut y1, mut y2) = (first, first, first, first);
+            x.iter()
+                .map(|&x0| {
+                    let y0 = c.a0 * x0 + c.a1 * x1 + c.a2 * x2 + c.b1 * y1 + c.b2 * y2;
+                    (x2, x1, y2, y1) = (x1, x0, y1, y0);
+                    y0
+                })
+                .collect()
+        };
+        let mut y = pass(x);
+        y.reverse();
+        let mut z = pass(&y);
+        z.reverse();
+        z
+    }
+
+    #[test]
+    fn val_channels_filtered_side_by_side_are_the_bits_of_one_by_one() {
+        let mut seed: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut noise = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for cfc in [Cfc::Cfc60, Cfc::Cfc180, Cfc::Cfc600, Cfc::Cfc1000] {
+            let c = Coefficients::new(cfc, 1e-4);
+            for n in [0usize, 1, 2, 3, 17, 1001] {
+                let channels: Vec<Vec<f64>> = (0..3)
+                    .map(|k| {
+                        (0..n)
+                            .map(|i| 1e3 * (i as f64 * 0.01 * (k + 1) as f64).sin() + noise())
+                            .collect()
+                    })
+                    .collect();
+                let want: Vec<Vec<f64>> =
+                    channels.iter().map(|x| filter_one_by_one(&c, x)).collect();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                let [a] = c.filter_many([&channels[0]]);
+                assert_eq!(bits(&a), bits(&want[0]), "{cfc:?} n = {n}, one");
+                let [a, b] = c.filter_many([&channels[0], &channels[1]]);
+                assert_eq!((bits(&a), bits(&b)), (bits(&want[0]), bits(&want[1])));
+                let [a, b, d] = c.filter_many([&channels[0], &channels[1], &channels[2]]);
+                assert_eq!(
+                    [bits(&a), bits(&b), bits(&d)],
+                    [bits(&want[0]), bits(&want[1]), bits(&want[2])],
+                    "{cfc:?} n = {n}, three"
+                );
+            }
+        }
+    }
 
     #[test]
     fn val_coefficients_match_the_published_values() {

@@ -338,9 +338,16 @@ impl InjuryAccumulator {
         (grid.len() >= 10).then_some(grid)
     }
 
-    /// A channel resampled to the 10 kHz grid and filtered.
-    fn filter(&self, cfc: Cfc, grid: &[f64], channel: &[f64]) -> Vec<f64> {
-        cfc::filter(cfc, 1e-4, &resample(&self.times, channel, grid))
+    /// Channels resampled to the 10 kHz grid and filtered (side by side:
+    /// [`cfc::Coefficients::filter_many`]).
+    fn filter<const N: usize>(
+        &self,
+        cfc: Cfc,
+        grid: &[f64],
+        channels: [&[f64]; N],
+    ) -> [Vec<f64>; N] {
+        let resampled = channels.map(|c| resample(&self.times, c, grid));
+        cfc::Coefficients::new(cfc, 1e-4).filter_many(resampled.each_ref().map(Vec::as_slice))
     }
 
     /// The axes resampled to 10 kHz and CFC 1000-filtered, from which
@@ -351,9 +358,10 @@ impl InjuryAccumulator {
         let Some(grid) = self.grid() else {
             return FilteredHead::default();
         };
+        let [ax_g, ay_g] = self.filter(Cfc::Cfc1000, &grid, [&self.ax_g, &self.ay_g]);
         FilteredHead {
-            ax_g: self.filter(Cfc::Cfc1000, &grid, &self.ax_g),
-            ay_g: self.filter(Cfc::Cfc1000, &grid, &self.ay_g),
+            ax_g,
+            ay_g,
             times: grid,
         }
     }
@@ -365,12 +373,23 @@ impl InjuryAccumulator {
         let Some(grid) = self.grid() else {
             return FilteredBody::default();
         };
+        let [chest_ax_g, chest_ay_g] =
+            self.filter(Cfc::Cfc180, &grid, [&self.chest_ax_g, &self.chest_ay_g]);
+        let [neck_axial_n, neck_shear_n, neck_moment_n_m] = self.filter(
+            Cfc::Cfc600,
+            &grid,
+            [
+                &self.neck_axial_n,
+                &self.neck_shear_n,
+                &self.neck_moment_n_m,
+            ],
+        );
         FilteredBody {
-            chest_ax_g: self.filter(Cfc::Cfc180, &grid, &self.chest_ax_g),
-            chest_ay_g: self.filter(Cfc::Cfc180, &grid, &self.chest_ay_g),
-            neck_axial_n: self.filter(Cfc::Cfc600, &grid, &self.neck_axial_n),
-            neck_shear_n: self.filter(Cfc::Cfc600, &grid, &self.neck_shear_n),
-            neck_moment_n_m: self.filter(Cfc::Cfc600, &grid, &self.neck_moment_n_m),
+            chest_ax_g,
+            chest_ay_g,
+            neck_axial_n,
+            neck_shear_n,
+            neck_moment_n_m,
             times: grid,
         }
     }
