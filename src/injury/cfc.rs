@@ -113,6 +113,8 @@ impl Coefficients {
         // forward, each pass started at rest at its first value
         let mut out: [Vec<f64>; N] = std::array::from_fn(|_| Vec::with_capacity(n));
         let mut states: [[f64; 4]; N] = std::array::from_fn(|c| [xs[c][0]; 4]);
+        // (indexed: the channels advance in lockstep, sample i of each)
+        #[allow(clippy::needless_range_loop)]
         for i in 0..n {
             for c in 0..N {
                 let y0 = step(&mut states[c], xs[c][i]);
