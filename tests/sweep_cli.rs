@@ -178,6 +178,29 @@ steps = 3
     }
 }
 
+/// A one-parameter grid's line is marked at each run up to 200 runs
+/// (`report::sweep::MAX_MARKED`), and drawn without markers beyond, where
+/// they would merge into a band.
+#[test]
+fn a_one_parameter_grids_line_is_marked_up_to_200_runs() {
+    for (steps, marked) in [(200, true), (201, false)] {
+        let text = format!(
+            "name = \"line\"\nbase = \"base.toml\"\n[[parameter]]\nkey = \"vehicle.speed_m_per_s\"\nfrom = 13.0\nto = 17.0\nsteps = {steps}\n"
+        );
+        let base = repo("scenarios/paper.toml").replace("t_end_s = 0.1", "t_end_s = 0.01");
+        let dir = setup(&base, &text);
+        assert_exit(&sweep(dir.path(), "out", &[]), 0);
+        let svg = String::from_utf8(bytes(
+            dir.path()
+                .join("out/line/figures/max_x1_m_vs_vehicle.speed_m_per_s.svg"),
+        ))
+        .unwrap();
+        let circles = svg.matches("<circle").count();
+        assert_eq!(circles, if marked { steps } else { 0 }, "{steps} runs");
+        assert!(svg.contains("<polyline"), "the line itself, {steps} runs");
+    }
+}
+
 #[test]
 fn regress_runs_csv_is_the_same_bytes_for_one_and_two_jobs() {
     let dir = setup(&impact_base(), LHS_SWEEP);

@@ -15,8 +15,9 @@
 //! Memory stays flat in the number of runs: the correlations and plots use
 //! every ok run up to [`MAX_SAMPLE`] runs, and beyond that a pseudo-random
 //! subset of about that many chosen by run index (the same in any shard
-//! layout); scatter plots show at most about [`MAX_SCATTER`] points; heat
-//! maps accumulate every run, by cell.
+//! layout); scatter plots show at most about [`MAX_SCATTER`] points (a
+//! one-parameter grid's line every sampled run, marked up to [`MAX_MARKED`]
+//! points); heat maps accumulate every run, by cell.
 
 use crate::io::{OutputError, write_atomic};
 use crate::report::model::{self, Block, Cell, CellStatus, Document, DocumentKind, Section, Table};
@@ -33,6 +34,10 @@ use std::path::Path;
 pub const MAX_SAMPLE: u64 = 20_000;
 /// Points of a scatter plot, at most (about).
 pub const MAX_SCATTER: u64 = 1_500;
+/// A line through more points than this is drawn without a marker at each:
+/// beyond, markers 6 px wide on a 490 px axis merge into a band wider than
+/// the line (and cost a figure most of its drawing time).
+pub const MAX_MARKED: usize = 200;
 /// A grid parameter with more values than this gets no heat map.
 pub const MAX_HEAT_VALUES: usize = 100;
 /// Failed runs listed in the report.
@@ -840,12 +845,14 @@ fn xy_figure(
             ))
             .map_err(e)?;
         }
-        c.draw_series(
-            points
-                .iter()
-                .map(|&p| Circle::new(p, if line { 3 } else { 2 }, BLUE.mix(0.6).filled())),
-        )
-        .map_err(e)?;
+        if !line || points.len() <= MAX_MARKED {
+            c.draw_series(
+                points
+                    .iter()
+                    .map(|&p| Circle::new(p, if line { 3 } else { 2 }, BLUE.mix(0.6).filled())),
+            )
+            .map_err(e)?;
+        }
         root.present().map_err(e)?;
     }
     Ok(text)
