@@ -377,7 +377,10 @@ pub fn write(folder: &Path, summary: &SweepSummary) -> Result<(), SweepError> {
     };
     let mut svgs: Vec<(String, String)> = {
         use rayon::prelude::*;
-        drawn.par_iter().map(draw).collect::<Result<_, _>>()?
+        // every figure drawn, then the first failure in the report's order
+        // (the same message whatever the threads' timing)
+        let drawn: Vec<_> = drawn.par_iter().map(draw).collect();
+        drawn.into_iter().collect::<Result<_, _>>()?
     };
     // one file per figure, whatever the keys: `panel.a b.dx_m` and
     // `panel.a_b.dx_m` must not share one (stems as the channels' are)
