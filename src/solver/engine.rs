@@ -596,6 +596,12 @@ fn explicit_step_limit(
     spring.min(friction)
 }
 
+/// Without a law, the gap's lower bound above which a step's end is not
+/// given to parry \[m\]: any positive bound would do (it proves the gap
+/// positive); a millimetre leaves the round-off of parry's distance far
+/// behind.
+const GAP_SKIP_FLOOR_M: f64 = 1e-3;
+
 /// The most substeps the engine splits one step into for the contact
 /// (a power of two): below dt/4096 the law is not a stiffness a step can
 /// follow, and the run stops naming the law, not a step.
@@ -722,9 +728,17 @@ struct EngineRun<'m> {
     /// The scenario's step (the coarse run's): the contact's substeps are
     /// counted against it, so the runs at dt and dt/2 split alike.
     dt_ref_s: f64,
-    /// Without a law: the head's gap at the latest step, while watching for
-    /// the first contact.
+    /// Without a law, while watching for the first contact: the head's gap
+    /// last computed (by parry), the angles (θ2, θ3) it was computed at,
+    /// and whether that was the latest step's state (see
+    /// [`watch_first_contact`](Self::watch_first_contact)).
     gap: Option<Gap>,
+    gap_at: [f64; 2],
+    gap_is_latest: bool,
+    /// [`GAP_SKIP_FLOOR_M`]; infinite in tests, to check without the bound.
+    gap_skip_floor_m: f64,
+    /// The gaps asked of parry while watching.
+    gap_queries: u64,
     /// Under a law: the head's gap to every panel at the latest step.
     gaps: Vec<Gap>,
     contact: Option<ContactEvent>,
@@ -824,6 +838,10 @@ impl<'m> EngineRun<'m> {
             modes,
             features,
             gap,
+            gap_at: [state.theta2_rad, state.theta3_rad],
+            gap_is_latest: true,
+            gap_skip_floor_m: GAP_SKIP_FLOOR_M,
+            gap_queries: 0,
             gaps,
             occupant,
             schedule: Schedule::new(
@@ -1228,12 +1246,39 @@ impl<'m> EngineRun<'m> {
 
     /// Without a law: checks the head's gap after a step and locates the
     /// first contact inside the step on the gap's cubic.
+    ///
+    /// While the head is far from every panel parry is not asked: the head
+    /// centre moves at most l2·|Δθ2| + |d|·|Δθ3| from where the gap was last
+    /// computed (a chord is no longer than its arc; the centre is relative
+    /// to body 1, which carries the panels), and a signed distance moves no
+    /// more than the point, so that gap less the travel bounds the gap
+    /// after the step from below. Above [`GAP_SKIP_FLOOR_M`] the gap after
+    /// the step is positive and the step holds no crossing, as the check
+    /// would have found; below, both ends are computed (the step's start
+    /// again when it was skipped, the same state, the same bits), so every
+    /// contact time is the one found without the bound.
     fn watch_first_contact(&mut self, before: (f64, State), after: (f64, State)) {
-        let (Some(geometry), Some(g0)) = (&self.model.contact, self.gap) else {
+        let (Some(geometry), Some(last)) = (&self.model.contact, self.gap) else {
             return;
         };
+        let s = &after.1;
+        let travel = self.model.torso.length_m * (s.theta2_rad - self.gap_at[0]).abs()
+            + self.model.head_center_from_neck_m().abs() * (s.theta3_rad - self.gap_at[1]).abs();
+        if last.distance_m - travel > self.gap_skip_floor_m {
+            self.gap_is_latest = false;
+            return;
+        }
+        let g0 = if self.gap_is_latest {
+            last
+        } else {
+            self.gap_queries += 1;
+            parry_head_gap(self.model, geometry, &before.1)
+        };
+        self.gap_queries += 1;
         let g1 = parry_head_gap(self.model, geometry, &after.1);
         self.gap = Some(g1);
+        self.gap_at = [s.theta2_rad, s.theta3_rad];
+        self.gap_is_latest = true;
         if !(g0.distance_m > 0.0 && g1.distance_m <= 0.0) {
             return;
         }
@@ -1509,6 +1554,17 @@ impl<'m> EngineSolver<'m> {
             parted: None,
             substeps: settings.substeps,
         }
+    }
+
+    /// The same solver with parry asked at every step's end (the bound of
+    /// [`EngineRun::watch_first_contact`] off).
+    #[cfg(test)]
+    fn without_gap_skip(mut self) -> Self {
+        self.run.gap_skip_floor_m = f64::INFINITY;
+        if let Some(half) = &mut self.half {
+            half.gap_skip_floor_m = f64::INFINITY;
+        }
+        self
     }
 
     /// With `richardson`: the largest difference of the runs at dt and
@@ -1808,6 +1864,95 @@ impl Solver for EngineSolver<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The paper's model with its panel moved by `dx` along x.
+    fn model_with_panel_at(dx: f64) -> Model {
+        let mut model = Model::from_scenario(&crate::Scenario::built_in());
+        let geometry = model.contact.as_mut().expect("the paper has a panel");
+        let points: Vec<[f64; 2]> = geometry.panels[0]
+            .points()
+            .iter()
+            .map(|p| [p[0] + dx, p[1]])
+            .collect();
+        geometry.panels[0] = crate::model::contact::Panel::new("moved", &points).unwrap();
+        model
+    }
+
+    /// The engine at the paper's defaults to 0.1 s: its first contact and
+    /// its samples.
+    fn engine_run(solver: EngineSolver<'_>) -> (Option<ContactEvent>, Vec<Sample>, u64) {
+        let mut solver = solver;
+        let grid = crate::Scenario::built_in().simulation.grid();
+        let samples: Vec<Sample> = grid
+            .times()
+            .map(|t| solver.advance_to(t).unwrap().unwrap())
+            .collect();
+        let queries = solver.run.gap_queries + solver.half.as_ref().map_or(0, |h| h.gap_queries);
+        (solver.contact().cloned(), samples, queries)
+    }
+
+    /// Without a law the engine asks parry for the gap only where its bound
+    /// cannot prove the head clear: the first contact, and every sample,
+    /// are those of a run that asks at every step's end, to the bit, with
+    /// the panel far, hit, and placed so the least gap at the outputs is
+    /// ±1e-6 and ±1e-9 m (a graze).
+    #[test]
+    fn val_the_engines_gap_bound_changes_no_contact() {
+        let scenario = crate::Scenario::built_in();
+        let far = model_with_panel_at(10.0);
+        let (none, samples, _) = engine_run(EngineSolver::new(
+            &far,
+            &scenario.engine,
+            scenario.simulation.grid(),
+            false,
+        ));
+        assert!(none.is_none());
+        // without a law the motion does not depend on the panel
+        let least = |model: &Model| {
+            let geometry = model.contact.as_ref().unwrap();
+            samples
+                .iter()
+                .map(|s| {
+                    geometry
+                        .nearest(model.head_center_rel_m(&s.state))
+                        .distance_m
+                })
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut placements = vec![0.0, 10.0];
+        for offset in [-1e-6, -1e-9, 1e-9, 1e-6] {
+            let (mut lo, mut hi) = (0.0, 1.0);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if least(&model_with_panel_at(mid)) < offset {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            placements.push(hi);
+        }
+        for dx in placements {
+            let model = model_with_panel_at(dx);
+            let solver =
+                || EngineSolver::new(&model, &scenario.engine, scenario.simulation.grid(), false);
+            let (with, with_samples, asked) = engine_run(solver());
+            let (without, without_samples, every) = engine_run(solver().without_gap_skip());
+            assert_eq!(with, without, "the first contact, panel moved by {dx} m");
+            assert!(
+                with_samples == without_samples,
+                "the samples, panel moved by {dx} m"
+            );
+            // the bound did skip: parry was asked at fewer step ends
+            assert!(
+                asked < every,
+                "{asked} of {every} gaps asked, panel moved by {dx} m"
+            );
+            if dx == 0.0 {
+                assert!(with.is_some(), "the paper's panel is hit");
+            }
+        }
+    }
 
     #[test]
     fn joint_coordinates_convert_both_ways() {
