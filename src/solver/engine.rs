@@ -729,9 +729,9 @@ struct EngineRun<'m> {
     /// counted against it, so the runs at dt and dt/2 split alike.
     dt_ref_s: f64,
     /// Without a law, while watching for the first contact: the head's gap
-    /// last computed (by parry), the angles (θ2, θ3) it was computed at,
-    /// and whether that was the latest step's state (see
-    /// [`watch_first_contact`](Self::watch_first_contact)).
+    /// last computed (by parry). With it or `gaps`, the angles (θ2, θ3)
+    /// they were computed at, and whether that was the latest step's state
+    /// (see [`watch_first_contact`](Self::watch_first_contact)).
     gap: Option<Gap>,
     gap_at: [f64; 2],
     gap_is_latest: bool,
@@ -739,7 +739,8 @@ struct EngineRun<'m> {
     gap_skip_floor_m: f64,
     /// The gaps asked of parry while watching.
     gap_queries: u64,
-    /// Under a law: the head's gap to every panel at the latest step.
+    /// Under a law: the head's gap to every panel at the latest step where
+    /// parry was asked (at every step while a panel touches).
     gaps: Vec<Gap>,
     contact: Option<ContactEvent>,
     /// Under a law, per panel: the law's mode, switched at its events, where
@@ -1066,10 +1067,32 @@ impl<'m> EngineRun<'m> {
     ) -> Result<((f64, State), u32), SolveError> {
         let piece = self.piece;
         let geometry = self.model.contact.as_ref().expect("a law has panels");
-        let g0s = std::mem::take(&mut self.gaps);
+        // While every panel is free, a free panel switches only where its
+        // gap is ≤ 0 at a step's end: where the bound proves every gap
+        // positive after the step (see `watch_first_contact`), parry is not
+        // asked and nothing switches, as asking would have found.
+        if self.modes.iter().all(|m| *m == Mode::Free) {
+            let travel = self.head_travel_m(&after.1);
+            let least = self
+                .gaps
+                .iter()
+                .map(|g| g.distance_m)
+                .fold(f64::INFINITY, f64::min);
+            if least - travel > self.gap_skip_floor_m {
+                self.gap_is_latest = false;
+                return Ok((after, piece));
+            }
+        }
+        let g0s = if self.gap_is_latest {
+            std::mem::take(&mut self.gaps)
+        } else {
+            self.gap_queries += 1;
+            geometry.parry_gaps(self.model.head_center_rel_m(&before.1))
+        };
+        self.gap_queries += 1;
         let g1s = geometry.parry_gaps(self.model.head_center_rel_m(&after.1));
         let Some((t_c, next)) = self.switches_in(before, &g0s, after, &g1s) else {
-            self.gaps = g1s;
+            self.set_gaps(g1s, &after.1);
             return Ok((after, piece));
         };
         let h = after.0 - before.0;
@@ -1080,12 +1103,13 @@ impl<'m> EngineRun<'m> {
             self.switch(before.0, &next, &before.1, &g0s);
             let forces = self.contact_forces(&before.1, &g0s);
             let after = self.take_step(before, h, after.0, forces)?;
-            self.gaps = geometry.parry_gaps(self.model.head_center_rel_m(&after.1));
+            let gaps = geometry.parry_gaps(self.model.head_center_rel_m(&after.1));
+            self.set_gaps(gaps, &after.1);
             return Ok((after, self.piece));
         }
         if after.0 - t_c <= min_step {
             self.switch(after.0, &next, &after.1, &g1s);
-            self.gaps = g1s;
+            self.set_gaps(g1s, &after.1);
             return Ok((after, piece));
         }
         self.occupant.restore(&before.1);
@@ -1094,8 +1118,23 @@ impl<'m> EngineRun<'m> {
         self.schedule.restart(k, t_c);
         let gaps = geometry.parry_gaps(self.model.head_center_rel_m(&landed.1));
         self.switch(t_c, &next, &landed.1, &gaps);
-        self.gaps = gaps;
+        self.set_gaps(gaps, &landed.1);
         Ok((landed, piece))
+    }
+
+    /// Under a law: `gaps`, every panel's at the window's latest state `s`.
+    fn set_gaps(&mut self, gaps: Vec<Gap>, s: &State) {
+        self.gaps = gaps;
+        self.gap_at = [s.theta2_rad, s.theta3_rad];
+        self.gap_is_latest = true;
+    }
+
+    /// The head centre's largest travel from the angles the gaps were last
+    /// computed at to state `s`: l2·|Δθ2| + |d|·|Δθ3| (relative to body 1,
+    /// which carries the panels; a chord is no longer than its arc).
+    fn head_travel_m(&self, s: &State) -> f64 {
+        self.model.torso.length_m * (s.theta2_rad - self.gap_at[0]).abs()
+            + self.model.head_center_from_neck_m().abs() * (s.theta3_rad - self.gap_at[1]).abs()
     }
 
     /// Where the feature of panel `panel` nearest the head's centre changes
@@ -1262,8 +1301,7 @@ impl<'m> EngineRun<'m> {
             return;
         };
         let s = &after.1;
-        let travel = self.model.torso.length_m * (s.theta2_rad - self.gap_at[0]).abs()
-            + self.model.head_center_from_neck_m().abs() * (s.theta3_rad - self.gap_at[1]).abs();
+        let travel = self.head_travel_m(s);
         if last.distance_m - travel > self.gap_skip_floor_m {
             self.gap_is_latest = false;
             return;
@@ -1951,6 +1989,54 @@ mod tests {
             if dx == 0.0 {
                 assert!(with.is_some(), "the paper's panel is hit");
             }
+        }
+    }
+
+    /// Under the `[contact]` law the same bound skips parry while every
+    /// panel is free: the contact, its intervals and every sample (through
+    /// the impact, its release and after) are those of a run that asks at
+    /// every step's end, to the bit, with `paper_impact`'s panel where it
+    /// is, moved 5 mm either way, and out of reach.
+    #[test]
+    fn val_the_engines_gap_bound_changes_no_impact() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml");
+        let scenario = crate::Scenario::load(&path).unwrap();
+        for dx in [0.0, 0.005, -0.005, 10.0] {
+            let mut model = Model::from_scenario(&scenario);
+            let geometry = model.contact.as_mut().expect("a panel");
+            let points: Vec<[f64; 2]> = geometry.panels[0]
+                .points()
+                .iter()
+                .map(|p| [p[0] + dx, p[1]])
+                .collect();
+            geometry.panels[0] = crate::model::contact::Panel::new("moved", &points).unwrap();
+            let grid = scenario
+                .simulation
+                .grid()
+                .refined(scenario.simulation.samples_per_output(true));
+            let run = |solver: EngineSolver<'_>| {
+                let mut solver = solver;
+                let samples: Vec<Sample> = grid
+                    .times()
+                    .map(|t| solver.advance_to(t).unwrap().unwrap())
+                    .collect();
+                let queries =
+                    solver.run.gap_queries + solver.half.as_ref().map_or(0, |h| h.gap_queries);
+                let contact = solver.contact().cloned();
+                (contact, solver.contact_intervals(), samples, queries)
+            };
+            let solver = || EngineSolver::new(&model, &scenario.engine, grid, false);
+            let (c1, i1, s1, asked) = run(solver());
+            let (c2, i2, s2, every) = run(solver().without_gap_skip());
+            assert_eq!(c1, c2, "the contact, panel moved by {dx} m");
+            assert_eq!(i1, i2, "the contact intervals, panel moved by {dx} m");
+            assert!(s1 == s2, "the samples, panel moved by {dx} m");
+            assert!(
+                asked < every,
+                "{asked} of {every} asked, panel moved by {dx} m"
+            );
+            assert_eq!(c1.is_some(), dx < 1.0, "panel moved by {dx} m");
         }
     }
 
