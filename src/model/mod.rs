@@ -454,6 +454,20 @@ pub(crate) struct HeadKinematics {
 }
 
 impl Model {
+    /// The model with its first panel moved by `dx` along x (tests that
+    /// place a panel near the head's path).
+    #[cfg(test)]
+    pub(crate) fn with_first_panel_moved(mut self, dx: f64) -> Model {
+        let geometry = self.contact.as_mut().expect("a model with a panel");
+        let points: Vec<[f64; 2]> = geometry.panels[0]
+            .points()
+            .iter()
+            .map(|p| [p[0] + dx, p[1]])
+            .collect();
+        geometry.panels[0] = contact::Panel::new("moved", &points).expect("a moved panel");
+        self
+    }
+
     /// The head's kinematics at `s`, whose sines and cosines are `trig`.
     pub(crate) fn head_kinematics(&self, s: &State, trig: &Trig) -> HeadKinematics {
         let (l2, d) = (self.torso.length_m, self.head_center_from_neck_m());

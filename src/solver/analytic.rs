@@ -808,7 +808,6 @@ impl<I: Integrator<N>> Solver for AnalyticSolver<'_, I> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::contact::Panel;
 
     /// The paper's occupant at `speed` with its panel moved by `dx` along
     /// x, without a law (the head passes through: the trajectory does not
@@ -816,14 +815,7 @@ mod tests {
     fn model_with_panel_at(speed: f64, dx: f64) -> Model {
         let mut model = Model::from_scenario(&crate::scenario::Scenario::built_in());
         model.initial.v1_m_per_s = speed;
-        let geometry = model.contact.as_mut().expect("the paper has a panel");
-        let points: Vec<[f64; 2]> = geometry.panels[0]
-            .points()
-            .iter()
-            .map(|p| [p[0] + dx, p[1]])
-            .collect();
-        geometry.panels[0] = Panel::new("moved", &points).unwrap();
-        model
+        model.with_first_panel_moved(dx)
     }
 
     /// Runs to 0.1 s at the paper's 1e-4 s outputs: the contact found and

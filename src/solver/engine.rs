@@ -1905,15 +1905,7 @@ mod tests {
 
     /// The paper's model with its panel moved by `dx` along x.
     fn model_with_panel_at(dx: f64) -> Model {
-        let mut model = Model::from_scenario(&crate::Scenario::built_in());
-        let geometry = model.contact.as_mut().expect("the paper has a panel");
-        let points: Vec<[f64; 2]> = geometry.panels[0]
-            .points()
-            .iter()
-            .map(|p| [p[0] + dx, p[1]])
-            .collect();
-        geometry.panels[0] = crate::model::contact::Panel::new("moved", &points).unwrap();
-        model
+        Model::from_scenario(&crate::Scenario::built_in()).with_first_panel_moved(dx)
     }
 
     /// The engine at the paper's defaults to 0.1 s: its first contact and
@@ -2003,14 +1995,7 @@ mod tests {
             std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper_impact.toml");
         let scenario = crate::Scenario::load(&path).unwrap();
         for dx in [0.0, 0.005, -0.005, 10.0] {
-            let mut model = Model::from_scenario(&scenario);
-            let geometry = model.contact.as_mut().expect("a panel");
-            let points: Vec<[f64; 2]> = geometry.panels[0]
-                .points()
-                .iter()
-                .map(|p| [p[0] + dx, p[1]])
-                .collect();
-            geometry.panels[0] = crate::model::contact::Panel::new("moved", &points).unwrap();
+            let model = Model::from_scenario(&scenario).with_first_panel_moved(dx);
             let grid = scenario
                 .simulation
                 .grid()
