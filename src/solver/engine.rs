@@ -596,9 +596,9 @@ fn explicit_step_limit(
     spring.min(friction)
 }
 
-/// Without a law, the gap's lower bound above which a step's end is not
-/// given to parry \[m\]: any positive bound would do (it proves the gap
-/// positive); a millimetre leaves the round-off of parry's distance far
+/// While no panel touches, the gap's lower bound above which a step's end
+/// is not given to parry \[m\]: any positive bound would do (it proves the
+/// gap positive); a millimetre leaves the round-off of parry's distance far
 /// behind.
 const GAP_SKIP_FLOOR_M: f64 = 1e-3;
 
@@ -737,7 +737,8 @@ struct EngineRun<'m> {
     gap_is_latest: bool,
     /// [`GAP_SKIP_FLOOR_M`]; infinite in tests, to check without the bound.
     gap_skip_floor_m: f64,
-    /// The gaps asked of parry while watching.
+    /// The times parry was asked for the gaps (without a law while
+    /// watching, under one at every step end not skipped).
     gap_queries: u64,
     /// Under a law: the head's gap to every panel at the latest step where
     /// parry was asked (at every step while a panel touches).
