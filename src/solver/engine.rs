@@ -1073,14 +1073,12 @@ impl<'m> EngineRun<'m> {
         // positive after the step (see `watch_first_contact`), parry is not
         // asked and nothing switches, as asking would have found.
         if self.modes.iter().all(|m| *m == Mode::Free) {
-            let travel = self.head_travel_m(&after.1);
             let least = self
                 .gaps
                 .iter()
                 .map(|g| g.distance_m)
                 .fold(f64::INFINITY, f64::min);
-            if least - travel > self.gap_skip_floor_m {
-                self.gap_is_latest = false;
+            if self.skips_gap_check(least, &after.1) {
                 return Ok((after, piece));
             }
         }
@@ -1130,12 +1128,20 @@ impl<'m> EngineRun<'m> {
         self.gap_is_latest = true;
     }
 
-    /// The head centre's largest travel from the angles the gaps were last
-    /// computed at to state `s`: l2·|Δθ2| + |d|·|Δθ3| (relative to body 1,
-    /// which carries the panels; a chord is no longer than its arc).
-    fn head_travel_m(&self, s: &State) -> f64 {
-        self.model.torso.length_m * (s.theta2_rad - self.gap_at[0]).abs()
-            + self.model.head_center_from_neck_m().abs() * (s.theta3_rad - self.gap_at[1]).abs()
+    /// Whether the gap after a step to state `s` is proven positive, so
+    /// parry need not be asked: `least_m`, the least gap last computed, less
+    /// the head centre's largest travel since, l2·|Δθ2| + |d|·|Δθ3|
+    /// (relative to body 1, which carries the panels; a chord is no longer
+    /// than its arc), above [`GAP_SKIP_FLOOR_M`]. When it is, the gaps kept
+    /// are no longer the latest state's.
+    fn skips_gap_check(&mut self, least_m: f64, s: &State) -> bool {
+        let travel = self.model.torso.length_m * (s.theta2_rad - self.gap_at[0]).abs()
+            + self.model.head_center_from_neck_m().abs() * (s.theta3_rad - self.gap_at[1]).abs();
+        let skip = least_m - travel > self.gap_skip_floor_m;
+        if skip {
+            self.gap_is_latest = false;
+        }
+        skip
     }
 
     /// Where the feature of panel `panel` nearest the head's centre changes
@@ -1302,9 +1308,7 @@ impl<'m> EngineRun<'m> {
             return;
         };
         let s = &after.1;
-        let travel = self.head_travel_m(s);
-        if last.distance_m - travel > self.gap_skip_floor_m {
-            self.gap_is_latest = false;
+        if self.skips_gap_check(last.distance_m, s) {
             return;
         }
         let g0 = if self.gap_is_latest {
