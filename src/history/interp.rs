@@ -122,7 +122,59 @@ pub fn parabolic_peak(t: [f64; 3], y: [f64; 3]) -> (f64, f64) {
 
 /// Linear interpolation of (times, values) onto `grid` (both increasing);
 /// grid points outside the data take the end values.
+///
+/// When `grid` is the data's own times (strictly increasing), as the
+/// injury figures' 10 kHz grid is for a run written at 10 kHz, no point is
+/// searched for: each is the general path's own arithmetic at its sample,
+/// `v[j − 1] + 1·(v[j] − v[j − 1])` (s = (t − t0)/(t1 − t0) is exactly 1
+/// there), so the result is the same to the bit at about a tenth of the
+/// cost.
 pub fn resample(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
+    let [out] = resample_all(times, [values], grid);
+    out
+}
+
+/// [`resample`] of several channels on the same times, whether `grid` is
+/// the data's own times judged once for all of them.
+pub fn resample_all<const N: usize>(
+    times: &[f64],
+    channels: [&[f64]; N],
+    grid: &[f64],
+) -> [Vec<f64>; N] {
+    if is_own_grid(times, grid) {
+        channels.map(|values| {
+            let v = &values[..grid.len()];
+            let mut out = Vec::with_capacity(v.len());
+            out.push(v[0]);
+            let inner = v.len() - 1;
+            out.extend(
+                v[..inner - 1]
+                    .iter()
+                    .zip(&v[1..inner])
+                    .map(|(a, b)| a + (b - a)),
+            );
+            out.push(v[inner]);
+            out
+        })
+    } else {
+        channels.map(|values| resample_searching(times, values, grid))
+    }
+}
+
+/// Whether `grid` is `times` itself, at least three strictly increasing
+/// times a finite step apart (so the general path's segment for each inner
+/// point is the one ending on it, and its s is (t1 − t0)/(t1 − t0) = 1).
+fn is_own_grid(times: &[f64], grid: &[f64]) -> bool {
+    times.len() >= 3
+        && times == grid
+        && times
+            .windows(2)
+            .all(|w| w[0] < w[1] && (w[1] - w[0]).is_finite())
+}
+
+/// [`resample`]'s general path: each grid point's segment found by a
+/// forward search.
+fn resample_searching(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
     let mut k = 0;
     grid.iter()
         .map(|&t| {
@@ -145,6 +197,58 @@ pub fn resample(times: &[f64], values: &[f64], grid: &[f64]) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The fast path on a grid that is the data's own times gives the
+    /// general path's bits: on values where a + (b − a) is not b (large
+    /// and small magnitudes side by side), on NaN and infinities, and on
+    /// times that are not a whole rate.
+    #[test]
+    fn val_resampling_onto_the_own_times_is_the_searchs_bit_for_bit() {
+        let times: Vec<f64> = (0..=1000).map(|k| k as f64 / 1e4).collect();
+        let mut values: Vec<f64> = (0..=1000)
+            .map(|k| {
+                let x = k as f64;
+                (x * 0.37).sin() * 10f64.powi((k % 40) - 20) + if k % 7 == 0 { 1e16 } else { 0.0 }
+            })
+            .collect();
+        values[500] = f64::NAN;
+        values[600] = f64::INFINITY;
+        values[601] = -0.0;
+        let fast = resample(&times, &values, &times);
+        let slow = resample_searching(&times, &values, &times);
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&fast), bits(&slow));
+        // a + (b − a) differs from b somewhere here, so the check above
+        // would see a fast path that returned the samples themselves
+        assert!(
+            fast.iter()
+                .zip(&values)
+                .any(|(f, v)| f.to_bits() != v.to_bits()),
+            "the values do not exercise the rounding"
+        );
+        // an uneven grid of its own times takes the fast path too
+        let uneven = [0.0, 0.1, 0.25, 0.7, 1.3];
+        let v = [1.0, 1e17, 3.0, -2.5e-300, 7.0];
+        assert!(is_own_grid(&uneven, &uneven));
+        assert_eq!(
+            bits(&resample(&uneven, &v, &uneven)),
+            bits(&resample_searching(&uneven, &v, &uneven))
+        );
+        // repeated or decreasing times, other grids and short ones search
+        assert!(!is_own_grid(&[0.0, 0.1, 0.1, 0.2], &[0.0, 0.1, 0.1, 0.2]));
+        assert!(!is_own_grid(&[0.0, 0.2, 0.1], &[0.0, 0.2, 0.1]));
+        assert!(!is_own_grid(&times, &times[1..]));
+        assert!(!is_own_grid(&[0.0, 1.0], &[0.0, 1.0]));
+        assert!(!is_own_grid(&[0.0, f64::NAN, 1.0], &[0.0, f64::NAN, 1.0]));
+        // a step that overflows (s would be ∞/∞ there) searches too
+        let wide = [-1.5e308, 1e308, 1.5e308, f64::MAX];
+        assert!(!is_own_grid(&wide, &wide));
+        let w = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(
+            bits(&resample(&wide, &w, &wide)),
+            bits(&resample_searching(&wide, &w, &wide))
+        );
+    }
 
     #[test]
     fn resampling_is_linear_and_holds_the_ends() {

@@ -14,7 +14,7 @@ mod unit;
 pub use channel::{Channel, TIME_COLUMN};
 pub use figures::{FigureAccumulator, KeyFigures};
 pub use grid::{OutputGrid, grid_10khz};
-pub use interp::resample;
+pub use interp::{resample, resample_all};
 pub use sample::Sample;
 pub use state::{Accelerations, State};
 pub use unit::{G, Unit};

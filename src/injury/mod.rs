@@ -4,7 +4,7 @@ pub mod body;
 pub mod cfc;
 pub mod hic;
 
-use crate::history::{Sample, grid_10khz, resample};
+use crate::history::{Sample, grid_10khz, resample_all};
 use cfc::Cfc;
 use hic::{G, HeadFigures};
 use serde::Serialize;
@@ -346,7 +346,7 @@ impl InjuryAccumulator {
         grid: &[f64],
         channels: [&[f64]; N],
     ) -> [Vec<f64>; N] {
-        let resampled = channels.map(|c| resample(&self.times, c, grid));
+        let resampled = resample_all(&self.times, channels, grid);
         cfc::Coefficients::new(cfc, 1e-4).filter_many(resampled.each_ref().map(Vec::as_slice))
     }
 
