@@ -137,9 +137,14 @@ impl Sample {
             self.head_excursion_x_m,
         ];
         // each axis below 1e300: the resultants cannot overflow, nor the
-        // neck force's projections (|sin|, |cos| ≤ 1)
-        let small = [ax, ay, cx, cy, fx, fy].iter().all(|v| v.abs() < 1e300);
-        if stored.iter().all(|v| v.is_finite()) && small {
+        // neck force's projections (|sin|, |cos| ≤ 1). Both by `&`, not
+        // `&&`: every value is judged without a branch (a NaN is neither
+        // finite nor below 1e300).
+        let small = [ax, ay, cx, cy, fx, fy]
+            .iter()
+            .fold(true, |ok, v| ok & (v.abs() < 1e300));
+        let finite = stored.iter().fold(true, |ok, v| ok & v.is_finite());
+        if finite & small {
             return None;
         }
         Channel::ALL
