@@ -190,7 +190,11 @@ def main():
             }
             print("params " + json.dumps(params), flush=True)
         elif words[0] == "history":
-            lines = [f"{t!r} {a!r} {b!r}" for t, a, b in zip(sol.t, sol.y[1], sol.y[2])]
+            # as Python floats: numpy 2's repr of its own is `np.float64(…)`
+            lines = [
+                f"{float(t)!r} {float(a)!r} {float(b)!r}"
+                for t, a, b in zip(sol.t, sol.y[1], sol.y[2])
+            ]
             print(f"history {len(lines)}\n" + "\n".join(lines), flush=True)
         elif words[0] == "time":
             if batch is None:
