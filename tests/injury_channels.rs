@@ -15,7 +15,7 @@
 use crate::common;
 
 use common::{analytic_samples, engine_samples, paper_with, peak};
-use occupant::history::{Channel, Sample, State};
+use occupant::history::{Channel, Sample, State, neck_axial_shear_n};
 use occupant::injury::InjuryAccumulator;
 use occupant::scenario::Scenario;
 use std::path::Path;
@@ -141,6 +141,40 @@ fn val_chest_and_neck_from_the_second_difference_of_the_positions() {
     }
 }
 
+/// The neck's axial and shear force a sample carries (computed once with
+/// it, from the sine and cosine of θ3 its solver already had) are the
+/// projection of its neck force on body 3 at its own θ3, by a fresh
+/// `sin_cos`, to the bit: in both solvers, through the impact (the engine's
+/// samples are Richardson's extrapolations), and under a pulse (the
+/// analytic solver's x1 is the pulse's, θ3 its own).
+#[test]
+fn val_the_neck_projection_is_the_samples_own_theta3s() {
+    let impact = Scenario::load(&repo("scenarios/paper_impact.toml")).unwrap();
+    let pulse = Scenario::load(&repo("scenarios/sled_half_sine.toml")).unwrap();
+    let mut checked = 0;
+    for (name, h) in [
+        ("analytic paper", analytic_samples(&Scenario::built_in())),
+        ("analytic impact", analytic_samples(&impact)),
+        ("analytic pulse", analytic_samples(&pulse)),
+        ("engine paper", engine_samples(&Scenario::built_in())),
+    ] {
+        for x in &h {
+            let (sin3, cos3) = x.state.theta3_rad.sin_cos();
+            let [fx, fy] = x.neck_force_n;
+            let want = [-(fx * sin3 + fy * cos3), fx * cos3 - fy * sin3];
+            let got = [x.value(Channel::NeckAxial), x.value(Channel::NeckShear)];
+            assert_eq!(
+                got.map(f64::to_bits),
+                want.map(f64::to_bits),
+                "{name} at {} s: {got:?} vs {want:?}",
+                x.t_s
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked > 3000, "only {checked} samples");
+}
+
 #[test]
 fn val_at_rest_the_neck_carries_the_heads_weight() {
     let mut s = Scenario::built_in();
@@ -174,6 +208,7 @@ fn sample(t: f64, chest_ax_g: f64, axial_n: f64, moment_n_m: f64, excursion_m: f
         chest_accel_m_per_s2: [chest_ax_g * G, 0.0],
         // upright head: axial = −F_y (tension pulls the head down)
         neck_force_n: [0.0, -axial_n],
+        neck_axial_shear_n: neck_axial_shear_n([0.0, -axial_n], 0.0, 1.0),
         neck_moment_n_m: moment_n_m,
         head_excursion_x_m: excursion_m,
         ..Sample::default()

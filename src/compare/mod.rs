@@ -342,6 +342,7 @@ mod tests {
             contact_force_n: 0.0,
             chest_accel_m_per_s2: [0.0; 2],
             neck_force_n: [0.0; 2],
+            neck_axial_shear_n: [0.0; 2],
             neck_moment_n_m: 0.0,
             head_excursion_x_m: 0.0,
             pulse_work_j: 0.0,

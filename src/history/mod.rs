@@ -15,7 +15,7 @@ pub use channel::{Channel, TIME_COLUMN};
 pub use figures::{FigureAccumulator, KeyFigures};
 pub use grid::{OutputGrid, grid_10khz};
 pub use interp::{resample, resample_all};
-pub use sample::Sample;
+pub use sample::{Sample, neck_axial_shear_n};
 pub use state::{Accelerations, State};
 pub use unit::{G, Unit};
 

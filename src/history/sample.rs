@@ -30,6 +30,11 @@ pub struct Sample {
     /// The force of the torso on the head at the neck hinge (x, y), ground
     /// frame \[N\]: m3·a_G3 − m3·g − F_contact.
     pub neck_force_n: [f64; 2],
+    /// The neck force along body 3, tension positive, and across it
+    /// \[N\]: [`neck_axial_shear_n`] of `neck_force_n` at θ3, computed
+    /// once with the sample from the sine and cosine of θ3 the solver
+    /// already has.
+    pub neck_axial_shear_n: [f64; 2],
     /// The neck's spring and damper moment, k23·(θ3 − θ2) + c23·(ω3 − ω2)
     /// \[N·m\], flexion positive.
     pub neck_moment_n_m: f64,
@@ -95,19 +100,10 @@ impl Sample {
             Channel::NeckMoment => self.neck_moment_n_m,
             Channel::NeckFx => self.neck_force_n[0],
             Channel::NeckFy => self.neck_force_n[1],
-            Channel::NeckAxial => self.neck_axial_shear_n()[0],
-            Channel::NeckShear => self.neck_axial_shear_n()[1],
+            Channel::NeckAxial => self.neck_axial_shear_n[0],
+            Channel::NeckShear => self.neck_axial_shear_n[1],
             Channel::HeadExcursionX => self.head_excursion_x_m,
         }
-    }
-
-    /// The neck force along body 3 (tension positive) and across it
-    /// (positive along (cos θ3, −sin θ3)) \[N\]: −F·e3 and F·n3, with e3 =
-    /// (sin θ3, cos θ3) the hinge-to-head direction.
-    pub fn neck_axial_shear_n(&self) -> [f64; 2] {
-        let (sin3, cos3) = self.state.theta3_rad.sin_cos();
-        let [fx, fy] = self.neck_force_n;
-        [-(fx * sin3 + fy * cos3), fx * cos3 - fy * sin3]
     }
 
     /// The first channel in [`Channel::ALL`] order whose value is not
@@ -119,6 +115,7 @@ impl Sample {
         let [ax, ay] = self.head_accel_m_per_s2;
         let [cx, cy] = self.chest_accel_m_per_s2;
         let [fx, fy] = self.neck_force_n;
+        let [axial, shear] = self.neck_axial_shear_n;
         let stored = [
             s.x1_m,
             s.v1_m_per_s,
@@ -135,12 +132,15 @@ impl Sample {
             self.contact_force_n,
             self.neck_moment_n_m,
             self.head_excursion_x_m,
+            fx,
+            fy,
+            axial,
+            shear,
         ];
-        // each axis below 1e300: the resultants cannot overflow, nor the
-        // neck force's projections (|sin|, |cos| ≤ 1). Both by `&`, not
-        // `&&`: every value is judged without a branch (a NaN is neither
-        // finite nor below 1e300).
-        let small = [ax, ay, cx, cy, fx, fy]
+        // each axis below 1e300: the resultants, the only channels computed
+        // here, cannot overflow. Both by `&`, not `&&`: every value is
+        // judged without a branch (a NaN is neither finite nor below 1e300).
+        let small = [ax, ay, cx, cy]
             .iter()
             .fold(true, |ok, v| ok & (v.abs() < 1e300));
         let finite = stored.iter().fold(true, |ok, v| ok & v.is_finite());
@@ -153,16 +153,18 @@ impl Sample {
             .find(|c| !self.value(*c).is_finite())
     }
 
-    /// The channel values in [`Channel::ALL`] order (the neck's axial and
-    /// shear force from one `sin_cos` of θ3, not one each).
+    /// The channel values in [`Channel::ALL`] order.
     pub fn values(&self) -> [f64; Channel::ALL.len()] {
-        let [axial, shear] = self.neck_axial_shear_n();
-        Channel::ALL.map(|c| match c {
-            Channel::NeckAxial => axial,
-            Channel::NeckShear => shear,
-            _ => self.value(c),
-        })
+        Channel::ALL.map(|c| self.value(c))
     }
+}
+
+/// The neck force `[fx, fy]` along body 3 (tension positive) and across it
+/// (positive along (cos θ3, −sin θ3)) \[N\]: −F·e3 and F·n3, with e3 =
+/// (sin θ3, cos θ3) the hinge-to-head direction; `sin3`, `cos3` are θ3's
+/// (from one `sin_cos`).
+pub fn neck_axial_shear_n([fx, fy]: [f64; 2], sin3: f64, cos3: f64) -> [f64; 2] {
+    [-(fx * sin3 + fy * cos3), fx * cos3 - fy * sin3]
 }
 
 #[cfg(test)]
@@ -183,6 +185,7 @@ mod tests {
             contact_force_n: 0.0,
             chest_accel_m_per_s2: [0.0; 2],
             neck_force_n: [0.0; 2],
+            neck_axial_shear_n: [0.0; 2],
             neck_moment_n_m: 0.0,
             head_excursion_x_m: 0.0,
             pulse_work_j: 0.0,
@@ -201,9 +204,11 @@ mod tests {
         let mut overflowing = clean;
         overflowing.state.theta3_rad = std::f64::consts::FRAC_PI_4;
         overflowing.neck_force_n = [-1.5e308, -1.5e308];
+        let (sin3, cos3) = overflowing.state.theta3_rad.sin_cos();
+        overflowing.neck_axial_shear_n = neck_axial_shear_n(overflowing.neck_force_n, sin3, cos3);
         assert_eq!(find(&overflowing), Some(Channel::NeckAxial));
         assert_eq!(overflowing.first_non_finite(), Some(Channel::NeckAxial));
-        for field in 0..22 {
+        for field in 0..24 {
             let mut s = clean;
             let nan = f64::NAN;
             match field {
@@ -228,10 +233,12 @@ mod tests {
                 18 => s.neck_force_n[1] = nan,
                 19 => s.neck_moment_n_m = nan,
                 20 => s.head_excursion_x_m = nan,
+                21 => s.neck_axial_shear_n[0] = nan,
+                22 => s.neck_axial_shear_n[1] = f64::INFINITY,
                 _ => s.pulse_work_j = nan, // not a channel
             }
             assert_eq!(s.first_non_finite(), find(&s), "field {field}");
-            assert_eq!(s.first_non_finite().is_none(), field == 21, "field {field}");
+            assert_eq!(s.first_non_finite().is_none(), field == 23, "field {field}");
         }
     }
 }

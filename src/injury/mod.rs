@@ -182,7 +182,7 @@ impl InjuryAccumulator {
         self.ay_g.push(s.head_accel_m_per_s2[1] / G);
         self.chest_ax_g.push(s.chest_accel_m_per_s2[0] / G);
         self.chest_ay_g.push(s.chest_accel_m_per_s2[1] / G);
-        let [axial, shear] = s.neck_axial_shear_n();
+        let [axial, shear] = s.neck_axial_shear_n;
         self.neck_axial_n.push(axial);
         self.neck_shear_n.push(shear);
         self.neck_moment_n_m.push(s.neck_moment_n_m);

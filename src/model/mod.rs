@@ -158,6 +158,11 @@ impl Sample {
         let f = derived.contact_force_vec_n;
         let rel = state.theta3_rad - state.theta2_rad;
         let rel_rate = state.omega3_rad_per_s - state.omega2_rad_per_s;
+        // Newton on body 3: m3·a_G3 = F_neck + m3·(0, −g) + F_contact
+        let neck_force_n = [
+            m3 * head_cg[0] - f[0],
+            m3 * head_cg[1] + m3 * model.gravity_m_per_s2 - f[1],
+        ];
         Sample {
             t_s,
             state,
@@ -180,11 +185,12 @@ impl Sample {
                 0.5 * l2,
                 0.0,
             ),
-            // Newton on body 3: m3·a_G3 = F_neck + m3·(0, −g) + F_contact
-            neck_force_n: [
-                m3 * head_cg[0] - f[0],
-                m3 * head_cg[1] + m3 * model.gravity_m_per_s2 - f[1],
-            ],
+            neck_force_n,
+            neck_axial_shear_n: crate::history::neck_axial_shear_n(
+                neck_force_n,
+                trig.sin3,
+                trig.cos3,
+            ),
             neck_moment_n_m: model.neck_stiffness_n_m_per_rad * rel
                 + model.neck_damping_n_m_s_per_rad * rel_rate,
             head_excursion_x_m: l2 * trig.sin2 + 0.5 * l3 * trig.sin3 - model.head_cg_x0_rel_m,
