@@ -279,11 +279,29 @@ pub fn a3ms_cumulative(dt_s: f64, a_g: &[f64]) -> f64 {
     if k == 0 || a_g.len() < k {
         return 0.0;
     }
-    let mut sorted = a_g.to_vec();
-    // the k-th largest (a selection, not a whole sort)
-    *sorted
-        .select_nth_unstable_by(k - 1, |a, b| b.total_cmp(a))
-        .1
+    kth_largest(a_g, k)
+}
+
+/// The key of `x` whose integer order is `total_cmp`'s (the standard
+/// library's own transformation), and back: the same map undoes itself.
+fn total_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
+}
+
+fn from_total_key(key: i64) -> f64 {
+    f64::from_bits((key ^ (((key >> 63) as u64) >> 1) as i64) as u64)
+}
+
+/// The k-th largest of `a` by `total_cmp` (1 ≤ k ≤ a.len()), by a
+/// selection (not a whole sort) on the integer keys of that order: the
+/// same element, bit for bit, as a selection by `total_cmp` itself (under
+/// a total order the k-th largest is one bit pattern), for a fraction of
+/// its comparisons' cost.
+fn kth_largest(a: &[f64], k: usize) -> f64 {
+    let mut keys: Vec<i64> = a.iter().map(|&x| total_key(x)).collect();
+    let n = keys.len();
+    from_total_key(*keys.select_nth_unstable(n - k).1)
 }
 
 /// The largest value.
@@ -785,6 +803,67 @@ mod tests {
         close(h.value, 399e-12 * 50f64.powf(2.5), "a 399 ps square pulse");
         let h = hic(0.0, 1e-300, &[50.0; 400], 0.036);
         assert!(h.t2_s >= h.t1_s, "{h:?}");
+    }
+
+    /// The selection on integer keys gives the selection by `total_cmp`'s
+    /// k-th largest, bit for bit, on the hostile signals, ramps, ties,
+    /// signed zeros, infinities and NaN of either sign, for every k of the
+    /// short signals and a spread of k on the long ones.
+    #[test]
+    fn val_the_selection_on_keys_is_total_cmps_bit_for_bit() {
+        let by_total_cmp = |a: &[f64], k: usize| {
+            let mut v = a.to_vec();
+            *v.select_nth_unstable_by(k - 1, |x, y| y.total_cmp(x)).1
+        };
+        let mut signals = hostile_signals();
+        let ramp: Vec<f64> = (0..500).map(|k| k as f64 * 0.25 - 40.0).collect();
+        signals.push(("rising".into(), ramp.clone()));
+        signals.push(("falling".into(), ramp.iter().rev().copied().collect()));
+        signals.push((
+            "ties, zeros, infinities, NaN".into(),
+            (0..300)
+                .map(|k| match k % 7 {
+                    0 => 0.0,
+                    1 => -0.0,
+                    2 => 7.5,
+                    3 => f64::NAN,
+                    4 => -f64::NAN,
+                    5 => f64::NEG_INFINITY,
+                    _ => f64::INFINITY,
+                })
+                .collect(),
+        ));
+        let mut checked = 0;
+        for (name, a) in &signals {
+            let n = a.len();
+            let ks: Vec<usize> = if n <= 300 {
+                (1..=n).collect()
+            } else {
+                (1..=64).chain([n / 3, n / 2, n - 1, n]).collect()
+            };
+            for k in ks {
+                assert_eq!(
+                    kth_largest(a, k).to_bits(),
+                    by_total_cmp(a, k).to_bits(),
+                    "{name}, k = {k}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 500, "{checked}");
+        for x in [
+            0.0,
+            -0.0,
+            1.5,
+            -1.5,
+            f64::MAX,
+            f64::MIN,
+            f64::NAN,
+            -f64::NAN,
+            5e-324,
+        ] {
+            assert_eq!(from_total_key(total_key(x)).to_bits(), x.to_bits());
+        }
     }
 
     #[test]
