@@ -28,7 +28,7 @@
 //! (sin 20t against 1.3·sin 20t rates 0.713) and closed cases (identical
 //! curves rate 1; a pure shift scores through the phase term only).
 
-pub use crate::history::{grid_10khz, resample};
+pub use crate::history::{grid_10khz, resample, resample_all};
 use serde::Serialize;
 
 /// Inner and outer corridor half-widths, as fractions of max|T|.
@@ -414,10 +414,8 @@ pub fn rate_sampled(
     if grid.len() < 10 {
         return Ok(None);
     }
-    Ok(Some(rate(
-        &resample(times, reference, &grid),
-        &resample(times, candidate, &grid),
-    )))
+    let [reference, candidate] = resample_all(times, [reference, candidate], &grid);
+    Ok(Some(rate(&reference, &candidate)))
 }
 
 #[cfg(test)]
