@@ -141,24 +141,25 @@ pub fn resample_all<const N: usize>(
     channels: [&[f64]; N],
     grid: &[f64],
 ) -> [Vec<f64>; N] {
-    if is_own_grid(times, grid) {
-        channels.map(|values| {
-            let v = &values[..grid.len()];
-            let mut out = Vec::with_capacity(v.len());
-            out.push(v[0]);
-            let inner = v.len() - 1;
-            out.extend(
-                v[..inner - 1]
-                    .iter()
-                    .zip(&v[1..inner])
-                    .map(|(a, b)| a + (b - a)),
-            );
-            out.push(v[inner]);
-            out
-        })
-    } else {
-        channels.map(|values| resample_searching(times, values, grid))
-    }
+    let own = is_own_grid(times, grid);
+    channels.map(|values| {
+        // a channel of another length than its times takes the search, as
+        // it did before the fast path (whatever that does with it)
+        if !own || values.len() != times.len() {
+            return resample_searching(times, values, grid);
+        }
+        let mut out = Vec::with_capacity(values.len());
+        out.push(values[0]);
+        let inner = values.len() - 1;
+        out.extend(
+            values[..inner - 1]
+                .iter()
+                .zip(&values[1..inner])
+                .map(|(a, b)| a + (b - a)),
+        );
+        out.push(values[inner]);
+        out
+    })
 }
 
 /// Whether `grid` is `times` itself, at least three strictly increasing
@@ -233,6 +234,12 @@ mod tests {
         assert_eq!(
             bits(&resample(&uneven, &v, &uneven)),
             bits(&resample_searching(&uneven, &v, &uneven))
+        );
+        // a channel one shorter than its times: what the search gives
+        let short = &values[..1000];
+        assert_eq!(
+            bits(&resample(&times, short, &times)),
+            bits(&resample_searching(&times, short, &times))
         );
         // repeated or decreasing times, other grids and short ones search
         assert!(!is_own_grid(&[0.0, 0.1, 0.1, 0.2], &[0.0, 0.1, 0.1, 0.2]));
