@@ -234,6 +234,12 @@ pub fn read_csv(path: &Path) -> Result<CsvSeries, CsvError> {
 
 /// Reads a history file whose time column is `time`.
 pub fn read_csv_timed(path: &Path, time: &CsvTime) -> Result<CsvSeries, CsvError> {
+    read_bounded(open_csv(path)?, path, MAX_CSV_BYTES, time)
+}
+
+/// A history file opened for reading: a regular file (through the gate),
+/// its size first held to [`MAX_CSV_BYTES`].
+fn open_csv(path: &Path) -> Result<std::fs::File, CsvError> {
     let error = |kind| CsvError {
         file: path.to_owned(),
         kind,
@@ -246,7 +252,35 @@ pub fn read_csv_timed(path: &Path, time: &CsvTime) -> Result<CsvSeries, CsvError
             limit: MAX_CSV_BYTES,
         }));
     }
-    read_bounded(file, path, MAX_CSV_BYTES, time)
+    Ok(file)
+}
+
+/// [`read_csv`], and the SHA-256 (lowercase hex) of exactly the bytes it
+/// parsed: the same checks and errors, the bytes hashed as they are read,
+/// so a digest always describes the series returned with it.
+pub fn read_csv_with_sha256(path: &Path) -> Result<(CsvSeries, String), CsvError> {
+    use sha2::Digest as _;
+    /// A reader that hashes what passes through it.
+    struct Hashing<R> {
+        inner: R,
+        hasher: sha2::Sha256,
+    }
+    impl<R: Read> Read for Hashing<R> {
+        fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+            let n = self.inner.read(buf)?;
+            self.hasher.update(&buf[..n]);
+            Ok(n)
+        }
+    }
+    let mut reader = Hashing {
+        inner: open_csv(path)?,
+        hasher: sha2::Sha256::new(),
+    };
+    // the parser reads to the end of the file it is given: every byte it
+    // saw, and only those, went through the hasher
+    let series = read_bounded(&mut reader, path, MAX_CSV_BYTES, &CsvTime::default())?;
+    let digest = reader.hasher.finalize();
+    Ok((series, digest.iter().map(|b| format!("{b:02x}")).collect()))
 }
 
 /// Reads a history from any byte stream, at most [`MAX_CSV_BYTES`] of it;
@@ -714,6 +748,60 @@ impl PanelCsv {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The reader that hashes what it parses takes the same files and
+    /// refuses the same ones, with the same message, as `read_csv`: a FIFO
+    /// with no writer, a directory, a symlink loop, a device, a file past
+    /// the size limit (sparse), NUL bytes, a bad row, an empty file; and on
+    /// a good one gives the same series with the SHA-256 of its bytes.
+    #[cfg(unix)]
+    #[test]
+    fn hostile_the_hashing_reader_is_read_csvs_with_a_digest() {
+        use sha2::Digest as _;
+        use std::os::unix::fs::symlink;
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        rustix::fs::mknodat(
+            rustix::fs::CWD,
+            d.join("fifo.csv"),
+            rustix::fs::FileType::Fifo,
+            rustix::fs::Mode::from_raw_mode(0o600),
+            0,
+        )
+        .unwrap();
+        std::fs::create_dir(d.join("dir.csv")).unwrap();
+        symlink("loop.csv", d.join("loop.csv")).unwrap();
+        let big = std::fs::File::create(d.join("big.csv")).unwrap();
+        big.set_len(MAX_CSV_BYTES + 1).unwrap();
+        std::fs::write(d.join("nul.csv"), b"t_s,a\n0,1\n0.1,\x002\n").unwrap();
+        std::fs::write(d.join("bad.csv"), "t_s,a\n0,1\n0.1,x\n").unwrap();
+        std::fs::write(d.join("empty.csv"), "").unwrap();
+        let good = "t_s,a1_m_per_s2\n0,1.5\n0.001,-2\n0.002,3e2\n";
+        std::fs::write(d.join("good.csv"), good).unwrap();
+        let paths = [
+            d.join("fifo.csv"),
+            d.join("dir.csv"),
+            d.join("loop.csv"),
+            std::path::PathBuf::from("/dev/zero"),
+            d.join("big.csv"),
+            d.join("nul.csv"),
+            d.join("bad.csv"),
+            d.join("empty.csv"),
+            d.join("missing.csv"),
+        ];
+        for p in &paths {
+            let want = read_csv(p).expect_err("refused").to_string();
+            let got = read_csv_with_sha256(p).expect_err("refused").to_string();
+            assert_eq!(got, want, "{}", p.display());
+        }
+        let (series, sha256) = read_csv_with_sha256(&d.join("good.csv")).unwrap();
+        assert_eq!(series, read_csv(&d.join("good.csv")).unwrap());
+        let want: String = sha2::Sha256::digest(good.as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect();
+        assert_eq!(sha256, want);
+    }
 
     /// Appends through [`Shortest`] and returns the text.
     fn shortest(v: f64) -> String {

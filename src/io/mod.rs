@@ -24,7 +24,7 @@ pub mod ownership;
 
 pub use self::csv::{
     CsvError, CsvErrorKind, CsvHistory, CsvSeries, CsvTime, MAX_CSV_BYTES, PanelCsv, Shortest,
-    panel_csv_header, read_csv, read_csv_from, read_csv_timed, write_row,
+    panel_csv_header, read_csv, read_csv_from, read_csv_timed, read_csv_with_sha256, write_row,
 };
 pub use atomic::{
     AtomicFile, FAULT_ENV, Lock, OnError, OutputError, StagedFile, prepare_folder, remove_files,

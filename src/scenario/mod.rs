@@ -23,7 +23,7 @@ mod resolved;
 pub use contact::{ContactLaw, convex_counter_clockwise};
 pub use error::{ScenarioError, number, quoted};
 pub use plan::{AnalyticPlan, EnginePlan, RunPlan};
-pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, PulseShape};
+pub use pulse::{G as STANDARD_GRAVITY_M_PER_S2, MAX_CACHED_TABLES, PulseShape, TableCache};
 
 use crate::history::Channel;
 pub use raw::{Leaf, RawScenario};
@@ -426,6 +426,17 @@ impl Scenario {
         file: &Path,
         text: Option<&str>,
     ) -> Result<Scenario, ScenarioError> {
+        Scenario::from_raw_with(raw, file, text, None)
+    }
+
+    /// [`from_raw`](Self::from_raw), a pulse table read through `tables`
+    /// (once for all the scenarios built with it) when given.
+    pub fn from_raw_with(
+        raw: &RawScenario,
+        file: &Path,
+        text: Option<&str>,
+        tables: Option<&TableCache>,
+    ) -> Result<Scenario, ScenarioError> {
         let root = Section::new(file, text, "");
         let name = root.require_string(field!(raw, name), "the output folder name")?;
         if name.is_empty()
@@ -449,7 +460,7 @@ impl Scenario {
             field!(rv, speed_m_per_s),
             Rule::Range(limits::SPEED_M_PER_S),
         )?;
-        let motion = match pulse::parse(&root, raw)? {
+        let motion = match pulse::parse(&root, raw, tables)? {
             Some(shape) => {
                 if let Some(field) = [
                     field!(rv, mass_kg),

@@ -59,10 +59,67 @@ impl PulseShape {
 /// Standard gravity, for `peak_deceleration_g` and tables in g.
 pub const G: f64 = 9.80665;
 
-/// Reads `[pulse]` if present.
+/// Pulse tables (CSV) read once for the many scenarios built from one base
+/// (a sweep's runs), each by the path it was read from, with the SHA-256 of
+/// exactly the bytes parsed: the sweep's fingerprint takes that digest for
+/// the file, so the runs' table is the one the fingerprint covers, and a
+/// file edited after it was read is named when the sweep checks its inputs
+/// at the end. At most [`MAX_CACHED_TABLES`]; past that a table is read
+/// each time, as without a cache. ISO-MME datasets are read each time.
+#[derive(Debug, Default)]
+pub struct TableCache {
+    tables: std::sync::Mutex<Vec<CachedTable>>,
+}
+
+#[derive(Debug)]
+struct CachedTable {
+    path: std::path::PathBuf,
+    sha256: String,
+    series: std::sync::Arc<crate::io::CsvSeries>,
+}
+
+/// The most tables a [`TableCache`] holds (a sweep's base names one).
+pub const MAX_CACHED_TABLES: usize = 4;
+
+impl TableCache {
+    /// The table at `path`: the one read before, or read now (and kept,
+    /// while there is room).
+    fn get_or_read(
+        &self,
+        path: &std::path::Path,
+    ) -> Result<std::sync::Arc<crate::io::CsvSeries>, crate::io::CsvError> {
+        let mut tables = self.tables.lock().unwrap_or_else(|e| e.into_inner());
+        if let Some(t) = tables.iter().find(|t| t.path == path) {
+            return Ok(t.series.clone());
+        }
+        let (series, sha256) = crate::io::read_csv_with_sha256(path)?;
+        let series = std::sync::Arc::new(series);
+        if tables.len() < MAX_CACHED_TABLES {
+            tables.push(CachedTable {
+                path: path.to_owned(),
+                sha256,
+                series: series.clone(),
+            });
+        }
+        Ok(series)
+    }
+
+    /// The SHA-256 of the bytes the table read from `path` was parsed from,
+    /// if one was.
+    pub fn sha256_of(&self, path: &std::path::Path) -> Option<String> {
+        let tables = self.tables.lock().unwrap_or_else(|e| e.into_inner());
+        tables
+            .iter()
+            .find(|t| t.path == path)
+            .map(|t| t.sha256.clone())
+    }
+}
+
+/// Reads `[pulse]` if present; a table through `tables` when given.
 pub(super) fn parse(
     root: &Section<'_>,
     raw: &RawScenario,
+    tables: Option<&TableCache>,
 ) -> Result<Option<PulseShape>, ScenarioError> {
     let Some(rp) = &raw.pulse else {
         return Ok(None);
@@ -158,14 +215,19 @@ pub(super) fn parse(
                 fall_s,
             }
         }
-        _ => read_table(&p, rp, t_end_of(raw))?,
+        _ => read_table(&p, rp, t_end_of(raw), tables)?,
     }))
 }
 
 /// A `table` pulse: the CSV named by `file` (relative to the scenario
 /// file), its `column` (default `a1_m_per_s2`) in `unit`, filtered by `cfc`
 /// first if asked.
-fn read_table(p: &Section<'_>, rp: &RawPulse, t_end: f64) -> Result<PulseShape, ScenarioError> {
+fn read_table(
+    p: &Section<'_>,
+    rp: &RawPulse,
+    t_end: f64,
+    tables: Option<&TableCache>,
+) -> Result<PulseShape, ScenarioError> {
     let name = p.require_string(
         field!(rp, file),
         "the table's CSV file, relative to the scenario file",
@@ -236,9 +298,13 @@ fn read_table(p: &Section<'_>, rp: &RawPulse, t_end: f64) -> Result<PulseShape, 
                 ),
             ));
         }
-        series
+        std::sync::Arc::new(series)
     } else {
-        crate::io::read_csv(&path).map_err(|e| table_error(e.to_string()))?
+        match tables {
+            Some(tables) => tables.get_or_read(&path),
+            None => crate::io::read_csv(&path).map(std::sync::Arc::new),
+        }
+        .map_err(|e| table_error(e.to_string()))?
     };
     let values = series
         .column(column)

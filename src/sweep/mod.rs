@@ -181,9 +181,9 @@ impl Sweep {
     }
 
     /// Checks that every input still has the bytes the fingerprint covers
-    /// (each run reads its pulse table again): a file edited while the
-    /// sweep ran is named, and the rows cannot be told to come from one
-    /// input.
+    /// (the runs took the pulse table as it was first read, the digest of
+    /// which the fingerprint holds): a file edited while the sweep ran is
+    /// named, and the folder stays incomplete.
     pub fn inputs_unchanged(&self) -> Result<(), SweepError> {
         for (input, path) in self.fingerprint.inputs.iter().zip(&self.fingerprint.paths) {
             let now = fingerprint::sha256_file(path).map_err(|e| e.to_string());
@@ -356,10 +356,15 @@ fn fingerprint_of(
     let inputs = paths
         .iter()
         .map(|p| {
-            let sha256 = fingerprint::sha256_file(p).map_err(|e| SweepError::Changed {
-                file: p.clone(),
-                message: format!("cannot read it again to fingerprint the sweep: {e}"),
-            })?;
+            // a pulse table the runs take as it was read: the digest of
+            // those bytes, not of the file as it is now
+            let sha256 = match base.tables.sha256_of(p) {
+                Some(sha256) => sha256,
+                None => fingerprint::sha256_file(p).map_err(|e| SweepError::Changed {
+                    file: p.clone(),
+                    message: format!("cannot read it again to fingerprint the sweep: {e}"),
+                })?,
+            };
             Ok(fingerprint::Input {
                 file: fingerprint::input_name(p, root),
                 sha256,
@@ -421,6 +426,91 @@ fn fingerprint_of(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A base's CSV pulse table is read once, when the sweep loads: an edit
+    /// of the file after that changes no run's scenario, the fingerprint
+    /// holds the digest of the bytes parsed (not of the file as it is when
+    /// fingerprinted, which an edit between the two would have made another
+    /// table's), and the check at the end names the file.
+    #[test]
+    fn regress_a_pulse_table_is_read_once_and_fingerprinted_as_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let table =
+            std::fs::read_to_string(root.join("scenarios/pulses/barrier_like.csv")).unwrap();
+        std::fs::write(dir.path().join("pulse.csv"), &table).unwrap();
+        let base = std::fs::read_to_string(root.join("scenarios/pulse_table.toml"))
+            .unwrap()
+            .replace("file = \"pulses/barrier_like.csv\"", "file = \"pulse.csv\"")
+            .replace("t_end_s = 0.1", "t_end_s = 0.01");
+        std::fs::write(dir.path().join("base.toml"), base).unwrap();
+        let sweep_path = dir.path().join("sweep.toml");
+        std::fs::write(
+            &sweep_path,
+            "name = \"once\"\nbase = \"base.toml\"\n[[parameter]]\nkey = \"occupant.head_mass_kg\"\nvalues = [5.0, 6.0]\n",
+        )
+        .unwrap();
+        let (loaded, opened) = crate::io::recording_opens(|| {
+            let file = SweepFile::load(&sweep_path).unwrap();
+            let base = Base::load(&file.base_path).unwrap();
+            (file, base)
+        });
+        let (file, base) = loaded;
+        let pulse = opened
+            .iter()
+            .find(|p| p.ends_with("pulse.csv"))
+            .expect("the table was opened while loading")
+            .clone();
+        let before = base.vary(&[], &[]).unwrap();
+        // a value within the rows the run uses (t = 5 ms of 10) changed:
+        // read again, it would give another scenario
+        let edited: String = table
+            .lines()
+            .map(|l| match l.strip_prefix("0.0050,") {
+                Some(v) => format!("0.0050,{}\n", 2.0 * v.parse::<f64>().unwrap() - 1.0),
+                None => format!("{l}\n"),
+            })
+            .collect();
+        assert_ne!(edited, table, "the edit changes the table");
+        // the same base with a new cache reads the file as it is now
+        let reading_now = || {
+            let mut b = base.clone();
+            b.tables = Default::default();
+            b.vary(&[], &[]).unwrap()
+        };
+        assert_eq!(reading_now(), before);
+        std::fs::write(&pulse, &edited).unwrap();
+        assert_ne!(
+            reading_now(),
+            before,
+            "read again, the edited table gives another scenario"
+        );
+        // the table edited after it was read, before the fingerprint: a
+        // run takes the table as it was read
+        assert_eq!(base.vary(&[], &[]).unwrap(), before);
+        let fingerprint = fingerprint_of(&file, &base, opened).unwrap();
+        let held = fingerprint
+            .inputs
+            .iter()
+            .zip(&fingerprint.paths)
+            .find(|(_, p)| **p == pulse)
+            .map(|(i, _)| i.sha256.clone())
+            .expect("the table is an input");
+        assert_eq!(
+            held,
+            fingerprint::sha256_hex(table.as_bytes()),
+            "the bytes parsed"
+        );
+        assert_ne!(held, fingerprint::sha256_hex(edited.as_bytes()));
+        let sweep = Sweep {
+            targets: Vec::new(),
+            file,
+            base,
+            fingerprint,
+        };
+        let e = sweep.inputs_unchanged().unwrap_err().to_string();
+        assert!(e.contains("pulse.csv") && e.contains("changed"), "{e}");
+    }
 
     #[test]
     fn shards_split_the_runs_by_index_modulo_their_count() {

@@ -199,9 +199,10 @@ pub fn sweep_with_report(
     )?;
     file.sync_all()
         .map_err(|e| OutputError::new(&runs_path, e))?;
-    // every run read its inputs again (a pulse table): they must still be
-    // the bytes the fingerprint covers, or the rows may mix two inputs and
-    // the folder stays incomplete (`--resume` then names the file)
+    // the inputs must still be the bytes the fingerprint covers (the runs
+    // took the pulse table as it was first read, whose digest the
+    // fingerprint holds): a file edited meanwhile leaves the folder
+    // incomplete (`--resume` then names the file)
     sweep.inputs_unchanged()?;
     let running_s = running.elapsed().as_secs_f64();
     let runs_run = tally.rows - start;

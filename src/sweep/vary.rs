@@ -4,7 +4,9 @@
 //! scenario file, so every rule of the key reference applies to every run.
 //! No TOML text is written or parsed per run.
 
-use crate::scenario::{Leaf, RawScenario, Scenario, ScenarioError, limits::MAX_SCENARIO_BYTES};
+use crate::scenario::{
+    Leaf, RawScenario, Scenario, ScenarioError, TableCache, limits::MAX_SCENARIO_BYTES,
+};
 use std::path::{Path, PathBuf};
 use toml::{Table, Value};
 
@@ -22,6 +24,9 @@ pub struct Base {
     /// The table written back as TOML (no comments): what the fingerprint
     /// of the sweep covers.
     pub canonical: String,
+    /// Its pulse table, read once for every run (and the digest of the
+    /// bytes read, which the fingerprint takes).
+    pub tables: std::sync::Arc<TableCache>,
 }
 
 impl Base {
@@ -36,7 +41,8 @@ impl Base {
         })?;
         // the scenario's own reader reports syntax and rules with lines
         let raw = RawScenario::parse(&text, path)?;
-        Scenario::from_raw(&raw, path, Some(&text))?;
+        let tables = std::sync::Arc::new(TableCache::default());
+        Scenario::from_raw_with(&raw, path, Some(&text), Some(&tables))?;
         let table: Table = text
             .parse()
             .expect("the scenario parser accepted this TOML");
@@ -47,6 +53,7 @@ impl Base {
             raw,
             table,
             canonical,
+            tables,
         })
     }
 
@@ -67,7 +74,12 @@ impl Base {
 
     /// The base with `values[i]` set at `targets[i]`, validated.
     pub fn vary(&self, targets: &[Target], values: &[f64]) -> Result<Scenario, ScenarioError> {
-        Scenario::from_raw(&self.varied(targets, values)?, &self.path, Some(&self.text))
+        Scenario::from_raw_with(
+            &self.varied(targets, values)?,
+            &self.path,
+            Some(&self.text),
+            Some(&self.tables),
+        )
     }
 
     /// The varied scenario as TOML text, for `occupant run` on one run:
