@@ -280,7 +280,7 @@ pub fn read_csv_with_sha256(path: &Path) -> Result<(CsvSeries, String), CsvError
     // saw, and only those, went through the hasher
     let series = read_bounded(&mut reader, path, MAX_CSV_BYTES, &CsvTime::default())?;
     let digest = reader.hasher.finalize();
-    Ok((series, digest.iter().map(|b| format!("{b:02x}")).collect()))
+    Ok((series, crate::io::hex(&digest)))
 }
 
 /// Reads a history from any byte stream, at most [`MAX_CSV_BYTES`] of it;
@@ -757,7 +757,6 @@ mod tests {
     #[cfg(unix)]
     #[test]
     fn hostile_the_hashing_reader_is_read_csvs_with_a_digest() {
-        use sha2::Digest as _;
         use std::os::unix::fs::symlink;
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();
@@ -796,11 +795,7 @@ mod tests {
         }
         let (series, sha256) = read_csv_with_sha256(&d.join("good.csv")).unwrap();
         assert_eq!(series, read_csv(&d.join("good.csv")).unwrap());
-        let want: String = sha2::Sha256::digest(good.as_bytes())
-            .iter()
-            .map(|b| format!("{b:02x}"))
-            .collect();
-        assert_eq!(sha256, want);
+        assert_eq!(sha256, crate::io::sha256_hex(good.as_bytes()));
     }
 
     /// Appends through [`Shortest`] and returns the text.

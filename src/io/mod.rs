@@ -13,7 +13,8 @@
 //!   `summary.json`. Each is opened here, by [`open_regular`], so that a
 //!   FIFO with no writer cannot hang a command, a device cannot stream
 //!   without end, and a directory or a symlink loop is refused with its
-//!   kind named rather than read.
+//!   kind named rather than read; and the one hex form of a SHA-256 the
+//!   files and fingerprints record ([`sha256_hex`], [`hex`]).
 
 pub mod atomic;
 /// Time-history CSVs, read and written.
@@ -88,6 +89,18 @@ thread_local! {
     /// [`recording_opens`]; `None` outside it.
     static OPENED: std::cell::RefCell<Option<Vec<std::path::PathBuf>>> =
         const { std::cell::RefCell::new(None) };
+}
+
+/// Bytes as lower-case hex, two digits each: how every digest the tool
+/// records is written.
+pub fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// The SHA-256 of `bytes` in lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest as _;
+    hex(&sha2::Sha256::digest(bytes))
 }
 
 /// Runs `f` and lists the regular files it opened through this module on

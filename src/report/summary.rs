@@ -4,6 +4,7 @@ use crate::compare::Comparison;
 use crate::compare::{ChannelComparison, ContactComparison, InjuryComparison};
 use crate::history::KeyFigures;
 use crate::injury::InjuryFigures;
+pub use crate::io::sha256_hex;
 use crate::model::contact::ContactEvent;
 use crate::scenario::{AnalyticMethod, Scenario};
 use crate::solver::SolverResult;
@@ -354,15 +355,6 @@ impl ScenarioFile {
                 .map(|b| sha256_hex(&b)),
         }
     }
-}
-
-/// SHA-256 in lower-case hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    use sha2::Digest as _;
-    sha2::Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
 }
 
 /// The validated scenario as the solvers saw it (`resolved` in

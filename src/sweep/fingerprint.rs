@@ -5,6 +5,8 @@
 //! another sweep, and name what differs: the platform, the build or a file
 //! (by its name relative to the sweep file).
 
+use crate::io::hex;
+pub use crate::io::sha256_hex;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::io::Read;
@@ -62,15 +64,6 @@ fn sha256_capped(reader: impl Read, cap: u64) -> std::io::Result<Option<String>>
         return Ok(None);
     }
     Ok(Some(hex(&hasher.finalize())))
-}
-
-fn hex(bytes: &[u8]) -> String {
-    bytes.iter().map(|b| format!("{b:02x}")).collect()
-}
-
-/// SHA-256 of `text`, in hex.
-pub fn sha256_hex(text: &[u8]) -> String {
-    hex(&Sha256::digest(text))
 }
 
 /// SHA-256 of a regular file's bytes, in hex (a FIFO or device is refused
