@@ -552,6 +552,9 @@ pub struct Dataset {
     /// and counted against the bound once, however many channels refer
     /// to it).
     time_channels: Vec<(String, Vec<f64>)>,
+    /// When asked for ([`Dataset::open_hashing`]): each file read, with the
+    /// SHA-256 of exactly the bytes read from it, in reading order.
+    digests: Option<Vec<(PathBuf, String)>>,
 }
 
 fn err(file: &Path, kind: MmeErrorKind) -> MmeError {
@@ -577,6 +580,25 @@ impl Dataset {
     /// Opens the dataset `path` names (its `.mme` file, or its folder) and
     /// reads its channel list.
     pub fn open(path: &Path) -> Result<Dataset, MmeError> {
+        Dataset::open_with(path, None)
+    }
+
+    /// [`open`](Self::open), and every file read from here on is hashed as
+    /// read ([`digests`](Self::digests)).
+    pub fn open_hashing(path: &Path) -> Result<Dataset, MmeError> {
+        Dataset::open_with(path, Some(Vec::new()))
+    }
+
+    /// Each file read so far with the SHA-256 of the bytes read from it,
+    /// when opened by [`open_hashing`](Self::open_hashing).
+    pub fn digests(&self) -> Option<&[(PathBuf, String)]> {
+        self.digests.as_deref()
+    }
+
+    fn open_with(
+        path: &Path,
+        digests: Option<Vec<(PathBuf, String)>>,
+    ) -> Result<Dataset, MmeError> {
         let mme = if path.is_dir() {
             let found = mme_files(path).map_err(|e| err(path, MmeErrorKind::Io(e)))?;
             if found.len() != 1 {
@@ -592,6 +614,7 @@ impl Dataset {
             channels: Vec::new(),
             read: 0,
             time_channels: Vec::new(),
+            digests,
         };
         // the test header must be there and text
         dataset.read_file(&mme)?;
@@ -709,6 +732,9 @@ impl Dataset {
                     limit: MAX_DATASET_BYTES,
                 },
             ));
+        }
+        if let Some(digests) = &mut self.digests {
+            digests.push((path.to_owned(), crate::io::sha256_hex(&bytes)));
         }
         TextFile::decode(bytes).map_err(|kind| err(path, kind))
     }
@@ -1077,7 +1103,23 @@ fn values(code: &str, file: &ChannelFile) -> Result<Vec<f64>, MmeErrorKind> {
 /// time axis) as a series: times in s, values in SI, the columns named by
 /// their codes.
 pub fn read_dataset(path: &Path, codes: &[String]) -> Result<CsvSeries, MmeError> {
-    let mut dataset = Dataset::open(path)?;
+    series_of(Dataset::open(path)?, codes).map(|(series, _)| series)
+}
+
+/// [`read_dataset`], with each file read and the SHA-256 of exactly the
+/// bytes parsed from it, in reading order (what a sweep's fingerprint takes
+/// for a dataset its runs share).
+pub fn read_dataset_with_sha256(
+    path: &Path,
+    codes: &[String],
+) -> Result<(CsvSeries, Vec<(PathBuf, String)>), MmeError> {
+    let (series, dataset) = series_of(Dataset::open_hashing(path)?, codes)?;
+    Ok((series, dataset.digests.unwrap_or_default()))
+}
+
+/// The channels `codes` of an opened dataset as a series (see
+/// [`read_dataset`]), and the dataset as it stands after reading them.
+fn series_of(mut dataset: Dataset, codes: &[String]) -> Result<(CsvSeries, Dataset), MmeError> {
     let all = dataset.data_codes();
     let wanted: &[String] = if codes.is_empty() { &all } else { codes };
     let mut times: Option<(String, Vec<f64>)> = None;
@@ -1118,12 +1160,13 @@ pub fn read_dataset(path: &Path, codes: &[String]) -> Result<CsvSeries, MmeError
             ));
         }
     };
-    Ok(CsvSeries {
+    let series = CsvSeries {
         file: dataset.mme.clone(),
         times,
         columns,
         units,
-    })
+    };
+    Ok((series, dataset))
 }
 
 /// One channel to write: uniformly sampled from `t0_s` every `dt_s`.
@@ -1294,6 +1337,22 @@ pub fn filter_letter(class: f64) -> char {
     }
 }
 
+/// A copy of the lab fixture `tests/fixtures/lab/LAB01` in `dir`; its
+/// `.mme` file (for tests that edit or spoil a dataset's files).
+#[cfg(test)]
+pub(crate) fn copy_lab01(dir: &Path) -> PathBuf {
+    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/lab/LAB01");
+    std::fs::create_dir_all(dir.join(CHANNEL_FOLDER)).unwrap();
+    for entry in ["LAB01.mme", "Channel/LAB01.chn"]
+        .into_iter()
+        .map(str::to_owned)
+        .chain((1..=7).map(|i| format!("Channel/LAB01.{i:03}")))
+    {
+        std::fs::copy(from.join(&entry), dir.join(&entry)).unwrap();
+    }
+    dir.join("LAB01.mme")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1338,5 +1397,121 @@ mod tests {
             TextFile::decode(b"a\0".to_vec()),
             Err(MmeErrorKind::NotText { offset: 1 })
         ));
+    }
+
+    /// The dataset reader that hashes what it reads refuses what
+    /// [`read_dataset`] refuses, with the same message, whatever the
+    /// hostile file (a FIFO, a directory, a symlink loop, an oversize
+    /// sparse file, a NUL, a list or channel file missing, a code not
+    /// listed); on a good dataset it gives the same series, and for every
+    /// file it opened (the same files, in the same order) the SHA-256 of
+    /// the file's bytes.
+    #[test]
+    fn hostile_the_hashing_dataset_reader_is_read_dataset_with_digests() {
+        use std::os::unix::fs::symlink;
+        let code = "11HEAD0000H3ACXP".to_owned();
+        let dir = tempfile::tempdir().unwrap();
+        fn channel(d: &Path) -> PathBuf {
+            d.join("Channel/LAB01.002")
+        }
+        type Spoil = Box<dyn Fn(&Path)>;
+        let cases: Vec<(&str, Spoil)> = vec![
+            (
+                "fifo",
+                Box::new(|d| {
+                    std::fs::remove_file(channel(d)).unwrap();
+                    rustix::fs::mknodat(
+                        rustix::fs::CWD,
+                        channel(d),
+                        rustix::fs::FileType::Fifo,
+                        rustix::fs::Mode::from_raw_mode(0o600),
+                        0,
+                    )
+                    .unwrap();
+                }),
+            ),
+            (
+                "directory",
+                Box::new(|d| {
+                    std::fs::remove_file(channel(d)).unwrap();
+                    std::fs::create_dir(channel(d)).unwrap();
+                }),
+            ),
+            (
+                "loop",
+                Box::new(|d| {
+                    std::fs::remove_file(channel(d)).unwrap();
+                    symlink("LAB01.002", channel(d)).unwrap();
+                }),
+            ),
+            (
+                "oversize",
+                Box::new(|d| {
+                    let f = std::fs::File::create(channel(d)).unwrap();
+                    f.set_len(MAX_DATASET_BYTES + 1).unwrap();
+                }),
+            ),
+            (
+                "nul",
+                Box::new(|d| {
+                    let mut bytes = std::fs::read(channel(d)).unwrap();
+                    let at = bytes.len() - 3;
+                    bytes[at] = 0;
+                    std::fs::write(channel(d), bytes).unwrap();
+                }),
+            ),
+            (
+                "no list",
+                Box::new(|d| std::fs::remove_file(d.join("Channel/LAB01.chn")).unwrap()),
+            ),
+            (
+                "no channel file",
+                Box::new(|d| std::fs::remove_file(channel(d)).unwrap()),
+            ),
+            (
+                "no header",
+                Box::new(|d| std::fs::remove_file(d.join("LAB01.mme")).unwrap()),
+            ),
+        ];
+        for (i, (what, spoil)) in cases.iter().enumerate() {
+            let d = dir.path().join(i.to_string());
+            let mme = copy_lab01(&d);
+            spoil(&d);
+            let want = read_dataset(&mme, std::slice::from_ref(&code))
+                .expect_err(what)
+                .to_string();
+            let got = read_dataset_with_sha256(&mme, std::slice::from_ref(&code))
+                .expect_err(what)
+                .to_string();
+            assert_eq!(got, want, "{what}");
+        }
+        let d = dir.path().join("good");
+        let mme = copy_lab01(&d);
+        let unlisted = read_dataset_with_sha256(&mme, &["11HEAD0000H3ACXQ".to_owned()])
+            .expect_err("not listed")
+            .to_string();
+        assert_eq!(
+            unlisted,
+            read_dataset(&mme, &["11HEAD0000H3ACXQ".to_owned()])
+                .unwrap_err()
+                .to_string()
+        );
+        let ((series, digests), opened) = crate::io::recording_opens(|| {
+            read_dataset_with_sha256(&mme, std::slice::from_ref(&code)).unwrap()
+        });
+        assert_eq!(
+            series,
+            read_dataset(&mme, std::slice::from_ref(&code)).unwrap()
+        );
+        let files: Vec<PathBuf> = digests.iter().map(|(p, _)| p.clone()).collect();
+        assert_eq!(
+            files, opened,
+            "every file opened, and only those, is hashed"
+        );
+        assert!(files.len() >= 3, "{files:?}");
+        for (path, sha256) in &digests {
+            let bytes = std::fs::read(path).unwrap();
+            assert_eq!(*sha256, crate::io::sha256_hex(&bytes), "{}", path.display());
+        }
     }
 }

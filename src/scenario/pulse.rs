@@ -59,13 +59,16 @@ impl PulseShape {
 /// Standard gravity, for `peak_deceleration_g` and tables in g.
 pub const G: f64 = 9.80665;
 
-/// Pulse tables (CSV) read once for the many scenarios built from one base
-/// (a sweep's runs), each by the path it was read from, with the SHA-256 of
-/// exactly the bytes parsed: the sweep's fingerprint takes that digest for
-/// the file, so the runs' table is the one the fingerprint covers, and a
-/// file edited after it was read is named when the sweep checks its inputs
-/// at the end. At most [`MAX_CACHED_TABLES`]; past that a table is read
-/// each time, as without a cache. ISO-MME datasets are read each time.
+/// Pulse tables read once for the many scenarios built from one base (a
+/// sweep's runs): a CSV by the path it was read from, an ISO-MME dataset's
+/// channel by the dataset's path and the channel's code; each with the
+/// SHA-256 of exactly the bytes parsed from every file read for it (a CSV's
+/// one file; a dataset's `.mme`, `.chn` and channel files). The sweep's
+/// fingerprint takes those digests for the files, so the runs' table is the
+/// one the fingerprint covers, and a file edited after it was read is named
+/// when the sweep checks its inputs at the end. At most
+/// [`MAX_CACHED_TABLES`]; past that a table is read each time, as without a
+/// cache.
 #[derive(Debug, Default)]
 pub struct TableCache {
     tables: std::sync::Mutex<Vec<CachedTable>>,
@@ -73,45 +76,75 @@ pub struct TableCache {
 
 #[derive(Debug)]
 struct CachedTable {
-    path: std::path::PathBuf,
-    sha256: String,
+    /// The path the scenario named, and the channel's code for a dataset.
+    key: (std::path::PathBuf, Option<String>),
+    /// Every file read for it, with the SHA-256 of the bytes parsed.
+    digests: Vec<(std::path::PathBuf, String)>,
     series: std::sync::Arc<crate::io::CsvSeries>,
 }
 
 /// The most tables a [`TableCache`] holds (a sweep's base names one).
 pub const MAX_CACHED_TABLES: usize = 4;
 
+/// A table read with the digests of the files it was parsed from.
+type Digested = (crate::io::CsvSeries, Vec<(std::path::PathBuf, String)>);
+
 impl TableCache {
-    /// The table at `path`: the one read before, or read now (and kept,
-    /// while there is room).
-    fn get_or_read(
+    /// The CSV table at `path`: the one read before, or read now (and
+    /// kept, while there is room).
+    fn csv(
         &self,
         path: &std::path::Path,
     ) -> Result<std::sync::Arc<crate::io::CsvSeries>, crate::io::CsvError> {
+        self.get_or_read((path.to_owned(), None), || {
+            let (series, sha256) = crate::io::read_csv_with_sha256(path)?;
+            Ok((series, vec![(path.to_owned(), sha256)]))
+        })
+    }
+
+    /// The channel `code` of the dataset `path` names, as
+    /// [`crate::io::iso_mme::read_dataset`] reads it: the one read before,
+    /// or read now (and kept, while there is room).
+    fn dataset(
+        &self,
+        path: &std::path::Path,
+        code: &str,
+    ) -> Result<std::sync::Arc<crate::io::CsvSeries>, crate::io::MmeError> {
+        self.get_or_read((path.to_owned(), Some(code.to_owned())), || {
+            crate::io::iso_mme::read_dataset_with_sha256(path, &[code.to_owned()])
+        })
+    }
+
+    fn get_or_read<E>(
+        &self,
+        key: (std::path::PathBuf, Option<String>),
+        read: impl FnOnce() -> Result<Digested, E>,
+    ) -> Result<std::sync::Arc<crate::io::CsvSeries>, E> {
         let mut tables = self.tables.lock().unwrap_or_else(|e| e.into_inner());
-        if let Some(t) = tables.iter().find(|t| t.path == path) {
+        if let Some(t) = tables.iter().find(|t| t.key == key) {
             return Ok(t.series.clone());
         }
-        let (series, sha256) = crate::io::read_csv_with_sha256(path)?;
+        let (series, digests) = read()?;
         let series = std::sync::Arc::new(series);
         if tables.len() < MAX_CACHED_TABLES {
             tables.push(CachedTable {
-                path: path.to_owned(),
-                sha256,
+                key,
+                digests,
                 series: series.clone(),
             });
         }
         Ok(series)
     }
 
-    /// The SHA-256 of the bytes the table read from `path` was parsed from,
-    /// if one was.
+    /// The SHA-256 of the bytes a table kept here was parsed from, if one
+    /// was read from the file `path`.
     pub fn sha256_of(&self, path: &std::path::Path) -> Option<String> {
         let tables = self.tables.lock().unwrap_or_else(|e| e.into_inner());
         tables
             .iter()
-            .find(|t| t.path == path)
-            .map(|t| t.sha256.clone())
+            .flat_map(|t| &t.digests)
+            .find(|(p, _)| p == path)
+            .map(|(_, sha256)| sha256.clone())
     }
 }
 
@@ -287,8 +320,12 @@ fn read_table(
         }
     };
     let series = if dataset {
-        let series = crate::io::iso_mme::read_dataset(&path, &[column.to_owned()])
-            .map_err(|e| table_error(e.to_string()))?;
+        let series = match tables {
+            Some(tables) => tables.dataset(&path, column),
+            None => crate::io::iso_mme::read_dataset(&path, &[column.to_owned()])
+                .map(std::sync::Arc::new),
+        }
+        .map_err(|e| table_error(e.to_string()))?;
         if series.unit_of(column) != Some(crate::history::Unit::MPerS2) {
             return Err(p.invalid(
                 field!(rp, column),
@@ -298,10 +335,10 @@ fn read_table(
                 ),
             ));
         }
-        std::sync::Arc::new(series)
+        series
     } else {
         match tables {
-            Some(tables) => tables.get_or_read(&path),
+            Some(tables) => tables.csv(&path),
             None => crate::io::read_csv(&path).map(std::sync::Arc::new),
         }
         .map_err(|e| table_error(e.to_string()))?

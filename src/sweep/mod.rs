@@ -427,24 +427,15 @@ fn fingerprint_of(
 mod tests {
     use super::*;
 
-    /// A base's CSV pulse table is read once, when the sweep loads: an edit
-    /// of the file after that changes no run's scenario, the fingerprint
-    /// holds the digest of the bytes parsed (not of the file as it is when
-    /// fingerprinted, which an edit between the two would have made another
-    /// table's), and the check at the end names the file.
-    #[test]
-    fn regress_a_pulse_table_is_read_once_and_fingerprinted_as_read() {
-        let dir = tempfile::tempdir().unwrap();
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-        let table =
-            std::fs::read_to_string(root.join("scenarios/pulses/barrier_like.csv")).unwrap();
-        std::fs::write(dir.path().join("pulse.csv"), &table).unwrap();
-        let base = std::fs::read_to_string(root.join("scenarios/pulse_table.toml"))
-            .unwrap()
-            .replace("file = \"pulses/barrier_like.csv\"", "file = \"pulse.csv\"")
-            .replace("t_end_s = 0.1", "t_end_s = 0.01");
-        std::fs::write(dir.path().join("base.toml"), base).unwrap();
-        let sweep_path = dir.path().join("sweep.toml");
+    /// A sweep in `dir` over `base` (a scenario with a pulse table) is
+    /// loaded; then `input`, one of the table's files, is edited by `edit`
+    /// after the read and before the fingerprint: the runs' scenario is the
+    /// one read (a fresh read would give another), the fingerprint holds the
+    /// digest of the bytes parsed from every file read (not of the file as
+    /// it is when fingerprinted), and the check at the end names `input`.
+    fn assert_read_once(dir: &Path, base: &str, input: &str, edit: fn(&str) -> String) {
+        std::fs::write(dir.join("base.toml"), base).unwrap();
+        let sweep_path = dir.join("sweep.toml");
         std::fs::write(
             &sweep_path,
             "name = \"once\"\nbase = \"base.toml\"\n[[parameter]]\nkey = \"occupant.head_mass_kg\"\nvalues = [5.0, 6.0]\n",
@@ -456,22 +447,15 @@ mod tests {
             (file, base)
         });
         let (file, base) = loaded;
-        let pulse = opened
+        let path = opened
             .iter()
-            .find(|p| p.ends_with("pulse.csv"))
-            .expect("the table was opened while loading")
+            .find(|p| p.ends_with(input))
+            .expect("the table's file was opened while loading")
             .clone();
         let before = base.vary(&[], &[]).unwrap();
-        // a value within the rows the run uses (t = 5 ms of 10) changed:
-        // read again, it would give another scenario
-        let edited: String = table
-            .lines()
-            .map(|l| match l.strip_prefix("0.0050,") {
-                Some(v) => format!("0.0050,{}\n", 2.0 * v.parse::<f64>().unwrap() - 1.0),
-                None => format!("{l}\n"),
-            })
-            .collect();
-        assert_ne!(edited, table, "the edit changes the table");
+        let text = std::fs::read_to_string(&path).unwrap();
+        let edited = edit(&text);
+        assert_ne!(edited, text, "the edit changes the file");
         // the same base with a new cache reads the file as it is now
         let reading_now = || {
             let mut b = base.clone();
@@ -479,29 +463,35 @@ mod tests {
             b.vary(&[], &[]).unwrap()
         };
         assert_eq!(reading_now(), before);
-        std::fs::write(&pulse, &edited).unwrap();
+        std::fs::write(&path, &edited).unwrap();
         assert_ne!(
             reading_now(),
             before,
-            "read again, the edited table gives another scenario"
+            "read again, the edited file gives another scenario"
         );
-        // the table edited after it was read, before the fingerprint: a
-        // run takes the table as it was read
+        // edited after it was read, before the fingerprint: a run takes
+        // the table as it was read
         assert_eq!(base.vary(&[], &[]).unwrap(), before);
-        let fingerprint = fingerprint_of(&file, &base, opened).unwrap();
-        let held = fingerprint
-            .inputs
-            .iter()
-            .zip(&fingerprint.paths)
-            .find(|(_, p)| **p == pulse)
-            .map(|(i, _)| i.sha256.clone())
-            .expect("the table is an input");
-        assert_eq!(
-            held,
-            fingerprint::sha256_hex(table.as_bytes()),
-            "the bytes parsed"
-        );
-        assert_ne!(held, fingerprint::sha256_hex(edited.as_bytes()));
+        let fingerprint = fingerprint_of(&file, &base, opened.clone()).unwrap();
+        let held = |p: &Path| {
+            fingerprint
+                .inputs
+                .iter()
+                .zip(&fingerprint.paths)
+                .find(|(_, q)| *q == p)
+                .map(|(i, _)| i.sha256.clone())
+                .expect("every file read is an input")
+        };
+        assert_eq!(held(&path), fingerprint::sha256_hex(text.as_bytes()));
+        assert_ne!(held(&path), fingerprint::sha256_hex(edited.as_bytes()));
+        for p in opened.iter().filter(|p| **p != path) {
+            assert_eq!(
+                held(p),
+                fingerprint::sha256_file(p).unwrap(),
+                "{}",
+                p.display()
+            );
+        }
         let sweep = Sweep {
             targets: Vec::new(),
             file,
@@ -509,7 +499,63 @@ mod tests {
             fingerprint,
         };
         let e = sweep.inputs_unchanged().unwrap_err().to_string();
-        assert!(e.contains("pulse.csv") && e.contains("changed"), "{e}");
+        assert!(e.contains(input) && e.contains("changed"), "{e}");
+    }
+
+    /// A base's CSV pulse table is read once, when the sweep loads.
+    #[test]
+    fn regress_a_pulse_table_is_read_once_and_fingerprinted_as_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        std::fs::copy(
+            root.join("scenarios/pulses/barrier_like.csv"),
+            dir.path().join("pulse.csv"),
+        )
+        .unwrap();
+        let base = std::fs::read_to_string(root.join("scenarios/pulse_table.toml"))
+            .unwrap()
+            .replace("file = \"pulses/barrier_like.csv\"", "file = \"pulse.csv\"")
+            .replace("t_end_s = 0.1", "t_end_s = 0.01");
+        // a value within the rows the run uses (t = 5 ms of 10)
+        assert_read_once(dir.path(), &base, "pulse.csv", |table| {
+            table
+                .lines()
+                .map(|l| match l.strip_prefix("0.0050,") {
+                    Some(v) => format!("0.0050,{}\n", 2.0 * v.parse::<f64>().unwrap() - 1.0),
+                    None => format!("{l}\n"),
+                })
+                .collect()
+        });
+    }
+
+    /// So is an ISO-MME dataset's channel: the fingerprint holds the
+    /// digest of the bytes parsed from each of the dataset's files.
+    #[test]
+    fn regress_a_pulse_dataset_is_read_once_and_fingerprinted_as_read() {
+        let dir = tempfile::tempdir().unwrap();
+        crate::io::iso_mme::copy_lab01(&dir.path().join("LAB01"));
+        let base = std::fs::read_to_string(
+            Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/pulse_table.toml"),
+        )
+        .unwrap()
+        .replace(
+            "file = \"pulses/barrier_like.csv\"",
+            "file = \"LAB01/LAB01.mme\"",
+        )
+        .replace("column = \"a1_m_per_s2\"", "column = \"11HEAD0000H3ACXP\"")
+        .replace("unit = \"m_per_s2\"\n", "")
+        .replace("t_end_s = 0.1", "t_end_s = 0.02");
+        // a value within the rows the run uses (t ≈ 10 ms of 20)
+        assert_read_once(dir.path(), &base, "LAB01.002", |channel| {
+            channel
+                .lines()
+                .enumerate()
+                .map(|(i, l)| match (i, l.parse::<f64>()) {
+                    (120, Ok(v)) => format!("{}\n", 2.0 * v + 1.0),
+                    _ => format!("{l}\n"),
+                })
+                .collect()
+        });
     }
 
     #[test]
