@@ -389,6 +389,43 @@ impl EngineSettings {
 }
 
 impl Scenario {
+    /// The bytes this scenario takes in memory, itself and what it owns
+    /// (its strings, panels, tolerances, a pulse table's rows): what a
+    /// sweep counts against its bound on the scenarios it keeps.
+    pub fn held_bytes(&self) -> usize {
+        use std::mem::size_of;
+        let path = |p: &std::path::Path| p.as_os_str().len();
+        let table = match &self.vehicle.motion {
+            VehicleMotion::Pulse(PulseShape::Table { samples }) => {
+                samples.capacity() * size_of::<(f64, f64)>()
+            }
+            _ => 0,
+        };
+        let panels: usize = self
+            .panels
+            .iter()
+            .map(|p| size_of::<PanelSpec>() + p.name.capacity() + p.points_m.capacity() * 16)
+            .sum();
+        let tolerances: usize = self
+            .tolerance
+            .max_abs
+            .iter()
+            .map(|(k, _)| size_of::<(String, f64)>() + k.capacity())
+            .sum();
+        size_of::<Scenario>()
+            + path(&self.file)
+            + self.name.capacity()
+            + self.description.as_ref().map_or(0, String::capacity)
+            + table
+            + panels
+            + tolerances
+            + self
+                .read_files
+                .iter()
+                .map(|p| size_of::<std::path::PathBuf>() + path(p))
+                .sum::<usize>()
+    }
+
     /// Reads and validates a scenario file.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let read_error = |source| ScenarioError::Read {

@@ -4,9 +4,9 @@
 //!
 //! The flow: the sweep file ([`file`](mod@file)) names a base scenario and the
 //! parameters; the [`design`] says which values run i takes; [`vary`]
-//! writes them into the base scenario's TOML and validates the result as any
-//! scenario; every run of the folder is validated before the first one
-//! starts. The runs go through [`simulate::solve`] (figures
+//! sets them on the base scenario's raw structs and validates the result as
+//! any scenario; every run of the folder is validated before the first one
+//! starts, and a run takes the scenario its validation built. The runs go through [`simulate::solve`] (figures
 //! only, nothing written, no history kept) in a rayon pool, and their rows
 //! ([`rows`]) are appended to `runs.csv` in run order as they finish
 //! ([`runner`]). [`summary`] and the report (rendered by the command) are
@@ -125,6 +125,40 @@ pub struct Sweep {
     pub fingerprint: Fingerprint,
 }
 
+/// The most runs of a shard whose scenarios [`Sweep::validate`] keeps for
+/// the runs (a slot each, so bounded whatever the design's size).
+pub const MAX_HELD_RUNS: u64 = 1 << 16;
+
+/// The most bytes the kept scenarios take together (by
+/// [`Scenario::held_bytes`]: a pulse table is copied into each).
+pub const MAX_HELD_BYTES: usize = 64 << 20;
+
+/// The scenarios [`Sweep::validate`] built, by position in the shard, kept
+/// for the runs so that each is validated once; a run whose scenario was not
+/// kept (past [`MAX_HELD_RUNS`] or [`MAX_HELD_BYTES`]) builds it again.
+#[derive(Debug, Default)]
+pub struct Validated {
+    held: Vec<std::sync::Mutex<Option<Box<Scenario>>>>,
+}
+
+impl Validated {
+    /// The scenario of the run at `position` of the shard, if kept: given
+    /// up to the caller (each run is run once), so its memory goes with it.
+    pub fn take(&self, position: u64) -> Option<Scenario> {
+        let slot = self.held.get(usize::try_from(position).ok()?)?;
+        let scenario = slot.lock().unwrap_or_else(|e| e.into_inner()).take()?;
+        Some(*scenario)
+    }
+
+    /// How many scenarios are kept.
+    pub fn kept(&self) -> usize {
+        self.held
+            .iter()
+            .filter(|s| s.lock().unwrap_or_else(|e| e.into_inner()).is_some())
+            .count()
+    }
+}
+
 impl Sweep {
     /// Reads the sweep file and its base scenario; resolves every parameter
     /// and checks each of its values alone on the base (every grid value,
@@ -237,24 +271,65 @@ impl Sweep {
     }
 
     /// Validates every run of `shard` (in parallel on the current rayon
-    /// pool), nothing kept; the error of the lowest run refused.
-    pub fn validate(&self, shard: Shard) -> Result<(), SweepError> {
+    /// pool); the error of the lowest run refused. The scenarios built are
+    /// kept for the runs ([`Validated`]), so that a run is validated once,
+    /// while the shard holds at most [`MAX_HELD_RUNS`] runs and their
+    /// scenarios [`MAX_HELD_BYTES`] together; past that, the runs beyond
+    /// build theirs again.
+    pub fn validate(&self, shard: Shard) -> Result<Validated, SweepError> {
+        self.validate_within(shard, MAX_HELD_RUNS, MAX_HELD_BYTES)
+    }
+
+    fn validate_within(
+        &self,
+        shard: Shard,
+        max_runs: u64,
+        max_bytes: usize,
+    ) -> Result<Validated, SweepError> {
         use rayon::prelude::*;
-        let found = (0..shard.len_of(self.len()))
-            .into_par_iter()
-            .find_map_first(|position| {
+        let total = shard.len_of(self.len());
+        let refused = |run: u64, source: ScenarioError| SweepError::Combination {
+            file: self.file.path.clone(),
+            run,
+            values: self.describe(run),
+            source: Box::new(source),
+        };
+        if total > max_runs {
+            // nothing kept: a slot per run would grow with the design
+            let found = (0..total).into_par_iter().find_map_first(|position| {
                 let index = shard.run_index(position);
                 self.scenario(index).err().map(|e| (index, e))
             });
-        match found {
-            None => Ok(()),
-            Some((run, source)) => Err(SweepError::Combination {
-                file: self.file.path.clone(),
-                run,
-                values: self.describe(run),
-                source: Box::new(source),
-            }),
+            return match found {
+                None => Ok(Validated::default()),
+                Some((run, source)) => Err(refused(run, source)),
+            };
         }
+        let room = std::sync::atomic::AtomicUsize::new(max_bytes);
+        // boxed, so that a slot is two words whatever is kept
+        let built: Vec<Result<Option<Box<Scenario>>, Box<ScenarioError>>> = (0..total)
+            .into_par_iter()
+            .map(|position| {
+                let scenario = self.scenario(shard.run_index(position))?;
+                let bytes = scenario.held_bytes();
+                let kept = room
+                    .fetch_update(
+                        std::sync::atomic::Ordering::Relaxed,
+                        std::sync::atomic::Ordering::Relaxed,
+                        |left| left.checked_sub(bytes),
+                    )
+                    .is_ok();
+                Ok(kept.then(|| Box::new(scenario)))
+            })
+            .collect();
+        let mut held = Vec::with_capacity(built.len());
+        for (position, scenario) in (0u64..).zip(built) {
+            match scenario {
+                Ok(s) => held.push(std::sync::Mutex::new(s)),
+                Err(source) => return Err(refused(shard.run_index(position), *source)),
+            }
+        }
+        Ok(Validated { held })
     }
 
     /// `key = value, ...` of run `index`, for messages.
@@ -270,8 +345,18 @@ impl Sweep {
     /// Runs run `index` and makes its row. A failed run, even a panic in a
     /// solver, is a row with `status = error`.
     pub fn run(&self, index: u64) -> Row {
+        self.run_validated(index, None)
+    }
+
+    /// [`run`](Self::run), on `scenario` when the validation kept it (run
+    /// `index`'s, as [`scenario`](Self::scenario) builds it).
+    pub fn run_validated(&self, index: u64, scenario: Option<Scenario>) -> Row {
         let values = self.point(index);
-        let outcome = match self.base.vary(&self.targets, &values) {
+        let scenario = match scenario {
+            Some(s) => Ok(s),
+            None => self.base.vary(&self.targets, &values),
+        };
+        let outcome = match scenario {
             Err(e) => Outcome::Error(one_line(&e)),
             Ok(scenario) => {
                 let solvers = self.file.solvers;
@@ -556,6 +641,109 @@ mod tests {
                 })
                 .collect()
         });
+    }
+
+    /// A sweep over the paper's scenario in `dir`: t_end_s × output
+    /// interval × head mass, 3 × 2 × 2 = 12 runs, of which those with
+    /// t_end_s = 0.01 and an output interval of 0.05 s are refused (each
+    /// value alone is valid on the base).
+    fn combinations(dir: &Path) -> Sweep {
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+        let text = format!(
+            "name = \"held\"\nbase = {:?}\n\
+             [[parameter]]\nkey = \"simulation.t_end_s\"\nvalues = [0.1, 0.01, 0.02]\n\
+             [[parameter]]\nkey = \"simulation.output_interval_s\"\nvalues = [0.001, 0.05]\n\
+             [[parameter]]\nkey = \"occupant.head_mass_kg\"\nvalues = [5.0, 6.0]\n",
+            base.display().to_string()
+        );
+        let path = dir.join("held.toml");
+        std::fs::write(&path, text).unwrap();
+        Sweep::load(&path).unwrap()
+    }
+
+    /// The validation keeps the scenario of every run of the shard, and a
+    /// run on it gives the row a run that builds its own gives, byte for
+    /// byte: a run is validated once.
+    #[test]
+    fn val_a_run_takes_the_scenario_its_validation_built() {
+        let dir = tempfile::tempdir().unwrap();
+        let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+        let text = format!(
+            "name = \"held\"\nbase = {:?}\n\
+             [[parameter]]\nkey = \"simulation.t_end_s\"\nvalues = [0.004, 0.006]\n\
+             [[parameter]]\nkey = \"occupant.head_mass_kg\"\nvalues = [5.0, 6.0, 7.0]\n",
+            base.display().to_string()
+        );
+        std::fs::write(dir.path().join("s.toml"), text).unwrap();
+        let sweep = Sweep::load(&dir.path().join("s.toml")).unwrap();
+        for shard in [Shard::WHOLE, Shard { index: 2, count: 4 }] {
+            let validated = sweep.validate(shard).unwrap();
+            let total = shard.len_of(sweep.len());
+            assert_eq!(validated.kept() as u64, total);
+            for position in 0..total {
+                let index = shard.run_index(position);
+                let held = validated.take(position).expect("kept");
+                assert_eq!(held, sweep.scenario(index).unwrap(), "run {index}");
+                assert_eq!(
+                    sweep.run_validated(index, Some(held)).line,
+                    sweep.run(index).line,
+                    "run {index}"
+                );
+                assert!(validated.take(position).is_none(), "taken once");
+            }
+            assert!(validated.take(total).is_none());
+        }
+    }
+
+    /// Past either bound nothing more is kept (those runs build their
+    /// scenario again); within or past them, the refused run named is the
+    /// lowest one.
+    #[test]
+    fn regress_kept_scenarios_stay_within_their_bounds() {
+        let dir = tempfile::tempdir().unwrap();
+        let sweep = combinations(dir.path());
+        let lowest = (0..sweep.len())
+            .find(|i| sweep.scenario(*i).is_err())
+            .expect("a combination is refused");
+        for (runs, bytes) in [
+            (MAX_HELD_RUNS, MAX_HELD_BYTES),
+            (3, MAX_HELD_BYTES),
+            (12, 1),
+        ] {
+            match sweep.validate_within(Shard::WHOLE, runs, bytes) {
+                Err(SweepError::Combination { run, .. }) => assert_eq!(run, lowest),
+                other => panic!("{other:?}"),
+            }
+        }
+        // the valid runs alone: a shard of them
+        let valid = Shard {
+            index: 1,
+            count: 12,
+        };
+        assert!(sweep.scenario(0).is_ok());
+        let one = sweep.scenario(0).unwrap().held_bytes();
+        assert!(one > std::mem::size_of::<Scenario>());
+        let kept = |runs, bytes| sweep.validate_within(valid, runs, bytes).unwrap().kept();
+        assert_eq!(kept(MAX_HELD_RUNS, MAX_HELD_BYTES), 1);
+        assert_eq!(kept(0, MAX_HELD_BYTES), 0, "more runs than the bound");
+        assert_eq!(kept(MAX_HELD_RUNS, one - 1), 0, "more bytes than the bound");
+        assert_eq!(kept(MAX_HELD_RUNS, one), 1);
+        let grid = Path::new(env!("CARGO_MANIFEST_DIR")).join("scenarios/paper.toml");
+        let text = format!(
+            "name = \"bytes\"\nbase = {:?}\n[[parameter]]\nkey = \"occupant.head_mass_kg\"\nfrom = 5.0\nto = 6.0\nsteps = 10\n",
+            grid.display().to_string()
+        );
+        std::fs::write(dir.path().join("b.toml"), text).unwrap();
+        let ten = Sweep::load(&dir.path().join("b.toml")).unwrap();
+        let v = ten
+            .validate_within(Shard::WHOLE, MAX_HELD_RUNS, one * 3 + one / 2)
+            .unwrap();
+        assert_eq!(v.kept(), 3, "as many as the bytes hold");
+        let rows: Vec<Vec<u8>> = (0..10)
+            .map(|i| ten.run_validated(i, v.take(i)).line)
+            .collect();
+        let fresh: Vec<Vec<u8>> = (0..10).map(|i| ten.run(i).line).collect();
+        assert_eq!(rows, fresh, "kept or built again, the same rows");
     }
 
     #[test]

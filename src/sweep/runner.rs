@@ -149,8 +149,9 @@ pub fn sweep_with_report(
     } else {
         None
     };
-    // every run of this folder is validated before the first one runs
-    pool.install(|| sweep.validate(shard))?;
+    // every run of this folder is validated before the first one runs,
+    // and takes the scenario built then
+    let validated = pool.install(|| sweep.validate(shard))?;
     let total = shard.len_of(sweep.len());
     std::fs::create_dir_all(&options.out).map_err(|e| OutputError::new(&options.out, e))?;
     if lock.is_none() {
@@ -190,6 +191,7 @@ pub fn sweep_with_report(
     execute(
         &pool,
         &sweep,
+        &validated,
         shard,
         total,
         &mut file,
@@ -391,9 +393,10 @@ fn kept_rows(
     Ok(Some((tally, offset)))
 }
 
-/// Runs every run of `shard` on `jobs` threads and writes their rows, in
-/// run order, to `out` (no file, no summary, no report: what the
-/// benchmarks time). Returns the number of runs that failed.
+/// Validates every run of `shard` and runs them on `jobs` threads, writing
+/// their rows, in run order, to `out`: the sweep's work without its files,
+/// summary or report (what the benchmarks time). Returns the number of runs
+/// that failed.
 pub fn run_rows(
     sweep: &Sweep,
     shard: Shard,
@@ -406,9 +409,11 @@ pub fn run_rows(
         .map_err(|e| OutputError::new(Path::new("-"), std::io::Error::other(e)))?;
     let mut tally = Tally::default();
     let total = shard.len_of(sweep.len());
+    let validated = pool.install(|| sweep.validate(shard))?;
     execute(
         &pool,
         sweep,
+        &validated,
         shard,
         total,
         out,
@@ -425,6 +430,7 @@ pub fn run_rows(
 fn execute(
     pool: &rayon::ThreadPool,
     sweep: &Sweep,
+    validated: &super::Validated,
     shard: Shard,
     total: u64,
     file: &mut dyn Write,
@@ -453,7 +459,7 @@ fn execute(
                     w = advanced.wait(w).expect("not poisoned");
                 }
             }
-            let row = sweep.run(shard.run_index(position));
+            let row = sweep.run_validated(shard.run_index(position), validated.take(position));
             if tx.send((position, row)).is_err() {
                 break;
             }

@@ -15,8 +15,8 @@
 //! Then, in R rounds (`OCCUPANT_PEERS_ROUNDS`, 15 by default) interleaved
 //! with the peer, each the best (min) over rounds of a batch of at least
 //! [`BATCH`]: `simulate::solve` of paper and paper_impact with RK4 and
-//! DOP853, the sweep's runs (`run_rows`, a grid of [`RUNS`] car speeds) on 1
-//! and 2 jobs, and the engine's paper solve (every [`ENGINE_EVERY`]th
+//! DOP853, the sweep's runs (`run_rows`: validated once and run, a grid of
+//! [`RUNS`] car speeds) on 1 and 2 jobs, and the engine's paper solve (every [`ENGINE_EVERY`]th
 //! round). The table (markdown) goes to stdout and `target/peers.md`. A target
 //! not met is a measurement, not a failure.
 //!

@@ -1,11 +1,13 @@
 //! Sweep throughput, runs per second, on 1 and 2 threads: the runs of a
-//! sweep executed and their rows written (to memory), as `occupant sweep`
-//! runs them after validation. `sweep_paper`: the paper scenario with its
+//! sweep validated (once: each run takes the scenario its validation built)
+//! and executed, and their rows written (to memory), as `occupant sweep`
+//! does. `sweep_paper`: the paper scenario with its
 //! panel, no contact law; `sweep_paper_impact`: `paper_impact`, through the
 //! impact with the HIC. `*/solve_only`: the same runs' `simulate::solve` alone,
 //! on scenarios built beforehand, one thread: what the sweep adds is the
 //! difference to `jobs_1`. `sweep_validate_*`: building and validating
-//! every run's scenario, the pass made before anything runs.
+//! every run's scenario, the pass made before anything runs (part of
+//! `jobs_*`).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use occupant::simulate::solve;
