@@ -141,6 +141,10 @@ impl RapierOccupant {
         world
             .integration_parameters
             .num_internal_stabilization_iterations = 0;
+        // The world has no colliders, so continuous collision detection has
+        // nothing to act on; 0 switches it off (Rapier's global switch), so
+        // no step walks the bodies for CCD flags. Measured: identical results.
+        world.integration_parameters.max_ccd_substeps = 0;
 
         let body = |mass: f64, inertia: f64| {
             RigidBodyBuilder::dynamic()
