@@ -122,6 +122,9 @@ struct RapierOccupant {
     /// The prescribed motion, under a pulse.
     pulse: Option<crate::model::Pulse>,
     gravity_m_per_s2: f64,
+    /// Whether contact forces are set on the bodies (set by the last
+    /// [`set_contact_forces`](Self::set_contact_forces) and not cleared).
+    forces_set: bool,
 }
 
 impl RapierOccupant {
@@ -226,6 +229,7 @@ impl RapierOccupant {
             bodies: (b1, [b2, b3]),
             pulse: model.base.pulse().cloned(),
             gravity_m_per_s2: model.gravity_m_per_s2,
+            forces_set: false,
         };
         // from joint coordinates all 0 to the initial state
         occupant.restore(&model.initial);
@@ -284,6 +288,13 @@ impl RapierOccupant {
     /// point (world frame) and its reaction on body 1 through the panel;
     /// none clears them. Rapier keeps user forces until they are reset.
     fn set_contact_forces(&mut self, contacts: &[PointForce]) {
+        // none to clear and none to set: the bodies are left untouched (a
+        // body taken mutably is marked modified, which every step then
+        // processes as a user change)
+        if contacts.is_empty() && !self.forces_set {
+            return;
+        }
+        self.forces_set = !contacts.is_empty();
         let (b1, [_, b3]) = self.bodies;
         // `reset_forces` clears only the force: the moment that
         // `add_force_at_point` adds about the CG is kept (and would pile up
@@ -1911,6 +1922,51 @@ impl Solver for EngineSolver<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Contact forces set on the bodies are cleared by the next call
+    /// without any (a contact that ends leaves no force or moment behind);
+    /// a call without any while none are set leaves the bodies untouched,
+    /// and the occupant steps to the same bits as one whose bodies are
+    /// taken (and so marked modified) and cleared at every step.
+    #[test]
+    fn regress_contact_forces_clear_and_untouched_bodies_step_alike() {
+        let model = Model::from_scenario(&crate::Scenario::built_in());
+        let mut occupant = RapierOccupant::new(&model, 4);
+        let (b1, [_, b3]) = occupant.bodies;
+        let b1 = b1.expect("body 1 is free in the paper's scenario");
+        occupant.set_contact_forces(&[([-300.0, 40.0], [0.6, 0.9])]);
+        let bodies = &occupant.world.bodies;
+        assert_eq!(bodies[b3].user_force(), Vector::new(-300.0, 40.0));
+        assert_eq!(bodies[b1].user_force(), Vector::new(300.0, -40.0));
+        assert_ne!(bodies[b3].user_torque(), 0.0);
+        for _ in 0..2 {
+            occupant.set_contact_forces(&[]);
+            let bodies = &occupant.world.bodies;
+            for b in [b1, b3] {
+                assert_eq!(bodies[b].user_force(), Vector::ZERO);
+                assert_eq!(bodies[b].user_torque(), 0.0);
+            }
+        }
+        let mut skipped = RapierOccupant::new(&model, 4);
+        let mut touched = RapierOccupant::new(&model, 4);
+        let h = 1e-4;
+        for k in 0..300 {
+            let t0 = k as f64 * h;
+            skipped.set_contact_forces(&[]);
+            for b in [b1, b3] {
+                touched.world.bodies[b].reset_forces(false);
+                touched.world.bodies[b].reset_torques(false);
+            }
+            skipped.step(t0, h);
+            touched.step(t0, h);
+            let (a, b) = (skipped.state(t0 + h), touched.state(t0 + h));
+            assert_eq!(
+                a.to_array().map(f64::to_bits),
+                b.to_array().map(f64::to_bits),
+                "step {k}"
+            );
+        }
+    }
 
     /// The paper's model with its panel moved by `dx` along x.
     fn model_with_panel_at(dx: f64) -> Model {
