@@ -6,8 +6,9 @@
 //! parameters; the [`design`] says which values run i takes; [`vary`]
 //! sets them on the base scenario's raw structs and validates the result as
 //! any scenario; every run of the folder is validated before the first one
-//! starts, and a run takes the scenario its validation built. The runs go through [`simulate::solve`] (figures
-//! only, nothing written, no history kept) in a rayon pool, and their rows
+//! starts, and a run takes the scenario its validation built. The runs go
+//! through [`simulate::solve`] (figures only, nothing written, no history
+//! kept) in a rayon pool, and their rows
 //! ([`rows`]) are appended to `runs.csv` in run order as they finish
 //! ([`runner`]). [`summary`] and the report (rendered by the command) are
 //! written last, from `runs.csv` itself, so a merge ([`merge`]) of shards writes the same bytes.
