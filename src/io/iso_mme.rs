@@ -552,7 +552,7 @@ pub struct Dataset {
     /// and counted against the bound once, however many channels refer
     /// to it).
     time_channels: Vec<(String, Vec<f64>)>,
-    /// When asked for ([`Dataset::open_hashing`]): each file read, with the
+    /// When asked for (`Dataset::open_hashing`): each file read, with the
     /// SHA-256 of exactly the bytes read from it, in reading order.
     digests: Option<Vec<(PathBuf, String)>>,
 }
@@ -584,15 +584,9 @@ impl Dataset {
     }
 
     /// [`open`](Self::open), and every file read from here on is hashed as
-    /// read ([`digests`](Self::digests)).
-    pub fn open_hashing(path: &Path) -> Result<Dataset, MmeError> {
+    /// read (into `digests`).
+    fn open_hashing(path: &Path) -> Result<Dataset, MmeError> {
         Dataset::open_with(path, Some(Vec::new()))
-    }
-
-    /// Each file read so far with the SHA-256 of the bytes read from it,
-    /// when opened by [`open_hashing`](Self::open_hashing).
-    pub fn digests(&self) -> Option<&[(PathBuf, String)]> {
-        self.digests.as_deref()
     }
 
     fn open_with(

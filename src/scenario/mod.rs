@@ -404,7 +404,11 @@ impl Scenario {
         let panels: usize = self
             .panels
             .iter()
-            .map(|p| size_of::<PanelSpec>() + p.name.capacity() + p.points_m.capacity() * 16)
+            .map(|p| {
+                size_of::<PanelSpec>()
+                    + p.name.capacity()
+                    + p.points_m.capacity() * size_of::<[f64; 2]>()
+            })
             .sum();
         let tolerances: usize = self
             .tolerance
